@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(flypath VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# build/flypath and build/flypath-bench, as SPEC section 2 says.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+set(FLYPATH_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(FLYPATH_BUILD_TESTS "Build the GoogleTest suite" ${FLYPATH_IS_TOP_LEVEL})
+option(FLYPATH_BUILD_BENCH "Build flypath-bench" ${FLYPATH_IS_TOP_LEVEL})
+option(FLYPATH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio)
+find_package(TBB REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings live in one INTERFACE target that every project target links privately.
+add_library(flypath_warnings INTERFACE)
+add_library(flypath::warnings ALIAS flypath_warnings)
+target_compile_options(flypath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wno-missing-field-initializers)
+
+add_library(flypath_options INTERFACE)
+add_library(flypath::options ALIAS flypath_options)
+if(FLYPATH_SANITIZE)
+  target_compile_options(flypath_options INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(flypath_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Where the built-in scenes are found: an installed tree first, then the source tree.
+set(FLYPATH_SOURCE_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(FLYPATH_INSTALL_SCENES_DIR ${CMAKE_INSTALL_DATADIR}/flypath/scenes)
+
+add_subdirectory(renderer)
+add_subdirectory(scoring)
+add_subdirectory(planner)
+add_subdirectory(scenes)
+add_subdirectory(cli)
+
+if(FLYPATH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLYPATH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(DIRECTORY scenes/shipwreck DESTINATION ${FLYPATH_INSTALL_SCENES_DIR})

@@ -1,0 +1,72 @@
+#pragma once
+// A scene ready to ray-cast: the subject model plus the generated environment, on Embree.
+// Embree itself stays private to the renderer module.
+#include <memory>
+
+#include "flypath/renderer/camera.h"
+#include "flypath/renderer/expected.h"
+#include "flypath/renderer/image.h"
+#include "flypath/renderer/mesh.h"
+#include "flypath/renderer/scene_settings.h"
+
+namespace flypath {
+
+struct BuildOptions {
+    bool allowExternalFiles = false;  // glTF URIs outside the model's folder
+};
+
+struct RenderOptions {
+    int width = 320;
+    int height = 240;
+    int spp = 1;           // a fixed stratified pattern of spp samples per pixel
+    bool shade = true;     // colour with shadows, caustics and water; false: id/normal/depth only
+    bool parallel = true;  // tiles on the TBB pool; false for callers that parallelize over views
+};
+
+struct SceneStats {
+    std::size_t subjectTriangles = 0;
+    std::size_t environmentTriangles = 0;
+    std::size_t seaweedStrands = 0;
+    std::size_t bubbles = 0;
+};
+
+class RenderScene {
+public:
+    // Loads the subject, generates the environment from the scene seed, resolves the orbit
+    // centre (and, for --model scenes, scales orbit and camera ranges to the model).
+    static Expected<RenderScene> build(SceneSettings settings, const BuildOptions& options = {});
+    // For tests and tools: a scene from a model already in memory.
+    static Expected<RenderScene> fromModel(Model model, SceneSettings settings);
+
+    RenderScene(RenderScene&&) noexcept;
+    RenderScene& operator=(RenderScene&&) noexcept;
+    ~RenderScene();
+
+    const SceneSettings& settings() const;
+    const Bounds& subjectBounds() const;
+    SceneStats stats() const;
+    const std::vector<std::string>& warnings() const;
+
+    // Poses the animated elements (seaweed, bubbles, caustics) for time t in seconds. Not to be
+    // called while a render is running.
+    void setTime(double seconds);
+    double time() const;
+
+    // Height of the ground (seafloor or studio plane) at x, z.
+    double groundHeight(double x, double z) const;
+    // Distance from p to the nearest surface, estimated by rays in fixed directions; negative
+    // when p is inside a closed object or below the ground. Thread-safe.
+    double clearance(const glm::dvec3& p) const;
+
+    // Renders the view into `out` (resized as needed; buffers are reused). Deterministic: the
+    // result never depends on the thread count. Thread-safe for concurrent calls.
+    void render(const CameraPose& pose, const RenderOptions& options, ImageBuffers& out) const;
+
+    struct Impl;
+
+private:
+    explicit RenderScene(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace flypath

@@ -1,0 +1,30 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per module; one gtest file per source file it tests:
+# tests/<module>/<name>_test.cpp.
+function(flypath_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target flypath_${module}_tests)
+  add_executable(${target} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                             ${CMAKE_SOURCE_DIR}/renderer/src)
+  target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(${target} PRIVATE flypath::warnings flypath::renderer flypath::scoring
+                        flypath::planner GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
+                        nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS})
+  target_compile_definitions(${target} PRIVATE
+    FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"
+    FLYPATH_BINARY="$<TARGET_FILE:flypath>"
+    FLYPATH_WRECKGEN_BINARY="$<TARGET_FILE:flypath-wreckgen>"
+    FLYPATH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  add_dependencies(${target} flypath flypath-wreckgen)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(module renderer scoring planner scenes cli)
+  flypath_module_tests(${module})
+endforeach()

@@ -1,0 +1,37 @@
+#pragma once
+// Helpers shared by the test suites: temporary folders, running the flypath binary.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace flypath::testing {
+
+// A fresh, empty folder under the build tree, unique per test; removed on destruction.
+class TempDir {
+public:
+    TempDir();
+    ~TempDir();
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const std::filesystem::path& path() const { return path_; }
+    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+    std::filesystem::path path_;
+};
+
+struct CommandResult {
+    int exitCode = -1;
+    std::string out;  // stdout
+    std::string err;  // stderr
+};
+
+// Runs build/flypath with the arguments (no shell), capturing stdout and stderr.
+CommandResult runFlypath(const std::vector<std::string>& args);
+// Runs any program with arguments (no shell).
+CommandResult runProgram(const std::string& program, const std::vector<std::string>& args);
+
+std::string readFile(const std::filesystem::path& file);
+std::filesystem::path builtInScene();  // scenes/shipwreck/scene.json in the source tree
+
+}  // namespace flypath::testing
