@@ -1,0 +1,52 @@
+#pragma once
+// Viewpoint scores (SPEC section 4): rule of thirds, camera-facing normals, their combination.
+// Computed from the renderer's buffers; OpenCV stays private to this module.
+#include <optional>
+#include <string>
+
+#include "flypath/renderer/image.h"
+#include "flypath/renderer/scene_settings.h"
+
+namespace flypath {
+
+enum class Detector { Mask, Contour };
+enum class Criterion { Thirds, Normals, Combo, Flat, Random };
+
+std::optional<Detector> parseDetector(const std::string& name);
+std::optional<Criterion> parseCriterion(const std::string& name);
+const char* detectorName(Detector detector);
+const char* criterionName(Criterion criterion);
+
+struct ScoringSettings {
+    Detector detector = Detector::Mask;
+    int threshold = 60;            // contour: binary threshold on the 0-255 gray image
+    double normalThreshold = 0.7;  // eye-space n.z above this faces the camera
+
+    static ScoringSettings from(const EvaluationSettings& evaluation);
+};
+
+struct PixelBox {
+    int x = 0;
+    int y = 0;  // top row, rows counted from the top
+    int width = 0;
+    int height = 0;
+};
+
+struct ViewScores {
+    double thirdsError = 1.0;      // |top/H - 1/3|; 1 with no subject in view
+    double normalsFraction = 0.0;  // facing subject pixels / (W x H)
+    double weight = 0.0;           // (1 - thirdsError) + normalsFraction
+    PixelBox bbox;                 // the detected subject's bounding box
+    long subjectPixels = 0;        // pixels with object id 1
+    bool subjectSeen = false;
+};
+
+// Scores one view. The mask detector needs `id` (and `normal`); the contour detector needs
+// `color` as well.
+ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings);
+
+// The planner's quality of a node by criterion: thirds 1 - thirdsError, normals
+// normalsFraction, combo (and the baselines, which report it) weight.
+double quality(const ViewScores& scores, Criterion criterion);
+
+}  // namespace flypath
