@@ -1,1 +1,261 @@
-// placeholder: filled in by its issue
+// Viewpoint scores (SPEC section 4). The renderer's buffers are read in place through cv::Mat
+// headers; the only images this file makes are the contour detector's 8-bit ones, and those
+// live in thread_local buffers so that scoring a view allocates nothing once warmed up.
+#include "flypath/scoring/scores.h"
+
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "flypath/renderer/image_io.h"
+
+namespace flypath {
+
+std::optional<Detector> parseDetector(const std::string& name) {
+    if (name == "mask") return Detector::Mask;
+    if (name == "contour") return Detector::Contour;
+    return std::nullopt;
+}
+
+std::optional<Criterion> parseCriterion(const std::string& name) {
+    if (name == "thirds") return Criterion::Thirds;
+    if (name == "normals") return Criterion::Normals;
+    if (name == "combo") return Criterion::Combo;
+    if (name == "flat") return Criterion::Flat;
+    if (name == "random") return Criterion::Random;
+    return std::nullopt;
+}
+
+const char* detectorName(Detector detector) {
+    switch (detector) {
+        case Detector::Mask:
+            return "mask";
+        case Detector::Contour:
+            return "contour";
+    }
+    return "mask";
+}
+
+const char* criterionName(Criterion criterion) {
+    switch (criterion) {
+        case Criterion::Thirds:
+            return "thirds";
+        case Criterion::Normals:
+            return "normals";
+        case Criterion::Combo:
+            return "combo";
+        case Criterion::Flat:
+            return "flat";
+        case Criterion::Random:
+            return "random";
+    }
+    return "combo";
+}
+
+ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
+    ScoringSettings settings;
+    // The scene loader rejects unknown detector names; anything else here keeps the default.
+    settings.detector = parseDetector(evaluation.subjectDetector).value_or(Detector::Mask);
+    settings.threshold = evaluation.threshold;
+    settings.normalThreshold = evaluation.normalThreshold;
+    return settings;
+}
+
+namespace {
+
+// Linear float -> sRGB 8-bit, giving exactly what the renderer's linearToSrgb8 gives (so the
+// contour detector sees the pixels of the PNG a user would look at) at table speed: the exact
+// curve costs a pow per channel, three times the rest of the detector.
+class SrgbEncoder {
+public:
+    SrgbEncoder() {
+        // codeStart_[c] = the smallest linear value whose code is > c, found by bisection on
+        // the bit patterns of non-negative floats, which order like the floats themselves.
+        const std::uint32_t oneBits = std::bit_cast<std::uint32_t>(1.0f);
+        for (int code = 0; code < 255; ++code) {
+            std::uint32_t low = 0;
+            std::uint32_t high = oneBits;
+            while (low < high) {
+                const std::uint32_t middle = low + (high - low) / 2;
+                if (linearToSrgb8(std::bit_cast<float>(middle)) > code) {
+                    high = middle;
+                } else {
+                    low = middle + 1;
+                }
+            }
+            codeStart_[code] = std::bit_cast<float>(low);
+        }
+        codeStart_[255] = INFINITY;
+        // The bucket of a float is its top 16 bits; each bucket starts at its first value's code
+        // and encode() walks up across the (at most one or two) boundaries inside it.
+        for (std::uint32_t bucket = 0; bucket < kBuckets; ++bucket) {
+            const float first = std::bit_cast<float>(bucket << 16);
+            bucketCode_[bucket] = slowEncode(first);
+        }
+    }
+
+    std::uint8_t encode(float linear) const {
+        if (!(linear > 0.0f)) return 0;  // negatives and NaN
+        if (linear >= 1.0f) return 255;
+        int code = bucketCode_[std::bit_cast<std::uint32_t>(linear) >> 16];
+        while (linear >= codeStart_[code]) ++code;
+        return static_cast<std::uint8_t>(code);
+    }
+
+private:
+    static constexpr std::uint32_t kBuckets = (0x3F800000u >> 16) + 1;
+
+    std::uint8_t slowEncode(float linear) const {
+        const auto* end = codeStart_.data() + 255;
+        return static_cast<std::uint8_t>(std::upper_bound(codeStart_.data(), end, linear) -
+                                         codeStart_.data());
+    }
+
+    std::array<float, 256> codeStart_{};
+    std::array<std::uint8_t, kBuckets> bucketCode_{};
+};
+
+const SrgbEncoder& srgbEncoder() {
+    static const SrgbEncoder encoder;
+    return encoder;
+}
+
+// What the id and normal buffers say, in one pass: the subject's pixel count, its exact
+// bounding rows and columns, and how many of its pixels face the camera.
+struct SubjectScan {
+    long subjectPixels = 0;
+    long facingPixels = 0;
+    int minX = 0, minY = 0, maxX = -1, maxY = -1;
+};
+
+SubjectScan scanSubject(const ImageBuffers& view, double normalThreshold) {
+    SubjectScan scan;
+    const int width = view.width;
+    const int height = view.height;
+    if (width <= 0 || height <= 0 || view.id.size() != view.pixelCount()) return scan;
+    // cv::Mat only takes mutable pointers; nothing here writes through them.
+    const cv::Mat ids(height, width, CV_8UC1, const_cast<std::uint8_t*>(view.id.data()));
+    const bool haveNormals = view.normal.size() == 3 * view.pixelCount();
+    const cv::Mat normals =
+        haveNormals ? cv::Mat(height, width, CV_32FC3, const_cast<float*>(view.normal.data()))
+                    : cv::Mat();
+    const float threshold = static_cast<float>(normalThreshold);
+    scan.minX = width;
+    scan.minY = height;
+    for (int y = 0; y < height; ++y) {
+        const std::uint8_t* idRow = ids.ptr<std::uint8_t>(y);
+        const cv::Vec3f* normalRow = haveNormals ? normals.ptr<cv::Vec3f>(y) : nullptr;
+        int rowMin = width;
+        int rowMax = -1;
+        long rowCount = 0;
+        long rowFacing = 0;
+        for (int x = 0; x < width; ++x) {
+            if (idRow[x] != kIdSubject) continue;
+            rowMin = std::min(rowMin, x);
+            rowMax = x;
+            ++rowCount;
+            if (normalRow && normalRow[x][2] > threshold) ++rowFacing;
+        }
+        if (rowCount == 0) continue;
+        scan.subjectPixels += rowCount;
+        scan.facingPixels += rowFacing;
+        scan.minX = std::min(scan.minX, rowMin);
+        scan.maxX = std::max(scan.maxX, rowMax);
+        scan.minY = std::min(scan.minY, y);
+        scan.maxY = y;
+    }
+    return scan;
+}
+
+// The paper's detector: linear colour -> sRGB 8-bit -> gray (cv::cvtColor RGB2GRAY, i.e.
+// 0.299 R + 0.587 G + 0.114 B in OpenCV's fixed point) -> 5x5 normalized box blur ->
+// binary threshold (gray > threshold) -> external contours -> the bounding rectangle with the
+// largest area (the first one on ties). Returns false when nothing passes the threshold.
+bool detectByContour(const ImageBuffers& view, int threshold, PixelBox& box) {
+    const int width = view.width;
+    const int height = view.height;
+    if (width <= 0 || height <= 0 || view.color.size() != 4 * view.pixelCount()) return false;
+
+    thread_local cv::Mat rgb;
+    thread_local cv::Mat gray;
+    thread_local cv::Mat blurred;
+    thread_local std::vector<std::vector<cv::Point>> contours;
+
+    const cv::Mat color(height, width, CV_32FC4, const_cast<float*>(view.color.data()));
+    rgb.create(height, width, CV_8UC3);
+    const SrgbEncoder& encoder = srgbEncoder();
+    for (int y = 0; y < height; ++y) {
+        const cv::Vec4f* in = color.ptr<cv::Vec4f>(y);
+        cv::Vec3b* out = rgb.ptr<cv::Vec3b>(y);
+        for (int x = 0; x < width; ++x) {
+            out[x] = {encoder.encode(in[x][0]), encoder.encode(in[x][1]), encoder.encode(in[x][2])};
+        }
+    }
+
+    // OpenCV runs its own loops on the TBB pool. Isolation keeps this thread from picking up
+    // another view's task while it waits, which would reuse the thread_local images above.
+    tbb::this_task_arena::isolate([&] {
+        cv::cvtColor(rgb, gray, cv::COLOR_RGB2GRAY);
+        cv::blur(gray, blurred, cv::Size(5, 5));
+        cv::threshold(blurred, blurred, threshold, 255, cv::THRESH_BINARY);
+        cv::findContours(blurred, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    });
+
+    long bestArea = -1;
+    for (const auto& contour : contours) {
+        const cv::Rect rect = cv::boundingRect(contour);
+        const long area = long(rect.width) * long(rect.height);
+        if (area > bestArea) {
+            bestArea = area;
+            box = {rect.x, rect.y, rect.width, rect.height};
+        }
+    }
+    return bestArea >= 0;
+}
+
+}  // namespace
+
+ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings) {
+    ViewScores scores;
+    const SubjectScan scan = scanSubject(view, settings.normalThreshold);
+    scores.subjectPixels = scan.subjectPixels;
+    if (view.pixelCount() > 0) {
+        scores.normalsFraction = double(scan.facingPixels) / double(view.pixelCount());
+    }
+
+    if (settings.detector == Detector::Contour) {
+        scores.subjectSeen = detectByContour(view, settings.threshold, scores.bbox);
+    } else if (scan.subjectPixels > 0) {
+        scores.subjectSeen = true;
+        scores.bbox = {scan.minX, scan.minY, scan.maxX - scan.minX + 1, scan.maxY - scan.minY + 1};
+    }
+
+    scores.thirdsError = scores.subjectSeen
+                             ? std::abs(double(scores.bbox.y) / double(view.height) - 1.0 / 3.0)
+                             : 1.0;
+    scores.weight = (1.0 - scores.thirdsError) + scores.normalsFraction;
+    return scores;
+}
+
+double quality(const ViewScores& scores, Criterion criterion) {
+    switch (criterion) {
+        case Criterion::Thirds:
+            return 1.0 - scores.thirdsError;
+        case Criterion::Normals:
+            return scores.normalsFraction;
+        case Criterion::Combo:
+        case Criterion::Flat:
+        case Criterion::Random:
+            return scores.weight;
+    }
+    return scores.weight;
+}
+
+}  // namespace flypath
