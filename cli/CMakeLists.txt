@@ -1,5 +1,8 @@
 add_executable(flypath
   main.cpp
+  common.cpp
+  keyframe_ref.cpp
+  still_command.cpp
 )
 target_include_directories(flypath PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flypath PRIVATE flypath::warnings flypath::renderer flypath::scoring

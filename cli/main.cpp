@@ -1,1 +1,58 @@
-int main() { return 0; }
+// flypath: one 3D model in, a cinematographic fly-through out.
+#include <iostream>
+
+#include "commands.h"
+#include "common.h"
+
+namespace {
+
+using flypath::cli::kExitBadInput;
+using flypath::cli::kExitRuntime;
+
+using Adder = flypath::cli::Command (*)(CLI::App&);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "flypath: turns one 3D model into a cinematographic fly-through.\n"
+        "Finds camera keyframes that frame the model well (rule of thirds, surfaces facing the\n"
+        "camera) with a probabilistic roadmap, and renders video, stills, a glTF camera and a\n"
+        "report. SCENE defaults to the built-in shipwreck scene."};
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "Help for every command");
+
+    std::vector<flypath::cli::Command> commands;
+    for (Adder add : {flypath::cli::addStillCommand}) {
+        commands.push_back(add(app));
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "flypath: " << e.what() << "\n";
+        std::cerr << "Run 'flypath --help' or 'flypath COMMAND --help' for usage.\n";
+        return kExitBadInput;
+    }
+
+    for (const auto& command : commands) {
+        if (!command.app->parsed()) continue;
+        try {
+            return command.run();
+        } catch (const flypath::cli::CommandError& e) {
+            std::cerr << "flypath " << command.app->get_name() << ": " << e.error.message << "\n";
+            return e.error.kind == flypath::Error::Kind::BadInput ? kExitBadInput : kExitRuntime;
+        } catch (const std::bad_alloc&) {
+            std::cerr << "flypath " << command.app->get_name() << ": out of memory\n";
+            return kExitRuntime;
+        } catch (const std::exception& e) {
+            std::cerr << "flypath " << command.app->get_name() << ": " << e.what() << "\n";
+            return kExitRuntime;
+        }
+    }
+    return kExitBadInput;
+}

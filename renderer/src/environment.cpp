@@ -1,1 +1,363 @@
-// placeholder: filled in by its issue
+#include "environment.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/gtc/constants.hpp>
+
+#include "procedural.h"
+
+namespace flypath {
+
+namespace {
+
+using procedural::Random;
+
+// Salts that give each kind of element its own random stream from the one scene seed.
+constexpr std::uint64_t kGroundSalt = 0x67726F756E64ull;
+constexpr std::uint64_t kRockSalt = 0x726F636Bull;
+constexpr std::uint64_t kSeaweedSalt = 0x7765656400ull;
+constexpr std::uint64_t kBubbleSalt = 0x627562626C65ull;
+constexpr std::uint64_t kSandSalt = 0x73616E64ull;
+constexpr std::uint64_t kCausticSalt = 0x636175737469ull;
+
+// The studio floor is one big flat quad.
+constexpr double kStudioExtentInRadii = 60.0;
+
+// Unit icosphere, subdivided: the base of every rock.
+TriangleMesh icosphere(int subdivisions) {
+    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+    std::vector<glm::vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    for (auto& p : v) p = glm::normalize(p);
+    std::vector<glm::uvec3> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                 {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                 {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                 {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (int s = 0; s < subdivisions; ++s) {
+        std::vector<glm::uvec3> next;
+        next.reserve(f.size() * 4);
+        // Midpoints keyed by the sorted edge; a sorted vector keeps this deterministic.
+        std::vector<std::pair<std::uint64_t, unsigned>> midpoints;
+        auto midpoint = [&](unsigned a, unsigned b) {
+            const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+            for (const auto& [k, index] : midpoints) {
+                if (k == key) return index;
+            }
+            v.push_back(glm::normalize(0.5f * (v[a] + v[b])));
+            midpoints.emplace_back(key, unsigned(v.size() - 1));
+            return unsigned(v.size() - 1);
+        };
+        for (const auto& tri : f) {
+            const unsigned a = midpoint(tri.x, tri.y), b = midpoint(tri.y, tri.z),
+                           c = midpoint(tri.z, tri.x);
+            next.push_back({tri.x, a, c});
+            next.push_back({tri.y, b, a});
+            next.push_back({tri.z, c, b});
+            next.push_back({a, b, c});
+        }
+        f = std::move(next);
+    }
+    TriangleMesh mesh;
+    mesh.positions = v;
+    mesh.triangles = f;
+    return mesh;
+}
+
+void computeVertexNormals(TriangleMesh& mesh, std::size_t firstVertex, std::size_t firstTriangle) {
+    mesh.normals.resize(mesh.positions.size(), glm::vec3(0.0f));
+    for (std::size_t i = firstTriangle; i < mesh.triangles.size(); ++i) {
+        const auto& t = mesh.triangles[i];
+        const glm::vec3 n = glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
+                                       mesh.positions[t.z] - mesh.positions[t.x]);
+        mesh.normals[t.x] += n;
+        mesh.normals[t.y] += n;
+        mesh.normals[t.z] += n;
+    }
+    for (std::size_t i = firstVertex; i < mesh.normals.size(); ++i) {
+        const float len = glm::length(mesh.normals[i]);
+        mesh.normals[i] = len > 0.0f ? mesh.normals[i] / len : glm::vec3(0, 1, 0);
+    }
+}
+
+// Distance in the ground plane from (x, z) to the subject's footprint (0 inside it).
+double footprintDistance(const Bounds& subject, double x, double z) {
+    if (subject.empty()) return 1e9;
+    const double dx = std::max({double(subject.min.x) - x, 0.0, x - double(subject.max.x)});
+    const double dz = std::max({double(subject.min.z) - z, 0.0, z - double(subject.max.z)});
+    return std::sqrt(dx * dx + dz * dz);
+}
+
+}  // namespace
+
+double Heightfield::heightAt(double x, double z) const {
+    const double gx = std::clamp((x - originX) / spacing, 0.0, double(countX - 1) - 1e-9);
+    const double gz = std::clamp((z - originZ) / spacing, 0.0, double(countZ - 1) - 1e-9);
+    const int i = int(gx), j = int(gz);
+    const double u = gx - i, w = gz - j;
+    const double h00 = vertex(i, j), h10 = vertex(i + 1, j), h01 = vertex(i, j + 1),
+                 h11 = vertex(i + 1, j + 1);
+    // The same diagonal split as mesh(): (00, 11, 10) and (00, 01, 11).
+    if (u >= w) return h00 + u * (h10 - h00) + w * (h11 - h10);
+    return h00 + w * (h01 - h00) + u * (h11 - h01);
+}
+
+TriangleMesh Heightfield::mesh() const {
+    TriangleMesh mesh;
+    mesh.positions.reserve(heights.size());
+    for (int j = 0; j < countZ; ++j) {
+        for (int i = 0; i < countX; ++i) {
+            mesh.positions.push_back(
+                {float(originX + i * spacing), vertex(i, j), float(originZ + j * spacing)});
+        }
+    }
+    for (int j = 0; j + 1 < countZ; ++j) {
+        for (int i = 0; i + 1 < countX; ++i) {
+            const unsigned v00 = unsigned(j * countX + i), v10 = v00 + 1,
+                           v01 = v00 + unsigned(countX), v11 = v01 + 1;
+            // Counter-clockwise seen from above (+y), so the normals point up.
+            mesh.triangles.push_back({v00, v11, v10});
+            mesh.triangles.push_back({v00, v01, v11});
+        }
+    }
+    computeVertexNormals(mesh, 0, 0);
+    return mesh;
+}
+
+Environment::Environment(const SceneSettings& settings, double scale)
+    : water_(settings.underwater),
+      seed_(settings.seed),
+      underwater_(settings.environment != "studio"),
+      scale_(scale) {
+    if (!underwater_) {
+        const double extent = kStudioExtentInRadii * 13.0 * scale_;
+        ground_.originX = -extent;
+        ground_.originZ = -extent;
+        ground_.spacing = 2.0 * extent;
+        ground_.countX = ground_.countZ = 2;
+        ground_.heights.assign(4, 0.0f);
+        return;
+    }
+    const double extent = water_.seafloorExtent * scale_;
+    const double spacing = water_.seafloorResolution * scale_;
+    const int count = std::max(2, int(std::ceil(2.0 * extent / spacing)) + 1);
+    ground_.originX = -extent;
+    ground_.originZ = -extent;
+    ground_.spacing = spacing;
+    ground_.countX = ground_.countZ = count;
+    ground_.heights.resize(std::size_t(count) * count);
+    const std::uint64_t seed = seed_ ^ kGroundSalt;
+    for (int j = 0; j < count; ++j) {
+        for (int i = 0; i < count; ++i) {
+            const double x = ground_.originX + i * spacing, z = ground_.originZ + j * spacing;
+            const double dunes =
+                water_.duneAmplitude * scale_ *
+                procedural::fbm2(seed, x / (18.0 * scale_), z / (18.0 * scale_), 4);
+            ground_.heights[std::size_t(j) * count + i] =
+                float(water_.slope.x * x + water_.slope.y * z + dunes);
+        }
+    }
+}
+
+void Environment::populate(const Bounds& subject) {
+    if (!underwater_) return;
+    buildRocks(subject);
+    buildSeaweed(subject);
+    buildBubbles(subject);
+}
+
+void Environment::buildRocks(const Bounds& subject) {
+    const TriangleMesh base = icosphere(2);
+    Random random(seed_ ^ kRockSalt);
+    const double spread = 0.55 * water_.seafloorExtent * scale_;
+    rocks_.positions.reserve(std::size_t(water_.rocks) * base.positions.size());
+    for (int r = 0; r < water_.rocks; ++r) {
+        // Small rocks are common and large ones rare: size ~ min + (max-min) u^2.
+        const double u = random.uniform();
+        const double size = scale_ * (water_.rockSizeMin +
+                                      (water_.rockSizeMax - water_.rockSizeMin) * u * u);
+        double x = 0.0, z = 0.0;
+        for (int attempt = 0; attempt < 32; ++attempt) {
+            const double angle = random.uniform(0.0, glm::two_pi<double>());
+            const double dist = spread * std::sqrt(random.uniform(0.02, 1.0));
+            x = subject.empty() ? 0.0 : subject.centre().x;
+            z = subject.empty() ? 0.0 : subject.centre().z;
+            x += dist * std::cos(angle);
+            z += dist * std::sin(angle);
+            if (footprintDistance(subject, x, z) > size + 0.5 * scale_) break;
+        }
+        const glm::dvec3 stretch{random.uniform(0.8, 1.4), random.uniform(0.45, 0.8),
+                                 random.uniform(0.8, 1.3)};
+        const double yaw = random.uniform(0.0, glm::two_pi<double>());
+        const std::uint64_t shapeSeed = random.next();
+        const double ground = ground_.heightAt(x, z);
+        const auto firstVertex = std::uint32_t(rocks_.positions.size());
+        const std::size_t firstTriangle = rocks_.triangles.size();
+        const glm::dvec3 tint{random.uniform(0.30, 0.42), random.uniform(0.28, 0.36),
+                              random.uniform(0.24, 0.30)};
+        for (const glm::vec3& p : base.positions) {
+            const glm::dvec3 dp(p);
+            const double bump = 1.0 + 0.28 * procedural::fbm3(shapeSeed, dp * 1.7, 3);
+            glm::dvec3 q = dp * bump * stretch * size;
+            q = {q.x * std::cos(yaw) - q.z * std::sin(yaw), q.y,
+                 q.x * std::sin(yaw) + q.z * std::cos(yaw)};
+            // Sunk by a third of its height, so it sits in the sand rather than on it.
+            q += glm::dvec3(x, ground - 0.3 * stretch.y * size, z);
+            rocks_.positions.push_back(glm::vec3(q));
+            // Lighter, greener tops where growth settles.
+            const double growth = std::clamp(0.5 + 0.9 * dp.y, 0.0, 1.0) *
+                                  (0.5 + 0.5 * procedural::fbm3(shapeSeed + 1, dp * 3.0, 2));
+            const glm::dvec3 color = glm::mix(tint, glm::dvec3(0.22, 0.32, 0.16), 0.6 * growth);
+            rocks_.colors.push_back(glm::vec4(glm::vec3(color), 1.0f));
+        }
+        for (const auto& t : base.triangles) rocks_.triangles.push_back(t + firstVertex);
+        computeVertexNormals(rocks_, firstVertex, firstTriangle);
+    }
+}
+
+void Environment::buildSeaweed(const Bounds& subject) {
+    Random random(seed_ ^ kSeaweedSalt);
+    const int perClump = 8;
+    const int clumps = std::max(1, (water_.seaweed + perClump - 1) / perClump);
+    const double spread = 0.4 * water_.seafloorExtent * scale_;
+    for (int c = 0; c < clumps && int(seaweed_.size()) < water_.seaweed; ++c) {
+        double cx = 0.0, cz = 0.0;
+        // Half the clumps grow close to the wreck, where it shelters them.
+        const bool nearSubject = !subject.empty() && (c % 2 == 0);
+        for (int attempt = 0; attempt < 32; ++attempt) {
+            const double angle = random.uniform(0.0, glm::two_pi<double>());
+            const double dist = nearSubject
+                                    ? subject.radius() * random.uniform(0.6, 1.3)
+                                    : spread * std::sqrt(random.uniform(0.05, 1.0));
+            cx = (subject.empty() ? 0.0 : subject.centre().x) + dist * std::cos(angle);
+            cz = (subject.empty() ? 0.0 : subject.centre().z) + dist * std::sin(angle);
+            if (footprintDistance(subject, cx, cz) > 0.4 * scale_) break;
+        }
+        for (int s = 0; s < perClump && int(seaweed_.size()) < water_.seaweed; ++s) {
+            SeaweedStrand strand;
+            const double x = cx + random.uniform(-1.2, 1.2) * scale_;
+            const double z = cz + random.uniform(-1.2, 1.2) * scale_;
+            strand.root = glm::vec3(float(x), float(ground_.heightAt(x, z) - 0.05 * scale_),
+                                    float(z));
+            strand.height = float(
+                scale_ * random.uniform(water_.seaweedHeightMin, water_.seaweedHeightMax));
+            strand.radius = float(scale_ * random.uniform(0.035, 0.07));
+            strand.phase = float(random.uniform(0.0, glm::two_pi<double>()));
+            const double swayAngle = random.uniform(-0.5, 0.5);
+            strand.swayDirection = {float(std::cos(swayAngle)), float(std::sin(swayAngle))};
+            strand.lean = {float(random.uniform(-0.25, 0.25)), float(random.uniform(-0.25, 0.25))};
+            strand.color = glm::vec3(float(random.uniform(0.10, 0.22)),
+                                     float(random.uniform(0.26, 0.40)),
+                                     float(random.uniform(0.06, 0.12)));
+            seaweed_.push_back(strand);
+        }
+    }
+}
+
+void Environment::buildBubbles(const Bounds& subject) {
+    Random random(seed_ ^ kBubbleSalt);
+    const int streams = std::max(0, water_.bubbles / kBubblesPerStream);
+    for (int s = 0; s < streams; ++s) {
+        BubbleStream stream;
+        double x, z, y;
+        if (!subject.empty() && s % 2 == 0) {
+            // Trapped air escaping from the wreck.
+            x = random.uniform(subject.min.x, subject.max.x);
+            z = random.uniform(subject.min.z, subject.max.z);
+            y = subject.max.y - 0.2 * (subject.max.y - subject.min.y);
+        } else {
+            const double angle = random.uniform(0.0, glm::two_pi<double>());
+            const double dist = scale_ * random.uniform(8.0, 45.0);
+            x = (subject.empty() ? 0.0 : subject.centre().x) + dist * std::cos(angle);
+            z = (subject.empty() ? 0.0 : subject.centre().z) + dist * std::sin(angle);
+            y = ground_.heightAt(x, z);
+        }
+        stream.source = glm::vec3(float(x), float(y), float(z));
+        stream.columnHeight = float(scale_ * random.uniform(8.0, 16.0));
+        stream.radius = float(scale_ * water_.bubbleRadius * random.uniform(0.7, 1.4));
+        stream.phase = float(random.uniform(0.0, 1.0));
+        bubbles_.push_back(stream);
+    }
+}
+
+void Environment::seaweedVertices(double t, std::vector<glm::vec4>& out) const {
+    out.resize(seaweed_.size() * (kSeaweedSegments + 1));
+    std::size_t k = 0;
+    for (const SeaweedStrand& strand : seaweed_) {
+        const double sway = water_.seaweedSway * scale_ * std::sin(1.3 * t + strand.phase);
+        const double flutter = 0.3 * water_.seaweedSway * scale_ * std::sin(3.1 * t + 2 * strand.phase);
+        for (int i = 0; i <= kSeaweedSegments; ++i) {
+            const double s = double(i) / kSeaweedSegments;
+            const double bend = s * s;  // the root is anchored, the tip moves most
+            const double offset = bend * sway + s * s * s * flutter;
+            const glm::dvec3 p =
+                glm::dvec3(strand.root) +
+                glm::dvec3((strand.lean.x * bend) * strand.height +
+                               offset * strand.swayDirection.x,
+                           s * strand.height,
+                           (strand.lean.y * bend) * strand.height +
+                               offset * strand.swayDirection.y);
+            const double radius = strand.radius * (1.0 - 0.6 * s);
+            out[k++] = glm::vec4(glm::vec3(p), float(radius));
+        }
+    }
+}
+
+void Environment::bubbleSpheres(double t, std::vector<glm::vec4>& out) const {
+    out.resize(bubbles_.size() * kBubblesPerStream);
+    std::size_t k = 0;
+    for (std::size_t s = 0; s < bubbles_.size(); ++s) {
+        const BubbleStream& stream = bubbles_[s];
+        for (int b = 0; b < kBubblesPerStream; ++b) {
+            const double offset = double(b) / kBubblesPerStream + stream.phase;
+            double rise = water_.bubbleRiseSpeed * scale_ * t / stream.columnHeight + offset;
+            rise -= std::floor(rise);
+            const double y = stream.source.y + rise * stream.columnHeight;
+            const double wobble = 0.15 * scale_ * (0.3 + rise);
+            const double phase = 6.0 * t + 2.4 * b + 7.0 * stream.phase;
+            // Bubbles grow a little as they rise into lower pressure.
+            const double radius = stream.radius * (0.8 + 0.5 * rise) *
+                                  (1.0 + 0.25 * std::sin(1.7 * double(b)));
+            out[k++] = glm::vec4(float(stream.source.x + wobble * std::sin(phase)), float(y),
+                                 float(stream.source.z + wobble * std::cos(0.8 * phase)),
+                                 float(radius));
+        }
+    }
+}
+
+double Environment::caustics(double x, double z, double t) const {
+    const double scale = water_.causticsScale * scale_;
+    const double speed = water_.causticsSpeed;
+    const double px = x / scale, pz = z / scale;
+    // Three warped wave fields; where their ridges meet, light gathers into bright lines.
+    const double warp = 1.2 * procedural::fbm2(seed_ ^ kCausticSalt, 0.35 * px + 0.05 * t,
+                                               0.35 * pz, 2);
+    auto ridge = [&](double dx, double dz, double rate) {
+        return 1.0 - std::abs(std::sin(px * dx + pz * dz + warp + rate * speed * t));
+    };
+    const double r1 = ridge(1.0, 0.35, 1.0), r2 = ridge(-0.55, 0.9, 1.3),
+                 r3 = ridge(-0.45, -0.85, 0.8);
+    const double network = std::pow((r1 * r2 + r2 * r3 + r3 * r1) / 3.0, 3.0);
+    return 1.0 + water_.causticsStrength * (3.2 * network - 0.6);
+}
+
+glm::dvec3 Environment::sandColor(double x, double z) const {
+    const double n = procedural::fbm2(seed_ ^ kSandSalt, x / (4.0 * scale_), z / (4.0 * scale_), 3);
+    const double speckle = procedural::valueNoise2(seed_ ^ (kSandSalt + 1), x * 3.0 / scale_,
+                                                   z * 3.0 / scale_);
+    const glm::dvec3 light{0.62, 0.55, 0.42}, dark{0.42, 0.38, 0.30};
+    return glm::mix(dark, light, std::clamp(0.55 + 0.5 * n + 0.08 * speckle, 0.0, 1.0));
+}
+
+glm::dvec3 Environment::rippleNormal(double x, double z, const glm::dvec3& normal) const {
+    const double k = glm::two_pi<double>() / (water_.rippleWavelength * scale_);
+    // Ripples run across the current, bending slowly with position.
+    const double bend = 0.6 * procedural::valueNoise2(seed_ ^ kSandSalt, x / 25.0, z / 25.0);
+    const double phase = k * (x * std::cos(0.4 + bend) + z * std::sin(0.4 + bend));
+    const double slope = water_.rippleAmplitude * k * std::cos(phase) / scale_ * scale_;
+    const glm::dvec3 tilt{-slope * std::cos(0.4 + bend), 0.0, -slope * std::sin(0.4 + bend)};
+    return glm::normalize(normal + tilt);
+}
+
+}  // namespace flypath

@@ -1,1 +1,642 @@
-// placeholder: filled in by its issue
+#include "flypath/renderer/render_scene.h"
+
+#include <embree3/rtcore.h>
+#include <tbb/blocked_range2d.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <glm/gtc/constants.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "embree_handles.h"
+#include "environment.h"
+#include "flypath/renderer/gltf_loader.h"
+
+namespace flypath {
+
+namespace {
+
+constexpr int kPacket = 8;
+constexpr int kTileWidth = 16;  // two packets of 8 pixels per tile row
+constexpr int kTileHeight = 8;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// The built-in wreck's bounding radius: models brought with --model are scaled against it.
+constexpr double kReferenceRadius = 13.0;
+// Rays that estimate clearance: a Fibonacci sphere, a whole number of packets.
+constexpr int kClearanceRays = 32;
+constexpr float kClearanceRange = 1000.0f;
+
+enum class GeometryKind { Triangles, Curves, Spheres };
+
+struct GeometryInfo {
+    GeometryKind kind = GeometryKind::Triangles;
+    ObjectId id = kIdNothing;
+    const TriangleMesh* mesh = nullptr;
+    int material = -1;
+};
+
+struct alignas(32) RayHitPacket {
+    RTCRayHit8 rh;
+};
+struct alignas(32) RayPacket {
+    RTCRay8 r;
+};
+
+// A surface point ready to shade.
+struct SurfaceHit {
+    bool hit = false;
+    float distance = kInfinity;
+    ObjectId id = kIdNothing;
+    glm::dvec3 position{0.0};
+    glm::dvec3 normal{0.0, 1.0, 0.0};  // shading normal, world space, not flipped
+    glm::dvec3 albedo{0.0};
+};
+
+glm::dmat4 placementMatrix(const SubjectSettings& subject) {
+    glm::dmat4 m = glm::translate(glm::dmat4(1.0), subject.translation);
+    m = glm::rotate(m, glm::radians(subject.rotationDeg.z), glm::dvec3(0, 0, 1));
+    m = glm::rotate(m, glm::radians(subject.rotationDeg.y), glm::dvec3(0, 1, 0));
+    m = glm::rotate(m, glm::radians(subject.rotationDeg.x), glm::dvec3(1, 0, 0));
+    return glm::scale(m, glm::dvec3(subject.scale));
+}
+
+glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
+    const double el = glm::radians(elevationDeg), az = glm::radians(azimuthDeg);
+    return {std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)};
+}
+
+// Stratified sample offsets inside a pixel: an R2 low-discrepancy sequence that starts at the
+// pixel centre, so sample 0 (which also fills the AOVs) is the centre ray.
+glm::dvec2 sampleOffset(int sample) {
+    constexpr double g = 1.32471795724474602596;
+    const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
+    double x = 0.5 + a1 * sample, y = 0.5 + a2 * sample;
+    return {x - std::floor(x), y - std::floor(y)};
+}
+
+void translateModel(Model& model, const glm::vec3& offset) {
+    for (auto& mesh : model.meshes) {
+        for (auto& p : mesh.positions) p += offset;
+    }
+}
+
+}  // namespace
+
+struct RenderScene::Impl {
+    SceneSettings settings;
+    Model subject;
+    Bounds subjectBounds;
+    Environment environment;
+    TriangleMesh groundMesh;
+    std::vector<std::string> warnings;
+    double time = 0.0;
+
+    embree::ErrorSink errors;
+    embree::Device device;
+    embree::Scene scene;
+    std::vector<GeometryInfo> geometries;  // by Embree geometry id
+    unsigned seaweedGeometry = RTC_INVALID_GEOMETRY_ID;
+    unsigned bubbleGeometry = RTC_INVALID_GEOMETRY_ID;
+    std::vector<glm::vec4> seaweedVertices;
+    std::vector<glm::vec4> bubbleSpheres;
+
+    glm::dvec3 sun{0.0, 1.0, 0.0};
+    std::array<glm::dvec3, kClearanceRays> clearanceDirections{};
+
+    Impl(SceneSettings s, Model m, double scale)
+        : settings(std::move(s)), subject(std::move(m)), environment(settings, scale) {}
+
+    Status buildEmbree();
+    unsigned attachTriangles(const TriangleMesh& mesh, ObjectId id, int material);
+    void poseAnimated();
+
+    SurfaceHit surface(const RTCRayHit8& rh, int lane) const;
+    glm::dvec3 background(const glm::dvec3& direction) const;
+    glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
+    glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
+                           double visibility) const;
+    void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0,
+                    ImageBuffers& out) const;
+};
+
+unsigned RenderScene::Impl::attachTriangles(const TriangleMesh& mesh, ObjectId id, int material) {
+    RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                mesh.triangles.size()));
+    if (vertices && !mesh.positions.empty()) {
+        std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+    }
+    if (indices && !mesh.triangles.empty()) {
+        std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+    }
+    rtcCommitGeometry(g);
+    const unsigned geomId = rtcAttachGeometry(scene.get(), g);
+    rtcReleaseGeometry(g);  // the scene holds the reference now
+    if (geometries.size() <= geomId) geometries.resize(geomId + 1);
+    geometries[geomId] = {GeometryKind::Triangles, id, &mesh, material};
+    return geomId;
+}
+
+Status RenderScene::Impl::buildEmbree() {
+    // Pinning the widest ISA keeps images identical across CPUs with and without AVX-512.
+    device = embree::Device(rtcNewDevice("max_isa=avx2,verbose=0"));
+    if (!device) {
+        return Error::runtime("Embree: could not create a device (" +
+                              std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    }
+    rtcSetDeviceErrorFunction(device.get(), embree::recordError, &errors);
+    scene = embree::Scene(rtcNewScene(device.get()));
+    rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
+
+    for (const TriangleMesh& mesh : subject.meshes) {
+        if (!mesh.triangles.empty()) attachTriangles(mesh, kIdSubject, mesh.material);
+    }
+    groundMesh = environment.ground().mesh();
+    attachTriangles(groundMesh, kIdSeafloor, -1);
+    if (!environment.rocks().triangles.empty()) {
+        attachTriangles(environment.rocks(), kIdRocks, -1);
+    }
+
+    const std::size_t strands = environment.seaweed().size();
+    if (strands > 0) {
+        RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
+        const std::size_t verticesPerStrand = Environment::kSeaweedSegments + 1;
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sizeof(glm::vec4),
+                                strands * verticesPerStrand);
+        auto* segments = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned),
+                                    strands * Environment::kSeaweedSegments));
+        for (std::size_t s = 0; s < strands; ++s) {
+            for (int i = 0; i < Environment::kSeaweedSegments; ++i) {
+                segments[s * Environment::kSeaweedSegments + i] =
+                    unsigned(s * verticesPerStrand + i);
+            }
+        }
+        seaweedGeometry = rtcAttachGeometry(scene.get(), g);
+        rtcReleaseGeometry(g);
+        if (geometries.size() <= seaweedGeometry) geometries.resize(seaweedGeometry + 1);
+        geometries[seaweedGeometry] = {GeometryKind::Curves, kIdSeaweed, nullptr, -1};
+    }
+    const std::size_t bubbles =
+        environment.bubbleStreams().size() * Environment::kBubblesPerStream;
+    if (bubbles > 0) {
+        RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sizeof(glm::vec4),
+                                bubbles);
+        bubbleGeometry = rtcAttachGeometry(scene.get(), g);
+        rtcReleaseGeometry(g);
+        if (geometries.size() <= bubbleGeometry) geometries.resize(bubbleGeometry + 1);
+        geometries[bubbleGeometry] = {GeometryKind::Spheres, kIdBubbles, nullptr, -1};
+    }
+    poseAnimated();
+    if (errors.code != RTC_ERROR_NONE) {
+        return Error::runtime("Embree: " + errors.message);
+    }
+    return Status::success();
+}
+
+void RenderScene::Impl::poseAnimated() {
+    if (seaweedGeometry != RTC_INVALID_GEOMETRY_ID) {
+        environment.seaweedVertices(time, seaweedVertices);
+        RTCGeometry g = rtcGetGeometry(scene.get(), seaweedGeometry);
+        auto* dst = static_cast<glm::vec4*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+        std::copy(seaweedVertices.begin(), seaweedVertices.end(), dst);
+        rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+        rtcCommitGeometry(g);
+    }
+    if (bubbleGeometry != RTC_INVALID_GEOMETRY_ID) {
+        environment.bubbleSpheres(time, bubbleSpheres);
+        RTCGeometry g = rtcGetGeometry(scene.get(), bubbleGeometry);
+        auto* dst = static_cast<glm::vec4*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+        std::copy(bubbleSpheres.begin(), bubbleSpheres.end(), dst);
+        rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+        rtcCommitGeometry(g);
+    }
+    rtcCommitScene(scene.get());
+}
+
+SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane) const {
+    SurfaceHit s;
+    const unsigned geomId = rh.hit.geomID[lane];
+    if (geomId == RTC_INVALID_GEOMETRY_ID || geomId >= geometries.size()) return s;
+    const GeometryInfo& info = geometries[geomId];
+    s.hit = true;
+    s.distance = rh.ray.tfar[lane];
+    s.id = info.id;
+    const glm::dvec3 origin{rh.ray.org_x[lane], rh.ray.org_y[lane], rh.ray.org_z[lane]};
+    const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
+    s.position = origin + double(s.distance) * direction;
+    const unsigned prim = rh.hit.primID[lane];
+    const float u = rh.hit.u[lane], v = rh.hit.v[lane];
+
+    if (info.kind == GeometryKind::Triangles) {
+        const TriangleMesh& mesh = *info.mesh;
+        const glm::uvec3 tri = mesh.triangles[prim];
+        const float w = 1.0f - u - v;
+        const glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y],
+                        p2 = mesh.positions[tri.z];
+        glm::dvec3 n = mesh.normals.empty()
+                           ? glm::dvec3(glm::cross(p1 - p0, p2 - p0))
+                           : glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
+                                        v * mesh.normals[tri.z]);
+        const double len = glm::length(n);
+        s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
+
+        glm::dvec3 albedo{0.7};
+        if (info.id == kIdSeafloor) {
+            if (environment.underwater()) {
+                albedo = environment.sandColor(s.position.x, s.position.z);
+                s.normal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
+            } else {
+                albedo = settings.studio.groundColor;
+            }
+        } else {
+            glm::dvec4 color{1.0};
+            if (!mesh.colors.empty()) {
+                color = glm::dvec4(w * mesh.colors[tri.x] + u * mesh.colors[tri.y] +
+                                   v * mesh.colors[tri.z]);
+            }
+            if (info.material >= 0 && info.material < int(subject.materials.size())) {
+                const Material& material = subject.materials[info.material];
+                color *= glm::dvec4(material.baseColorFactor);
+                if (material.baseColorTexture >= 0 &&
+                    material.baseColorTexture < int(subject.textures.size()) &&
+                    !mesh.uvs.empty()) {
+                    const glm::vec2 uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] +
+                                         v * mesh.uvs[tri.z];
+                    color *= glm::dvec4(subject.textures[material.baseColorTexture].sample(uv));
+                }
+            }
+            albedo = glm::dvec3(color);
+        }
+        s.albedo = albedo;
+        return s;
+    }
+
+    glm::dvec3 ng{rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]};
+    const double len = glm::length(ng);
+    s.normal = len > 0.0 ? ng / len : -direction;
+    if (info.kind == GeometryKind::Curves) {
+        const std::size_t strand = prim / Environment::kSeaweedSegments;
+        const auto& strands = environment.seaweed();
+        s.albedo = strand < strands.size() ? glm::dvec3(strands[strand].color)
+                                           : glm::dvec3(0.1, 0.3, 0.1);
+        // Darker at the root where the strands shade each other.
+        s.albedo *= 0.6 + 0.4 * double(u);
+    } else {
+        s.albedo = {0.70, 0.82, 0.86};
+    }
+    return s;
+}
+
+glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
+    if (environment.underwater()) {
+        const UnderwaterSettings& water = settings.underwater;
+        // Brighter towards the surface, darker into the depths.
+        const double up = std::clamp(direction.y, -1.0, 1.0);
+        const double glow = up > 0.0 ? std::pow(up, 1.5) : 0.0;
+        return water.waterColor * (0.75 + 0.45 * up) + glow * glm::dvec3(0.10, 0.22, 0.22);
+    }
+    const StudioSettings& studio = settings.studio;
+    const double t = std::clamp(direction.y, 0.0, 1.0);
+    return glm::mix(glm::dvec3(0.92, 0.93, 0.95), studio.skyColor, std::sqrt(t));
+}
+
+glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
+                                          double visibility) const {
+    const double ndl = std::max(0.0, glm::dot(shadingNormal, sun));
+    if (!environment.underwater()) {
+        const StudioSettings& studio = settings.studio;
+        return glm::dvec3(studio.sunIntensity * ndl * visibility);
+    }
+    const UnderwaterSettings& water = settings.underwater;
+    const double depth = std::max(0.0, water.surfaceHeight - hit.position.y);
+    // Light loses red first on its way down; shadows soften with depth as light scatters.
+    const glm::dvec3 throughWater = glm::exp(-water.absorption * depth / environment.scale());
+    const double shadowStrength = std::exp(-depth / (water.shadowFadeDepth * environment.scale()));
+    const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
+    const double caustic = environment.caustics(hit.position.x, hit.position.z, time);
+    return water.sunIntensity * ndl * shadow * caustic * throughWater *
+           glm::dvec3(1.0, 0.97, 0.90);
+}
+
+glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& direction,
+                                    double visibility) const {
+    if (!hit.hit) return background(direction);
+    // Thin plates are seen from both sides: light the side that faces the viewer.
+    const glm::dvec3 n = glm::dot(hit.normal, direction) > 0.0 ? -hit.normal : hit.normal;
+    glm::dvec3 color;
+    if (environment.underwater()) {
+        const UnderwaterSettings& water = settings.underwater;
+        const glm::dvec3 ambient =
+            water.ambient * (0.55 + 0.45 * n.y) * (water.waterColor * 1.6 + glm::dvec3(0.12));
+        color = hit.albedo * (ambient + directLight(hit, n, visibility));
+        if (hit.id == kIdBubbles) {
+            const double rim = 1.0 - std::abs(glm::dot(n, direction));
+            color += glm::dvec3(0.5, 0.6, 0.6) * rim * rim;
+        }
+        const double distance = hit.distance / environment.scale();
+        const glm::dvec3 transmittance =
+            glm::exp(-(glm::dvec3(water.fogDensity) + water.absorption) * distance);
+        return color * transmittance + background(direction) * (glm::dvec3(1.0) - transmittance);
+    }
+    const StudioSettings& studio = settings.studio;
+    const glm::dvec3 ambient =
+        studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);
+    color = hit.albedo * (ambient + directLight(hit, n, visibility));
+    return color;
+}
+
+void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& options, int x0,
+                                   int y0, ImageBuffers& out) const {
+    const glm::dmat3 eyeFromWorldM = eyeFromWorld(pose);
+    const glm::dmat3 worldFromEye = glm::transpose(eyeFromWorldM);
+    const glm::dvec3 right = worldFromEye[0], up = worldFromEye[1], back = worldFromEye[2];
+    const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
+    const double aspect = double(options.width) / double(options.height);
+    const int spp = std::max(1, options.spp);
+    const float shadowBias = float(1e-3 * environment.scale());
+
+    RTCIntersectContext primaryContext;
+    rtcInitIntersectContext(&primaryContext);
+    primaryContext.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext shadowContext;
+    rtcInitIntersectContext(&shadowContext);
+
+    const int x1 = std::min(x0 + kTileWidth, options.width);
+    const int y1 = std::min(y0 + kTileHeight, options.height);
+    for (int y = y0; y < y1; ++y) {
+        for (int xs = x0; xs < x1; xs += kPacket) {
+            const int lanes = std::min(kPacket, x1 - xs);
+            std::array<glm::dvec3, kPacket> accumulated{};
+            for (int sample = 0; sample < spp; ++sample) {
+                const glm::dvec2 offset = sampleOffset(sample);
+                alignas(32) int valid[kPacket];
+                RayHitPacket packet;
+                std::array<glm::dvec3, kPacket> directions{};
+                for (int lane = 0; lane < kPacket; ++lane) {
+                    valid[lane] = lane < lanes ? -1 : 0;
+                    const double px = double(xs + lane) + offset.x;
+                    const double py = double(y) + offset.y;
+                    const double ex = (2.0 * px / options.width - 1.0) * tanHalf * aspect;
+                    const double ey = (1.0 - 2.0 * py / options.height) * tanHalf;
+                    const glm::dvec3 d = glm::normalize(right * ex + up * ey - back);
+                    directions[lane] = d;
+                    packet.rh.ray.org_x[lane] = float(pose.position.x);
+                    packet.rh.ray.org_y[lane] = float(pose.position.y);
+                    packet.rh.ray.org_z[lane] = float(pose.position.z);
+                    packet.rh.ray.dir_x[lane] = float(d.x);
+                    packet.rh.ray.dir_y[lane] = float(d.y);
+                    packet.rh.ray.dir_z[lane] = float(d.z);
+                    packet.rh.ray.tnear[lane] = 0.0f;
+                    packet.rh.ray.tfar[lane] = kInfinity;
+                    packet.rh.ray.time[lane] = 0.0f;
+                    packet.rh.ray.mask[lane] = 0xFFFFFFFFu;
+                    packet.rh.ray.id[lane] = unsigned(lane);
+                    packet.rh.ray.flags[lane] = 0;
+                    packet.rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+                    packet.rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+                }
+                rtcIntersect8(valid, scene.get(), &primaryContext, &packet.rh);
+
+                std::array<SurfaceHit, kPacket> hits;
+                for (int lane = 0; lane < lanes; ++lane) hits[lane] = surface(packet.rh, lane);
+
+                if (sample == 0) {
+                    for (int lane = 0; lane < lanes; ++lane) {
+                        const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+                        const SurfaceHit& hit = hits[lane];
+                        out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
+                        out.id[pixel] = hit.id;
+                        const glm::dvec3 n = hit.hit ? eyeFromWorldM * hit.normal
+                                                     : glm::dvec3(0.0);
+                        out.normal[3 * pixel + 0] = float(n.x);
+                        out.normal[3 * pixel + 1] = float(n.y);
+                        out.normal[3 * pixel + 2] = float(n.z);
+                    }
+                }
+                if (!options.shade) continue;
+
+                // Shadow rays toward the sun from every lit surface.
+                alignas(32) int shadowValid[kPacket];
+                RayPacket shadow;
+                for (int lane = 0; lane < kPacket; ++lane) {
+                    shadowValid[lane] = 0;
+                    if (lane >= lanes || !hits[lane].hit) continue;
+                    const glm::dvec3 n = glm::dot(hits[lane].normal, directions[lane]) > 0.0
+                                             ? -hits[lane].normal
+                                             : hits[lane].normal;
+                    if (glm::dot(n, sun) <= 0.0) continue;
+                    shadowValid[lane] = -1;
+                    const glm::dvec3 origin = hits[lane].position + double(shadowBias) * n;
+                    shadow.r.org_x[lane] = float(origin.x);
+                    shadow.r.org_y[lane] = float(origin.y);
+                    shadow.r.org_z[lane] = float(origin.z);
+                    shadow.r.dir_x[lane] = float(sun.x);
+                    shadow.r.dir_y[lane] = float(sun.y);
+                    shadow.r.dir_z[lane] = float(sun.z);
+                    shadow.r.tnear[lane] = shadowBias;
+                    shadow.r.tfar[lane] = kInfinity;
+                    shadow.r.time[lane] = 0.0f;
+                    shadow.r.mask[lane] = 0xFFFFFFFFu;
+                    shadow.r.id[lane] = unsigned(lane);
+                    shadow.r.flags[lane] = 0;
+                }
+                rtcOccluded8(shadowValid, scene.get(), &shadowContext, &shadow.r);
+                for (int lane = 0; lane < lanes; ++lane) {
+                    const double visibility =
+                        shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
+                    accumulated[lane] += shade(hits[lane], directions[lane], visibility);
+                }
+            }
+            if (!options.shade) continue;
+            for (int lane = 0; lane < lanes; ++lane) {
+                const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+                const glm::dvec3 c = accumulated[lane] / double(spp);
+                out.color[4 * pixel + 0] = float(c.r);
+                out.color[4 * pixel + 1] = float(c.g);
+                out.color[4 * pixel + 2] = float(c.b);
+                out.color[4 * pixel + 3] = 1.0f;
+            }
+        }
+    }
+}
+
+RenderScene::RenderScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RenderScene::RenderScene(RenderScene&&) noexcept = default;
+RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
+RenderScene::~RenderScene() = default;
+
+Expected<RenderScene> RenderScene::build(SceneSettings settings, const BuildOptions& options) {
+    GltfLoadOptions loadOptions;
+    loadOptions.allowExternalFiles = options.allowExternalFiles;
+    Expected<Model> model =
+        loadGltf(settings.subject.model, loadOptions, glm::mat4(placementMatrix(settings.subject)));
+    if (!model) return model.error();
+    return fromModel(std::move(model).value(), std::move(settings));
+}
+
+Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings) {
+    Bounds bounds = model.bounds();
+    if (bounds.empty()) {
+        return Error::badInput(settings.subject.model.string() + ": the model has no triangles");
+    }
+    double scale = 1.0;
+    if (settings.subject.placeOnGround) {
+        scale = std::max(1e-6, double(bounds.radius())) / kReferenceRadius;
+    }
+    auto impl = std::make_unique<Impl>(std::move(settings), std::move(model), scale);
+    SceneSettings& s = impl->settings;
+    if (s.subject.placeOnGround) {
+        // Centred on the origin, resting on the ground (a little sunk into sand).
+        const double groundY = impl->environment.ground().heightAt(0.0, 0.0);
+        const double sink = impl->environment.underwater() ? 0.03 * bounds.radius() : 0.0;
+        const glm::vec3 offset{-bounds.centre().x, float(groundY - sink) - bounds.min.y,
+                               -bounds.centre().z};
+        translateModel(impl->subject, offset);
+        bounds = impl->subject.bounds();
+        // Orbit and camera ranges in proportion to the model, as the built-in scene is to its
+        // wreck (radius 25-30 around a wreck of radius 13).
+        const double r = bounds.radius();
+        const double cy = bounds.centre().y;
+        s.orbit.radiusMin = 1.9 * r;
+        s.orbit.radiusMax = 2.3 * r;
+        s.orbit.radiusDelta = 0.077 * r;
+        s.orbit.minClearance = 0.11 * r;
+        s.orbit.maxHeight = cy + 1.5 * r;
+        s.camera.heightMin = std::max(groundY + 2.0 * s.orbit.minClearance, cy + 0.2 * r);
+        s.camera.heightMax = cy + 0.8 * r;
+        s.camera.heightDelta = 0.19 * r;
+    }
+    impl->subjectBounds = bounds;
+    if (!s.orbit.centreGiven) s.orbit.centre = glm::dvec3(bounds.centre());
+    impl->environment.populate(bounds);
+    impl->warnings = impl->subject.warnings;
+
+    const UnderwaterSettings& water = s.underwater;
+    impl->sun = impl->environment.underwater()
+                    ? sunDirection(water.sunElevationDeg, water.sunAzimuthDeg)
+                    : sunDirection(s.studio.sunElevationDeg, s.studio.sunAzimuthDeg);
+    const double golden = glm::pi<double>() * (3.0 - std::sqrt(5.0));
+    for (int i = 0; i < kClearanceRays; ++i) {
+        const double y = 1.0 - 2.0 * (i + 0.5) / kClearanceRays;
+        const double radius = std::sqrt(1.0 - y * y);
+        impl->clearanceDirections[i] = {radius * std::cos(golden * i), y,
+                                        radius * std::sin(golden * i)};
+    }
+    if (Status status = impl->buildEmbree(); !status) return status.error();
+    return RenderScene(std::move(impl));
+}
+
+const SceneSettings& RenderScene::settings() const { return impl_->settings; }
+const Bounds& RenderScene::subjectBounds() const { return impl_->subjectBounds; }
+const std::vector<std::string>& RenderScene::warnings() const { return impl_->warnings; }
+
+SceneStats RenderScene::stats() const {
+    SceneStats stats;
+    stats.subjectTriangles = impl_->subject.triangleCount();
+    stats.environmentTriangles =
+        impl_->groundMesh.triangles.size() + impl_->environment.rocks().triangles.size();
+    stats.seaweedStrands = impl_->environment.seaweed().size();
+    stats.bubbles = impl_->environment.bubbleStreams().size() * Environment::kBubblesPerStream;
+    return stats;
+}
+
+void RenderScene::setTime(double seconds) {
+    if (seconds == impl_->time) return;
+    impl_->time = seconds;
+    impl_->poseAnimated();
+}
+
+double RenderScene::time() const { return impl_->time; }
+
+double RenderScene::groundHeight(double x, double z) const {
+    return impl_->environment.ground().heightAt(x, z);
+}
+
+double RenderScene::clearance(const glm::dvec3& p) const {
+    const double aboveGround = p.y - groundHeight(p.x, p.z);
+    if (aboveGround < 0.0) return aboveGround;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    double nearest = kClearanceRange;
+    int backFaces = 0, hits = 0;
+    for (int first = 0; first < kClearanceRays; first += kPacket) {
+        alignas(32) int valid[kPacket];
+        RayHitPacket packet;
+        for (int lane = 0; lane < kPacket; ++lane) {
+            valid[lane] = -1;
+            const glm::dvec3& d = impl_->clearanceDirections[first + lane];
+            packet.rh.ray.org_x[lane] = float(p.x);
+            packet.rh.ray.org_y[lane] = float(p.y);
+            packet.rh.ray.org_z[lane] = float(p.z);
+            packet.rh.ray.dir_x[lane] = float(d.x);
+            packet.rh.ray.dir_y[lane] = float(d.y);
+            packet.rh.ray.dir_z[lane] = float(d.z);
+            packet.rh.ray.tnear[lane] = 0.0f;
+            packet.rh.ray.tfar[lane] = kClearanceRange;
+            packet.rh.ray.time[lane] = 0.0f;
+            packet.rh.ray.mask[lane] = 0xFFFFFFFFu;
+            packet.rh.ray.id[lane] = unsigned(lane);
+            packet.rh.ray.flags[lane] = 0;
+            packet.rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+            packet.rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, impl_->scene.get(), &context, &packet.rh);
+        for (int lane = 0; lane < kPacket; ++lane) {
+            const unsigned geomId = packet.rh.hit.geomID[lane];
+            if (geomId == RTC_INVALID_GEOMETRY_ID) continue;
+            ++hits;
+            nearest = std::min(nearest, double(packet.rh.ray.tfar[lane]));
+            const GeometryInfo& info = impl_->geometries[geomId];
+            if (info.kind != GeometryKind::Triangles || info.id == kIdSeafloor) continue;
+            const TriangleMesh& mesh = *info.mesh;
+            const glm::uvec3 tri = mesh.triangles[packet.rh.hit.primID[lane]];
+            const glm::dvec3 n = glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),
+                                            glm::dvec3(mesh.positions[tri.z] - mesh.positions[tri.x]));
+            if (glm::dot(n, impl_->clearanceDirections[first + lane]) > 0.0) ++backFaces;
+        }
+    }
+    // Seen from inside a closed object, most directions meet the inside of its surface.
+    if (hits > 0 && backFaces * 2 > kClearanceRays) return -nearest;
+    return std::min(nearest, aboveGround);
+}
+
+void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
+                         ImageBuffers& out) const {
+    out.width = options.width;
+    out.height = options.height;
+    const std::size_t pixels = out.pixelCount();
+    if (options.shade) {
+        out.color.resize(pixels * 4);
+    } else {
+        out.color.clear();
+    }
+    out.normal.resize(pixels * 3);
+    out.depth.resize(pixels);
+    out.id.resize(pixels);
+    const int tilesX = (options.width + kTileWidth - 1) / kTileWidth;
+    const int tilesY = (options.height + kTileHeight - 1) / kTileHeight;
+    auto renderTiles = [&](int begin, int end) {
+        for (int tile = begin; tile < end; ++tile) {
+            impl_->renderTile(pose, options, (tile % tilesX) * kTileWidth,
+                              (tile / tilesX) * kTileHeight, out);
+        }
+    };
+    if (options.parallel) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY),
+                          [&](const tbb::blocked_range<int>& r) { renderTiles(r.begin(), r.end()); });
+    } else {
+        renderTiles(0, tilesX * tilesY);
+    }
+}
+
+}  // namespace flypath

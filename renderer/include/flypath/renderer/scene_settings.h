@@ -73,10 +73,10 @@ struct RenderSettings {
 
 struct UnderwaterSettings {
     glm::dvec3 waterColor{0.05, 0.28, 0.32};  // linear, what far things fade into
-    double fogDensity = 0.045;                // per scene unit (exponential)
-    double absorption[3] = {0.060, 0.030, 0.025};  // per unit, red goes first
-    double seafloorExtent = 140.0;            // half size of the seafloor square
-    double seafloorResolution = 0.7;          // grid spacing
+    double fogDensity = 0.02;                 // per scene unit (exponential scattering)
+    glm::dvec3 absorption{0.025, 0.010, 0.008};  // per unit and channel: red goes first
+    double seafloorExtent = 120.0;            // half size of the seafloor square
+    double seafloorResolution = 1.0;          // grid spacing (ripples are shaded, not meshed)
     glm::dvec2 slope{0.08, 0.03};             // dy/dx, dy/dz
     double rippleAmplitude = 0.12;
     double rippleWavelength = 2.2;
@@ -113,6 +113,7 @@ struct StudioSettings {
 
 struct SceneSettings {
     std::filesystem::path file;  // the scene file (absolute), empty for --model scenes
+    std::string description;     // free text for people reading the scene file
     std::uint64_t seed = 1;      // environment seed
     SubjectSettings subject;
     std::string environment = "underwater";  // or "studio"
@@ -129,8 +130,13 @@ struct SceneSettings {
 // "scene.json: orbit.radius_min: expected a number >= 0, got \"far\"".
 Expected<SceneSettings> loadSceneFile(const std::filesystem::path& file);
 
+// Whether `name` is an environment a scene may name ("underwater" or "studio").
+bool isEnvironmentName(const std::string& name);
+
 // A scene for `--model FILE`: the model in the chosen environment. Orbit, heights and deltas
 // are scaled to the model's bounding sphere once it is loaded (see RenderScene::build).
+// `environment` must pass isEnvironmentName (validate user input first); otherwise this throws
+// std::invalid_argument.
 SceneSettings sceneForModel(const std::filesystem::path& model, const std::string& environment);
 
 // The built-in shipwreck scene file, found from the build tree or an installed tree.

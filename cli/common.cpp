@@ -1,0 +1,177 @@
+#include "common.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "flypath/renderer/scene_settings.h"
+
+namespace flypath::cli {
+
+void addGlobalOptions(CLI::App& command, GlobalOptions& options) {
+    command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(0, 4096));
+    command.add_flag("--quiet,-q", options.quiet, "No progress output");
+}
+
+ThreadLimit::ThreadLimit(int threads) {
+    const int cores = tbb::info::default_concurrency();
+    threads_ = threads > 0 ? threads : cores;
+    control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                     std::size_t(threads_));
+}
+ThreadLimit::~ThreadLimit() = default;
+
+void addSceneOptions(CLI::App& command, SceneOptions& options) {
+    command.add_option("scene", options.scene,
+                       "Scene JSON file (default: the built-in shipwreck scene)");
+    command.add_option("--model", options.model,
+                       "Use this glTF 2.0 model (.gltf or .glb) as the subject");
+    command.add_option("--environment", options.environment,
+                       "Surroundings for --model: underwater or studio")
+        ->check(CLI::IsMember({"underwater", "studio"}));
+    command.add_flag("--allow-external-files", options.allowExternalFiles,
+                     "Let glTF URIs point outside the model's folder");
+}
+
+SceneSettings resolveSceneSettings(const SceneOptions& options) {
+    if (!options.model.empty()) {
+        if (!options.scene.empty()) {
+            fail(Error::badInput("give either a SCENE file or --model, not both"));
+        }
+        std::error_code ec;
+        const auto model = std::filesystem::absolute(options.model, ec);
+        if (!std::filesystem::is_regular_file(model, ec)) {
+            fail(Error::badInput(options.model + ": no such model file"));
+        }
+        return sceneForModel(model, options.environment);
+    }
+    const std::filesystem::path file =
+        options.scene.empty() ? orFail(builtInScenePath()) : std::filesystem::path(options.scene);
+    return orFail(loadSceneFile(file));
+}
+
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet) {
+    BuildOptions build;
+    build.allowExternalFiles = allowExternalFiles;
+    RenderScene scene = orFail(RenderScene::build(settings, build));
+    if (!quiet) printWarnings(scene.warnings());
+    return scene;
+}
+
+CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& settings) {
+    std::vector<std::string> parts;
+    std::stringstream in(text);
+    std::string part;
+    while (std::getline(in, part, ',')) parts.push_back(part);
+    if (parts.size() != 4) {
+        fail(Error::badInput("--camera " + text +
+                             ": expected ANGLE,RADIUS,HEIGHT,PITCH (numbers or auto)"));
+    }
+    const char* names[] = {"ANGLE", "RADIUS", "HEIGHT", "PITCH"};
+    const double middles[] = {0.5 * settings.orbit.arcDeg,
+                              0.5 * (settings.orbit.radiusMin + settings.orbit.radiusMax),
+                              0.5 * (settings.camera.heightMin + settings.camera.heightMax),
+                              0.5 * (settings.camera.pitchMinDeg + settings.camera.pitchMaxDeg)};
+    double values[4];
+    for (int i = 0; i < 4; ++i) {
+        if (parts[i] == "auto") {
+            values[i] = middles[i];
+            continue;
+        }
+        try {
+            std::size_t used = 0;
+            values[i] = std::stod(parts[i], &used);
+            if (used != parts[i].size() || !std::isfinite(values[i])) throw std::invalid_argument("");
+        } catch (const std::exception&) {
+            fail(Error::badInput("--camera " + text + ": " + names[i] + " '" + parts[i] +
+                                 "' is not a number or auto"));
+        }
+    }
+    if (values[1] <= 0.0) fail(Error::badInput("--camera " + text + ": RADIUS must be > 0"));
+    return {values[0], values[1], values[2], values[3]};
+}
+
+std::pair<int, int> parseSize(const std::string& text, const char* option) {
+    const auto x = text.find('x');
+    int w = 0, h = 0;
+    try {
+        if (x == std::string::npos) throw std::invalid_argument("");
+        std::size_t used = 0;
+        w = std::stoi(text.substr(0, x), &used);
+        if (used != x) throw std::invalid_argument("");
+        h = std::stoi(text.substr(x + 1), &used);
+        if (used != text.size() - x - 1) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+        fail(Error::badInput(std::string(option) + " " + text + ": expected WxH, e.g. 1280x720"));
+    }
+    constexpr int kMaxSide = 16384;
+    if (w < 8 || h < 8 || w > kMaxSide || h > kMaxSide) {
+        fail(Error::badInput(std::string(option) + " " + text + ": each side must be 8.." +
+                             std::to_string(kMaxSide) + " pixels"));
+    }
+    return {w, h};
+}
+
+Progress::Progress(std::string label, long total, bool quiet)
+    : label_(std::move(label)),
+      total_(std::max(1L, total)),
+      quiet_(quiet),
+      terminal_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      lastDraw_(start_ - std::chrono::seconds(1)) {}
+
+Progress::~Progress() {
+    if (!finished_ && terminal_ && !quiet_ && lastPercentPrinted_ >= 0) std::cerr << "\n";
+}
+
+void Progress::update(long done, const std::string& detail) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const int percent = int(100 * std::min(done, total_) / total_);
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (terminal_) {
+        if (now - lastDraw_ < std::chrono::milliseconds(100) && done < total_) return;
+        lastDraw_ = now;
+        constexpr int kWidth = 30;
+        const int filled = kWidth * percent / 100;
+        std::string bar(std::size_t(filled), '#');
+        bar.resize(kWidth, '.');
+        const double eta = done > 0 ? elapsed * double(total_ - done) / double(done) : 0.0;
+        char line[256];
+        std::snprintf(line, sizeof line, "\r%s [%s] %3d%% %s ETA %.0fs   ", label_.c_str(),
+                      bar.c_str(), percent, detail.c_str(), eta);
+        std::cerr << line << std::flush;
+        lastPercentPrinted_ = percent;
+        return;
+    }
+    // Plain lines for logs: every 10 percent.
+    if (percent / 10 == lastPercentPrinted_ / 10 && lastPercentPrinted_ >= 0) return;
+    lastPercentPrinted_ = percent;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s: %d%% %s (%.1fs)\n", label_.c_str(), percent,
+                  detail.c_str(), elapsed);
+    std::cerr << line << std::flush;
+}
+
+void Progress::finish(const std::string& summary) {
+    if (quiet_ || finished_) return;
+    finished_ = true;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (terminal_ && lastPercentPrinted_ >= 0) std::cerr << "\n";
+    char line[256];
+    std::snprintf(line, sizeof line, "%s: done in %.1fs%s%s\n", label_.c_str(), elapsed,
+                  summary.empty() ? "" : ", ", summary.c_str());
+    std::cerr << line << std::flush;
+}
+
+void printWarnings(const std::vector<std::string>& warnings) {
+    for (const auto& w : warnings) std::cerr << "flypath: warning: " << w << "\n";
+}
+
+}  // namespace flypath::cli

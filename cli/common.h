@@ -1,0 +1,96 @@
+#pragma once
+// What every flypath command shares: the scene options, thread control, progress output, and
+// the mapping of errors to exit codes (0 success, 1 runtime failure, 2 bad usage or input).
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "flypath/renderer/camera.h"
+#include "flypath/renderer/expected.h"
+#include "flypath/renderer/render_scene.h"
+
+
+namespace flypath::cli {
+
+constexpr int kExitSuccess = 0;
+constexpr int kExitRuntime = 1;
+constexpr int kExitBadInput = 2;
+
+// Thrown inside a command to stop with a message and an exit code; caught in main.
+struct CommandError {
+    Error error;
+};
+[[noreturn]] inline void fail(Error error) { throw CommandError{std::move(error)}; }
+template <class T>
+T orFail(Expected<T> value) {
+    if (!value) fail(value.error());
+    return std::move(value).value();
+}
+inline void orFail(const Status& status) {
+    if (!status) fail(status.error());
+}
+
+// --threads and --quiet, on every command.
+struct GlobalOptions {
+    int threads = 0;  // 0: all cores
+    bool quiet = false;
+};
+void addGlobalOptions(CLI::App& command, GlobalOptions& options);
+
+// Holds the thread limit for the duration of a command.
+class ThreadLimit {
+public:
+    explicit ThreadLimit(int threads);
+    ~ThreadLimit();
+    int threads() const { return threads_; }
+
+private:
+    std::unique_ptr<tbb::global_control> control_;
+    int threads_;
+};
+
+// [SCENE] [--model F] [--environment underwater|studio] [--allow-external-files].
+struct SceneOptions {
+    std::string scene;
+    std::string model;
+    std::string environment = "underwater";
+    bool allowExternalFiles = false;
+};
+void addSceneOptions(CLI::App& command, SceneOptions& options);
+// The settings the options name: the scene file (built-in by default) or --model.
+SceneSettings resolveSceneSettings(const SceneOptions& options);
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet);
+
+// "ANGLE,RADIUS,HEIGHT,PITCH", each a number or `auto` (the middle of its range).
+CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& settings);
+// "WxH".
+std::pair<int, int> parseSize(const std::string& text, const char* option);
+
+// Progress on stderr: a bar on a terminal, plain lines otherwise, nothing with --quiet.
+class Progress {
+public:
+    Progress(std::string label, long total, bool quiet);
+    ~Progress();
+    void update(long done, const std::string& detail = {});
+    void finish(const std::string& summary = {});
+
+private:
+    std::string label_;
+    long total_;
+    bool quiet_;
+    bool terminal_;
+    bool finished_ = false;
+    int lastPercentPrinted_ = -1;
+    std::chrono::steady_clock::time_point start_;
+    std::chrono::steady_clock::time_point lastDraw_;
+};
+
+void printWarnings(const std::vector<std::string>& warnings);
+
+}  // namespace flypath::cli

@@ -1,0 +1,79 @@
+// flypath still: one view of the scene, as a PNG or a multi-channel EXR.
+#include "commands.h"
+#include "common.h"
+#include "flypath/renderer/image_io.h"
+#include "keyframe_ref.h"
+
+namespace flypath::cli {
+
+namespace {
+
+struct StillOptions {
+    GlobalOptions global;
+    SceneOptions scene;
+    std::string camera;
+    std::string keyframe;
+    std::string output;
+    std::string size = "1280x720";
+    int spp = 4;
+    double time = 0.0;
+};
+
+int runStill(const StillOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    const auto [width, height] = parseSize(options.size, "--size");
+    if (options.camera.empty() == options.keyframe.empty()) {
+        fail(Error::badInput("give exactly one of --camera ANGLE,RADIUS,HEIGHT,PITCH or "
+                             "--keyframe PATH.json:K"));
+    }
+    SceneSettings settings;
+    CameraPose pose;
+    if (!options.keyframe.empty()) {
+        if (!options.scene.scene.empty() || !options.scene.model.empty()) {
+            fail(Error::badInput("--keyframe takes the scene from the path file; "
+                                 "give no SCENE or --model"));
+        }
+        KeyframeView view = loadKeyframe(options.keyframe);
+        settings = std::move(view.settings);
+        pose = view.pose;
+    } else {
+        settings = resolveSceneSettings(options.scene);
+    }
+    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    if (options.keyframe.empty()) {
+        pose = poseFromConfig(parseCameraSpec(options.camera, scene.settings()),
+                              scene.settings().orbit, scene.settings().camera.fovDeg);
+    }
+    scene.setTime(options.time);
+    RenderOptions render;
+    render.width = width;
+    render.height = height;
+    render.spp = options.spp;
+    ImageBuffers image;
+    scene.render(pose, render, image);
+    orFail(writeImage(options.output, image));
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addStillCommand(CLI::App& root) {
+    auto options = std::make_shared<StillOptions>();
+    CLI::App* app = root.add_subcommand("still", "Render one view as PNG (8-bit sRGB) or EXR "
+                                                 "(R,G,B,A,N.X,N.Y,N.Z,Z,id)");
+    addSceneOptions(*app, options->scene);
+    app->add_option("--camera", options->camera,
+                    "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)");
+    app->add_option("--keyframe", options->keyframe, "PATH.json:K, keyframe K of a planned path");
+    app->add_option("-o,--output", options->output, "Output FILE.png or FILE.exr")->required();
+    app->add_option("--size", options->size, "Image size WxH")->capture_default_str();
+    app->add_option("--spp", options->spp, "Samples per pixel")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
+    app->add_option("--time", options->time, "Scene time in seconds (seaweed, bubbles, caustics)")
+        ->check(CLI::Range(0.0, 1e6));
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runStill(*options); }};
+}
+
+}  // namespace flypath::cli

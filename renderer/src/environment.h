@@ -1,0 +1,92 @@
+#pragma once
+// The procedural surroundings of the subject: seafloor or studio ground, rocks, seaweed and
+// bubbles, all generated from the scene seed. Static parts are triangle meshes; seaweed and
+// bubbles are re-posed for every time t.
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "flypath/renderer/mesh.h"
+#include "flypath/renderer/scene_settings.h"
+
+namespace flypath {
+
+// A regular grid of heights whose triangles are exactly what heightAt interpolates, so the
+// clearance test and the rendered ground agree.
+struct Heightfield {
+    double originX = 0.0;
+    double originZ = 0.0;
+    double spacing = 1.0;
+    int countX = 2;  // vertices along x
+    int countZ = 2;
+    std::vector<float> heights;  // countX * countZ, x fastest
+
+    double heightAt(double x, double z) const;
+    float vertex(int i, int j) const { return heights[std::size_t(j) * countX + i]; }
+    TriangleMesh mesh() const;
+};
+
+struct SeaweedStrand {
+    glm::vec3 root{0.0f};
+    float height = 1.0f;
+    float radius = 0.05f;
+    float phase = 0.0f;
+    glm::vec2 swayDirection{1.0f, 0.0f};
+    glm::vec2 lean{0.0f};  // constant bend of the tip, in x and z
+    glm::vec3 color{0.1f, 0.3f, 0.1f};
+};
+
+struct BubbleStream {
+    glm::vec3 source{0.0f};
+    float columnHeight = 10.0f;
+    float radius = 0.06f;
+    float phase = 0.0f;
+};
+
+class Environment {
+public:
+    static constexpr int kSeaweedSegments = 6;
+    static constexpr int kBubblesPerStream = 12;
+
+    // `scale` stretches every distance (1 for the built-in scene; models brought with --model
+    // are scaled to their size).
+    Environment(const SceneSettings& settings, double scale);
+
+    // Called once the subject is placed: rocks and seaweed keep out of its footprint.
+    void populate(const Bounds& subject);
+
+    bool underwater() const { return underwater_; }
+    double scale() const { return scale_; }
+    const Heightfield& ground() const { return ground_; }
+    const TriangleMesh& rocks() const { return rocks_; }
+    const std::vector<SeaweedStrand>& seaweed() const { return seaweed_; }
+    const std::vector<BubbleStream>& bubbleStreams() const { return bubbles_; }
+
+    // Curve vertices (x, y, z, radius), kSeaweedSegments + 1 per strand, posed at time t.
+    void seaweedVertices(double t, std::vector<glm::vec4>& out) const;
+    // Bubble spheres (x, y, z, radius) at time t.
+    void bubbleSpheres(double t, std::vector<glm::vec4>& out) const;
+
+    // Light pattern of the animated caustics on a surface at (x, z): about 1 on average.
+    double caustics(double x, double z, double t) const;
+    // Sand albedo and a shading normal perturbed by the ripples.
+    glm::dvec3 sandColor(double x, double z) const;
+    glm::dvec3 rippleNormal(double x, double z, const glm::dvec3& normal) const;
+
+private:
+    void buildRocks(const Bounds& subject);
+    void buildSeaweed(const Bounds& subject);
+    void buildBubbles(const Bounds& subject);
+
+    UnderwaterSettings water_;
+    std::uint64_t seed_;
+    bool underwater_;
+    double scale_;
+    Heightfield ground_;
+    TriangleMesh rocks_;
+    std::vector<SeaweedStrand> seaweed_;
+    std::vector<BubbleStream> bubbles_;
+};
+
+}  // namespace flypath
