@@ -1,0 +1,198 @@
+#include "gltf_materials.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+#include "stb_image.h"
+
+namespace flypath::gltf {
+namespace {
+
+struct StbImageDeleter {
+    void operator()(void* pixels) const { stbi_image_free(pixels); }
+};
+
+// A non-owning view of encoded image bytes.
+struct ByteSpan {
+    const unsigned char* data = nullptr;
+    std::size_t size = 0;
+};
+
+class MaterialBuilder {
+public:
+    MaterialBuilder(const tinygltf::Model& document, const EncodedImages& encodedImages,
+                    const std::string& fileLabel, const GltfLoadOptions& options, Model& model)
+        : document_(document),
+          encodedImages_(encodedImages),
+          fileLabel_(fileLabel),
+          options_(options),
+          model_(model) {}
+
+    Status run() {
+        model_.materials.clear();
+        model_.materials.reserve(document_.materials.size());
+        for (std::size_t i = 0; i < document_.materials.size(); ++i) {
+            Material material;
+            if (auto s = buildMaterial(i, material); !s) return s;
+            model_.materials.push_back(material);
+        }
+        return {};
+    }
+
+private:
+    void warn(const std::string& what) { model_.warnings.push_back(fileLabel_ + ": " + what); }
+
+    Status buildMaterial(std::size_t index, Material& material) {
+        const tinygltf::Material& source = document_.materials[index];
+        const std::string label = "material " + std::to_string(index);
+        const std::vector<double>& factor = source.pbrMetallicRoughness.baseColorFactor;
+        bool factorValid = factor.size() == 4;
+        for (double f : factor) factorValid = factorValid && std::isfinite(f);
+        if (factorValid) {
+            material.baseColorFactor = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
+        } else {
+            warn(label + " has a malformed baseColorFactor; using white");
+        }
+
+        const tinygltf::TextureInfo& info = source.pbrMetallicRoughness.baseColorTexture;
+        if (info.index == -1) return {};
+        const std::string textureLabel = label + " baseColorTexture";
+        if (info.index < 0 || static_cast<std::size_t>(info.index) >= document_.textures.size()) {
+            warn(textureLabel + " refers to texture " + std::to_string(info.index) +
+                 ", but there are " + std::to_string(document_.textures.size()) +
+                 " textures; using no texture");
+            return {};
+        }
+        if (info.texCoord != 0) {
+            warn(textureLabel + " uses TEXCOORD_" + std::to_string(info.texCoord) +
+                 ", but only TEXCOORD_0 is loaded; using no texture");
+            return {};
+        }
+        const int image = document_.textures[info.index].source;
+        if (image < 0 || static_cast<std::size_t>(image) >= document_.images.size()) {
+            warn(textureLabel + ": texture " + std::to_string(info.index) +
+                 " has no usable image (source " + std::to_string(image) +
+                 "); using no texture");
+            return {};
+        }
+        Expected<int> texture = textureForImage(image);
+        if (!texture) return texture.error();
+        material.baseColorTexture = *texture;
+        return {};
+    }
+
+    ByteSpan encodedBytes(int imageIndex) const {
+        const tinygltf::Image& image = document_.images[imageIndex];
+        if (image.bufferView >= 0) {
+            // bufferViews were validated to lie inside their buffers before we get here.
+            if (static_cast<std::size_t>(image.bufferView) >= document_.bufferViews.size()) {
+                return {};
+            }
+            const tinygltf::BufferView& view = document_.bufferViews[image.bufferView];
+            return {document_.buffers[view.buffer].data.data() + view.byteOffset,
+                    view.byteLength};
+        }
+        auto it = encodedImages_.find(imageIndex);
+        if (it == encodedImages_.end()) return {};
+        return {it->second.data(), it->second.size()};
+    }
+
+    // Decodes an image once, however many materials use it. -1 when it cannot be decoded.
+    Expected<int> textureForImage(int imageIndex) {
+        auto cached = textureOfImage_.find(imageIndex);
+        if (cached != textureOfImage_.end()) return cached->second;
+        Expected<int> texture = decodeImage(imageIndex);
+        if (texture) textureOfImage_.emplace(imageIndex, *texture);
+        return texture;
+    }
+
+    Expected<int> decodeImage(int imageIndex) {
+        const tinygltf::Image& image = document_.images[imageIndex];
+        const std::string label = "image " + std::to_string(imageIndex) +
+                                  (image.uri.empty() || image.uri.rfind("data:", 0) == 0
+                                       ? std::string()
+                                       : " (\"" + image.uri + "\")");
+        const ByteSpan bytes = encodedBytes(imageIndex);
+        if (bytes.data == nullptr || bytes.size == 0) {
+            warn(label + " could not be read; using no texture");
+            return -1;
+        }
+        if (bytes.size > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+            warn(label + " is too large to decode; using no texture");
+            return -1;
+        }
+        const int size = static_cast<int>(bytes.size);
+        int width = 0;
+        int height = 0;
+        int channels = 0;
+        if (!stbi_info_from_memory(bytes.data, size, &width, &height, &channels)) {
+            warn(label + " could not be decoded (" + stbi_failure_reason() +
+                 "); using no texture");
+            return -1;
+        }
+        if (width > options_.maxTextureDimension || height > options_.maxTextureDimension) {
+            return Error::badInput(fileLabel_ + ": " + label + " is " + std::to_string(width) +
+                                   "x" + std::to_string(height) +
+                                   ", larger than the limit maxTextureDimension (" +
+                                   std::to_string(options_.maxTextureDimension) + ")");
+        }
+        Texture texture;
+        const bool sixteenBit = stbi_is_16_bit_from_memory(bytes.data, size) != 0;
+        if (sixteenBit) {
+            std::unique_ptr<stbi_us, StbImageDeleter> pixels(
+                stbi_load_16_from_memory(bytes.data, size, &width, &height, &channels, 4));
+            if (!pixels) return decodeFailed(label);
+            fillTexture(texture, width, height, pixels.get(), 65535.0f);
+        } else {
+            std::unique_ptr<stbi_uc, StbImageDeleter> pixels(
+                stbi_load_from_memory(bytes.data, size, &width, &height, &channels, 4));
+            if (!pixels) return decodeFailed(label);
+            fillTexture(texture, width, height, pixels.get(), 255.0f);
+        }
+        model_.textures.push_back(std::move(texture));
+        return static_cast<int>(model_.textures.size() - 1);
+    }
+
+    Expected<int> decodeFailed(const std::string& label) {
+        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
+        return -1;
+    }
+
+    template <class Channel>
+    static void fillTexture(Texture& texture, int width, int height, const Channel* pixels,
+                            float maxValue) {
+        texture.width = width;
+        texture.height = height;
+        const std::size_t values = static_cast<std::size_t>(width) * height * 4;
+        texture.rgba.resize(values);
+        for (std::size_t i = 0; i < values; ++i) {
+            const float encoded = static_cast<float>(pixels[i]) / maxValue;
+            // Base colour texels are sRGB-encoded; alpha is linear (glTF 2.0, 3.9.2).
+            texture.rgba[i] = (i % 4 == 3) ? encoded : srgbToLinear(encoded);
+        }
+    }
+
+    const tinygltf::Model& document_;
+    const EncodedImages& encodedImages_;
+    const std::string& fileLabel_;
+    const GltfLoadOptions& options_;
+    Model& model_;
+    std::map<int, int> textureOfImage_;
+};
+
+}  // namespace
+
+float srgbToLinear(float encoded) {
+    if (encoded <= 0.04045f) return encoded / 12.92f;
+    return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+}
+
+Status buildMaterials(const tinygltf::Model& document, const EncodedImages& encodedImages,
+                      const std::string& fileLabel, const GltfLoadOptions& options, Model& model) {
+    return MaterialBuilder(document, encodedImages, fileLabel, options, model).run();
+}
+
+}  // namespace flypath::gltf
