@@ -1,1 +1,270 @@
-// placeholder: filled in by its issue
+#include "flypath/planner/prm.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace flypath {
+
+double criterionValue(const CriterionValues& values, Criterion criterion) {
+    switch (criterion) {
+        case Criterion::Thirds:
+            return values.thirds;
+        case Criterion::Normals:
+            return values.normals;
+        case Criterion::Combo:
+        case Criterion::Flat:
+        case Criterion::Random:
+            break;
+    }
+    return values.combo;
+}
+
+const char* planStatusName(PlanStatus status) {
+    switch (status) {
+        case PlanStatus::Solved:
+            return "solved";
+        case PlanStatus::EvaluationLimit:
+            return "evaluation limit reached before the path was complete";
+        case PlanStatus::NoValidRoot:
+            return "every root candidate is an invalid camera (inside or too close to geometry)";
+        case PlanStatus::InvalidSettings:
+            return "invalid planner settings (nodes >= 2, batch >= 1, root_candidates >= 1)";
+        case PlanStatus::ScorerFailed:
+            return "the scorer returned a wrong number of evaluations";
+    }
+    return "unknown";
+}
+
+PrmPlanner::PrmPlanner(PlanningProblem problem, PrmOptions options)
+    : problem_(std::move(problem)), options_(options) {
+    highWeight_ = criterionValue(problem_.planner.highWeight, problem_.criterion);
+    threshold_ = criterionValue(problem_.planner.expansionStart, problem_.criterion);
+}
+
+void PrmPlanner::setSelectionObserver(std::function<void(const SelectionTrace&)> observer) {
+    observer_ = std::move(observer);
+}
+
+void PrmPlanner::setProgressCallback(std::function<void(const PlanProgress&)> callback) {
+    progress_ = std::move(callback);
+}
+
+std::vector<CameraConfig> PrmPlanner::rootCandidates(const PlanningProblem& problem) {
+    const OrbitSettings& orbit = problem.orbit;
+    const CameraSettings& camera = problem.camera;
+    Rng rng(problem.planner.seed, kRootStream);
+    std::vector<CameraConfig> candidates(
+        static_cast<std::size_t>(std::max(problem.planner.rootCandidates, 0)));
+    for (CameraConfig& candidate : candidates) {
+        candidate.angleDeg = 0.0;
+        candidate.radius = rng.uniform(orbit.radiusMin, orbit.radiusMax);
+        candidate.height = rng.uniform(camera.heightMin, camera.heightMax);
+        candidate.pitchDeg = rng.uniform(camera.pitchMinDeg, camera.pitchMaxDeg);
+    }
+    return candidates;
+}
+
+CameraConfig PrmPlanner::makeChild(const CameraConfig& parent, int childDepth,
+                                   const PlanningProblem& problem, Rng& rng) {
+    const OrbitSettings& orbit = problem.orbit;
+    const CameraSettings& camera = problem.camera;
+    const PlannerSettings& planner = problem.planner;
+    CameraConfig child;
+    // From the depth rather than by accumulation, so the last keyframe sits exactly at arc_deg.
+    child.angleDeg = orbit.arcDeg * childDepth / (planner.nodes - 1);
+    child.radius = std::clamp(
+        rng.uniform(parent.radius - orbit.radiusDelta, parent.radius + orbit.radiusDelta),
+        orbit.radiusMin, orbit.radiusMax);
+    const glm::dvec3 position = orbitPosition(child, orbit);
+    const double lowest = problem.groundHeight(position.x, position.z) + orbit.minClearance;
+    double height =
+        rng.uniform(parent.height - camera.heightDelta, parent.height + camera.heightDelta);
+    // Clearance wins over max_height when the ground rises above it: a camera under the ceiling
+    // but inside the seafloor is worse than one a little too high.
+    height = std::max(std::min(height, orbit.maxHeight), lowest);
+    child.height = height;
+    child.pitchDeg = std::clamp(
+        rng.uniform(parent.pitchDeg - camera.pitchDeltaDeg, parent.pitchDeg + camera.pitchDeltaDeg),
+        planner.pitchLimitMinDeg, planner.pitchLimitMaxDeg);
+    return child;
+}
+
+bool PrmPlanner::expandable(const RoadmapNode& node) const {
+    // Invalid cameras are kept in the roadmap (they were evaluated and are reported) but a path
+    // through the inside of a rock is never grown from them.
+    return node.evaluation.valid && node.depth < problem_.planner.nodes - 1;
+}
+
+void PrmPlanner::insert(const CameraConfig& config, int parent, const Evaluation& evaluation) {
+    RoadmapNode node;
+    node.config = config;
+    node.parent = parent;
+    node.depth = parent < 0 ? 0 : roadmap_[static_cast<std::size_t>(parent)].depth + 1;
+    node.evaluation = evaluation;
+    const int index = static_cast<int>(roadmap_.size());
+    roadmap_.push_back(node);
+    if (evaluation.valid && evaluation.quality >= highWeight_) highWeightNodes_.push_back(index);
+    if (evaluation.valid) {
+        depthReached_ = std::max(depthReached_, node.depth);
+        if (bestNode_ < 0 ||
+            evaluation.quality > roadmap_[static_cast<std::size_t>(bestNode_)].quality()) {
+            bestNode_ = index;
+        }
+    }
+    // Only a valid camera may end the path; the first in selection order wins.
+    if (completed_ < 0 && evaluation.valid && node.depth == problem_.planner.nodes - 1) {
+        completed_ = index;
+    }
+}
+
+PlanStatus PrmPlanner::chooseRoot() {
+    std::vector<CameraConfig> candidates = rootCandidates(problem_);
+    std::vector<Evaluation> evaluations = problem_.scorer(candidates);
+    evaluations_ += static_cast<long>(candidates.size());
+    if (evaluations.size() != candidates.size()) return PlanStatus::ScorerFailed;
+    int best = -1;
+    for (std::size_t i = 0; i < evaluations.size(); ++i) {
+        if (!evaluations[i].valid) continue;
+        // Strictly greater: ties go to the lowest index.
+        if (best < 0 ||
+            evaluations[i].quality > evaluations[static_cast<std::size_t>(best)].quality)
+            best = static_cast<int>(i);
+    }
+    if (best < 0) return PlanStatus::NoValidRoot;
+    insert(candidates[static_cast<std::size_t>(best)], -1,
+           evaluations[static_cast<std::size_t>(best)]);
+    reportProgress();
+    return PlanStatus::Solved;
+}
+
+int PrmPlanner::select(Rng& rng) {
+    SelectionTrace trace;
+    trace.iteration = iteration_;
+    trace.threshold = threshold_;
+    trace.highWeightSize = highWeightNodes_.size();
+
+    int chosen = -1;
+    if (iteration_ % 2 == 0) {
+        std::vector<int> pool;
+        if (options_.highWeightPick == PrmOptions::HighWeightPick::Deepest) {
+            int deepest = -1;
+            for (int index : highWeightNodes_) {
+                const RoadmapNode& node = roadmap_[static_cast<std::size_t>(index)];
+                if (!expandable(node)) continue;
+                if (node.depth > deepest) {
+                    deepest = node.depth;
+                    pool.clear();
+                }
+                if (node.depth == deepest) pool.push_back(index);
+            }
+        } else {
+            for (int index : highWeightNodes_) {
+                if (expandable(roadmap_[static_cast<std::size_t>(index)])) pool.push_back(index);
+            }
+        }
+        if (!pool.empty()) {
+            chosen = pool[rng.index(pool.size())];
+            trace.rule = SelectionRule::HighWeight;
+        }
+        // An empty high-weight list falls through to the odd rule for this iteration.
+    }
+
+    if (chosen < 0) {
+        // The paper redraws random nodes until one is above the threshold; drawing uniformly
+        // from the nodes above it is the same distribution and always ends. When none is above
+        // it, the threshold keeps decaying (a bounded number of times).
+        int best = -1;
+        for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+            if (!expandable(roadmap_[i])) continue;
+            if (best < 0 ||
+                roadmap_[i].quality() > roadmap_[static_cast<std::size_t>(best)].quality())
+                best = static_cast<int>(i);
+        }
+        const double bestQuality =
+            best < 0 ? 0.0 : roadmap_[static_cast<std::size_t>(best)].quality();
+        for (int decays = 0; threshold_ > bestQuality && decays < options_.maxThresholdDecays;
+             ++decays) {
+            threshold_ *= problem_.planner.expansionDecay;
+        }
+        trace.threshold = threshold_;
+        if (best >= 0 && bestQuality >= threshold_) {
+            std::vector<int> pool;
+            for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+                if (expandable(roadmap_[i]) && roadmap_[i].quality() >= threshold_)
+                    pool.push_back(static_cast<int>(i));
+            }
+            chosen = pool[rng.index(pool.size())];
+            trace.rule = SelectionRule::Threshold;
+        } else {
+            // Nothing reaches even the decayed threshold (all qualities 0, or a decay of 1):
+            // expand the best node (the root is always expandable, so there is one).
+            chosen = best < 0 ? 0 : best;
+            trace.rule = SelectionRule::BestFallback;
+        }
+    }
+    trace.node = chosen;
+    if (observer_) observer_(trace);
+    return chosen;
+}
+
+void PrmPlanner::reportProgress() const {
+    if (!progress_) return;
+    PlanProgress progress;
+    progress.roadmapNodes = roadmap_.size();
+    progress.depthReached = depthReached_;
+    progress.bestQuality =
+        bestNode_ < 0 ? 0.0 : roadmap_[static_cast<std::size_t>(bestNode_)].quality();
+    progress.evaluations = evaluations_;
+    progress_(progress);
+}
+
+PlanStatus PrmPlanner::solve(const Termination& termination) {
+    const PlannerSettings& planner = problem_.planner;
+    if (planner.nodes < 2 || planner.batch < 1 || planner.rootCandidates < 1 || !problem_.scorer)
+        return PlanStatus::InvalidSettings;
+    if (completed_ >= 0) return PlanStatus::Solved;
+    if (roadmap_.empty()) {
+        if (evaluations_ + planner.rootCandidates > termination.maxEvaluations)
+            return PlanStatus::EvaluationLimit;
+        const PlanStatus rootStatus = chooseRoot();
+        if (rootStatus != PlanStatus::Solved) return rootStatus;
+    }
+
+    std::vector<CameraConfig> children;
+    std::vector<int> parents;
+    while (completed_ < 0) {
+        const long remaining = termination.maxEvaluations - evaluations_;
+        if (remaining <= 0) return PlanStatus::EvaluationLimit;
+        const long round = std::min<long>(planner.batch, remaining);
+        children.clear();
+        parents.clear();
+        // Selection and generation are serial and see only the roadmap as it was at the start
+        // of the round, so the round's output depends on the seed alone, never on threads.
+        for (long k = 0; k < round; ++k) {
+            Rng rng(planner.seed, kExpansionStreamBase + static_cast<std::uint64_t>(iteration_));
+            const int parent = select(rng);
+            const RoadmapNode& node = roadmap_[static_cast<std::size_t>(parent)];
+            children.push_back(makeChild(node.config, node.depth + 1, problem_, rng));
+            parents.push_back(parent);
+            threshold_ *= planner.expansionDecay;
+            ++iteration_;
+        }
+        std::vector<Evaluation> evaluations = problem_.scorer(children);
+        evaluations_ += static_cast<long>(children.size());
+        if (evaluations.size() != children.size()) return PlanStatus::ScorerFailed;
+        for (std::size_t k = 0; k < children.size(); ++k)
+            insert(children[k], parents[k], evaluations[k]);
+        reportProgress();
+    }
+    return PlanStatus::Solved;
+}
+
+std::vector<int> PrmPlanner::path() const {
+    std::vector<int> chain;
+    for (int node = completed_; node >= 0; node = roadmap_[static_cast<std::size_t>(node)].parent)
+        chain.push_back(node);
+    std::reverse(chain.begin(), chain.end());
+    return chain;
+}
+
+}  // namespace flypath

@@ -1,1 +1,243 @@
-// placeholder: filled in by its issue
+#include "flypath/planner/spline.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+namespace flypath {
+namespace {
+
+// Barry-Goldman pyramid for one Catmull-Rom segment between p[1] and p[2], t in [t[1], t[2]].
+glm::dvec3 catmullRom(const glm::dvec3* p, const double* t, double u) {
+    const auto lerp = [](const glm::dvec3& a, const glm::dvec3& b, double ta, double tb, double x) {
+        return (tb - x) / (tb - ta) * a + (x - ta) / (tb - ta) * b;
+    };
+    const glm::dvec3 a1 = lerp(p[0], p[1], t[0], t[1], u);
+    const glm::dvec3 a2 = lerp(p[1], p[2], t[1], t[2], u);
+    const glm::dvec3 a3 = lerp(p[2], p[3], t[2], t[3], u);
+    const glm::dvec3 b1 = lerp(a1, a2, t[0], t[2], u);
+    const glm::dvec3 b2 = lerp(a2, a3, t[1], t[3], u);
+    return lerp(b1, b2, t[1], t[2], u);
+}
+
+// Centripetal spacing; coincident keyframes get a tiny step so the pyramid never divides by 0.
+double knotStep(const glm::dvec3& a, const glm::dvec3& b) {
+    return std::max(std::sqrt(glm::length(b - a)), 1e-9);
+}
+
+}  // namespace
+
+CameraSpline::CameraSpline(std::vector<CameraPose> keyframes, int samplesPerSegment)
+    : keyframes_(std::move(keyframes)) {
+    const std::size_t n = keyframes_.size();
+    if (n < 2) return;
+    positions_.push_back(2.0 * keyframes_[0].position - keyframes_[1].position);
+    directions_.push_back(2.0 * keyframes_[0].direction - keyframes_[1].direction);
+    for (const CameraPose& key : keyframes_) {
+        positions_.push_back(key.position);
+        directions_.push_back(key.direction);
+    }
+    positions_.push_back(2.0 * keyframes_[n - 1].position - keyframes_[n - 2].position);
+    directions_.push_back(2.0 * keyframes_[n - 1].direction - keyframes_[n - 2].direction);
+    knots_.resize(positions_.size());
+    knots_[1] = 0.0;
+    knots_[0] = -knotStep(positions_[0], positions_[1]);
+    for (std::size_t i = 2; i < positions_.size(); ++i)
+        knots_[i] = knots_[i - 1] + knotStep(positions_[i - 1], positions_[i]);
+
+    // Arc length by dense chords; poseAt inverts this monotone table.
+    const int samples = std::max(samplesPerSegment, 1);
+    tableLength_.push_back(0.0);
+    tableKnot_.push_back(knots_[1]);
+    keyframeLength_.push_back(0.0);
+    glm::dvec3 previous = keyframes_[0].position;
+    for (std::size_t segment = 0; segment + 1 < n; ++segment) {
+        const double t0 = knots_[segment + 1];
+        const double t1 = knots_[segment + 2];
+        for (int j = 1; j <= samples; ++j) {
+            const double t = j == samples ? t1 : t0 + (t1 - t0) * j / samples;
+            const glm::dvec3 point = poseAtKnot(t).position;
+            tableLength_.push_back(tableLength_.back() + glm::length(point - previous));
+            tableKnot_.push_back(t);
+            previous = point;
+        }
+        keyframeLength_.push_back(tableLength_.back());
+    }
+    length_ = tableLength_.back();
+}
+
+CameraPose CameraSpline::poseAtKnot(double t) const {
+    // Segment s spans knots_[s + 1] .. knots_[s + 2] (keyframes s and s + 1).
+    const std::size_t segments = keyframes_.size() - 1;
+    const auto ends = knots_.begin() + 2;  // ends[s] is the end knot of segment s
+    const auto segment = static_cast<std::size_t>(
+        std::lower_bound(ends, ends + static_cast<std::ptrdiff_t>(segments - 1), t) - ends);
+    CameraPose pose = keyframes_[segment];
+    pose.position = catmullRom(&positions_[segment], &knots_[segment], t);
+    const glm::dvec3 direction = catmullRom(&directions_[segment], &knots_[segment], t);
+    const double directionLength = glm::length(direction);
+    pose.direction =
+        directionLength > 1e-12 ? direction / directionLength : keyframes_[segment].direction;
+    return pose;
+}
+
+CameraPose CameraSpline::poseAt(double u) const {
+    if (keyframes_.empty()) return {};
+    if (keyframes_.size() < 2 || length_ <= 0.0) return keyframes_.front();
+    const double s = std::clamp(u, 0.0, 1.0) * length_;
+    auto upper = std::upper_bound(tableLength_.begin(), tableLength_.end(), s);
+    if (upper == tableLength_.end()) return poseAtKnot(tableKnot_.back());
+    const std::size_t j = static_cast<std::size_t>(upper - tableLength_.begin());
+    const double s0 = tableLength_[j - 1];
+    const double s1 = tableLength_[j];
+    const double fraction = s1 > s0 ? (s - s0) / (s1 - s0) : 0.0;
+    return poseAtKnot(tableKnot_[j - 1] + fraction * (tableKnot_[j] - tableKnot_[j - 1]));
+}
+
+double CameraSpline::keyframeParameter(std::size_t k) const {
+    if (length_ <= 0.0 || k >= keyframeLength_.size()) return k == 0 ? 0.0 : 1.0;
+    return keyframeLength_[k] / length_;
+}
+
+std::size_t CameraSpline::segmentAt(double u) const {
+    if (keyframeLength_.size() < 2) return 0;
+    const double s = std::clamp(u, 0.0, 1.0) * length_;
+    auto upper = std::upper_bound(keyframeLength_.begin(), keyframeLength_.end(), s);
+    const auto k = static_cast<std::size_t>(upper - keyframeLength_.begin());
+    return std::min(k == 0 ? 0 : k - 1, keyframeLength_.size() - 2);
+}
+
+long playbackFrameCount(double fps, double seconds) {
+    const double frames = std::round(fps * seconds);
+    return std::isfinite(frames) && frames >= 2.0 ? static_cast<long>(frames) : 2;
+}
+
+double playbackFrameParameter(long frame, long count) {
+    return count < 2 ? 0.0 : static_cast<double>(frame) / static_cast<double>(count - 1);
+}
+
+std::vector<CameraPose> playbackPoses(const CameraSpline& spline, double fps, double seconds) {
+    const long count = playbackFrameCount(fps, seconds);
+    std::vector<CameraPose> poses(static_cast<std::size_t>(count));
+    for (long f = 0; f < count; ++f)
+        poses[static_cast<std::size_t>(f)] = spline.poseAt(playbackFrameParameter(f, count));
+    return poses;
+}
+
+namespace {
+
+std::vector<double> frameClearances(const std::vector<CameraPose>& poses,
+                                    const ClearanceQuery& clearance) {
+    std::vector<double> result(poses.size());
+    // One value per index: the pool's scheduling cannot change the result.
+    tbb::parallel_for(std::size_t{0}, poses.size(),
+                      [&](std::size_t f) { result[f] = clearance(poses[f].position); });
+    return result;
+}
+
+PlaybackReport summarize(const std::vector<double>& clearances) {
+    PlaybackReport report;
+    report.framesChecked = static_cast<long>(clearances.size());
+    report.minClearance = std::numeric_limits<double>::infinity();
+    for (std::size_t f = 0; f < clearances.size(); ++f) {
+        if (clearances[f] < report.minClearance) {
+            report.minClearance = clearances[f];
+            report.worstFrame = static_cast<long>(f);
+        }
+    }
+    return report;
+}
+
+void addFraming(PlaybackReport& report, const std::vector<CameraPose>& poses,
+                const FrameThirdsScorer& thirds) {
+    if (!thirds) return;
+    const std::vector<double> errors = thirds(poses);
+    if (errors.empty()) return;
+    report.framingChecked = true;
+    report.thirdsErrorMin = *std::min_element(errors.begin(), errors.end());
+    report.thirdsErrorMax = *std::max_element(errors.begin(), errors.end());
+}
+
+std::vector<CameraPose> keyPoses(const std::vector<CameraConfig>& keyframes,
+                                 const OrbitSettings& orbit, double fovDeg) {
+    std::vector<CameraPose> poses;
+    for (const CameraConfig& config : keyframes)
+        poses.push_back(poseFromConfig(config, orbit, fovDeg));
+    return poses;
+}
+
+}  // namespace
+
+PlaybackReport checkPlayback(const CameraSpline& spline, const PlaybackSettings& settings,
+                             const ClearanceQuery& clearance, const FrameThirdsScorer& thirds) {
+    const std::vector<CameraPose> poses = playbackPoses(spline, settings.fps, settings.seconds);
+    PlaybackReport report = summarize(frameClearances(poses, clearance));
+    addFraming(report, poses, thirds);
+    return report;
+}
+
+Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
+                                         const OrbitSettings& orbit, double fovDeg,
+                                         const PlaybackSettings& settings,
+                                         const ClearanceQuery& clearance,
+                                         const FrameThirdsScorer& thirds) {
+    if (keyframes.size() < 2) return Error::runtime("playback: a path needs at least 2 keyframes");
+    RepairedPath repaired;
+    std::set<int> raised;
+    for (int attempt = 0;; ++attempt) {
+        const CameraSpline spline(keyPoses(keyframes, orbit, fovDeg), settings.samplesPerSegment);
+        const long count = playbackFrameCount(settings.fps, settings.seconds);
+        std::vector<CameraPose> poses(static_cast<std::size_t>(count));
+        std::vector<std::size_t> segments(poses.size());
+        for (long f = 0; f < count; ++f) {
+            const double u = playbackFrameParameter(f, count);
+            poses[static_cast<std::size_t>(f)] = spline.poseAt(u);
+            segments[static_cast<std::size_t>(f)] = spline.segmentAt(u);
+        }
+        const std::vector<double> clearances = frameClearances(poses, clearance);
+        PlaybackReport report = summarize(clearances);
+        if (report.minClearance >= settings.minClearance) {
+            addFraming(report, poses, thirds);
+            repaired.keyframes = std::move(keyframes);
+            repaired.raisedKeyframes.assign(raised.begin(), raised.end());
+            repaired.attempts = attempt;
+            repaired.report = report;
+            return repaired;
+        }
+        // Raise the two keyframes around every offending frame by the largest shortfall seen
+        // in their segment; the spline moves with its control points.
+        std::vector<double> raise(keyframes.size(), 0.0);
+        for (std::size_t f = 0; f < clearances.size(); ++f) {
+            const double shortfall = settings.minClearance - clearances[f];
+            if (!(shortfall > 0.0)) continue;
+            const double amount = shortfall + settings.repairMargin;
+            raise[segments[f]] = std::max(raise[segments[f]], amount);
+            raise[segments[f] + 1] = std::max(raise[segments[f] + 1], amount);
+        }
+        bool moved = false;
+        for (std::size_t k = 0; k < keyframes.size() && attempt < settings.repairAttempts; ++k) {
+            if (raise[k] <= 0.0) continue;
+            const double height = std::min(keyframes[k].height + raise[k], settings.maxHeight);
+            if (height > keyframes[k].height) {
+                keyframes[k].height = height;
+                raised.insert(static_cast<int>(k));
+                moved = true;
+            }
+        }
+        if (!moved) {
+            return Error::runtime(
+                "playback: frame " + std::to_string(report.worstFrame) + " of " +
+                std::to_string(report.framesChecked) + " passes " +
+                std::to_string(report.minClearance) + " from geometry (min_clearance " +
+                std::to_string(settings.minClearance) + ") and raising the keyframes (" +
+                std::to_string(attempt) + " attempts, max_height " +
+                std::to_string(settings.maxHeight) + ") did not clear it");
+        }
+    }
+}
+
+}  // namespace flypath

@@ -1,0 +1,150 @@
+#pragma once
+// The paper's PRM (Algorithm 1, SPEC section 5), deterministic and parallel, after OMPL's shape:
+// the planner is handed a sampler description (the settings), a clamp description (limits and
+// the ground height under the camera) and a batch scorer; `solve` returns a status and the
+// roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic scorer.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "flypath/planner/random.h"
+#include "flypath/renderer/camera.h"
+#include "flypath/renderer/scene_settings.h"
+#include "flypath/scoring/evaluate.h"
+#include "flypath/scoring/scores.h"
+
+namespace flypath {
+
+// Evaluates a batch of configurations; results in input order, one per configuration. The
+// production scorer is ViewEvaluator::evaluate (the TBB pool is inside it). Invalid cameras
+// come back with valid = false and quality 0.
+using BatchScorer = std::function<std::vector<Evaluation>(const std::vector<CameraConfig>&)>;
+// Height of the ground at (x, z), for the children's clearance clamp.
+using GroundHeight = std::function<double(double x, double z)>;
+
+// Everything a plan depends on. The output is a function of these values alone.
+struct PlanningProblem {
+    OrbitSettings orbit;
+    CameraSettings camera;
+    PlannerSettings planner;
+    Criterion criterion = Criterion::Combo;  // picks the thresholds; quality comes from scorer
+    BatchScorer scorer;
+    GroundHeight groundHeight = [](double, double) { return -1e300; };
+};
+
+// The value of a per-criterion setting (the baselines use combo's).
+double criterionValue(const CriterionValues& values, Criterion criterion);
+
+struct RoadmapNode {
+    CameraConfig config;
+    int depth = 0;    // steps along the arc from the root
+    int parent = -1;  // index in the roadmap, -1 for the root
+    Evaluation evaluation;
+    double quality() const { return evaluation.quality; }
+};
+
+enum class PlanStatus {
+    Solved,           // a node reached depth nodes - 1
+    EvaluationLimit,  // termination.maxEvaluations reached first
+    NoValidRoot,      // every root candidate was an invalid camera
+    InvalidSettings,  // nodes < 2, batch < 1, rootCandidates < 1, or no scorer
+    ScorerFailed,     // the scorer returned the wrong number of evaluations
+};
+const char* planStatusName(PlanStatus status);
+
+// Counts, never wall-clock time: a plan is reproducible on any machine.
+struct Termination {
+    long maxEvaluations = 50'000;  // root candidates included
+    static Termination from(const PlannerSettings& planner) { return {planner.maxEvaluations}; }
+};
+
+// How a node to expand was chosen, for tests and diagnostics.
+enum class SelectionRule {
+    HighWeight,    // even iteration: from the high-weight list
+    Threshold,     // odd iteration (or even with an empty high-weight list): above threshold
+    BestFallback,  // no node reached the threshold after maxThresholdDecays decays
+};
+
+struct SelectionTrace {
+    long iteration = 0;
+    SelectionRule rule = SelectionRule::Threshold;
+    int node = -1;                   // the roadmap node selected
+    double threshold = 0.0;          // expansion threshold used for this selection
+    std::size_t highWeightSize = 0;  // high-weight list size at selection time
+};
+
+struct PlanProgress {
+    std::size_t roadmapNodes = 0;
+    int depthReached = 0;
+    double bestQuality = 0.0;
+    long evaluations = 0;
+    int plan = 0;  // best-of: which plan (0-based) this progress belongs to
+    int plans = 1;
+};
+
+// Tuning that is not part of the paper's method (no scene JSON key).
+struct PrmOptions {
+    // Even iterations: which high-weight node to expand. Deepest (default) expands a random one
+    // of the deepest high-weight nodes, so the path grows about linearly with its length; Uniform
+    // picks uniformly over the whole list, which (like the paper's loop) makes the roadmap grow
+    // exponentially with path length.
+    enum class HighWeightPick { Deepest, Uniform };
+    HighWeightPick highWeightPick = HighWeightPick::Deepest;
+    // Bounds the "keep decaying until some node qualifies" loop of the odd rule.
+    int maxThresholdDecays = 10'000;
+};
+
+class PrmPlanner {
+public:
+    explicit PrmPlanner(PlanningProblem problem, PrmOptions options = {});
+
+    // Called for every selection, in selection order.
+    void setSelectionObserver(std::function<void(const SelectionTrace&)> observer);
+    // Called after the root is chosen and after every round.
+    void setProgressCallback(std::function<void(const PlanProgress&)> callback);
+
+    // Runs until a path is complete or the evaluation count would pass the limit. May be called
+    // again with a larger limit to continue.
+    PlanStatus solve(const Termination& termination);
+
+    const std::vector<RoadmapNode>& roadmap() const { return roadmap_; }
+    // Node indices root -> leaf once solved, empty before.
+    std::vector<int> path() const;
+    long evaluations() const { return evaluations_; }
+    long iterations() const { return iteration_; }
+    const std::vector<int>& highWeightNodes() const { return highWeightNodes_; }
+    double expansionThreshold() const { return threshold_; }
+    const PlanningProblem& problem() const { return problem_; }
+
+    // Child of `parent` one arc step further, from the expansion's own random stream.
+    static CameraConfig makeChild(const CameraConfig& parent, int childDepth,
+                                  const PlanningProblem& problem, Rng& rng);
+    // The root candidates, in order, from the root stream of `seed`.
+    static std::vector<CameraConfig> rootCandidates(const PlanningProblem& problem);
+    // Random streams used by the planner, public so a reference implementation can match them.
+    static constexpr std::uint64_t kRootStream = 1;
+    static constexpr std::uint64_t kExpansionStreamBase = 1'000'000;
+
+private:
+    PlanStatus chooseRoot();
+    int select(Rng& rng);
+    bool expandable(const RoadmapNode& node) const;
+    void insert(const CameraConfig& config, int parent, const Evaluation& evaluation);
+    void reportProgress() const;
+
+    PlanningProblem problem_;
+    PrmOptions options_;
+    std::function<void(const SelectionTrace&)> observer_;
+    std::function<void(const PlanProgress&)> progress_;
+    std::vector<RoadmapNode> roadmap_;
+    std::vector<int> highWeightNodes_;
+    double highWeight_ = 0.0;
+    double threshold_ = 0.0;
+    long evaluations_ = 0;
+    long iteration_ = 0;
+    int completed_ = -1;
+    int depthReached_ = 0;
+    int bestNode_ = -1;
+};
+
+}  // namespace flypath

@@ -1,0 +1,97 @@
+#pragma once
+// Playback: a centripetal Catmull-Rom spline (alpha 0.5) through the keyframe positions and view
+// directions, re-parameterized by arc length so the camera flies at constant speed, and the
+// per-frame check (clearance, framing) with repair of paths that dip into geometry.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "flypath/renderer/camera.h"
+#include "flypath/renderer/expected.h"
+
+namespace flypath {
+
+class CameraSpline {
+public:
+    // Needs at least two keyframes (fewer gives a constant pose). Open curve: the phantom end
+    // points are the reflections of the second and second-to-last keyframes. The arc-length
+    // table holds samplesPerSegment samples per keyframe segment.
+    explicit CameraSpline(std::vector<CameraPose> keyframes, int samplesPerSegment = 256);
+
+    double length() const { return length_; }
+    // u in [0, 1] is the arc-length fraction: equal steps of u are equal distances flown.
+    CameraPose poseAt(double u) const;
+    // The u at which keyframe k is passed (exactly through its position and direction).
+    double keyframeParameter(std::size_t k) const;
+    std::size_t keyframeCount() const { return keyframes_.size(); }
+    const std::vector<CameraPose>& keyframes() const { return keyframes_; }
+    // The keyframe segment [k, k+1] that u falls in.
+    std::size_t segmentAt(double u) const;
+
+private:
+    CameraPose poseAtKnot(double t) const;  // t in the knot parameter (centripetal)
+
+    std::vector<CameraPose> keyframes_;
+    std::vector<glm::dvec3> positions_;   // phantom, keyframes..., phantom
+    std::vector<glm::dvec3> directions_;  // same layout
+    std::vector<double> knots_;           // same layout
+    std::vector<double> tableLength_;     // cumulative arc length at each table sample
+    std::vector<double> tableKnot_;       // knot parameter at each table sample
+    std::vector<double> keyframeLength_;  // arc length at each keyframe
+    double length_ = 0.0;
+};
+
+// Frame f of a playback of `count` frames sits at u = f / (count - 1): first and last frames
+// are the first and last keyframes. count = round(fps * seconds), at least 2.
+long playbackFrameCount(double fps, double seconds);
+double playbackFrameParameter(long frame, long count);
+std::vector<CameraPose> playbackPoses(const CameraSpline& spline, double fps, double seconds);
+
+// Distance from a point to the nearest surface (ground included); must be thread-safe, it is
+// called from the TBB pool.
+using ClearanceQuery = std::function<double(const glm::dvec3& point)>;
+// Thirds error of each frame pose, in order (optional: the framing part of the check).
+using FrameThirdsScorer = std::function<std::vector<double>(const std::vector<CameraPose>&)>;
+
+struct PlaybackSettings {
+    double fps = 30.0;           // RenderSettings::fps
+    double seconds = 15.0;       // RenderSettings::seconds
+    double minClearance = 1.5;   // OrbitSettings::minClearance
+    double maxHeight = 20.0;     // OrbitSettings::maxHeight: repair never raises above it
+    int repairAttempts = 8;      // rounds of raise-and-recheck before the path is rejected
+    double repairMargin = 0.25;  // extra height (scene units) on top of each frame's shortfall
+    int samplesPerSegment = 256;
+};
+
+struct PlaybackReport {
+    double minClearance = 0.0;
+    long worstFrame = 0;
+    long framesChecked = 0;
+    bool framingChecked = false;
+    double thirdsErrorMin = 0.0;
+    double thirdsErrorMax = 0.0;
+};
+
+// Checks every frame of the playback (not just the keyframes).
+PlaybackReport checkPlayback(const CameraSpline& spline, const PlaybackSettings& settings,
+                             const ClearanceQuery& clearance, const FrameThirdsScorer& thirds = {});
+
+struct RepairedPath {
+    std::vector<CameraConfig> keyframes;  // heights possibly raised
+    std::vector<int> raisedKeyframes;     // indices whose height changed, ascending
+    int attempts = 0;                     // repair rounds used (0: the path was clear)
+    PlaybackReport report;                // of the final spline
+};
+
+// Builds the spline through the keyframe poses, checks clearance at every frame and, while
+// some frame is closer than minClearance, raises the two keyframes around each offending frame
+// by its shortfall plus repairMargin (up to maxHeight) and checks again. Fails with
+// Error::runtime, naming the frame and its clearance, if repairAttempts rounds do not clear it.
+// The framing scorer runs once, on the final spline.
+Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
+                                         const OrbitSettings& orbit, double fovDeg,
+                                         const PlaybackSettings& settings,
+                                         const ClearanceQuery& clearance,
+                                         const FrameThirdsScorer& thirds = {});
+
+}  // namespace flypath
