@@ -79,6 +79,10 @@ constexpr double kWheelhouseHeight = 1.9;
 constexpr double kWheelhouseTiltDeg = 4.0;  // knocked askew when the stern broke
 constexpr double kBollardRadius = 0.14;
 constexpr double kBollardHeight = 0.42;
+constexpr double kForwardBollardsX = 9.6;  // a pair each side, fore and aft
+constexpr double kAftBollardsX = -2.6;
+constexpr double kBollardInsetFromEdge = 0.55;
+constexpr double kWinchX = -2.4;  // between the main hatch and the wheelhouse
 constexpr double kRailHeight = 0.22;
 constexpr double kRampOpenDeg = 9.0;  // the bow ramp has dropped open a little
 
@@ -838,23 +842,22 @@ private:
 
     void fittings() {
         // Bollards in pairs near the deck edges, fore and aft.
-        const double edge = kHalfBeam - 0.55;
-        for (double x : {9.6, -2.6}) {
+        const double edge = kHalfBeam - kBollardInsetFromEdge;
+        for (double x : {kForwardBollardsX, kAftBollardsX}) {
             for (double side : {1.0, -1.0}) {
                 const double y = deckEdgeHeight(x) + 0.02 - deckSag(x, side * edge);
                 bollardPair({x, y, side * edge});
             }
         }
         // The winch between the main hatch and the wheelhouse.
-        const double winchX = -2.4;
-        const double deckY = deckEdgeHeight(winchX) + kDeckCamber;
-        mesh_.box({{winchX, deckY + 0.1, 0.0}}, {0.45, 0.1, 0.8});
-        for (double z : {-0.7, 0.7}) mesh_.box({{winchX, deckY + 0.55, z}}, {0.35, 0.4, 0.05});
+        const double deckY = deckEdgeHeight(kWinchX) + kDeckCamber;
+        mesh_.box({{kWinchX, deckY + 0.1, 0.0}}, {0.45, 0.1, 0.8});
+        for (double z : {-0.7, 0.7}) mesh_.box({{kWinchX, deckY + 0.55, z}}, {0.35, 0.4, 0.05});
         const glm::dmat3 horizontal(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0));
-        mesh_.cylinder({{winchX, deckY + 0.6, 0.0}, horizontal}, 0.24, 1.3, 16);
-        mesh_.cylinder({{winchX, deckY + 0.6, 0.0}, horizontal}, 0.06, 1.6, 8);
+        mesh_.cylinder({{kWinchX, deckY + 0.6, 0.0}, horizontal}, 0.24, 1.3, 16);
+        mesh_.cylinder({{kWinchX, deckY + 0.6, 0.0}, horizontal}, 0.06, 1.6, 8);
         for (double z : {-0.55, 0.55}) {
-            mesh_.cylinder({{winchX, deckY + 0.6, z}, horizontal}, 0.36, 0.05, 16);
+            mesh_.cylinder({{kWinchX, deckY + 0.6, z}, horizontal}, 0.36, 0.05, 16);
         }
         // Toe rails along the deck edges and a rubbing strake down each side.
         const double railEnd = bowEndX(deckEdgeHeight(kBowX)) - 0.1;
