@@ -466,7 +466,7 @@ Expected<PathFile> pathFileFromJson(const std::string& text, const std::string& 
     Json root;
     try {
         root = Json::parse(text);
-    } catch (const Json::parse_error& error) {
+    } catch (const Json::exception& error) {  // syntax, or a number out of range
         return Error::badInput(name + ": not valid JSON: " + error.what());
     }
     try {

@@ -137,74 +137,86 @@ PlanStatus PrmPlanner::chooseRoot() {
     return PlanStatus::Solved;
 }
 
+int PrmPlanner::selectEven(Rng& rng, SelectionRule& rule) {
+    // The deepest high-weight nodes that have not had their share of children yet.
+    std::vector<int> pool;
+    int deepest = -1;
+    for (int index : highWeightNodes_) {
+        const RoadmapNode& node = roadmap_[static_cast<std::size_t>(index)];
+        if (!expandable(node)) continue;
+        if (node.depth > deepest) {
+            deepest = node.depth;
+            pool.clear();
+        }
+        if (node.depth == deepest) pool.push_back(index);
+    }
+    std::erase_if(pool, [&](int index) {
+        return roadmap_[static_cast<std::size_t>(index)].children >= options_.highWeightChildren;
+    });
+    if (!pool.empty()) {
+        rule = SelectionRule::HighWeight;
+        return pool[rng.index(pool.size())];
+    }
+    // Empty or exhausted list: push the frontier on from its best node (ties: lowest index).
+    int frontier = -1;
+    for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+        const RoadmapNode& node = roadmap_[i];
+        if (!expandable(node)) continue;
+        if (frontier < 0) {
+            frontier = static_cast<int>(i);
+            continue;
+        }
+        const RoadmapNode& best = roadmap_[static_cast<std::size_t>(frontier)];
+        if (node.depth > best.depth ||
+            (node.depth == best.depth && node.quality() > best.quality()))
+            frontier = static_cast<int>(i);
+    }
+    rule = SelectionRule::Frontier;
+    return frontier < 0 ? 0 : frontier;
+}
+
+int PrmPlanner::selectOdd(Rng& rng, SelectionRule& rule) {
+    // The paper redraws random nodes until one is above the threshold; drawing uniformly from
+    // the nodes above it is the same distribution and always ends. When none is above it, the
+    // threshold keeps decaying (a bounded number of times).
+    int best = -1;
+    for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+        if (!expandable(roadmap_[i])) continue;
+        if (best < 0 || roadmap_[i].quality() > roadmap_[static_cast<std::size_t>(best)].quality())
+            best = static_cast<int>(i);
+    }
+    if (best < 0) {
+        rule = SelectionRule::BestFallback;
+        return 0;  // unreachable: the root is valid and at depth 0 < nodes - 1
+    }
+    const double bestQuality = roadmap_[static_cast<std::size_t>(best)].quality();
+    for (int decays = 0; threshold_ > bestQuality && decays < options_.maxThresholdDecays;
+         ++decays) {
+        threshold_ *= problem_.planner.expansionDecay;
+    }
+    if (bestQuality < threshold_) {
+        // Nothing reaches even the decayed threshold (all qualities 0, or a decay of 1).
+        rule = SelectionRule::BestFallback;
+        return best;
+    }
+    std::vector<int> pool;
+    for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+        if (expandable(roadmap_[i]) && roadmap_[i].quality() >= threshold_)
+            pool.push_back(static_cast<int>(i));
+    }
+    rule = SelectionRule::Threshold;
+    return pool[rng.index(pool.size())];
+}
+
 int PrmPlanner::select(Rng& rng) {
     SelectionTrace trace;
     trace.iteration = iteration_;
-    trace.threshold = threshold_;
     trace.highWeightSize = highWeightNodes_.size();
-
-    int chosen = -1;
-    if (iteration_ % 2 == 0) {
-        std::vector<int> pool;
-        if (options_.highWeightPick == PrmOptions::HighWeightPick::Deepest) {
-            int deepest = -1;
-            for (int index : highWeightNodes_) {
-                const RoadmapNode& node = roadmap_[static_cast<std::size_t>(index)];
-                if (!expandable(node)) continue;
-                if (node.depth > deepest) {
-                    deepest = node.depth;
-                    pool.clear();
-                }
-                if (node.depth == deepest) pool.push_back(index);
-            }
-        } else {
-            for (int index : highWeightNodes_) {
-                if (expandable(roadmap_[static_cast<std::size_t>(index)])) pool.push_back(index);
-            }
-        }
-        if (!pool.empty()) {
-            chosen = pool[rng.index(pool.size())];
-            trace.rule = SelectionRule::HighWeight;
-        }
-        // An empty high-weight list falls through to the odd rule for this iteration.
-    }
-
-    if (chosen < 0) {
-        // The paper redraws random nodes until one is above the threshold; drawing uniformly
-        // from the nodes above it is the same distribution and always ends. When none is above
-        // it, the threshold keeps decaying (a bounded number of times).
-        int best = -1;
-        for (std::size_t i = 0; i < roadmap_.size(); ++i) {
-            if (!expandable(roadmap_[i])) continue;
-            if (best < 0 ||
-                roadmap_[i].quality() > roadmap_[static_cast<std::size_t>(best)].quality())
-                best = static_cast<int>(i);
-        }
-        const double bestQuality =
-            best < 0 ? 0.0 : roadmap_[static_cast<std::size_t>(best)].quality();
-        for (int decays = 0; threshold_ > bestQuality && decays < options_.maxThresholdDecays;
-             ++decays) {
-            threshold_ *= problem_.planner.expansionDecay;
-        }
-        trace.threshold = threshold_;
-        if (best >= 0 && bestQuality >= threshold_) {
-            std::vector<int> pool;
-            for (std::size_t i = 0; i < roadmap_.size(); ++i) {
-                if (expandable(roadmap_[i]) && roadmap_[i].quality() >= threshold_)
-                    pool.push_back(static_cast<int>(i));
-            }
-            chosen = pool[rng.index(pool.size())];
-            trace.rule = SelectionRule::Threshold;
-        } else {
-            // Nothing reaches even the decayed threshold (all qualities 0, or a decay of 1):
-            // expand the best node (the root is always expandable, so there is one).
-            chosen = best < 0 ? 0 : best;
-            trace.rule = SelectionRule::BestFallback;
-        }
-    }
-    trace.node = chosen;
+    trace.node = iteration_ % 2 == 0 ? selectEven(rng, trace.rule) : selectOdd(rng, trace.rule);
+    trace.threshold = threshold_;
+    roadmap_[static_cast<std::size_t>(trace.node)].children += 1;
     if (observer_) observer_(trace);
-    return chosen;
+    return trace.node;
 }
 
 void PrmPlanner::reportProgress() const {

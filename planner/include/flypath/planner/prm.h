@@ -37,8 +37,9 @@ double criterionValue(const CriterionValues& values, Criterion criterion);
 
 struct RoadmapNode {
     CameraConfig config;
-    int depth = 0;    // steps along the arc from the root
-    int parent = -1;  // index in the roadmap, -1 for the root
+    int depth = 0;     // steps along the arc from the root
+    int parent = -1;   // index in the roadmap, -1 for the root
+    int children = 0;  // times selected for expansion
     Evaluation evaluation;
     double quality() const { return evaluation.quality; }
 };
@@ -60,9 +61,10 @@ struct Termination {
 
 // How a node to expand was chosen, for tests and diagnostics.
 enum class SelectionRule {
-    HighWeight,    // even iteration: from the high-weight list
-    Threshold,     // odd iteration (or even with an empty high-weight list): above threshold
-    BestFallback,  // no node reached the threshold after maxThresholdDecays decays
+    HighWeight,    // even iteration: a deepest node of the high-weight list
+    Frontier,      // even iteration, high-weight list empty or exhausted: best deepest node
+    Threshold,     // odd iteration: a uniformly random node above the expansion threshold
+    BestFallback,  // odd iteration, nothing reached the threshold after maxThresholdDecays decays
 };
 
 struct SelectionTrace {
@@ -84,12 +86,14 @@ struct PlanProgress {
 
 // Tuning that is not part of the paper's method (no scene JSON key).
 struct PrmOptions {
-    // Even iterations: which high-weight node to expand. Deepest (default) expands a random one
-    // of the deepest high-weight nodes, so the path grows about linearly with its length; Uniform
-    // picks uniformly over the whole list, which (like the paper's loop) makes the roadmap grow
-    // exponentially with path length.
-    enum class HighWeightPick { Deepest, Uniform };
-    HighWeightPick highWeightPick = HighWeightPick::Deepest;
+    // Even iterations expand a node of the high-weight list at the list's greatest depth, so the
+    // path grows about linearly with its length (uniform picks over the list, like the paper's
+    // loop, make the roadmap grow exponentially with path length: a random tree's depth grows
+    // with the log of its size). Each such node gets this many children; when all of the
+    // deepest ones have had theirs (or the list is empty), the even iteration expands the best
+    // node of the deepest level instead, so a stretch of the orbit with no high-weight view
+    // cannot stall the plan.
+    int highWeightChildren = 4;
     // Bounds the "keep decaying until some node qualifies" loop of the odd rule.
     int maxThresholdDecays = 10'000;
 };
@@ -128,6 +132,8 @@ public:
 private:
     PlanStatus chooseRoot();
     int select(Rng& rng);
+    int selectEven(Rng& rng, SelectionRule& rule);
+    int selectOdd(Rng& rng, SelectionRule& rule);
     bool expandable(const RoadmapNode& node) const;
     void insert(const CameraConfig& config, int parent, const Evaluation& evaluation);
     void reportProgress() const;
