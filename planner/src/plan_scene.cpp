@@ -43,9 +43,11 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     };
     FrameThirdsScorer thirds;
     if (request.checkFraming) {
-        thirds = [&scene, &evaluator](const std::vector<CameraPose>& poses) {
+        thirds = [&scene, &evaluator, &request](const std::vector<CameraPose>& poses) {
             std::vector<double> errors(poses.size());
             RenderOptions options = evaluator.renderOptions();
+            options.width = std::max(request.framingWidth, 1);
+            options.height = std::max(request.framingHeight, 1);
             options.parallel = false;  // the frames are the parallel dimension
             tbb::enumerable_thread_specific<ImageBuffers> buffers;
             tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {

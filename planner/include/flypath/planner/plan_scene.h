@@ -13,7 +13,11 @@ struct PlanRequest {
     PlannerSettings planner;  // the scene's, with command-line overrides applied
     Criterion criterion = Criterion::Combo;
     int bestOf = 1;
-    bool checkFraming = true;  // render every playback frame at evaluation size for thirds error
+    // Per-frame thirds error over every playback frame, rendered at this (small) size: it is a
+    // report, and at 160x120 the 450 frames of a 15 s playback cost about 110 evaluations.
+    bool checkFraming = true;
+    int framingWidth = 160;
+    int framingHeight = 120;
     PrmOptions options;
     PlaybackSettings playback;  // fps/seconds/min_clearance/max_height from the scene by from()
 
