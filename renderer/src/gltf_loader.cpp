@@ -7,14 +7,14 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
 #include <map>
 #include <optional>
 #include <set>
 #include <system_error>
-
-#include <glm/gtc/matrix_transform.hpp>
-#include <glm/gtc/quaternion.hpp>
-#include <glm/gtc/type_ptr.hpp>
+#include <unordered_map>
 
 #include "gltf_materials.h"
 #include "gltf_validate.h"
@@ -126,8 +126,9 @@ struct FileAccess {
         auto* access = static_cast<FileAccess*>(user);
         try {
             const std::optional<std::string> uri = access->uriOf(path);
-            if (!uri) return fs::path(path).is_absolute() && access->allowExternalFiles &&
-                             !access->refusal(path);
+            if (!uri)
+                return fs::path(path).is_absolute() && access->allowExternalFiles &&
+                       !access->refusal(path);
             if (auto reason = access->refusal(*uri)) {
                 access->refusals[*uri] = *reason;
                 return false;
@@ -146,8 +147,8 @@ struct FileAccess {
         return path;
     }
 
-    static bool readFile(std::vector<unsigned char>* out, std::string* err,
-                         const std::string& path, void* user) {
+    static bool readFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                         void* user) {
         auto* access = static_cast<FileAccess*>(user);
         try {
             if (auto reason = readWholeFile(path, access->maxFileBytes, *out)) {
@@ -336,8 +337,8 @@ Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string&
     if (!parsed) {
         // tinygltf parses buffers first and stops at the one it could not load.
         for (const auto& [uri, reason] : access.refusals) {
-            return fail(fileLabel, "buffer " + std::to_string(document.buffers.size()) +
-                                       " uri \"" + uri + "\" " + reason);
+            return fail(fileLabel, "buffer " + std::to_string(document.buffers.size()) + " uri \"" +
+                                       uri + "\" " + reason);
         }
         return fail(fileLabel, "invalid glTF: " + oneLine(errors));
     }
@@ -349,7 +350,8 @@ Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string&
         const std::string decoded = percentDecode(uri);
         const std::optional<std::string> reason = access.refusal(decoded);
         if (reason && reason->find("not allowed") != std::string::npos) {
-            return fail(fileLabel, "image " + std::to_string(i) + " uri \"" + uri + "\" " + *reason);
+            return fail(fileLabel,
+                        "image " + std::to_string(i) + " uri \"" + uri + "\" " + *reason);
         }
     }
     return document;
@@ -370,8 +372,8 @@ glm::dmat4 parentFromNode(const tinygltf::Node& node) {
     if (node.translation.size() == 3) translation = glm::make_vec3(node.translation.data());
     if (node.rotation.size() == 4) {
         // glTF stores x, y, z, w; glm's constructor takes w first.
-        rotation = glm::normalize(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1],
-                                             node.rotation[2]));
+        rotation = glm::normalize(
+            glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
     }
     if (node.scale.size() == 3) scale = glm::make_vec3(node.scale.data());
     return glm::translate(glm::dmat4(1.0), translation) * glm::mat4_cast(rotation) *
@@ -383,7 +385,8 @@ std::vector<MeshInstance> collectInstances(const tinygltf::Model& document,
     std::vector<MeshInstance> instances;
     std::vector<std::pair<int, glm::dmat4>> stack;  // node, sceneFromParent
     const std::vector<int> roots = gltf::rootNodes(document);
-    for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, worldFromScene);
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+        stack.emplace_back(*it, worldFromScene);
     while (!stack.empty()) {
         const auto [nodeIndex, worldFromParent] = stack.back();
         stack.pop_back();
@@ -403,13 +406,15 @@ int attributeAccessor(const tinygltf::Primitive& primitive, const char* semantic
 }
 
 bool isLoadable(const tinygltf::Primitive& primitive) {
-    return primitive.mode == TINYGLTF_MODE_TRIANGLES && attributeAccessor(primitive, "POSITION") >= 0;
+    return primitive.mode == TINYGLTF_MODE_TRIANGLES &&
+           attributeAccessor(primitive, "POSITION") >= 0;
 }
 
-std::uint64_t triangleCountOf(const tinygltf::Model& document, const tinygltf::Primitive& primitive) {
+std::uint64_t triangleCountOf(const tinygltf::Model& document,
+                              const tinygltf::Primitive& primitive) {
     if (!isLoadable(primitive)) return 0;
-    const int source = primitive.indices >= 0 ? primitive.indices
-                                              : attributeAccessor(primitive, "POSITION");
+    const int source =
+        primitive.indices >= 0 ? primitive.indices : attributeAccessor(primitive, "POSITION");
     return document.accessors[source].count / 3;
 }
 
@@ -438,25 +443,45 @@ PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
     corners.resize(corners.size() / 3 * 3);
 
     // Renumber the used vertices so an instance never copies vertices no triangle touches.
-    constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
-    std::vector<std::uint32_t> newIndex(vertexCount, kUnused);
+    // A table indexed by vertex is fastest, but a few triangles over a huge vertex array
+    // (possible without a bufferView) get a hash map instead.
     std::vector<std::uint32_t> usedVertices;
-    for (std::uint32_t& corner : corners) {
-        if (newIndex[corner] == kUnused) {
-            newIndex[corner] = static_cast<std::uint32_t>(usedVertices.size());
-            usedVertices.push_back(corner);
+    if (vertexCount <= 4 * corners.size() + 1024) {
+        constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
+        std::vector<std::uint32_t> newIndex(vertexCount, kUnused);
+        for (std::uint32_t& corner : corners) {
+            if (newIndex[corner] == kUnused) {
+                newIndex[corner] = static_cast<std::uint32_t>(usedVertices.size());
+                usedVertices.push_back(corner);
+            }
+            corner = newIndex[corner];
         }
-        corner = newIndex[corner];
+    } else {
+        std::unordered_map<std::uint32_t, std::uint32_t> newIndex;
+        for (std::uint32_t& corner : corners) {
+            auto [it, added] =
+                newIndex.emplace(corner, static_cast<std::uint32_t>(usedVertices.size()));
+            if (added) usedVertices.push_back(corner);
+            corner = it->second;
+        }
     }
-    geometry.triangles.resize(corners.size() / 3);
-    std::memcpy(geometry.triangles.data(), corners.data(), corners.size() * sizeof(std::uint32_t));
+    geometry.triangles.reserve(corners.size() / 3);
+    for (std::size_t i = 0; i < corners.size(); i += 3) {
+        geometry.triangles.emplace_back(corners[i], corners[i + 1], corners[i + 2]);
+    }
 
     auto gather = [&](int accessor, auto& out, auto makeValue) {
         if (accessor < 0) return;
-        const std::vector<float> values = gltf::readFloats(document, accessor);
         const int components = gltf::componentCount(document.accessors[accessor].type);
+        if (document.accessors[accessor].bufferView < 0) {
+            const std::vector<float> zeros(4, 0.0f);  // no bufferView: every element is zero
+            out.assign(usedVertices.size(), makeValue(zeros.data(), components));
+            return;
+        }
+        const std::vector<float> values = gltf::readFloats(document, accessor);
         out.reserve(usedVertices.size());
-        for (std::uint32_t v : usedVertices) out.push_back(makeValue(&values[v * components], components));
+        for (std::uint32_t v : usedVertices)
+            out.push_back(makeValue(&values[std::size_t{v} * components], components));
     };
     gather(positionAccessor, geometry.positions,
            [](const float* p, int) { return glm::vec3(p[0], p[1], p[2]); });
@@ -535,7 +560,8 @@ Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
             mesh.normals.push_back(usable ? glm::vec3(n / length) : glm::vec3(0.0f));
         }
     }
-    const bool anyDegenerate = std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
+    const bool anyDegenerate =
+        std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
     if (mesh.normals.empty() || anyDegenerate) {
         const std::vector<glm::vec3> computed = areaWeightedNormals(mesh.positions, mesh.triangles);
         if (mesh.normals.empty()) {
@@ -564,8 +590,9 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
         for (const tinygltf::Primitive& primitive : document.meshes[instance.mesh].primitives) {
             triangles += triangleCountOf(document, primitive);
             if (triangles > options.maxTriangles) {
-                return fail(fileLabel, "has more than " + std::to_string(options.maxTriangles) +
-                                           " triangles in its scene, the limit maxTriangles");
+                return fail(fileLabel,
+                            "has more triangles in its scene than the limit maxTriangles (" +
+                                std::to_string(options.maxTriangles) + ")");
             }
         }
     }
@@ -573,8 +600,9 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
         const std::string scene = document.defaultScene >= 0
                                       ? "scene " + std::to_string(document.defaultScene)
                                       : std::string("the scene (all root nodes)");
-        return fail(fileLabel, scene + " has no triangles (no node with a mesh primitive of mode "
-                               "TRIANGLES with POSITION)");
+        return fail(fileLabel, scene +
+                                   " has no triangles (no node with a mesh primitive of mode "
+                                   "TRIANGLES with POSITION)");
     }
 
     // Warn once per primitive, however many nodes instance its mesh.
@@ -598,8 +626,9 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
             }
             PrimitiveGeometry geometry = decodePrimitive(document, primitive);
             const std::size_t corners =
-                document.accessors[primitive.indices >= 0 ? primitive.indices
-                                                          : attributeAccessor(primitive, "POSITION")]
+                document
+                    .accessors[primitive.indices >= 0 ? primitive.indices
+                                                      : attributeAccessor(primitive, "POSITION")]
                     .count;
             if (corners % 3 != 0) {
                 warn(where + " has " + std::to_string(corners) +

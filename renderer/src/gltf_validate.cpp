@@ -21,28 +21,45 @@ constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 
 std::string componentTypeName(int componentType) {
     switch (componentType) {
-        case kByte: return "byte";
-        case kUnsignedByte: return "unsigned byte";
-        case kShort: return "short";
-        case kUnsignedShort: return "unsigned short";
-        case TINYGLTF_COMPONENT_TYPE_INT: return "int";
-        case kUnsignedInt: return "unsigned int";
-        case kFloat: return "float";
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "double";
-        default: return "unknown";
+        case kByte:
+            return "byte";
+        case kUnsignedByte:
+            return "unsigned byte";
+        case kShort:
+            return "short";
+        case kUnsignedShort:
+            return "unsigned short";
+        case TINYGLTF_COMPONENT_TYPE_INT:
+            return "int";
+        case kUnsignedInt:
+            return "unsigned int";
+        case kFloat:
+            return "float";
+        case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+            return "double";
+        default:
+            return "unknown";
     }
 }
 
 std::string accessorTypeName(int accessorType) {
     switch (accessorType) {
-        case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-        case TINYGLTF_TYPE_VEC2: return "VEC2";
-        case TINYGLTF_TYPE_VEC3: return "VEC3";
-        case TINYGLTF_TYPE_VEC4: return "VEC4";
-        case TINYGLTF_TYPE_MAT2: return "MAT2";
-        case TINYGLTF_TYPE_MAT3: return "MAT3";
-        case TINYGLTF_TYPE_MAT4: return "MAT4";
-        default: return "unknown";
+        case TINYGLTF_TYPE_SCALAR:
+            return "SCALAR";
+        case TINYGLTF_TYPE_VEC2:
+            return "VEC2";
+        case TINYGLTF_TYPE_VEC3:
+            return "VEC3";
+        case TINYGLTF_TYPE_VEC4:
+            return "VEC4";
+        case TINYGLTF_TYPE_MAT2:
+            return "MAT2";
+        case TINYGLTF_TYPE_MAT3:
+            return "MAT3";
+        case TINYGLTF_TYPE_MAT4:
+            return "MAT4";
+        default:
+            return "unknown";
     }
 }
 
@@ -129,8 +146,8 @@ private:
                             " buffers");
             }
             if (view.byteLength < 1) return fail(label + " has byteLength 0");
-            if (view.byteStride != 0 && (view.byteStride < 4 || view.byteStride > 252 ||
-                                         view.byteStride % 4 != 0)) {
+            if (view.byteStride != 0 &&
+                (view.byteStride < 4 || view.byteStride > 252 || view.byteStride % 4 != 0)) {
                 return fail(label + " has byteStride " + std::to_string(view.byteStride) +
                             " (must be a multiple of 4 in 4..252)");
             }
@@ -138,8 +155,8 @@ private:
             const auto end = checkedAdd(view.byteOffset, view.byteLength);
             if (!end || *end > bufferLength) {
                 return fail(label + " covers bytes " + rangeText(view.byteOffset, end) +
-                            " past the end of buffer " + std::to_string(view.buffer) +
-                            " (length " + std::to_string(bufferLength) + ")");
+                            " past the end of buffer " + std::to_string(view.buffer) + " (length " +
+                            std::to_string(bufferLength) + ")");
             }
         }
         return {};
@@ -208,8 +225,8 @@ private:
             return fail(label + " has an unknown type " + std::to_string(accessor.type));
         }
         if (accessor.count < 1) return fail(label + " has count 0");
-        if (accessor.normalized && (accessor.componentType == kFloat ||
-                                    accessor.componentType == kUnsignedInt)) {
+        if (accessor.normalized &&
+            (accessor.componentType == kFloat || accessor.componentType == kUnsignedInt)) {
             return fail(label + " is normalized but its components are " +
                         componentTypeName(accessor.componentType));
         }
@@ -219,7 +236,11 @@ private:
         const std::uint64_t elementSize = elementByteSize(accessor.componentType, accessor.type);
         if (accessor.bufferView < 0) {
             // No bufferView means all zeros; bound it, since nothing in the file backs the count.
-            const std::uint64_t limit = std::max<std::uint64_t>(3 * options_.maxTriangles, 3);
+            const std::uint64_t maxCorners =
+                options_.maxTriangles > std::numeric_limits<std::uint64_t>::max() / 3
+                    ? std::numeric_limits<std::uint64_t>::max()
+                    : 3 * options_.maxTriangles;
+            const std::uint64_t limit = std::max<std::uint64_t>(maxCorners, 3);
             if (accessor.count > limit) {
                 return fail(label + " has no bufferView and count " +
                             std::to_string(accessor.count) + ", more than 3 x maxTriangles (" +
@@ -236,8 +257,8 @@ private:
         const std::string viewLabel = "bufferView " + std::to_string(accessor.bufferView);
         if (accessor.byteOffset % componentSize != 0 ||
             (view.byteOffset + accessor.byteOffset) % componentSize != 0) {
-            return fail(label + " starts at byte " + std::to_string(accessor.byteOffset) +
-                        " of " + viewLabel + " (offset " + std::to_string(view.byteOffset) +
+            return fail(label + " starts at byte " + std::to_string(accessor.byteOffset) + " of " +
+                        viewLabel + " (offset " + std::to_string(view.byteOffset) +
                         "), not aligned to its " + std::to_string(componentSize) +
                         "-byte components");
         }
@@ -271,15 +292,17 @@ private:
         if (!allowed(accessor, quantized_)) {
             return fail(label + " has componentType " + std::to_string(accessor.componentType) +
                         " (" + componentTypeName(accessor.componentType) +
-                        (accessor.normalized ? ", normalized" : "") + "); " + semantic +
-                        " needs " + expected);
+                        (accessor.normalized ? ", normalized" : "") + "); " + semantic + " needs " +
+                        expected);
         }
         return {};
     }
 
     Status checkFiniteFloats(int accessorIndex) {
         const tinygltf::Accessor& accessor = model_.accessors[accessorIndex];
-        if (accessor.componentType != kFloat || !finiteChecked_.insert(accessorIndex).second) {
+        // Without a bufferView the values are zeros, finite by definition.
+        if (accessor.componentType != kFloat || accessor.bufferView < 0 ||
+            !finiteChecked_.insert(accessorIndex).second) {
             return {};
         }
         const std::vector<float> values = readFloats(model_, accessorIndex);
@@ -343,8 +366,8 @@ private:
                     accessorIndex, semantic, {TINYGLTF_TYPE_VEC2},
                     [](const tinygltf::Accessor& a, bool quantized) {
                         const bool unsignedNormalized =
-                            a.normalized && (a.componentType == kUnsignedByte ||
-                                             a.componentType == kUnsignedShort);
+                            a.normalized &&
+                            (a.componentType == kUnsignedByte || a.componentType == kUnsignedShort);
                         return a.componentType == kFloat || unsignedNormalized ||
                                (quantized && a.componentType != kUnsignedInt);
                     },
@@ -392,6 +415,9 @@ private:
                         ", which has a byteStride; index data must be tightly packed");
         }
         auto cached = maxIndex_.find(accessorIndex);
+        if (cached == maxIndex_.end() && accessor.bufferView < 0) {
+            cached = maxIndex_.emplace(accessorIndex, 0).first;  // all zeros
+        }
         if (cached == maxIndex_.end()) {
             const std::vector<std::uint32_t> indices = readIndices(model_, accessorIndex);
             const std::uint64_t restart = (std::uint64_t{1} << (8 * componentByteSize(type))) - 1;
@@ -423,11 +449,10 @@ private:
         for (std::size_t i = 0; i < nodeCount; ++i) {
             const tinygltf::Node& node = model_.nodes[i];
             const std::string label = "node " + std::to_string(i);
-            if (node.mesh < -1 || (node.mesh >= 0 &&
-                                   static_cast<std::size_t>(node.mesh) >= model_.meshes.size())) {
+            if (node.mesh < -1 ||
+                (node.mesh >= 0 && static_cast<std::size_t>(node.mesh) >= model_.meshes.size())) {
                 return fail(label + " refers to mesh " + std::to_string(node.mesh) +
-                            ", but there are " + std::to_string(model_.meshes.size()) +
-                            " meshes");
+                            ", but there are " + std::to_string(model_.meshes.size()) + " meshes");
             }
             if (!node.matrix.empty() && node.matrix.size() != 16) {
                 return fail(label + " has a matrix of " + std::to_string(node.matrix.size()) +
@@ -488,9 +513,9 @@ private:
             stack.pop_back();
             reached[node] = true;
             if (depth > options_.maxNodeDepth) {
-                return fail("node " + std::to_string(node) + " is nested " +
-                            std::to_string(depth) + " levels deep, more than the limit " +
-                            "maxNodeDepth (" + std::to_string(options_.maxNodeDepth) + ")");
+                return fail("node " + std::to_string(node) + " is nested " + std::to_string(depth) +
+                            " levels deep, more than the limit " + "maxNodeDepth (" +
+                            std::to_string(options_.maxNodeDepth) + ")");
             }
             for (int child : model_.nodes[node].children) stack.emplace_back(child, depth + 1);
         }
@@ -564,7 +589,8 @@ T loadUnaligned(const unsigned char* bytes) {
 // One component as a float, with glTF's normalization rules (signed values clamp at -1).
 float componentAsFloat(const unsigned char* bytes, int componentType, bool normalized) {
     switch (componentType) {
-        case kFloat: return loadUnaligned<float>(bytes);
+        case kFloat:
+            return loadUnaligned<float>(bytes);
         case kByte: {
             const float v = loadUnaligned<std::int8_t>(bytes);
             return normalized ? std::max(v / 127.0f, -1.0f) : v;
@@ -581,14 +607,16 @@ float componentAsFloat(const unsigned char* bytes, int componentType, bool norma
             const float v = loadUnaligned<std::uint16_t>(bytes);
             return normalized ? v / 65535.0f : v;
         }
-        case kUnsignedInt: return static_cast<float>(loadUnaligned<std::uint32_t>(bytes));
-        default: return 0.0f;
+        case kUnsignedInt:
+            return static_cast<float>(loadUnaligned<std::uint32_t>(bytes));
+        default:
+            return 0.0f;
     }
 }
 
 // The first byte of a validated accessor and its stride; nullptr when it has no bufferView.
-const unsigned char* accessorStart(const tinygltf::Model& model,
-                                   const tinygltf::Accessor& accessor, std::uint64_t& stride) {
+const unsigned char* accessorStart(const tinygltf::Model& model, const tinygltf::Accessor& accessor,
+                                   std::uint64_t& stride) {
     stride = elementByteSize(accessor.componentType, accessor.type);
     if (accessor.bufferView < 0) return nullptr;
     const tinygltf::BufferView& view = model.bufferViews[accessor.bufferView];
@@ -601,25 +629,37 @@ const unsigned char* accessorStart(const tinygltf::Model& model,
 std::uint64_t componentByteSize(int componentType) {
     switch (componentType) {
         case kByte:
-        case kUnsignedByte: return 1;
+        case kUnsignedByte:
+            return 1;
         case kShort:
-        case kUnsignedShort: return 2;
+        case kUnsignedShort:
+            return 2;
         case kUnsignedInt:
-        case kFloat: return 4;
-        default: return 0;
+        case kFloat:
+            return 4;
+        default:
+            return 0;
     }
 }
 
 int componentCount(int accessorType) {
     switch (accessorType) {
-        case TINYGLTF_TYPE_SCALAR: return 1;
-        case TINYGLTF_TYPE_VEC2: return 2;
-        case TINYGLTF_TYPE_VEC3: return 3;
-        case TINYGLTF_TYPE_VEC4: return 4;
-        case TINYGLTF_TYPE_MAT2: return 4;
-        case TINYGLTF_TYPE_MAT3: return 9;
-        case TINYGLTF_TYPE_MAT4: return 16;
-        default: return 0;
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        case TINYGLTF_TYPE_MAT2:
+            return 4;
+        case TINYGLTF_TYPE_MAT3:
+            return 9;
+        case TINYGLTF_TYPE_MAT4:
+            return 16;
+        default:
+            return 0;
     }
 }
 
@@ -665,9 +705,8 @@ std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex) {
     for (std::size_t i = 0; i < accessor.count; ++i) {
         const unsigned char* element = start + i * stride;
         for (int c = 0; c < components; ++c) {
-            values[i * components + c] = componentAsFloat(element + c * componentSize,
-                                                          accessor.componentType,
-                                                          accessor.normalized);
+            values[i * components + c] = componentAsFloat(
+                element + c * componentSize, accessor.componentType, accessor.normalized);
         }
     }
     return values;
@@ -682,9 +721,15 @@ std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, int accesso
     for (std::size_t i = 0; i < accessor.count; ++i) {
         const unsigned char* element = start + i * stride;
         switch (accessor.componentType) {
-            case kUnsignedByte: indices[i] = loadUnaligned<std::uint8_t>(element); break;
-            case kUnsignedShort: indices[i] = loadUnaligned<std::uint16_t>(element); break;
-            default: indices[i] = loadUnaligned<std::uint32_t>(element); break;
+            case kUnsignedByte:
+                indices[i] = loadUnaligned<std::uint8_t>(element);
+                break;
+            case kUnsignedShort:
+                indices[i] = loadUnaligned<std::uint16_t>(element);
+                break;
+            default:
+                indices[i] = loadUnaligned<std::uint32_t>(element);
+                break;
         }
     }
     return indices;
