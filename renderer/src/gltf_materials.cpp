@@ -74,8 +74,7 @@ private:
         const int image = document_.textures[info.index].source;
         if (image < 0 || static_cast<std::size_t>(image) >= document_.images.size()) {
             warn(textureLabel + ": texture " + std::to_string(info.index) +
-                 " has no usable image (source " + std::to_string(image) +
-                 "); using no texture");
+                 " has no usable image (source " + std::to_string(image) + "); using no texture");
             return {};
         }
         Expected<int> texture = textureForImage(image);
@@ -92,8 +91,7 @@ private:
                 return {};
             }
             const tinygltf::BufferView& view = document_.bufferViews[image.bufferView];
-            return {document_.buffers[view.buffer].data.data() + view.byteOffset,
-                    view.byteLength};
+            return {document_.buffers[view.buffer].data.data() + view.byteOffset, view.byteLength};
         }
         auto it = encodedImages_.find(imageIndex);
         if (it == encodedImages_.end()) return {};
@@ -111,10 +109,10 @@ private:
 
     Expected<int> decodeImage(int imageIndex) {
         const tinygltf::Image& image = document_.images[imageIndex];
-        const std::string label = "image " + std::to_string(imageIndex) +
-                                  (image.uri.empty() || image.uri.rfind("data:", 0) == 0
-                                       ? std::string()
-                                       : " (\"" + image.uri + "\")");
+        const std::string label =
+            "image " + std::to_string(imageIndex) +
+            (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? std::string()
+                                                                   : " (\"" + image.uri + "\")");
         const ByteSpan bytes = encodedBytes(imageIndex);
         if (bytes.data == nullptr || bytes.size == 0) {
             warn(label + " could not be read; using no texture");
@@ -129,8 +127,7 @@ private:
         int height = 0;
         int channels = 0;
         if (!stbi_info_from_memory(bytes.data, size, &width, &height, &channels)) {
-            warn(label + " could not be decoded (" + stbi_failure_reason() +
-                 "); using no texture");
+            warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
             return -1;
         }
         if (width > options_.maxTextureDimension || height > options_.maxTextureDimension) {

@@ -1,10 +1,10 @@
 #pragma once
 // glTF materials and base colour textures for the loader. Private to the renderer.
+#include <tiny_gltf.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <tiny_gltf.h>
 
 #include "flypath/renderer/expected.h"
 #include "flypath/renderer/gltf_loader.h"

@@ -2,11 +2,11 @@
 // Validation of a parsed glTF document before any of its data is used, in the spirit of the
 // Khronos glTF validator, plus typed reads of accessors that validation has already cleared.
 // Private to the renderer: tinygltf types never appear in a public header.
+#include <tiny_gltf.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <tiny_gltf.h>
 
 #include "flypath/renderer/expected.h"
 #include "flypath/renderer/gltf_loader.h"
