@@ -11,6 +11,7 @@
 #include "flypath/renderer/scene_settings.h"
 #include "flypath/scoring/evaluate.h"
 #include "flypath/scoring/scores.h"
+#include "bench_support.h"
 
 namespace flypath {
 namespace {
@@ -62,53 +63,6 @@ void BM_Score(benchmark::State& state, Detector detector) {
 // Registered as BM_Score/mask and BM_Score/contour, in microseconds per view.
 BENCHMARK_CAPTURE(BM_Score, mask, Detector::Mask)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Score, contour, Detector::Contour)->Unit(benchmark::kMicrosecond);
-
-// The built-in scene, built once for every benchmark that needs it; null (with the reason in
-// `error`) when it cannot be loaded.
-const RenderScene* builtInScene(std::string& error) {
-    static std::string loadError;
-    static const std::unique_ptr<RenderScene> scene = []() -> std::unique_ptr<RenderScene> {
-        const Expected<std::filesystem::path> path = builtInScenePath();
-        if (!path) {
-            loadError = path.error().message;
-            return nullptr;
-        }
-        Expected<SceneSettings> settings = loadSceneFile(*path);
-        if (!settings) {
-            loadError = settings.error().message;
-            return nullptr;
-        }
-        settings->evaluation.width = 320;
-        settings->evaluation.height = 240;
-        Expected<RenderScene> built = RenderScene::build(std::move(settings).value());
-        if (!built) {
-            loadError = built.error().message;
-            return nullptr;
-        }
-        return std::make_unique<RenderScene>(std::move(built).value());
-    }();
-    error = loadError;
-    return scene.get();
-}
-
-// Viewpoints spread over the orbit and the initial height and pitch ranges, as the planner's
-// root candidates and children are: a fixed, well-mixed sequence, so every run measures the
-// same work.
-std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int count) {
-    const OrbitSettings& orbit = settings.orbit;
-    const CameraSettings& camera = settings.camera;
-    std::vector<CameraConfig> configs;
-    for (int i = 0; i < count; ++i) {
-        const double a = std::fmod(i * 0.618033988749895, 1.0);
-        const double b = std::fmod(i * 0.754877666246693, 1.0);
-        const double c = std::fmod(i * 0.569840290998053, 1.0);
-        configs.push_back({orbit.arcDeg * i / count,
-                           orbit.radiusMin + a * (orbit.radiusMax - orbit.radiusMin),
-                           camera.heightMin + b * (camera.heightMax - camera.heightMin),
-                           camera.pitchMinDeg + c * (camera.pitchMaxDeg - camera.pitchMinDeg)});
-    }
-    return configs;
-}
 
 // SPEC section 8: full evaluations (render the evaluation buffers, score) of the built-in
 // scene at 320x240, combo criterion, a batch of 64 on the pool as the planner evaluates.

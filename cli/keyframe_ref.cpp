@@ -4,8 +4,39 @@
 
 namespace flypath::cli {
 
+SceneSettings settingsForPath(const PathFile& path) {
+    if (path.scene.isModel()) return sceneForModel(path.scene.model, path.scene.environment);
+    return orFail(loadSceneFile(path.scene.sceneFile));
+}
+
+CameraPose keyframePose(const PathFile& path, std::size_t k) {
+    CameraPose pose = path.keyframes.at(k).pose;
+    pose.fovDeg = path.fovDeg;
+    return pose;
+}
+
 KeyframeView loadKeyframe(const std::string& reference) {
-    fail(Error::runtime("--keyframe " + reference + ": path files are not readable yet"));
+    const auto colon = reference.rfind(':');
+    if (colon == std::string::npos || colon + 1 == reference.size()) {
+        fail(Error::badInput("--keyframe " + reference + ": expected PATH.json:K"));
+    }
+    const std::string file = reference.substr(0, colon);
+    const std::string indexText = reference.substr(colon + 1);
+    long index = -1;
+    try {
+        std::size_t used = 0;
+        index = std::stol(indexText, &used);
+        if (used != indexText.size()) throw std::invalid_argument("");
+    } catch (const std::exception&) {
+        fail(Error::badInput("--keyframe " + reference + ": K '" + indexText +
+                             "' is not a whole number"));
+    }
+    const PathFile path = orFail(readPathFile(file));
+    if (index < 0 || std::size_t(index) >= path.keyframes.size()) {
+        fail(Error::badInput(file + ": has keyframes 0.." +
+                             std::to_string(path.keyframes.size() - 1) + ", not " + indexText));
+    }
+    return {settingsForPath(path), keyframePose(path, std::size_t(index))};
 }
 
 }  // namespace flypath::cli

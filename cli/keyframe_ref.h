@@ -1,17 +1,24 @@
 #pragma once
-// "PATH.json:K": keyframe K of a planned path, with the scene that path was planned in.
+// Reading back what a path file names: its scene, and "PATH.json:K" keyframe references.
 #include <string>
 
+#include "flypath/planner/path_file.h"
 #include "flypath/renderer/camera.h"
 #include "flypath/renderer/scene_settings.h"
 
 namespace flypath::cli {
+
+// The scene a path was planned in, from path.json's `scene`.
+SceneSettings settingsForPath(const PathFile& path);
+// The pose of keyframe k as flown (position and direction from the file, its field of view).
+CameraPose keyframePose(const PathFile& path, std::size_t k);
 
 struct KeyframeView {
     SceneSettings settings;
     CameraPose pose;
 };
 
+// "PATH.json:K": keyframe K of a planned path, with the scene that path was planned in.
 KeyframeView loadKeyframe(const std::string& reference);
 
 }  // namespace flypath::cli

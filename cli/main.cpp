@@ -1,4 +1,5 @@
 // flypath: one 3D model in, a cinematographic fly-through out.
+#include <csignal>
 #include <iostream>
 
 #include "commands.h"
@@ -14,6 +15,8 @@ using Adder = flypath::cli::Command (*)(CLI::App&);
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A video encoder that dies must surface as an error, not kill flypath with SIGPIPE.
+    std::signal(SIGPIPE, SIG_IGN);
     CLI::App app{
         "flypath: turns one 3D model into a cinematographic fly-through.\n"
         "Finds camera keyframes that frame the model well (rule of thirds, surfaces facing the\n"
@@ -23,7 +26,9 @@ int main(int argc, char** argv) {
     app.set_help_all_flag("--help-all", "Help for every command");
 
     std::vector<flypath::cli::Command> commands;
-    for (Adder add : {flypath::cli::addStillCommand}) {
+    for (Adder add : {flypath::cli::addRunCommand, flypath::cli::addPlanCommand,
+                      flypath::cli::addRenderCommand, flypath::cli::addStillCommand,
+                      flypath::cli::addScoreCommand, flypath::cli::addExportGltfCommand}) {
         commands.push_back(add(app));
     }
 

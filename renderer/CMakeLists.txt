@@ -8,6 +8,7 @@ add_library(flypath_renderer STATIC
   src/environment.cpp
   src/render_scene.cpp
   src/image_io.cpp
+  src/atomic_file.cpp
 )
 add_library(flypath::renderer ALIAS flypath_renderer)
 target_include_directories(flypath_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -1,4 +1,4 @@
-#include "atomic_file.h"
+#include "flypath/renderer/atomic_file.h"
 
 #include <unistd.h>
 

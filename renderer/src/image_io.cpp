@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "atomic_file.h"
+#include "flypath/renderer/atomic_file.h"
 
 namespace flypath {
 

@@ -53,7 +53,8 @@ struct SurfaceHit {
     float distance = kInfinity;
     ObjectId id = kIdNothing;
     glm::dvec3 position{0.0};
-    glm::dvec3 normal{0.0, 1.0, 0.0};  // shading normal, world space, not flipped
+    glm::dvec3 normal{0.0, 1.0, 0.0};         // surface normal (the AOV), world, not flipped
+    glm::dvec3 shadingNormal{0.0, 1.0, 0.0};  // with ripples and other shading detail
     glm::dvec3 albedo{0.0};
 };
 
@@ -98,8 +99,13 @@ struct RenderScene::Impl {
 
     embree::ErrorSink errors;
     embree::Device device;
+    // Two levels, so re-posing the animated elements for a new time t rebuilds only their
+    // small BVHs: the static geometry (subject, ground, rocks) sits in its own scene, committed
+    // once and instanced into the top scene next to the seaweed and bubbles.
+    embree::Scene staticScene;
     embree::Scene scene;
-    std::vector<GeometryInfo> geometries;  // by Embree geometry id
+    std::vector<GeometryInfo> staticGeometries;  // by geometry id in staticScene
+    std::vector<GeometryInfo> topGeometries;     // by geometry id in scene
     unsigned seaweedGeometry = RTC_INVALID_GEOMETRY_ID;
     unsigned bubbleGeometry = RTC_INVALID_GEOMETRY_ID;
     std::vector<glm::vec4> seaweedVertices;
@@ -113,9 +119,15 @@ struct RenderScene::Impl {
 
     Status buildEmbree();
     unsigned attachTriangles(const TriangleMesh& mesh, ObjectId id, int material);
+    // What a hit is: the instance id tells the static geometry from the animated.
+    const GeometryInfo* geometryOf(unsigned instId, unsigned geomId) const {
+        const auto& table = instId != RTC_INVALID_GEOMETRY_ID ? staticGeometries : topGeometries;
+        return geomId < table.size() ? &table[geomId] : nullptr;
+    }
     void poseAnimated();
 
-    SurfaceHit surface(const RTCRayHit8& rh, int lane) const;
+    // The surface seen by a lane; the material (albedo, shading normal) only when asked for.
+    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool material) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
@@ -138,10 +150,10 @@ unsigned RenderScene::Impl::attachTriangles(const TriangleMesh& mesh, ObjectId i
         std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
     }
     rtcCommitGeometry(g);
-    const unsigned geomId = rtcAttachGeometry(scene.get(), g);
+    const unsigned geomId = rtcAttachGeometry(staticScene.get(), g);
     rtcReleaseGeometry(g);  // the scene holds the reference now
-    if (geometries.size() <= geomId) geometries.resize(geomId + 1);
-    geometries[geomId] = {GeometryKind::Triangles, id, &mesh, material};
+    if (staticGeometries.size() <= geomId) staticGeometries.resize(geomId + 1);
+    staticGeometries[geomId] = {GeometryKind::Triangles, id, &mesh, material};
     return geomId;
 }
 
@@ -153,8 +165,9 @@ Status RenderScene::Impl::buildEmbree() {
                               std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
     }
     rtcSetDeviceErrorFunction(device.get(), embree::recordError, &errors);
+    staticScene = embree::Scene(rtcNewScene(device.get()));
+    rtcSetSceneBuildQuality(staticScene.get(), RTC_BUILD_QUALITY_HIGH);
     scene = embree::Scene(rtcNewScene(device.get()));
-    rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
 
     for (const TriangleMesh& mesh : subject.meshes) {
         if (!mesh.triangles.empty()) attachTriangles(mesh, kIdSubject, mesh.material);
@@ -163,6 +176,16 @@ Status RenderScene::Impl::buildEmbree() {
     attachTriangles(groundMesh, kIdSeafloor, -1);
     if (!environment.rocks().triangles.empty()) {
         attachTriangles(environment.rocks(), kIdRocks, -1);
+    }
+    rtcCommitScene(staticScene.get());
+    {
+        RTCGeometry instance = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(instance, staticScene.get());
+        const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+        rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
+        rtcCommitGeometry(instance);
+        rtcAttachGeometry(scene.get(), instance);
+        rtcReleaseGeometry(instance);
     }
 
     const std::size_t strands = environment.seaweed().size();
@@ -182,8 +205,8 @@ Status RenderScene::Impl::buildEmbree() {
         }
         seaweedGeometry = rtcAttachGeometry(scene.get(), g);
         rtcReleaseGeometry(g);
-        if (geometries.size() <= seaweedGeometry) geometries.resize(seaweedGeometry + 1);
-        geometries[seaweedGeometry] = {GeometryKind::Curves, kIdSeaweed, nullptr, -1};
+        if (topGeometries.size() <= seaweedGeometry) topGeometries.resize(seaweedGeometry + 1);
+        topGeometries[seaweedGeometry] = {GeometryKind::Curves, kIdSeaweed, nullptr, -1};
     }
     const std::size_t bubbles =
         environment.bubbleStreams().size() * Environment::kBubblesPerStream;
@@ -193,8 +216,8 @@ Status RenderScene::Impl::buildEmbree() {
                                 bubbles);
         bubbleGeometry = rtcAttachGeometry(scene.get(), g);
         rtcReleaseGeometry(g);
-        if (geometries.size() <= bubbleGeometry) geometries.resize(bubbleGeometry + 1);
-        geometries[bubbleGeometry] = {GeometryKind::Spheres, kIdBubbles, nullptr, -1};
+        if (topGeometries.size() <= bubbleGeometry) topGeometries.resize(bubbleGeometry + 1);
+        topGeometries[bubbleGeometry] = {GeometryKind::Spheres, kIdBubbles, nullptr, -1};
     }
     poseAnimated();
     if (errors.code != RTC_ERROR_NONE) {
@@ -223,11 +246,12 @@ void RenderScene::Impl::poseAnimated() {
     rtcCommitScene(scene.get());
 }
 
-SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane) const {
+SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool material) const {
     SurfaceHit s;
     const unsigned geomId = rh.hit.geomID[lane];
-    if (geomId == RTC_INVALID_GEOMETRY_ID || geomId >= geometries.size()) return s;
-    const GeometryInfo& info = geometries[geomId];
+    const GeometryInfo* found = geometryOf(rh.hit.instID[0][lane], geomId);
+    if (geomId == RTC_INVALID_GEOMETRY_ID || !found) return s;
+    const GeometryInfo& info = *found;
     s.hit = true;
     s.distance = rh.ray.tfar[lane];
     s.id = info.id;
@@ -249,12 +273,14 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane) const {
                                         v * mesh.normals[tri.z]);
         const double len = glm::length(n);
         s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
+        s.shadingNormal = s.normal;
+        if (!material) return s;
 
         glm::dvec3 albedo{0.7};
         if (info.id == kIdSeafloor) {
             if (environment.underwater()) {
                 albedo = environment.sandColor(s.position.x, s.position.z);
-                s.normal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
+                s.shadingNormal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
             } else {
                 albedo = settings.studio.groundColor;
             }
@@ -284,6 +310,8 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane) const {
     glm::dvec3 ng{rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]};
     const double len = glm::length(ng);
     s.normal = len > 0.0 ? ng / len : -direction;
+    s.shadingNormal = s.normal;
+    if (!material) return s;
     if (info.kind == GeometryKind::Curves) {
         const std::size_t strand = prim / Environment::kSeaweedSegments;
         const auto& strands = environment.seaweed();
@@ -332,7 +360,8 @@ glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& dir
                                     double visibility) const {
     if (!hit.hit) return background(direction);
     // Thin plates are seen from both sides: light the side that faces the viewer.
-    const glm::dvec3 n = glm::dot(hit.normal, direction) > 0.0 ? -hit.normal : hit.normal;
+    const glm::dvec3 n =
+        glm::dot(hit.shadingNormal, direction) > 0.0 ? -hit.shadingNormal : hit.shadingNormal;
     glm::dvec3 color;
     if (environment.underwater()) {
         const UnderwaterSettings& water = settings.underwater;
@@ -362,7 +391,8 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
     const glm::dvec3 right = worldFromEye[0], up = worldFromEye[1], back = worldFromEye[2];
     const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
     const double aspect = double(options.width) / double(options.height);
-    const int spp = std::max(1, options.spp);
+    const bool shadeColor = options.shade && !options.castOnly;
+    const int spp = shadeColor ? std::max(1, options.spp) : 1;
     const float shadowBias = float(1e-3 * environment.scale());
 
     RTCIntersectContext primaryContext;
@@ -407,8 +437,23 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                 }
                 rtcIntersect8(valid, scene.get(), &primaryContext, &packet.rh);
 
+                if (options.castOnly) {
+                    for (int lane = 0; lane < lanes; ++lane) {
+                        const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+                        const unsigned geomId = packet.rh.hit.geomID[lane];
+                        const GeometryInfo* info =
+                            geomId == RTC_INVALID_GEOMETRY_ID
+                                ? nullptr
+                                : geometryOf(packet.rh.hit.instID[0][lane], geomId);
+                        out.depth[pixel] = info ? packet.rh.ray.tfar[lane] : kInfinity;
+                        out.id[pixel] = info ? info->id : kIdNothing;
+                    }
+                    continue;
+                }
                 std::array<SurfaceHit, kPacket> hits;
-                for (int lane = 0; lane < lanes; ++lane) hits[lane] = surface(packet.rh, lane);
+                for (int lane = 0; lane < lanes; ++lane) {
+                    hits[lane] = surface(packet.rh, lane, shadeColor);
+                }
 
                 if (sample == 0) {
                     for (int lane = 0; lane < lanes; ++lane) {
@@ -423,7 +468,7 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                         out.normal[3 * pixel + 2] = float(n.z);
                     }
                 }
-                if (!options.shade) continue;
+                if (!shadeColor) continue;
 
                 // Shadow rays toward the sun from every lit surface.
                 alignas(32) int shadowValid[kPacket];
@@ -431,9 +476,8 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                 for (int lane = 0; lane < kPacket; ++lane) {
                     shadowValid[lane] = 0;
                     if (lane >= lanes || !hits[lane].hit) continue;
-                    const glm::dvec3 n = glm::dot(hits[lane].normal, directions[lane]) > 0.0
-                                             ? -hits[lane].normal
-                                             : hits[lane].normal;
+                    const glm::dvec3& sn = hits[lane].shadingNormal;
+                    const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
                     if (glm::dot(n, sun) <= 0.0) continue;
                     shadowValid[lane] = -1;
                     const glm::dvec3 origin = hits[lane].position + double(shadowBias) * n;
@@ -457,7 +501,7 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                     accumulated[lane] += shade(hits[lane], directions[lane], visibility);
                 }
             }
-            if (!options.shade) continue;
+            if (!shadeColor) continue;
             for (int lane = 0; lane < lanes; ++lane) {
                 const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
                 const glm::dvec3 c = accumulated[lane] / double(spp);
@@ -538,6 +582,7 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
 
 const SceneSettings& RenderScene::settings() const { return impl_->settings; }
 const Bounds& RenderScene::subjectBounds() const { return impl_->subjectBounds; }
+const Model& RenderScene::subject() const { return impl_->subject; }
 const std::vector<std::string>& RenderScene::warnings() const { return impl_->warnings; }
 
 SceneStats RenderScene::stats() const {
@@ -596,7 +641,9 @@ double RenderScene::clearance(const glm::dvec3& p) const {
             if (geomId == RTC_INVALID_GEOMETRY_ID) continue;
             ++hits;
             nearest = std::min(nearest, double(packet.rh.ray.tfar[lane]));
-            const GeometryInfo& info = impl_->geometries[geomId];
+            const GeometryInfo* found = impl_->geometryOf(packet.rh.hit.instID[0][lane], geomId);
+            if (!found) continue;
+            const GeometryInfo& info = *found;
             if (info.kind != GeometryKind::Triangles || info.id == kIdSeafloor) continue;
             const TriangleMesh& mesh = *info.mesh;
             const glm::uvec3 tri = mesh.triangles[packet.rh.hit.primID[lane]];
@@ -615,12 +662,17 @@ void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
     out.width = options.width;
     out.height = options.height;
     const std::size_t pixels = out.pixelCount();
-    if (options.shade) {
+    const bool shade = options.shade && !options.castOnly;
+    if (shade) {
         out.color.resize(pixels * 4);
     } else {
         out.color.clear();
     }
-    out.normal.resize(pixels * 3);
+    if (options.castOnly) {
+        out.normal.clear();
+    } else {
+        out.normal.resize(pixels * 3);
+    }
     out.depth.resize(pixels);
     out.id.resize(pixels);
     const int tilesX = (options.width + kTileWidth - 1) / kTileWidth;

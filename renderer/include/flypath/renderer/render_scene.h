@@ -21,6 +21,9 @@ struct RenderOptions {
     int spp = 1;           // a fixed stratified pattern of spp samples per pixel
     bool shade = true;     // colour with shadows, caustics and water; false: id/normal/depth only
     bool parallel = true;  // tiles on the TBB pool; false for callers that parallelize over views
+    // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
+    // evaluation throughput is measured against.
+    bool castOnly = false;
 };
 
 struct SceneStats {
@@ -44,6 +47,8 @@ public:
 
     const SceneSettings& settings() const;
     const Bounds& subjectBounds() const;
+    // The subject as placed in the scene (world space).
+    const Model& subject() const;
     SceneStats stats() const;
     const std::vector<std::string>& warnings() const;
 

@@ -1,0 +1,20 @@
+#pragma once
+// What the benchmarks share: the built-in scene, loaded once, and a fixed set of viewpoints.
+#include <string>
+#include <vector>
+
+#include "flypath/renderer/camera.h"
+#include "flypath/renderer/render_scene.h"
+
+namespace flypath {
+
+// The built-in scene, built once for every benchmark that needs it; null (with the reason in
+// `error`) when it cannot be loaded.
+const RenderScene* builtInScene(std::string& error);
+
+// Viewpoints spread over the orbit and the initial height and pitch ranges, as the planner's
+// root candidates and children are: a fixed, well-mixed sequence, so every run measures the
+// same work.
+std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int count);
+
+}  // namespace flypath

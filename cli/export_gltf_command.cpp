@@ -1,0 +1,64 @@
+// flypath export-gltf: the planned camera as a glTF animation.
+#include <optional>
+
+#include "commands.h"
+#include "common.h"
+#include "gltf_camera.h"
+#include "keyframe_ref.h"
+
+namespace flypath::cli {
+
+namespace {
+
+struct ExportOptions {
+    GlobalOptions global;
+    std::string path;
+    std::string output;
+    std::optional<double> fps;
+    std::optional<double> seconds;
+    std::string size;
+    bool withModel = false;
+    bool allowExternalFiles = false;
+};
+
+int runExport(const ExportOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    const PathFile path = orFail(readPathFile(options.path));
+    FrameSettings frames;
+    frames.width = path.render.width;
+    frames.height = path.render.height;
+    frames.fps = options.fps.value_or(path.render.fps);
+    frames.seconds = options.seconds.value_or(path.render.seconds);
+    if (!options.size.empty()) std::tie(frames.width, frames.height) = parseSize(options.size, "--size");
+    if (options.withModel) {
+        const RenderScene scene =
+            buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
+        orFail(writeCameraGltf(options.output, path, frames, &scene.subject()));
+    } else {
+        orFail(writeCameraGltf(options.output, path, frames, nullptr));
+    }
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addExportGltfCommand(CLI::App& root) {
+    auto options = std::make_shared<ExportOptions>();
+    CLI::App* app = root.add_subcommand(
+        "export-gltf", "Write the planned camera as a glTF 2.0 animation (Blender, three.js)");
+    app->add_option("path", options->path, "PATH.json from flypath plan")->required();
+    app->add_option("-o,--output", options->output, "Output FILE.gltf or FILE.glb")->required();
+    app->add_option("--fps", options->fps, "Animation keys per second (default: the path's)")
+        ->check(CLI::Range(1.0, 240.0));
+    app->add_option("--seconds", options->seconds, "Duration (default: the path's)")
+        ->check(CLI::Range(0.05, 36000.0));
+    app->add_option("--size", options->size, "Frame size WxH, for the camera's aspect ratio");
+    app->add_flag("--with-model", options->withModel,
+                  "Embed the subject too, so the file opens as a complete scene");
+    app->add_flag("--allow-external-files", options->allowExternalFiles,
+                  "Let glTF URIs point outside the model's folder");
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runExport(*options); }};
+}
+
+}  // namespace flypath::cli

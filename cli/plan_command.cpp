@@ -1,0 +1,103 @@
+// flypath plan: the PRM camera planner (the paper's Algorithm 1) writing path.json.
+#include <chrono>
+#include <iostream>
+
+#include "commands.h"
+#include "common.h"
+#include "flypath/planner/path_file.h"
+#include "flypath/planner/plan_scene.h"
+#include "flypath/renderer/atomic_file.h"
+#include "plan_job.h"
+
+namespace flypath::cli {
+
+void addPlanOptions(CLI::App& app, PlanOptions& options) {
+    app.add_option("--criterion", options.criterion, "Viewpoint criterion or baseline")
+        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
+    app.add_option("--seed", options.seed, "Random seed (default: the scene's planner.seed)");
+    app.add_option("--nodes", options.nodes, "Keyframes on the path")->check(CLI::Range(2, 1000));
+    app.add_option("--best-of", options.bestOf, "Plan N paths (seeds seed..seed+N-1), keep the best")
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--batch", options.batch, "Expansions evaluated together per round")
+        ->check(CLI::Range(1, 4096));
+}
+
+PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
+                       const PlanOptions& options, int threads, bool quiet) {
+    PlanRequest request = PlanRequest::from(scene.settings());
+    if (!options.criterion.empty()) request.criterion = *parseCriterion(options.criterion);
+    if (options.seed) request.planner.seed = *options.seed;
+    if (options.nodes) request.planner.nodes = *options.nodes;
+    if (options.batch) request.planner.batch = *options.batch;
+    request.bestOf = options.bestOf;
+
+    Progress progress("plan", std::max<long>(1, long(request.planner.nodes - 1) * request.bestOf),
+                      quiet);
+    const auto start = std::chrono::steady_clock::now();
+    PlanCallbacks callbacks;
+    callbacks.progress = [&](const PlanProgress& p) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        char detail[160];
+        std::snprintf(detail, sizeof detail, "path %d/%d, %zu nodes, depth %d, best %.3f, %.0f eval/s",
+                      p.plan + 1, p.plans, p.roadmapNodes, p.depthReached, p.bestQuality,
+                      elapsed > 0 ? double(p.evaluations) / elapsed : 0.0);
+        progress.update(long(p.plan) * (request.planner.nodes - 1) + p.depthReached, detail);
+    };
+    ScenePlan plan = orFail(planScene(scene, request, callbacks));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    PathFile file = makePathFile(plan, scene, reference, request);
+    file.seconds = seconds;
+    file.threads = threads;
+    char summary[160];
+    std::snprintf(summary, sizeof summary, "%zu keyframes, average quality %.4f, roadmap %ld nodes",
+                  file.keyframes.size(), file.averageQuality, file.roadmapNodes);
+    progress.finish(summary);
+    return file;
+}
+
+SceneReference referenceFor(const SceneSettings& settings) {
+    SceneReference reference;
+    if (settings.file.empty()) {
+        reference.model = settings.subject.model;
+        reference.environment = settings.environment;
+    } else {
+        reference.sceneFile = settings.file;
+    }
+    return reference;
+}
+
+namespace {
+
+struct PlanCommandOptions {
+    GlobalOptions global;
+    SceneOptions scene;
+    PlanOptions plan;
+    std::string output;
+};
+
+int runPlan(const PlanCommandOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    orFail(checkWritableFolder(options.output));
+    const SceneSettings settings = resolveSceneSettings(options.scene);
+    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    const PathFile planned = planToFile(scene, referenceFor(settings), options.plan,
+                                        threads.threads(), options.global.quiet);
+    orFail(writePathFile(options.output, planned));
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addPlanCommand(CLI::App& root) {
+    auto options = std::make_shared<PlanCommandOptions>();
+    CLI::App* app = root.add_subcommand("plan", "Plan camera keyframes around the subject (PRM)");
+    addSceneOptions(*app, options->scene);
+    app->add_option("-o,--output", options->output, "Output PATH.json")->required();
+    addPlanOptions(*app, options->plan);
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runPlan(*options); }};
+}
+
+}  // namespace flypath::cli

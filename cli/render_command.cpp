@@ -1,0 +1,129 @@
+// flypath render: the fly-through along a planned path, as PNG/EXR frames and an MP4.
+#include <cmath>
+#include <optional>
+
+#include "commands.h"
+#include "flypath/renderer/atomic_file.h"
+#include "common.h"
+#include "keyframe_ref.h"
+#include "render_job.h"
+#include "video.h"
+
+namespace flypath::cli {
+
+namespace {
+
+struct RenderCommandOptions {
+    GlobalOptions global;
+    std::string path;
+    std::string output;
+    std::string size;
+    std::optional<double> fps;
+    std::optional<double> seconds;
+    std::optional<int> spp;
+    std::string frames;
+    std::string format = "png";
+    std::string video;
+    bool allowExternalFiles = false;
+};
+
+constexpr long kMaxFrames = 1'000'000;
+
+FrameRange parseFrames(const std::string& text, long count) {
+    if (text.empty()) return {0, count};
+    const auto colon = text.find(':');
+    long a = 0, b = 0;
+    try {
+        if (colon == std::string::npos) throw std::invalid_argument("");
+        std::size_t used = 0;
+        a = colon == 0 ? 0 : std::stol(text.substr(0, colon), &used);
+        if (colon != 0 && used != colon) throw std::invalid_argument("");
+        b = colon + 1 == text.size() ? count : std::stol(text.substr(colon + 1), &used);
+        if (colon + 1 != text.size() && used != text.size() - colon - 1) {
+            throw std::invalid_argument("");
+        }
+    } catch (const std::exception&) {
+        fail(Error::badInput("--frames " + text + ": expected A:B (frames A..B-1)"));
+    }
+    if (a < 0 || b <= a || b > count) {
+        fail(Error::badInput("--frames " + text + ": the sequence has frames 0.." +
+                             std::to_string(count - 1) + "; need 0 <= A < B <= " +
+                             std::to_string(count)));
+    }
+    return {a, b};
+}
+
+int runRender(const RenderCommandOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    const PathFile path = orFail(readPathFile(options.path));
+    FrameSettings settings;
+    settings.width = path.render.width;
+    settings.height = path.render.height;
+    settings.fps = options.fps.value_or(path.render.fps);
+    settings.seconds = options.seconds.value_or(path.render.seconds);
+    settings.spp = options.spp.value_or(path.render.spp);
+    if (!options.size.empty()) {
+        std::tie(settings.width, settings.height) = parseSize(options.size, "--size");
+    }
+    const long count = playbackFrameCount(settings.fps, settings.seconds);
+    if (count > kMaxFrames) {
+        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
+                             " frames, more than the limit of " + std::to_string(kMaxFrames)));
+    }
+    const FrameRange range = parseFrames(options.frames, count);
+    if (!options.video.empty()) {
+        if (options.format != "png") {
+            fail(Error::badInput("--video needs --format png (the video is encoded from the PNG "
+                                 "frames)"));
+        }
+        orFail(checkWritableFolder(options.video));
+    }
+
+    RenderScene scene =
+        buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
+    renderFrameFiles(scene, path, settings, range, options.output, options.format,
+                     options.global.quiet);
+
+    if (!options.video.empty()) {
+        // The video needs the whole sequence: a shard only makes one once the others are in.
+        for (long f = 0; f < count; ++f) {
+            if (!std::filesystem::exists(std::filesystem::path(options.output) /
+                                         frameFileName(f, "png"))) {
+                fail(Error::runtime("--video: frame " + std::to_string(f) + " is not in " +
+                                    options.output + " yet; render every shard first"));
+            }
+        }
+        orFail(encodePngSequence(options.video,
+                                 (std::filesystem::path(options.output) / "frame_%05d.png").string(),
+                                 0, count, settings.fps));
+    }
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addRenderCommand(CLI::App& root) {
+    auto options = std::make_shared<RenderCommandOptions>();
+    CLI::App* app = root.add_subcommand("render", "Render the fly-through of a planned path");
+    app->add_option("path", options->path, "PATH.json from flypath plan")->required();
+    app->add_option("-o,--output", options->output, "Output folder for the frames")->required();
+    app->add_option("--size", options->size, "Frame size WxH (default 1280x720)");
+    app->add_option("--fps", options->fps, "Frames per second (default 30)")
+        ->check(CLI::Range(1.0, 240.0));
+    app->add_option("--seconds", options->seconds, "Duration in seconds (default 15)")
+        ->check(CLI::Range(0.05, 36000.0));
+    app->add_option("--spp", options->spp, "Samples per pixel (default 4)")
+        ->check(CLI::Range(1, 1024));
+    app->add_option("--frames", options->frames,
+                    "Render only frames A..B-1 (shards; numbering as in the full render)");
+    app->add_option("--format", options->format, "Frame format")
+        ->check(CLI::IsMember({"png", "exr"}))
+        ->capture_default_str();
+    app->add_option("--video", options->video, "Also encode FILE.mp4 (H.264) from the frames");
+    app->add_flag("--allow-external-files", options->allowExternalFiles,
+                  "Let glTF URIs point outside the model's folder");
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runRender(*options); }};
+}
+
+}  // namespace flypath::cli

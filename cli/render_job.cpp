@@ -1,0 +1,125 @@
+#include "render_job.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "common.h"
+#include "flypath/renderer/atomic_file.h"
+#include "flypath/renderer/image_io.h"
+#include "keyframe_ref.h"
+#include "video.h"
+
+namespace flypath::cli {
+
+CameraSpline splineFor(const PathFile& path) {
+    std::vector<CameraPose> keys;
+    for (std::size_t k = 0; k < path.keyframes.size(); ++k) keys.push_back(keyframePose(path, k));
+    return CameraSpline(std::move(keys));
+}
+
+std::vector<CameraPose> framePoses(const PathFile& path, const FrameSettings& settings) {
+    std::vector<CameraPose> poses = playbackPoses(splineFor(path), settings.fps, settings.seconds);
+    for (auto& pose : poses) pose.fovDeg = path.fovDeg;
+    return poses;
+}
+
+void renderFrame(RenderScene& scene, const CameraPose& pose, long frame,
+                 const FrameSettings& settings, ImageBuffers& out) {
+    scene.setTime(double(frame) / settings.fps);
+    RenderOptions options;
+    options.width = settings.width;
+    options.height = settings.height;
+    options.spp = settings.spp;
+    scene.render(pose, options, out);
+}
+
+std::string frameFileName(long frame, const std::string& format) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frame_%05ld.%s", frame, format.c_str());
+    return name;
+}
+
+std::vector<std::uint8_t> toRgb8(const ImageBuffers& image) {
+    std::vector<std::uint8_t> rgb(image.pixelCount() * 3);
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = linearToSrgb8(image.color[4 * i + c]);
+    }
+    return rgb;
+}
+
+namespace {
+
+// Temporary files that a killed render left behind: ".frame_00012.png.tmp-PID.png".
+void removeStaleTemporaries(const std::filesystem::path& folder) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind(".frame_", 0) == 0 && name.find(".tmp-") != std::string::npos) {
+            std::filesystem::remove(entry.path(), ec);
+        }
+    }
+}
+
+std::string rateDetail(long done, long total, std::chrono::steady_clock::time_point start) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "%ld/%ld frames, %.2f frames/s", done, total,
+                  elapsed > 0 ? double(done) / elapsed : 0.0);
+    return detail;
+}
+
+}  // namespace
+
+void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
+                      FrameRange range, const std::filesystem::path& folder,
+                      const std::string& format, bool quiet) {
+    const std::vector<CameraPose> poses = framePoses(path, settings);
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (ec || !std::filesystem::is_directory(folder)) {
+        fail(Error::badInput(folder.string() + ": cannot create the output folder (" +
+                             ec.message() + ")"));
+    }
+    orFail(checkWritableFolder(folder / "frame"));
+    removeStaleTemporaries(folder);
+
+    std::vector<long> todo;
+    for (long f = range.begin; f < range.end; ++f) {
+        if (!std::filesystem::exists(folder / frameFileName(f, format))) todo.push_back(f);
+    }
+    if (!quiet && todo.size() < std::size_t(range.end - range.begin)) {
+        std::fprintf(stderr, "render: %ld of %ld frames already complete, resuming\n",
+                     long(range.end - range.begin) - long(todo.size()), range.end - range.begin);
+    }
+    Progress progress("render", long(todo.size()), quiet);
+    const auto start = std::chrono::steady_clock::now();
+    ImageBuffers image;
+    long done = 0;
+    for (long f : todo) {
+        renderFrame(scene, poses[std::size_t(f)], f, settings, image);
+        orFail(writeImage(folder / frameFileName(f, format), image));
+        ++done;
+        progress.update(done, rateDetail(done, long(todo.size()), start));
+    }
+    progress.finish(std::to_string(done) + " frames rendered");
+}
+
+void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
+                 const std::filesystem::path& video, bool quiet) {
+    const std::vector<CameraPose> poses = framePoses(path, settings);
+    VideoEncoder encoder;
+    orFail(encoder.open(video, settings.width, settings.height, settings.fps));
+    Progress progress("video", long(poses.size()), quiet);
+    const auto start = std::chrono::steady_clock::now();
+    ImageBuffers image;
+    for (std::size_t f = 0; f < poses.size(); ++f) {
+        renderFrame(scene, poses[f], long(f), settings, image);
+        orFail(encoder.write(toRgb8(image)));
+        progress.update(long(f + 1), rateDetail(long(f + 1), long(poses.size()), start));
+    }
+    orFail(encoder.finish());
+    progress.finish(video.string());
+}
+
+}  // namespace flypath::cli

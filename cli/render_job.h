@@ -1,0 +1,49 @@
+#pragma once
+// Rendering the fly-through along a planned path, as `render` and `run` share it.
+#include <filesystem>
+#include <string>
+
+#include "flypath/planner/path_file.h"
+#include "flypath/planner/spline.h"
+#include "flypath/renderer/render_scene.h"
+
+namespace flypath::cli {
+
+struct FrameSettings {
+    int width = 1280;
+    int height = 720;
+    double fps = 30.0;
+    double seconds = 15.0;
+    int spp = 4;
+};
+
+// The constant-speed spline through the path's keyframes.
+CameraSpline splineFor(const PathFile& path);
+// One pose per frame; frame f is at u = f / (count - 1).
+std::vector<CameraPose> framePoses(const PathFile& path, const FrameSettings& settings);
+
+// Frame f's image at time f / fps.
+void renderFrame(RenderScene& scene, const CameraPose& pose, long frame,
+                 const FrameSettings& settings, ImageBuffers& out);
+
+struct FrameRange {
+    long begin = 0;
+    long end = 0;  // exclusive
+};
+
+// Renders frames [range) into folder as frame_NNNNN.png|exr, skipping complete frames already
+// there; each file is written under a temporary name and renamed when complete.
+void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
+                      FrameRange range, const std::filesystem::path& folder,
+                      const std::string& format, bool quiet);
+
+// Renders every frame straight into an MP4 (no frame files).
+void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
+                 const std::filesystem::path& video, bool quiet);
+
+// 8-bit sRGB RGB pixels of a frame's colour.
+std::vector<std::uint8_t> toRgb8(const ImageBuffers& image);
+
+std::string frameFileName(long frame, const std::string& format);
+
+}  // namespace flypath::cli

@@ -1,0 +1,97 @@
+// flypath run: the main job. Plan, render the video and keyframe stills, export the camera,
+// and write the report, all into one folder.
+#include <cstdio>
+
+#include "commands.h"
+#include "flypath/renderer/atomic_file.h"
+#include "common.h"
+#include "flypath/renderer/image_io.h"
+#include "gltf_camera.h"
+#include "keyframe_ref.h"
+#include "plan_job.h"
+#include "render_job.h"
+
+namespace flypath::cli {
+
+namespace {
+
+struct RunOptions {
+    GlobalOptions global;
+    SceneOptions scene;
+    PlanOptions plan;
+    std::string out;
+    bool preview = false;
+};
+
+// --preview: small and short, for a quick look.
+constexpr int kPreviewWidth = 480;
+constexpr int kPreviewHeight = 270;
+constexpr double kPreviewSeconds = 5.0;
+
+int runRun(const RunOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    const std::filesystem::path out(options.out);
+    std::error_code ec;
+    std::filesystem::create_directories(out / "keyframes", ec);
+    if (ec) {
+        fail(Error::badInput(out.string() + ": cannot create the output folder (" + ec.message() +
+                             ")"));
+    }
+    orFail(checkWritableFolder(out / "path.json"));
+
+    const SceneSettings settings = resolveSceneSettings(options.scene);
+    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    const PathFile path = planToFile(scene, referenceFor(settings), options.plan,
+                                     threads.threads(), options.global.quiet);
+    orFail(writePathFile(out / "path.json", path));
+
+    FrameSettings frames;
+    frames.width = scene.settings().render.width;
+    frames.height = scene.settings().render.height;
+    frames.fps = scene.settings().render.fps;
+    frames.seconds = scene.settings().render.seconds;
+    frames.spp = scene.settings().render.spp;
+    if (options.preview) {
+        frames.width = kPreviewWidth;
+        frames.height = kPreviewHeight;
+        frames.seconds = kPreviewSeconds;
+        frames.spp = 1;
+    }
+
+    // Keyframe stills at the video's size, at the time each keyframe is flown past.
+    const CameraSpline spline = splineFor(path);
+    const long frameCount = playbackFrameCount(frames.fps, frames.seconds);
+    ImageBuffers image;
+    for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
+        const long frame =
+            std::lround(spline.keyframeParameter(k) * double(std::max(1L, frameCount - 1)));
+        renderFrame(scene, keyframePose(path, k), frame, frames, image);
+        char name[32];
+        std::snprintf(name, sizeof name, "%02zu.png", k);
+        orFail(writePng(out / "keyframes" / name, image));
+    }
+
+    renderVideo(scene, path, frames, out / "flythrough.mp4", options.global.quiet);
+    orFail(writeCameraGltf(out / "camera.gltf", path, frames, nullptr));
+    if (!options.global.quiet) {
+        std::fprintf(stderr, "run: wrote %s (path.json, flythrough.mp4, keyframes/, camera.gltf)\n",
+                     out.string().c_str());
+    }
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addRunCommand(CLI::App& root) {
+    auto options = std::make_shared<RunOptions>();
+    CLI::App* app = root.add_subcommand(
+        "run", "The main job: plan, render the video and keyframe stills, export the camera");
+    addSceneOptions(*app, options->scene);
+    app->add_option("--out", options->out, "Output folder")->required();
+    addPlanOptions(*app, options->plan);
+    app->add_flag("--preview", options->preview, "Small and short (480x270, 5 s, 1 spp)");
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runRun(*options); }};
+}
+
+}  // namespace flypath::cli

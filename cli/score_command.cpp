@@ -1,0 +1,88 @@
+// flypath score: one view's scores as JSON, and an overlay that shows why.
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+#include "commands.h"
+#include "common.h"
+#include "flypath/scoring/evaluate.h"
+#include "flypath/scoring/overlay.h"
+#include "flypath/scoring/scores.h"
+
+namespace flypath::cli {
+
+namespace {
+
+struct ScoreOptions {
+    GlobalOptions global;
+    SceneOptions scene;
+    std::string camera;
+    std::string overlay;
+    std::string detector;
+    std::string criterion;
+};
+
+int runScore(const ScoreOptions& options) {
+    ThreadLimit threads(options.global.threads);
+    SceneSettings settings = resolveSceneSettings(options.scene);
+    if (!options.detector.empty()) settings.evaluation.subjectDetector = options.detector;
+    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    const SceneSettings& resolved = scene.settings();
+    const Criterion criterion = parseCriterion(
+        options.criterion.empty() ? resolved.planner.criterion : options.criterion)
+                                    .value_or(Criterion::Combo);
+    const CameraConfig config = parseCameraSpec(options.camera, resolved);
+
+    const ViewEvaluator evaluator(scene, criterion);
+    ImageBuffers view;
+    const Evaluation evaluation = evaluator.evaluateOne(config, view);
+    const ViewScores& scores = evaluation.scores;
+    nlohmann::ordered_json out;
+    out["thirds_error"] = scores.thirdsError;
+    out["normals_fraction"] = scores.normalsFraction;
+    out["weight"] = scores.weight;
+    out["quality"] = evaluation.quality;
+    out["detector"] = detectorName(evaluator.scoring().detector);
+    out["bbox"] = {scores.bbox.x, scores.bbox.y, scores.bbox.width, scores.bbox.height};
+    out["subject_pixels"] = scores.subjectPixels;
+    out["criterion"] = criterionName(criterion);
+    out["valid"] = evaluation.valid;
+    out["clearance"] = evaluation.clearance;
+    out["size"] = {resolved.evaluation.width, resolved.evaluation.height};
+    out["camera"] = {config.angleDeg, config.radius, config.height, config.pitchDeg};
+
+    if (!options.overlay.empty()) {
+        // The overlay shows the view in colour, whatever the detector needed.
+        RenderOptions render = evaluator.renderOptions();
+        render.shade = true;
+        render.parallel = true;
+        ImageBuffers shaded;
+        scene.render(poseFromConfig(config, resolved.orbit, resolved.camera.fovDeg), render,
+                     shaded);
+        orFail(writeOverlay(options.overlay, shaded, scores, evaluator.scoring()));
+    }
+    std::cout << out.dump() << "\n";
+    return kExitSuccess;
+}
+
+}  // namespace
+
+Command addScoreCommand(CLI::App& root) {
+    auto options = std::make_shared<ScoreOptions>();
+    CLI::App* app = root.add_subcommand(
+        "score", "Score one view (rule of thirds, camera-facing normals) and print JSON");
+    addSceneOptions(*app, options->scene);
+    app->add_option("--camera", options->camera,
+                    "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)")
+        ->required();
+    app->add_option("--overlay", options->overlay,
+                    "Also write FILE.png: the view with bounding box, thirds lines, facing pixels");
+    app->add_option("--detector", options->detector, "Subject detector (default: the scene's)")
+        ->check(CLI::IsMember({"mask", "contour"}));
+    app->add_option("--criterion", options->criterion, "Which score is the quality")
+        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
+    addGlobalOptions(*app, options->global);
+    return {app, [options] { return runScore(*options); }};
+}
+
+}  // namespace flypath::cli
