@@ -139,6 +139,7 @@ Environment::Environment(const SceneSettings& settings, double scale)
         ground_.heights.assign(4, 0.0f);
         return;
     }
+    bakeTiles();
     const double extent = water_.seafloorExtent * scale_;
     const double spacing = water_.seafloorResolution * scale_;
     const int count = std::max(2, int(std::ceil(2.0 * extent / spacing)) + 1);
@@ -326,38 +327,121 @@ void Environment::bubbleSpheres(double t, std::vector<glm::vec4>& out) const {
     }
 }
 
+namespace {
+constexpr int kCausticTileSize = 256;  // tile sizes must be powers of two
+constexpr int kCausticCellsPerTile = 6;
+constexpr int kSandTileSize = 256;
+constexpr double kSandTileWorldSize = 64.0;  // scene units per sand tile (times scale)
+constexpr double kRippleAngle = 0.4;         // radians from +x: the ripples run across it
+}  // namespace
+
+float Environment::Tile::sample(double u, double v) const {
+    // Sizes are powers of two, so wrapping is a mask; this sits on the hot shading path.
+    const int mask = size - 1;
+    const double x = u * size - 0.5, y = v * size - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const auto ix = std::int64_t(fx), iy = std::int64_t(fy);
+    const int x0 = int(ix & mask), y0 = int(iy & mask);
+    const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
+    const float tx = float(x - fx), ty = float(y - fy);
+    const float* row0 = &values[std::size_t(y0) * size];
+    const float* row1 = &values[std::size_t(y1) * size];
+    const float a = row0[x0] + (row0[x1] - row0[x0]) * tx;
+    const float b = row1[x0] + (row1[x1] - row1[x0]) * tx;
+    return a + (b - a) * ty;
+}
+
+void Environment::bakeTiles() {
+    // Caustics: bright thin lines along the edges of a periodic Voronoi diagram (F2 - F1 small).
+    causticTile_.size = kCausticTileSize;
+    causticTile_.values.resize(std::size_t(kCausticTileSize) * kCausticTileSize);
+    const int cells = kCausticCellsPerTile;
+    std::vector<glm::dvec2> points(std::size_t(cells) * cells);
+    for (int j = 0; j < cells; ++j) {
+        for (int i = 0; i < cells; ++i) {
+            const std::uint64_t h = procedural::hash(seed_ ^ kCausticSalt, i, j);
+            points[std::size_t(j) * cells + i] = {
+                i + 0.15 + 0.7 * procedural::unit(h),
+                j + 0.15 + 0.7 * procedural::unit(procedural::mix64(h))};
+        }
+    }
+    for (int y = 0; y < kCausticTileSize; ++y) {
+        for (int x = 0; x < kCausticTileSize; ++x) {
+            const glm::dvec2 p{(x + 0.5) * cells / kCausticTileSize,
+                               (y + 0.5) * cells / kCausticTileSize};
+            double f1 = 1e9, f2 = 1e9;
+            const int ci = int(p.x), cj = int(p.y);
+            for (int dj = -1; dj <= 1; ++dj) {
+                for (int di = -1; di <= 1; ++di) {
+                    const int i = ci + di, j = cj + dj;
+                    const int wi = (i + cells) % cells, wj = (j + cells) % cells;
+                    const glm::dvec2 q = points[std::size_t(wj) * cells + wi] +
+                                         glm::dvec2(i - wi, j - wj);
+                    const double d = glm::length(p - q);
+                    if (d < f1) {
+                        f2 = f1;
+                        f1 = d;
+                    } else if (d < f2) {
+                        f2 = d;
+                    }
+                }
+            }
+            const double edge = f2 - f1;
+            causticTile_.values[std::size_t(y) * kCausticTileSize + x] =
+                float(std::exp(-edge * edge * 60.0));
+        }
+    }
+    // Sand: soft patches, periodic so the tile repeats without a seam.
+    sandTile_.size = kSandTileSize;
+    sandTile_.values.resize(std::size_t(kSandTileSize) * kSandTileSize);
+    const std::uint64_t sandSeed = seed_ ^ kSandSalt;
+    for (int y = 0; y < kSandTileSize; ++y) {
+        for (int x = 0; x < kSandTileSize; ++x) {
+            const double u = double(x) / kSandTileSize, v = double(y) / kSandTileSize;
+            // Blend of the noise and its wrapped copies makes it periodic.
+            auto n = [&](double a, double b) { return procedural::fbm2(sandSeed, a * 16, b * 16, 3); };
+            const double value = (1 - u) * (1 - v) * n(u, v) + u * (1 - v) * n(u - 1, v) +
+                                 (1 - u) * v * n(u, v - 1) + u * v * n(u - 1, v - 1);
+            sandTile_.values[std::size_t(y) * kSandTileSize + x] = float(value);
+        }
+    }
+    rippleCos_ = std::cos(kRippleAngle);
+    rippleSin_ = std::sin(kRippleAngle);
+}
+
 double Environment::caustics(double x, double z, double t) const {
-    const double scale = water_.causticsScale * scale_;
-    const double speed = water_.causticsSpeed;
-    const double px = x / scale, pz = z / scale;
-    // Three warped wave fields; where their ridges meet, light gathers into bright lines.
-    const double warp = 1.2 * procedural::fbm2(seed_ ^ kCausticSalt, 0.35 * px + 0.05 * t,
-                                               0.35 * pz, 2);
-    auto ridge = [&](double dx, double dz, double rate) {
-        return 1.0 - std::abs(std::sin(px * dx + pz * dz + warp + rate * speed * t));
-    };
-    const double r1 = ridge(1.0, 0.35, 1.0), r2 = ridge(-0.55, 0.9, 1.3),
-                 r3 = ridge(-0.45, -0.85, 0.8);
-    const double network = std::pow((r1 * r2 + r2 * r3 + r3 * r1) / 3.0, 3.0);
-    return 1.0 + water_.causticsStrength * (3.2 * network - 0.6);
+    const double scale = water_.causticsScale * scale_ * kCausticCellsPerTile;
+    const double speed = water_.causticsSpeed * 0.05;
+    // Two layers drifting across each other: their product flickers like real caustics.
+    const double a = causticTile_.sample(x / scale + speed * t, z / scale + 0.6 * speed * t);
+    const double b = causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t,
+                                         x / (1.37 * scale) - speed * t);
+    const double network = std::sqrt(a * b) + 0.25 * (a + b);
+    return 1.0 + water_.causticsStrength * (1.6 * network - 0.45);
 }
 
 glm::dvec3 Environment::sandColor(double x, double z) const {
-    const double n = procedural::fbm2(seed_ ^ kSandSalt, x / (4.0 * scale_), z / (4.0 * scale_), 3);
-    const double speckle = procedural::valueNoise2(seed_ ^ (kSandSalt + 1), x * 3.0 / scale_,
-                                                   z * 3.0 / scale_);
-    const glm::dvec3 light{0.62, 0.55, 0.42}, dark{0.42, 0.38, 0.30};
-    return glm::mix(dark, light, std::clamp(0.55 + 0.5 * n + 0.08 * speckle, 0.0, 1.0));
+    const double world = kSandTileWorldSize * scale_;
+    const double n = sandTile_.sample(x / world, z / world);
+    // Grains: one hash per small cell, no interpolation.
+    const double cell = 0.3 * scale_;
+    const double speckle =
+        procedural::unit(procedural::hash(seed_ ^ kSandSalt, std::int64_t(std::floor(x / cell)),
+                                          std::int64_t(std::floor(z / cell)))) - 0.5;
+    const glm::dvec3 light{0.56, 0.50, 0.39}, dark{0.36, 0.33, 0.27};
+    return glm::mix(dark, light, std::clamp(0.55 + 0.6 * n + 0.08 * speckle, 0.0, 1.0));
 }
 
 glm::dvec3 Environment::rippleNormal(double x, double z, const glm::dvec3& normal) const {
     const double k = glm::two_pi<double>() / (water_.rippleWavelength * scale_);
-    // Ripples run across the current, bending slowly with position.
-    const double bend = 0.6 * procedural::valueNoise2(seed_ ^ kSandSalt, x / 25.0, z / 25.0);
-    const double phase = k * (x * std::cos(0.4 + bend) + z * std::sin(0.4 + bend));
-    const double slope = water_.rippleAmplitude * k * std::cos(phase) / scale_ * scale_;
-    const glm::dvec3 tilt{-slope * std::cos(0.4 + bend), 0.0, -slope * std::sin(0.4 + bend)};
-    return glm::normalize(normal + tilt);
+    // Ripples run across the current; the large sand patches bend their crests a little.
+    const double world = kSandTileWorldSize * scale_;
+    const double bend = 3.0 * sandTile_.sample(x / world + 0.5, z / world + 0.5);
+    const double phase = k * (x * rippleCos_ + z * rippleSin_) + bend;
+    // Asymmetric ripples (steep lee side) read as sand rather than a sine wave.
+    const double c = std::cos(phase);
+    const double slope = water_.rippleAmplitude * k * c * (1.0 + 0.5 * c);
+    return glm::normalize(normal + glm::dvec3(-slope * rippleCos_, 0.0, -slope * rippleSin_));
 }
 
 }  // namespace flypath

@@ -75,6 +75,14 @@ public:
     glm::dvec3 rippleNormal(double x, double z, const glm::dvec3& normal) const;
 
 private:
+    // A square, periodic tile of scalar values sampled bilinearly with wrap-around: procedural
+    // patterns are baked once at build time so shading a sample is a few texel reads.
+    struct Tile {
+        int size = 0;
+        std::vector<float> values;
+        float sample(double u, double v) const;  // u, v in tile units (1 = one tile)
+    };
+    void bakeTiles();
     void buildRocks(const Bounds& subject);
     void buildSeaweed(const Bounds& subject);
     void buildBubbles(const Bounds& subject);
@@ -87,6 +95,9 @@ private:
     TriangleMesh rocks_;
     std::vector<SeaweedStrand> seaweed_;
     std::vector<BubbleStream> bubbles_;
+    Tile causticTile_;  // Voronoi cell edges: where refracted light gathers
+    Tile sandTile_;     // large-scale light and dark patches of the sand
+    double rippleCos_ = 1.0, rippleSin_ = 0.0;
 };
 
 }  // namespace flypath

@@ -330,7 +330,7 @@ glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
         const UnderwaterSettings& water = settings.underwater;
         // Brighter towards the surface, darker into the depths.
         const double up = std::clamp(direction.y, -1.0, 1.0);
-        const double glow = up > 0.0 ? std::pow(up, 1.5) : 0.0;
+        const double glow = up > 0.0 ? up * std::sqrt(up) : 0.0;
         return water.waterColor * (0.75 + 0.45 * up) + glow * glm::dvec3(0.10, 0.22, 0.22);
     }
     const StudioSettings& studio = settings.studio;

@@ -78,7 +78,7 @@ struct UnderwaterSettings {
     double seafloorExtent = 120.0;            // half size of the seafloor square
     double seafloorResolution = 1.0;          // grid spacing (ripples are shaded, not meshed)
     glm::dvec2 slope{0.08, 0.03};             // dy/dx, dy/dz
-    double rippleAmplitude = 0.12;
+    double rippleAmplitude = 0.05;
     double rippleWavelength = 2.2;
     double duneAmplitude = 0.9;
     int rocks = 70;
@@ -91,12 +91,12 @@ struct UnderwaterSettings {
     int bubbles = 120;
     double bubbleRadius = 0.06;
     double bubbleRiseSpeed = 0.8;
-    double causticsStrength = 0.6;
+    double causticsStrength = 0.5;
     double causticsScale = 3.0;
     double causticsSpeed = 0.6;
     double sunElevationDeg = 65.0;
     double sunAzimuthDeg = 30.0;
-    double sunIntensity = 2.2;
+    double sunIntensity = 1.7;
     double ambient = 0.35;
     double shadowFadeDepth = 40.0;            // shadows fade over this distance below the surface
     double surfaceHeight = 30.0;              // world y of the water surface
