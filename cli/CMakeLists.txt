@@ -11,6 +11,10 @@ add_executable(flypath
   run_command.cpp
   score_command.cpp
   still_command.cpp
+  report.cpp
+  report_command.cpp
+  study.cpp
+  study_command.cpp
 )
 target_include_directories(flypath PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flypath PRIVATE flypath::warnings flypath::renderer flypath::scoring

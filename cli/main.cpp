@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
     std::vector<flypath::cli::Command> commands;
     for (Adder add : {flypath::cli::addRunCommand, flypath::cli::addPlanCommand,
                       flypath::cli::addRenderCommand, flypath::cli::addStillCommand,
-                      flypath::cli::addScoreCommand, flypath::cli::addExportGltfCommand}) {
+                      flypath::cli::addScoreCommand, flypath::cli::addExportGltfCommand,
+                      flypath::cli::addReportCommand, flypath::cli::addStudyCommand}) {
         commands.push_back(add(app));
     }
 

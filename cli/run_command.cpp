@@ -3,13 +3,14 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "flypath/renderer/atomic_file.h"
 #include "common.h"
+#include "flypath/renderer/atomic_file.h"
 #include "flypath/renderer/image_io.h"
 #include "gltf_camera.h"
 #include "keyframe_ref.h"
 #include "plan_job.h"
 #include "render_job.h"
+#include "report.h"
 
 namespace flypath::cli {
 
@@ -40,9 +41,10 @@ int runRun(const RunOptions& options) {
     orFail(checkWritableFolder(out / "path.json"));
 
     const SceneSettings settings = resolveSceneSettings(options.scene);
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
-    const PathFile path = planToFile(scene, referenceFor(settings), options.plan,
-                                     threads.threads(), options.global.quiet);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    const PathFile path = planToFile(scene, referenceFor(settings), options.plan, threads.threads(),
+                                     options.global.quiet);
     orFail(writePathFile(out / "path.json", path));
 
     FrameSettings frames;
@@ -73,8 +75,14 @@ int runRun(const RunOptions& options) {
 
     renderVideo(scene, path, frames, out / "flythrough.mp4", options.global.quiet);
     orFail(writeCameraGltf(out / "camera.gltf", path, frames, nullptr));
+    scene.setTime(0.0);  // the report shows the keyframes as the planner scored them
+    ReportOptions report;
+    report.quiet = options.global.quiet;
+    writeReport(scene, path, out / "report.html", report);
     if (!options.global.quiet) {
-        std::fprintf(stderr, "run: wrote %s (path.json, flythrough.mp4, keyframes/, camera.gltf)\n",
+        std::fprintf(stderr,
+                     "run: wrote %s (path.json, flythrough.mp4, keyframes/, camera.gltf, "
+                     "report.html)\n",
                      out.string().c_str());
     }
     return kExitSuccess;
