@@ -9,7 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libopencv-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libtbb-dev libcli11-dev
-  libgtest-dev libgmock-dev libbenchmark-dev ffmpeg
+  libgtest-dev libgmock-dev libbenchmark-dev ffmpeg chromium
 )
 if [ "${FLYPATH_EXTRA_PACKAGES:-}" != "" ]; then
   read -r -a extra <<<"$FLYPATH_EXTRA_PACKAGES"
