@@ -15,7 +15,8 @@ function(flypath_module_tests module)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(${target} PRIVATE flypath::warnings flypath::renderer flypath::scoring
                         flypath::planner GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
-                        nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS})
+                        nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS}
+                        OpenImageIO::OpenImageIO)
   target_compile_definitions(${target} PRIVATE
     FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"
     FLYPATH_BINARY="$<TARGET_FILE:flypath>"

@@ -1,0 +1,162 @@
+// The underwater environment of the built-in scene: seeded placement, framing of the wreck,
+// and animation that changes only what moves.
+#include "environment.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flypath/renderer/render_scene.h"
+#include "support/test_support.h"
+
+namespace flypath {
+namespace {
+
+SceneSettings builtInSettings() {
+    auto settings = loadSceneFile(testing::builtInScene());
+    EXPECT_TRUE(settings.ok()) << (settings.ok() ? "" : settings.error().message);
+    return settings.value();
+}
+
+Bounds wreckBounds() {
+    Bounds b;
+    b.extend(glm::vec3(-12.0f, -1.0f, -7.0f));
+    b.extend(glm::vec3(12.0f, 4.0f, 7.0f));
+    return b;
+}
+
+TEST(Environment, PlacementIsIdenticalForTheSameSeedAndDiffersForAnother) {
+    SceneSettings settings = builtInSettings();
+    Environment a(settings, 1.0), b(settings, 1.0);
+    a.populate(wreckBounds());
+    b.populate(wreckBounds());
+    EXPECT_EQ(a.ground().heights, b.ground().heights);
+    EXPECT_EQ(a.rocks().positions, b.rocks().positions);
+    ASSERT_EQ(a.seaweed().size(), b.seaweed().size());
+    for (std::size_t i = 0; i < a.seaweed().size(); ++i) {
+        EXPECT_EQ(a.seaweed()[i].root, b.seaweed()[i].root);
+    }
+    settings.seed += 1;
+    Environment c(settings, 1.0);
+    c.populate(wreckBounds());
+    EXPECT_NE(a.ground().heights, c.ground().heights);
+    EXPECT_NE(a.rocks().positions, c.rocks().positions);
+    EXPECT_NE(a.seaweed().front().root, c.seaweed().front().root);
+}
+
+TEST(Environment, HeightfieldInterpolatesItsOwnTriangles) {
+    Environment environment(builtInSettings(), 1.0);
+    const Heightfield& ground = environment.ground();
+    // At grid vertices the height is the stored one; between them it is linear on a triangle.
+    const int i = ground.countX / 2, j = ground.countZ / 2;
+    const double x = ground.originX + i * ground.spacing, z = ground.originZ + j * ground.spacing;
+    EXPECT_NEAR(ground.heightAt(x, z), ground.vertex(i, j), 1e-5);
+    const double mid = ground.heightAt(x + 0.5 * ground.spacing, z + 0.5 * ground.spacing);
+    EXPECT_NEAR(mid, 0.5 * (ground.vertex(i, j) + ground.vertex(i + 1, j + 1)), 1e-5);
+}
+
+TEST(Environment, SeaweedSwaysAndBubblesRiseWithTime) {
+    Environment environment(builtInSettings(), 1.0);
+    environment.populate(wreckBounds());
+    std::vector<glm::vec4> weed0, weed1, bubbles0, bubbles1;
+    environment.seaweedVertices(0.0, weed0);
+    environment.seaweedVertices(1.0, weed1);
+    environment.bubbleSpheres(0.0, bubbles0);
+    environment.bubbleSpheres(0.25, bubbles1);
+    ASSERT_FALSE(weed0.empty());
+    ASSERT_FALSE(bubbles0.empty());
+    // Roots stay anchored; tips move.
+    const std::size_t perStrand = Environment::kSeaweedSegments + 1;
+    EXPECT_EQ(weed0[0], weed1[0]);
+    EXPECT_NE(weed0[perStrand - 1], weed1[perStrand - 1]);
+    int rose = 0;
+    for (std::size_t i = 0; i < bubbles0.size(); ++i) rose += bubbles1[i].y > bubbles0[i].y;
+    EXPECT_GT(rose, int(bubbles0.size()) * 3 / 4);  // the rest wrapped back to the source
+}
+
+class BuiltInUnderwaterScene : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        auto scene = RenderScene::build(builtInSettings());
+        ASSERT_TRUE(scene.ok()) << scene.error().message;
+        scene_ = new RenderScene(std::move(scene).value());
+    }
+    static void TearDownTestSuite() {
+        delete scene_;
+        scene_ = nullptr;
+    }
+    static RenderScene* scene_;
+};
+RenderScene* BuiltInUnderwaterScene::scene_ = nullptr;
+
+TEST_F(BuiltInUnderwaterScene, WreckCoversMoreThanTwoPercentFromEightAngles) {
+    const SceneSettings& s = scene_->settings();
+    RenderOptions options;
+    options.width = 320;
+    options.height = 240;
+    options.shade = false;
+    ImageBuffers view;
+    for (int k = 0; k < 8; ++k) {
+        const CameraConfig config{45.0 * k, 0.5 * (s.orbit.radiusMin + s.orbit.radiusMax),
+                                  0.5 * (s.camera.heightMin + s.camera.heightMax),
+                                  0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
+        scene_->render(poseFromConfig(config, s.orbit, s.camera.fovDeg), options, view);
+        long subject = 0;
+        for (auto id : view.id) subject += id == kIdSubject;
+        EXPECT_GT(double(subject) / double(view.pixelCount()), 0.02) << "angle " << 45 * k;
+    }
+}
+
+TEST_F(BuiltInUnderwaterScene, AnimationChangesOnlySeaweedBubblesAndCausticLight) {
+    const SceneSettings& s = scene_->settings();
+    const CameraPose pose = poseFromConfig({60.0, 26.0, 7.0, 18.0}, s.orbit, s.camera.fovDeg);
+    RenderOptions options;
+    options.width = 160;
+    options.height = 90;
+    options.spp = 1;
+    ImageBuffers at0, at1;
+    scene_->setTime(0.0);
+    scene_->render(pose, options, at0);
+    scene_->setTime(1.0);
+    scene_->render(pose, options, at1);
+    scene_->setTime(0.0);
+    long changed = 0, movingChanged = 0;
+    for (std::size_t i = 0; i < at0.pixelCount(); ++i) {
+        const bool moving = at0.id[i] == kIdSeaweed || at0.id[i] == kIdBubbles ||
+                            at1.id[i] == kIdSeaweed || at1.id[i] == kIdBubbles;
+        if (!moving) {
+            // Static surfaces keep their geometry; only their light (caustics, and shadows of
+            // moving things) may change.
+            EXPECT_EQ(at0.id[i], at1.id[i]);
+            EXPECT_EQ(at0.depth[i], at1.depth[i]);
+        }
+        bool differs = false;
+        for (int c = 0; c < 3; ++c) differs |= at0.color[4 * i + c] != at1.color[4 * i + c];
+        changed += differs;
+        movingChanged += differs && moving;
+        // Open water with nothing moving in it looks the same at any time.
+        if (at0.id[i] == kIdNothing && at1.id[i] == kIdNothing) EXPECT_FALSE(differs);
+    }
+    EXPECT_GT(changed, 0);
+    EXPECT_GT(movingChanged, 0);
+}
+
+TEST_F(BuiltInUnderwaterScene, SameTimeAndSeedGiveTheSameImage) {
+    const SceneSettings& s = scene_->settings();
+    const CameraPose pose = poseFromConfig({150.0, 27.0, 8.0, 20.0}, s.orbit, s.camera.fovDeg);
+    RenderOptions options;
+    options.width = 96;
+    options.height = 54;
+    ImageBuffers first, second;
+    scene_->setTime(2.5);
+    scene_->render(pose, options, first);
+    scene_->setTime(0.0);
+    scene_->setTime(2.5);
+    scene_->render(pose, options, second);
+    scene_->setTime(0.0);
+    EXPECT_EQ(first.color, second.color);
+    EXPECT_EQ(first.id, second.id);
+}
+
+}  // namespace
+}  // namespace flypath
