@@ -329,8 +329,9 @@ std::string studyHtml(const StudyRecord& record, const std::vector<GroupResult>&
          << (record.kind == "variations" ? "path types (combo criterion)" : "viewpoint criteria")
          << "</h1>\n<p class=\"lead\">For each "
          << (record.kind == "variations" ? "path type" : "criterion") << ", " << record.paths
-         << " paths were planned on <code>" << htmlEscape(scene) << "</code> from seeds "
-         << record.firstSeed << "&ndash;" << record.firstSeed + std::uint64_t(record.paths) - 1
+         << (record.paths == 1 ? " path was" : " paths were") << " planned on <code>"
+         << htmlEscape(scene) << "</code> from seeds " << record.firstSeed << "&ndash;"
+         << record.firstSeed + std::uint64_t(record.paths) - 1
          << "; the path with the best average keyframe quality was kept, as the paper did with "
             "30 (its Table 2). Every kept path was then re-scored by all three measures, so the "
             "rows are comparable whatever criterion steered them.</p>\n";
@@ -396,9 +397,9 @@ std::string studyHtml(const StudyRecord& record, const std::vector<GroupResult>&
              << "<p class=\"caption\">The path: <a href=\"" << htmlEscape(r.group->name)
              << "/path.json\">" << htmlEscape(r.group->name)
              << "/path.json</a>. Plan it again, or see it in detail:</p>\n<pre>"
-             << htmlEscape(planCommandLine(r.path)) << "\nflypath report "
-             << htmlEscape(r.group->name) << "/path.json -o " << htmlEscape(r.group->name)
-             << "/report.html</pre>\n</section>\n";
+             << htmlEscape(planCommandLine(r.path, r.group->name + "/path.json"))
+             << "\nflypath report " << htmlEscape(r.group->name) << "/path.json -o "
+             << htmlEscape(r.group->name) << "/report.html</pre>\n</section>\n";
     }
     page << "</main>\n</body>\n</html>\n";
     return page.str();
