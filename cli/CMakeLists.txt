@@ -1,6 +1,7 @@
 add_executable(flypath
   main.cpp
   common.cpp
+  interrupt.cpp
   keyframe_ref.cpp
   plan_command.cpp
   render_job.cpp

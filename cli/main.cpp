@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "interrupt.h"
 
 namespace {
 
@@ -17,6 +18,7 @@ using Adder = flypath::cli::Command (*)(CLI::App&);
 int main(int argc, char** argv) {
     // A video encoder that dies must surface as an error, not kill flypath with SIGPIPE.
     std::signal(SIGPIPE, SIG_IGN);
+    flypath::cli::installInterruptHandlers();
     CLI::App app{
         "flypath: turns one 3D model into a cinematographic fly-through.\n"
         "Finds camera keyframes that frame the model well (rule of thirds, surfaces facing the\n"
@@ -49,6 +51,9 @@ int main(int argc, char** argv) {
         if (!command.app->parsed()) continue;
         try {
             return command.run();
+        } catch (const flypath::cli::Interrupted& e) {
+            std::cerr << "flypath " << command.app->get_name() << ": " << e.message() << "\n";
+            return flypath::cli::kExitInterrupted;
         } catch (const flypath::cli::CommandError& e) {
             std::cerr << "flypath " << command.app->get_name() << ": " << e.error.message << "\n";
             return e.error.kind == flypath::Error::Kind::BadInput ? kExitBadInput : kExitRuntime;

@@ -7,6 +7,7 @@
 #include "flypath/planner/path_file.h"
 #include "flypath/planner/plan_scene.h"
 #include "flypath/renderer/atomic_file.h"
+#include "interrupt.h"
 #include "plan_job.h"
 
 namespace flypath::cli {
@@ -36,6 +37,8 @@ PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
     const auto start = std::chrono::steady_clock::now();
     PlanCallbacks callbacks;
     callbacks.progress = [&](const PlanProgress& p) {
+        // Called on this thread between rounds, so the exception leaves the planner cleanly.
+        throwIfInterrupted("no path was written");
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         char detail[160];

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "flypath/renderer/atomic_file.h"
 #include "common.h"
+#include "interrupt.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
 #include "video.h"
@@ -93,9 +94,11 @@ int runRender(const RenderCommandOptions& options) {
                                     options.output + " yet; render every shard first"));
             }
         }
-        orFail(encodePngSequence(options.video,
-                                 (std::filesystem::path(options.output) / "frame_%05d.png").string(),
-                                 0, count, settings.fps));
+        const Status encoded = encodePngSequence(
+            options.video, (std::filesystem::path(options.output) / "frame_%05d.png").string(), 0,
+            count, settings.fps);
+        throwIfInterrupted("the frames are kept; the unfinished video was removed");
+        orFail(encoded);
     }
     return kExitSuccess;
 }

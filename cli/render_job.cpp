@@ -6,6 +6,7 @@
 #include "common.h"
 #include "flypath/renderer/atomic_file.h"
 #include "flypath/renderer/image_io.h"
+#include "interrupt.h"
 #include "keyframe_ref.h"
 #include "video.h"
 
@@ -97,6 +98,9 @@ void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSetti
     ImageBuffers image;
     long done = 0;
     for (long f : todo) {
+        // Between frames: a frame is written to a temporary name and renamed, so stopping here
+        // keeps every finished frame and leaves no partial one.
+        throwIfInterrupted("complete frames are kept, run again to resume");
         renderFrame(scene, poses[std::size_t(f)], f, settings, image);
         orFail(writeImage(folder / frameFileName(f, format), image));
         ++done;
@@ -114,6 +118,8 @@ void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& 
     const auto start = std::chrono::steady_clock::now();
     ImageBuffers image;
     for (std::size_t f = 0; f < poses.size(); ++f) {
+        // Unwinding destroys the encoder, which stops ffmpeg and removes the unfinished video.
+        throwIfInterrupted("the unfinished video was removed");
         renderFrame(scene, poses[f], long(f), settings, image);
         orFail(encoder.write(toRgb8(image)));
         progress.update(long(f + 1), rateDetail(long(f + 1), long(poses.size()), start));

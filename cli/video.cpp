@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "flypath/renderer/atomic_file.h"
+#include "interrupt.h"
 
 extern char** environ;
 
@@ -74,9 +75,22 @@ Status spawnFfmpeg(const std::vector<std::string>& args, const std::filesystem::
     return Status::success();
 }
 
+// Waits for ffmpeg; on SIGINT/SIGTERM stops it instead, so a long encode is interruptible too.
 Status waitFor(int pid, const std::filesystem::path& file, const std::filesystem::path& log) {
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    for (;;) {
+        const pid_t done = ::waitpid(pid, &status, WNOHANG);
+        if (done == pid) break;
+        if (done < 0 && errno != EINTR) {
+            return Error::runtime(file.string() + ": lost track of ffmpeg: " + std::strerror(errno));
+        }
+        if (interrupted()) {
+            ::kill(pid, SIGTERM);
+            while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+            return Error::runtime(file.string() + ": interrupted");
+        }
+        ::usleep(20'000);
     }
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
         return Error::runtime(file.string() + ": ffmpeg failed: " + tail(log));
