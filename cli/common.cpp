@@ -1,13 +1,18 @@
 #include "common.h"
 
+#include <fcntl.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
+#include "flypath/renderer/atomic_file.h"
 #include "flypath/renderer/scene_settings.h"
 
 namespace flypath::cli {
@@ -63,12 +68,57 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
     return scene;
 }
 
+void checkOutputFile(const std::filesystem::path& file,
+                     const std::vector<std::string>& extensions) {
+    if (!extensions.empty()) {
+        std::string ext = file.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+                       [](unsigned char c) { return char(std::tolower(c)); });
+        if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
+            std::string expected;
+            for (const auto& allowed : extensions) {
+                expected += (expected.empty() ? "" : " or ") + allowed;
+            }
+            fail(Error::badInput(file.string() + ": expected a " + expected + " file name"));
+        }
+    }
+    orFail(checkWritableFolder(file));
+    const std::filesystem::path probe = temporarySibling(file);
+    const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        const int reason = errno;
+        fail(Error::badInput(file.string() +
+                             ": cannot write: the folder does not accept new files (" +
+                             std::strerror(reason) + ")"));
+    }
+    ::close(fd);
+    ::unlink(probe.c_str());
+}
+
+std::string parseErrorMessage(const CLI::App& root, const CLI::ParseError& error) {
+    const std::vector<std::string> unknown = root.remaining(true);
+    if (unknown.empty()) return error.what();
+    const std::vector<CLI::App*> chosen = root.get_subcommands();
+    if (chosen.empty() && unknown.front().rfind('-', 0) != 0) {
+        std::string names;
+        for (const CLI::App* command : root.get_subcommands([](const CLI::App*) { return true; })) {
+            names += (names.empty() ? "" : ", ") + command->get_name();
+        }
+        return "unknown command '" + unknown.front() + "' (commands: " + names + ")";
+    }
+    std::string words;
+    for (const auto& word : unknown) words += (words.empty() ? "" : " ") + word;
+    const std::string where = chosen.empty() ? "" : " for " + chosen.front()->get_name();
+    return "unknown option or argument" + where + ": " + words;
+}
+
 CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& settings) {
     std::vector<std::string> parts;
     std::stringstream in(text);
     std::string part;
     while (std::getline(in, part, ',')) parts.push_back(part);
-    if (parts.size() != 4) {
+    // getline drops an empty last field, so "1,2,3,4," would otherwise pass as four values.
+    if (parts.size() != 4 || std::count(text.begin(), text.end(), ',') != 3) {
         fail(Error::badInput("--camera " + text +
                              ": expected ANGLE,RADIUS,HEIGHT,PITCH (numbers or auto)"));
     }
@@ -100,7 +150,12 @@ std::pair<int, int> parseSize(const std::string& text, const char* option) {
     const auto x = text.find('x');
     int w = 0, h = 0;
     try {
-        if (x == std::string::npos) throw std::invalid_argument("");
+        // Digits only: stoi alone would also take " 64x36" and "+64x+36".
+        const auto isDigit = [](unsigned char c) { return std::isdigit(c) != 0; };
+        if (x == std::string::npos || !std::all_of(text.begin(), text.begin() + long(x), isDigit) ||
+            !std::all_of(text.begin() + long(x) + 1, text.end(), isDigit)) {
+            throw std::invalid_argument("");
+        }
         std::size_t used = 0;
         w = std::stoi(text.substr(0, x), &used);
         if (used != x) throw std::invalid_argument("");

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "flypath/renderer/camera.h"
 #include "flypath/renderer/expected.h"
@@ -66,6 +67,15 @@ void addSceneOptions(CLI::App& command, SceneOptions& options);
 // The settings the options name: the scene file (built-in by default) or --model.
 SceneSettings resolveSceneSettings(const SceneOptions& options);
 RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet);
+
+// Fails before any work is done when `file` cannot be written: its extension (compared in lower
+// case) is not one of `extensions` (empty: any), its folder is missing, or the folder refuses new
+// files. Root ignores permission bits, so the last check creates and removes a probe file.
+void checkOutputFile(const std::filesystem::path& file, const std::vector<std::string>& extensions);
+
+// The message for a command line CLI11 rejected. CLI11 reports a missing required option before
+// an unknown command or option, but the unknown word is the real mistake, so it is named first.
+std::string parseErrorMessage(const CLI::App& root, const CLI::ParseError& error);
 
 // "ANGLE,RADIUS,HEIGHT,PITCH", each a number or `auto` (the middle of its range).
 CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& settings);

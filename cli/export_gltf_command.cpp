@@ -24,6 +24,7 @@ struct ExportOptions {
 int runExport(const ExportOptions& options) {
     ThreadLimit threads(options.global.threads);
     const PathFile path = orFail(readPathFile(options.path));
+    checkOutputFile(options.output, {".gltf", ".glb"});
     FrameSettings frames;
     frames.width = path.render.width;
     frames.height = path.render.height;

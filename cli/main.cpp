@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForAllHelp& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::cerr << "flypath: " << e.what() << "\n";
+        std::cerr << "flypath: " << flypath::cli::parseErrorMessage(app, e) << "\n";
         std::cerr << "Run 'flypath --help' or 'flypath COMMAND --help' for usage.\n";
         return kExitBadInput;
     }

@@ -1,5 +1,7 @@
 // flypath plan: the PRM camera planner (the paper's Algorithm 1) writing path.json.
+#include <algorithm>
 #include <chrono>
+#include <string_view>
 #include <iostream>
 
 #include "commands.h"
@@ -12,10 +14,29 @@
 
 namespace flypath::cli {
 
+namespace {
+
+// Digits only, within 64 bits: CLI11's strtoull would quietly wrap "-3" to 2^64-3 and clamp
+// larger numbers.
+const CLI::Validator kSeedValidator(
+    [](std::string& text) {
+        constexpr std::string_view kMax = "18446744073709551615";
+        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+            return c >= '0' && c <= '9';
+        });
+        const bool fits = text.size() < kMax.size() || (text.size() == kMax.size() && text <= kMax);
+        return digits && fits ? std::string()
+                              : "'" + text + "' is not a whole number 0.." + std::string(kMax);
+    },
+    "UINT64");
+
+}  // namespace
+
 void addPlanOptions(CLI::App& app, PlanOptions& options) {
     app.add_option("--criterion", options.criterion, "Viewpoint criterion or baseline")
         ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
-    app.add_option("--seed", options.seed, "Random seed (default: the scene's planner.seed)");
+    app.add_option("--seed", options.seed, "Random seed (default: the scene's planner.seed)")
+        ->check(kSeedValidator);
     app.add_option("--nodes", options.nodes, "Keyframes on the path")->check(CLI::Range(2, 1000));
     app.add_option("--best-of", options.bestOf, "Plan N paths (seeds seed..seed+N-1), keep the best")
         ->check(CLI::Range(1, 10000));
@@ -82,7 +103,7 @@ struct PlanCommandOptions {
 
 int runPlan(const PlanCommandOptions& options) {
     ThreadLimit threads(options.global.threads);
-    orFail(checkWritableFolder(options.output));
+    checkOutputFile(options.output, {});
     const SceneSettings settings = resolveSceneSettings(options.scene);
     RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const PathFile planned = planToFile(scene, referenceFor(settings), options.plan,

@@ -77,7 +77,7 @@ int runRender(const RenderCommandOptions& options) {
             fail(Error::badInput("--video needs --format png (the video is encoded from the PNG "
                                  "frames)"));
         }
-        orFail(checkWritableFolder(options.video));
+        checkOutputFile(options.video, {".mp4"});
     }
 
     RenderScene scene =

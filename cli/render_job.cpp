@@ -82,7 +82,7 @@ void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSetti
         fail(Error::badInput(folder.string() + ": cannot create the output folder (" +
                              ec.message() + ")"));
     }
-    orFail(checkWritableFolder(folder / "frame"));
+    checkOutputFile(folder / "frame", {});
     removeStaleTemporaries(folder);
 
     std::vector<long> todo;

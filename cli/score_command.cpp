@@ -24,7 +24,9 @@ struct ScoreOptions {
 
 int runScore(const ScoreOptions& options) {
     ThreadLimit threads(options.global.threads);
+    if (!options.overlay.empty()) checkOutputFile(options.overlay, {".png"});
     SceneSettings settings = resolveSceneSettings(options.scene);
+    parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     if (!options.detector.empty()) settings.evaluation.subjectDetector = options.detector;
     RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const SceneSettings& resolved = scene.settings();

@@ -22,6 +22,7 @@ struct StillOptions {
 int runStill(const StillOptions& options) {
     ThreadLimit threads(options.global.threads);
     const auto [width, height] = parseSize(options.size, "--size");
+    checkOutputFile(options.output, {".png", ".exr"});
     if (options.camera.empty() == options.keyframe.empty()) {
         fail(Error::badInput("give exactly one of --camera ANGLE,RADIUS,HEIGHT,PITCH or "
                              "--keyframe PATH.json:K"));
@@ -38,6 +39,7 @@ int runStill(const StillOptions& options) {
         pose = view.pose;
     } else {
         settings = resolveSceneSettings(options.scene);
+        parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     }
     RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     if (options.keyframe.empty()) {
