@@ -1,0 +1,100 @@
+#pragma once
+// What the end-to-end command tests share: a scene small enough to plan in well under a second,
+// small render settings, and checks for the "bad input" contract (exit 2, one message naming
+// the culprit, nothing written).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "support/test_support.h"
+
+namespace flypath::cli_testing {
+
+using flypath::testing::CommandResult;
+using flypath::testing::readFile;
+using flypath::testing::runFlypath;
+using flypath::testing::TempDir;
+
+inline std::filesystem::path wreckModel() {
+    return std::filesystem::path(FLYPATH_SOURCE_SCENES_DIR) / "shipwreck" / "wreck.glb";
+}
+
+// Frames, stills and videos this small keep every render under a second.
+inline const std::vector<std::string> kSmallRender = {"--size",    "64x36", "--spp", "1",
+                                                      "--seconds", "1",     "--fps", "5"};
+
+// The built-in wreck in a scene that plans in a fraction of a second: 20 root candidates,
+// 4 nodes, 80x60 evaluations, and a 64x36, 1 s, 5 fps render section.
+inline std::filesystem::path writeSmallScene(const std::filesystem::path& folder,
+                                             const std::string& environment = "underwater") {
+    nlohmann::json scene = {
+        {"seed", 127},
+        {"subject",
+         {{"model", wreckModel().string()},
+          {"translation", {0.0, -0.9, 0.0}},
+          {"rotation_deg", {4.5, 35.0, 3.4}}}},
+        {"environment", environment},
+        {"planner", {{"nodes", 4}, {"root_candidates", 20}, {"seed", 7}}},
+        {"evaluation", {{"size", {80, 60}}}},
+        {"render", {{"size", {64, 36}}, {"fps", 5.0}, {"seconds", 1.0}, {"spp", 1}}}};
+    const auto file = folder / "scene.json";
+    std::ofstream(file) << scene.dump(2);
+    return file;
+}
+
+inline nlohmann::json readJson(const std::filesystem::path& file) {
+    return nlohmann::json::parse(readFile(file));
+}
+
+inline void writeText(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream(file, std::ios::binary) << text;
+}
+
+inline std::vector<std::string> args(std::vector<std::string> first,
+                                     const std::vector<std::string>& more) {
+    first.insert(first.end(), more.begin(), more.end());
+    return first;
+}
+
+// Every entry of a folder (hidden files too), sorted; empty when it does not exist.
+inline std::vector<std::string> folderEntries(const std::filesystem::path& folder) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+        names.push_back(entry.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+inline std::string describe(const CommandResult& result) {
+    return "exit " + std::to_string(result.exitCode) + "\nstdout: " + result.out +
+           "\nstderr: " + result.err;
+}
+
+// Exit 2, and the first line of stderr is one message that names `culprit` (a file, flag or
+// key). CLI11 usage errors may add one "Run 'flypath --help'" line.
+inline void expectBadInput(const CommandResult& result, const std::string& culprit) {
+    EXPECT_EQ(result.exitCode, 2) << describe(result);
+    const std::string firstLine = result.err.substr(0, result.err.find('\n'));
+    EXPECT_NE(firstLine.find(culprit), std::string::npos)
+        << "the message should name '" << culprit << "': " << result.err;
+    const long lines = std::count(result.err.begin(), result.err.end(), '\n');
+    EXPECT_GE(lines, 1) << describe(result);
+    EXPECT_LE(lines, 2) << describe(result);
+    EXPECT_TRUE(result.out.empty()) << describe(result);
+}
+
+// path.json without its `timing` (the only part allowed to differ between runs).
+inline nlohmann::json withoutTiming(nlohmann::json path) {
+    path.erase("timing");
+    return path;
+}
+
+}  // namespace flypath::cli_testing

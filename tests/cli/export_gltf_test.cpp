@@ -1,0 +1,178 @@
+// flypath export-gltf, end to end: the camera and its animation read back with tinygltf and
+// checked against the playback spline, --with-model loading back through the loader, bad input.
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstring>
+#include <glm/gtc/quaternion.hpp>
+#include <memory>
+
+#include "cli/cli_fixtures.h"
+#include "flypath/planner/path_file.h"
+#include "flypath/planner/spline.h"
+#include "flypath/renderer/gltf_loader.h"
+
+namespace flypath {
+namespace {
+
+using namespace cli_testing;
+
+// The values of a float accessor, tightly packed or strided.
+std::vector<float> accessorFloats(const tinygltf::Model& model, int index) {
+    const tinygltf::Accessor& accessor = model.accessors.at(std::size_t(index));
+    EXPECT_EQ(accessor.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+    const tinygltf::BufferView& view = model.bufferViews.at(std::size_t(accessor.bufferView));
+    const tinygltf::Buffer& buffer = model.buffers.at(std::size_t(view.buffer));
+    const std::size_t components = std::size_t(tinygltf::GetNumComponentsInType(accessor.type));
+    const std::size_t stride = view.byteStride ? view.byteStride : components * sizeof(float);
+    std::vector<float> values(accessor.count * components);
+    for (std::size_t i = 0; i < accessor.count; ++i) {
+        std::memcpy(&values[i * components],
+                    buffer.data.data() + view.byteOffset + accessor.byteOffset + i * stride,
+                    components * sizeof(float));
+    }
+    return values;
+}
+
+class ExportGltfCommand : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        planFolder = std::make_unique<TempDir>();
+        const auto scene = writeSmallScene(planFolder->path());
+        path = *planFolder / "path.json";
+        const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
+        ASSERT_EQ(plan.exitCode, 0) << describe(plan);
+    }
+    static void TearDownTestSuite() { planFolder.reset(); }
+
+    static tinygltf::Model load(const std::filesystem::path& file) {
+        tinygltf::TinyGLTF loader;
+        tinygltf::Model model;
+        std::string error, warning;
+        const bool ok = file.extension() == ".glb"
+                            ? loader.LoadBinaryFromFile(&model, &error, &warning, file.string())
+                            : loader.LoadASCIIFromFile(&model, &error, &warning, file.string());
+        EXPECT_TRUE(ok) << file << ": " << error;
+        return model;
+    }
+
+    // The camera node's animation against the spline through path.json's keyframes.
+    static void expectCameraMatchesThePath(const tinygltf::Model& model, double fps,
+                                           double seconds) {
+        const auto planned = readPathFile(path);
+        ASSERT_TRUE(planned) << planned.error().message;
+        std::vector<CameraPose> keys;
+        for (const auto& keyframe : planned->keyframes) {
+            CameraPose pose = keyframe.pose;
+            pose.fovDeg = planned->fovDeg;
+            keys.push_back(pose);
+        }
+        const std::vector<CameraPose> poses = playbackPoses(CameraSpline(keys), fps, seconds);
+
+        ASSERT_EQ(model.cameras.size(), 1u);
+        const tinygltf::Camera& camera = model.cameras[0];
+        EXPECT_EQ(camera.type, "perspective");
+        EXPECT_NEAR(camera.perspective.yfov, planned->fovDeg * M_PI / 180.0, 1e-6);
+
+        int cameraNode = -1;
+        for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+            if (model.nodes[n].camera == 0) cameraNode = int(n);
+        }
+        ASSERT_GE(cameraNode, 0) << "no node carries the camera";
+
+        ASSERT_EQ(model.animations.size(), 1u);
+        const tinygltf::Animation& animation = model.animations[0];
+        std::vector<float> translations, rotations, translationTimes, rotationTimes;
+        for (const auto& channel : animation.channels) {
+            EXPECT_EQ(channel.target_node, cameraNode);
+            const tinygltf::AnimationSampler& sampler =
+                animation.samplers.at(std::size_t(channel.sampler));
+            EXPECT_EQ(sampler.interpolation, "LINEAR");
+            if (channel.target_path == "translation") {
+                translationTimes = accessorFloats(model, sampler.input);
+                translations = accessorFloats(model, sampler.output);
+            } else if (channel.target_path == "rotation") {
+                rotationTimes = accessorFloats(model, sampler.input);
+                rotations = accessorFloats(model, sampler.output);
+            }
+        }
+        ASSERT_EQ(translationTimes.size(), poses.size()) << "one key per frame";
+        ASSERT_EQ(rotationTimes.size(), poses.size());
+        ASSERT_EQ(translations.size(), 3 * poses.size());
+        ASSERT_EQ(rotations.size(), 4 * poses.size());
+        for (std::size_t f = 0; f < poses.size(); ++f) {
+            SCOPED_TRACE("frame " + std::to_string(f));
+            EXPECT_NEAR(translationTimes[f], double(f) / fps, 1e-6);
+            EXPECT_NEAR(rotationTimes[f], double(f) / fps, 1e-6);
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(translations[3 * f + std::size_t(c)], poses[f].position[c], 1e-4);
+            }
+            // glTF cameras look down their local -z; x, y, z, w order.
+            const glm::dquat rotation(rotations[4 * f + 3], rotations[4 * f], rotations[4 * f + 1],
+                                      rotations[4 * f + 2]);
+            const glm::dvec3 looking = rotation * glm::dvec3(0.0, 0.0, -1.0);
+            const glm::dvec3 direction = glm::normalize(poses[f].direction);
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(looking[c], direction[c], 1e-4);
+            const glm::dvec3 up = rotation * glm::dvec3(0.0, 1.0, 0.0);
+            EXPECT_GT(up.y, 0.0) << "roll 0: the camera's up stays up";
+        }
+    }
+
+    static inline std::unique_ptr<TempDir> planFolder;
+    static inline std::filesystem::path path;
+    TempDir out;
+};
+
+TEST_F(ExportGltfCommand, GltfCameraFollowsTheSpline) {
+    const auto file = out / "camera.gltf";
+    const CommandResult result = runFlypath({"export-gltf", path, "-o", file, "--quiet"});
+    ASSERT_EQ(result.exitCode, 0) << describe(result);
+    expectCameraMatchesThePath(load(file), 5.0, 1.0);  // the small scene's render section
+    EXPECT_EQ(folderEntries(out.path()), std::vector<std::string>{"camera.gltf"});
+}
+
+TEST_F(ExportGltfCommand, GlbCameraAtAnotherRate) {
+    const auto file = out / "camera.glb";
+    const CommandResult result =
+        runFlypath({"export-gltf", path, "-o", file, "--fps", "12", "--seconds", "2", "--quiet"});
+    ASSERT_EQ(result.exitCode, 0) << describe(result);
+    expectCameraMatchesThePath(load(file), 12.0, 2.0);
+}
+
+TEST_F(ExportGltfCommand, WithModelLoadsBackAsAScene) {
+    for (const std::string name : {"scene.glb", "scene.gltf"}) {
+        SCOPED_TRACE(name);
+        const auto file = out / name;
+        const CommandResult result =
+            runFlypath({"export-gltf", path, "-o", file, "--with-model", "--quiet"});
+        ASSERT_EQ(result.exitCode, 0) << describe(result);
+        expectCameraMatchesThePath(load(file), 5.0, 1.0);
+        const auto model = loadGltf(file);
+        ASSERT_TRUE(model) << model.error().message;
+        std::size_t triangles = 0;
+        for (const auto& mesh : model->meshes) triangles += mesh.triangles.size();
+        EXPECT_GT(triangles, 1000u) << "the wreck's triangles";
+    }
+}
+
+TEST_F(ExportGltfCommand, BadInput) {
+    expectBadInput(runFlypath({"export-gltf", path, "-o", out / "camera.obj", "--quiet"}),
+                   "camera.obj");
+    expectBadInput(runFlypath({"export-gltf", path, "-o", out / "camera", "--quiet"}), "camera");
+    expectBadInput(
+        runFlypath({"export-gltf", path, "-o", out / "missing" / "camera.gltf", "--quiet"}),
+        "camera.gltf");
+    expectBadInput(runFlypath({"export-gltf", path, "-o", "/proc/flypath_camera.gltf", "--quiet"}),
+                   "/proc/flypath_camera.gltf");
+    expectBadInput(
+        runFlypath({"export-gltf", out / "nothere.json", "-o", out / "camera.gltf", "--quiet"}),
+        "nothere.json");
+    expectBadInput(
+        runFlypath({"export-gltf", path, "-o", out / "camera.gltf", "--size", "wide", "--quiet"}),
+        "--size");
+    EXPECT_TRUE(folderEntries(out.path()).empty());
+}
+
+}  // namespace
+}  // namespace flypath
