@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <sstream>
@@ -60,10 +61,74 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
     return orFail(loadSceneFile(file));
 }
 
+namespace {
+
+// The model limits users can raise (README "Limits"): variable, loader option it sets, unit.
+struct ModelLimit {
+    const char* variable;
+    const char* option;  // as the loader's messages name it: "the limit maxTriangles (...)"
+    std::uint64_t defaultValue;
+    std::uint64_t largest;  // beyond this a model could not be held in memory anyway
+};
+constexpr ModelLimit kFileMegabytes{"FLYPATH_MAX_FILE_MB", "maxFileBytes", 1024, 1u << 20};
+constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000,
+                                2'000'000'000};
+constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
+constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};
+constexpr ModelLimit kNodeDepth{"FLYPATH_MAX_NODE_DEPTH", "maxNodeDepth", 256, 100'000};
+constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide,
+                                              &kNodes, &kNodeDepth};
+
+std::uint64_t limitFromEnvironment(const ModelLimit& limit) {
+    const char* text = std::getenv(limit.variable);
+    if (text == nullptr || *text == '\0') return limit.defaultValue;
+    const std::string value = text;
+    const bool digits = std::all_of(value.begin(), value.end(),
+                                    [](unsigned char c) { return std::isdigit(c) != 0; });
+    errno = 0;
+    const unsigned long long parsed = digits ? std::strtoull(value.c_str(), nullptr, 10) : 0;
+    if (!digits || errno != 0 || parsed < 1 || parsed > limit.largest) {
+        fail(Error::badInput(std::string(limit.variable) + "=" + value +
+                             ": expected a whole number in 1.." + std::to_string(limit.largest)));
+    }
+    return parsed;
+}
+
+// The loader names its limits by option; say which variable raises the one that was hit.
+std::string withRaiseHint(std::string message) {
+    for (const ModelLimit* limit : kModelLimits) {
+        if (message.find(std::string(limit->option) + " (") == std::string::npos) continue;
+        message += std::string("; raise it with ") + limit->variable + "=N (default " +
+                   std::to_string(limit->defaultValue) +
+                   (limit == &kFileMegabytes ? " megabytes)" : ")");
+        break;
+    }
+    return message;
+}
+
+}  // namespace
+
+GltfLoadOptions modelLimits() {
+    GltfLoadOptions limits;
+    limits.maxFileBytes = limitFromEnvironment(kFileMegabytes) << 20;
+    limits.maxTriangles = limitFromEnvironment(kTriangles);
+    limits.maxTextureDimension = int(limitFromEnvironment(kTextureSide));
+    limits.maxNodes = limitFromEnvironment(kNodes);
+    limits.maxNodeDepth = int(limitFromEnvironment(kNodeDepth));
+    return limits;
+}
+
 RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet) {
     BuildOptions build;
     build.allowExternalFiles = allowExternalFiles;
-    RenderScene scene = orFail(RenderScene::build(settings, build));
+    build.limits = modelLimits();
+    Expected<RenderScene> built = RenderScene::build(settings, build);
+    if (!built) {
+        Error error = built.error();
+        error.message = withRaiseHint(std::move(error.message));
+        fail(std::move(error));
+    }
+    RenderScene scene = std::move(built).value();
     if (!quiet) printWarnings(scene.warnings());
     return scene;
 }
@@ -146,6 +211,20 @@ CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& setti
     return {values[0], values[1], values[2], values[3]};
 }
 
+void checkImagePixels(int width, int height, const std::string& what) {
+    // About 40 bytes a pixel are held while a frame is rendered and written: 32 Mi pixels (8K
+    // UHD fits) is about 1.3 GB.
+    constexpr ModelLimit kPixels{"FLYPATH_MAX_PIXELS", "", 33'554'432, 1'073'741'824};
+    const std::uint64_t limit = limitFromEnvironment(kPixels);
+    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+    if (pixels > limit) {
+        fail(Error::badInput(what + ": " + std::to_string(pixels) +
+                             " pixels, more than the limit of " + std::to_string(limit) +
+                             " pixels; raise it with FLYPATH_MAX_PIXELS=N (default " +
+                             std::to_string(kPixels.defaultValue) + ")"));
+    }
+}
+
 std::pair<int, int> parseSize(const std::string& text, const char* option) {
     const auto x = text.find('x');
     int w = 0, h = 0;
@@ -167,8 +246,9 @@ std::pair<int, int> parseSize(const std::string& text, const char* option) {
     constexpr int kMaxSide = 16384;
     if (w < 8 || h < 8 || w > kMaxSide || h > kMaxSide) {
         fail(Error::badInput(std::string(option) + " " + text + ": each side must be 8.." +
-                             std::to_string(kMaxSide) + " pixels"));
+                             std::to_string(kMaxSide) + " pixels (a fixed limit)"));
     }
+    checkImagePixels(w, h, std::string(option) + " " + text);
     return {w, h};
 }
 

@@ -66,6 +66,10 @@ struct SceneOptions {
 void addSceneOptions(CLI::App& command, SceneOptions& options);
 // The settings the options name: the scene file (built-in by default) or --model.
 SceneSettings resolveSceneSettings(const SceneOptions& options);
+// The subject's glTF limits, from FLYPATH_MAX_FILE_MB, FLYPATH_MAX_TRIANGLES,
+// FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
+GltfLoadOptions modelLimits();
+// Errors that hit one of those limits say which variable raises it.
 RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet);
 
 // Fails before any work is done when `file` cannot be written: its extension (compared in lower
@@ -79,8 +83,11 @@ std::string parseErrorMessage(const CLI::App& root, const CLI::ParseError& error
 
 // "ANGLE,RADIUS,HEIGHT,PITCH", each a number or `auto` (the middle of its range).
 CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& settings);
-// "WxH".
+// "WxH": each side 8..16384, and width x height within checkImagePixels.
 std::pair<int, int> parseSize(const std::string& text, const char* option);
+// Fails when width x height is above FLYPATH_MAX_PIXELS (default 32 Mi pixels); `what` names
+// where the size came from.
+void checkImagePixels(int width, int height, const std::string& what);
 
 // Progress on stderr: a bar on a terminal, plain lines otherwise, nothing with --quiet.
 class Progress {

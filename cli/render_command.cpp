@@ -66,10 +66,14 @@ int runRender(const RenderCommandOptions& options) {
     if (!options.size.empty()) {
         std::tie(settings.width, settings.height) = parseSize(options.size, "--size");
     }
+    if (options.size.empty()) {
+        checkImagePixels(settings.width, settings.height, options.path + ": render.size");
+    }
     const long count = playbackFrameCount(settings.fps, settings.seconds);
     if (count > kMaxFrames) {
         fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
-                             " frames, more than the limit of " + std::to_string(kMaxFrames)));
+                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
+                             " (a fixed limit; render a long film in parts)"));
     }
     const FrameRange range = parseFrames(options.frames, count);
     if (!options.video.empty()) {

@@ -7,6 +7,8 @@
 #include <system_error>
 #include <utility>
 
+#include "flypath/renderer/atomic_file.h"
+
 namespace flypath {
 namespace {
 
@@ -481,23 +483,8 @@ Status writePathFile(const std::filesystem::path& file, const PathFile& contents
     // Non-finite numbers turn into null on the way out; never write a file we could not read.
     Expected<PathFile> check = pathFileFromJson(text, file.string());
     if (!check) return Error::runtime("refusing to write " + check.error().message);
-    std::filesystem::path temporary = file;
-    temporary += ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out)
-            return Error::runtime(file.string() + ": cannot write (" + temporary.string() + ")");
-        out << text;
-        out.flush();
-        if (!out) return Error::runtime(file.string() + ": write failed");
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, file, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        return Error::runtime(file.string() + ": cannot rename the temporary file into place");
-    }
-    return Status::success();
+    // A temporary name per process, removed on failure; errors carry the reason (disk full).
+    return writeFileAtomically(file, text);
 }
 
 Expected<PathFile> readPathFile(const std::filesystem::path& file) {

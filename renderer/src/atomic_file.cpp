@@ -1,10 +1,10 @@
 #include "flypath/renderer/atomic_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 
 namespace flypath {
 
@@ -46,15 +46,28 @@ Status commitTemporary(const std::filesystem::path& temporary,
 Status writeFileAtomically(const std::filesystem::path& target, const std::string& bytes) {
     if (Status status = checkWritableFolder(target); !status) return status;
     const std::filesystem::path temporary = temporarySibling(target);
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        out.write(bytes.data(), std::streamsize(bytes.size()));
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(temporary, ec);
-            return Error::runtime(target.string() + ": cannot write (disk full?)");
+    // POSIX calls rather than a stream: a full disk must be reported with its reason, and
+    // close() is where some file systems report it.
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return Error::runtime(target.string() + ": cannot write: " + std::strerror(errno));
+    }
+    std::size_t written = 0;
+    int failure = 0;
+    while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            failure = n < 0 ? errno : ENOSPC;
+            break;
         }
+        written += std::size_t(n);
+    }
+    if (::close(fd) != 0 && failure == 0) failure = errno;
+    if (failure != 0) {
+        std::error_code ec;
+        std::filesystem::remove(temporary, ec);
+        return Error::runtime(target.string() + ": cannot write: " + std::strerror(failure));
     }
     return commitTemporary(temporary, target);
 }

@@ -1,5 +1,6 @@
 #include "flypath/renderer/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -23,6 +24,17 @@ Status writeWithOiio(const std::filesystem::path& file, const OIIO::ImageSpec& s
     if (!out) {
         return Error::badInput(file.string() + ": cannot write this image format (" +
                                OIIO::geterror() + ")");
+    }
+    // Encode into memory and write the bytes ourselves: OIIO's PNG writer does not report a
+    // failed write, so a full disk left an empty file and a success.
+    if (out->supports("ioproxy")) {
+        std::vector<unsigned char> encoded;
+        OIIO::Filesystem::IOVecOutput memory(encoded);
+        bool ok = out->set_ioproxy(&memory) && out->open(temporary.string(), spec) &&
+                  out->write_image(format, pixels);
+        ok = out->close() && ok;
+        if (!ok) return Error::runtime(file.string() + ": cannot encode: " + out->geterror());
+        return writeFileAtomically(file, std::string(encoded.begin(), encoded.end()));
     }
     bool ok = out->open(temporary.string(), spec) && out->write_image(format, pixels);
     ok = out->close() && ok;

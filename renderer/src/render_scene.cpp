@@ -520,7 +520,7 @@ RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
 RenderScene::~RenderScene() = default;
 
 Expected<RenderScene> RenderScene::build(SceneSettings settings, const BuildOptions& options) {
-    GltfLoadOptions loadOptions;
+    GltfLoadOptions loadOptions = options.limits;
     loadOptions.allowExternalFiles = options.allowExternalFiles;
     Expected<Model> model =
         loadGltf(settings.subject.model, loadOptions, glm::mat4(placementMatrix(settings.subject)));

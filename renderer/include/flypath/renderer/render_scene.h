@@ -5,6 +5,7 @@
 
 #include "flypath/renderer/camera.h"
 #include "flypath/renderer/expected.h"
+#include "flypath/renderer/gltf_loader.h"
 #include "flypath/renderer/image.h"
 #include "flypath/renderer/mesh.h"
 #include "flypath/renderer/scene_settings.h"
@@ -13,6 +14,7 @@ namespace flypath {
 
 struct BuildOptions {
     bool allowExternalFiles = false;  // glTF URIs outside the model's folder
+    GltfLoadOptions limits;           // the subject's size limits (its allowExternalFiles is unused)
 };
 
 struct RenderOptions {
