@@ -1,5 +1,6 @@
 add_executable(flypath
   main.cpp
+  app.cpp
   common.cpp
   interrupt.cpp
   keyframe_ref.cpp

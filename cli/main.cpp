@@ -2,7 +2,7 @@
 #include <csignal>
 #include <iostream>
 
-#include "commands.h"
+#include "app.h"
 #include "common.h"
 #include "interrupt.h"
 
@@ -11,29 +11,14 @@ namespace {
 using flypath::cli::kExitBadInput;
 using flypath::cli::kExitRuntime;
 
-using Adder = flypath::cli::Command (*)(CLI::App&);
-
 }  // namespace
 
 int main(int argc, char** argv) {
     // A video encoder that dies must surface as an error, not kill flypath with SIGPIPE.
     std::signal(SIGPIPE, SIG_IGN);
     flypath::cli::installInterruptHandlers();
-    CLI::App app{
-        "flypath: turns one 3D model into a cinematographic fly-through.\n"
-        "Finds camera keyframes that frame the model well (rule of thirds, surfaces facing the\n"
-        "camera) with a probabilistic roadmap, and renders video, stills, a glTF camera and a\n"
-        "report. SCENE defaults to the built-in shipwreck scene."};
-    app.require_subcommand(1);
-    app.set_help_all_flag("--help-all", "Help for every command");
-
-    std::vector<flypath::cli::Command> commands;
-    for (Adder add : {flypath::cli::addRunCommand, flypath::cli::addPlanCommand,
-                      flypath::cli::addRenderCommand, flypath::cli::addStillCommand,
-                      flypath::cli::addScoreCommand, flypath::cli::addExportGltfCommand,
-                      flypath::cli::addReportCommand, flypath::cli::addStudyCommand}) {
-        commands.push_back(add(app));
-    }
+    CLI::App app;
+    const std::vector<flypath::cli::Command> commands = flypath::cli::buildApp(app);
 
     try {
         app.parse(argc, argv);

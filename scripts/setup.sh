@@ -11,6 +11,10 @@ packages=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev libtbb-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev ffmpeg chromium
 )
+# FLYPATH_FUZZ=1: also clang and libFuzzer's runtime, for scripts/fuzz.sh.
+if [ "${FLYPATH_FUZZ:-}" = 1 ]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 if [ "${FLYPATH_EXTRA_PACKAGES:-}" != "" ]; then
   read -r -a extra <<<"$FLYPATH_EXTRA_PACKAGES"
   packages+=("${extra[@]}")
