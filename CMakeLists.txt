@@ -15,6 +15,7 @@ set(FLYPATH_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 option(FLYPATH_BUILD_TESTS "Build the GoogleTest suite" ${FLYPATH_IS_TOP_LEVEL})
 option(FLYPATH_BUILD_BENCH "Build flypath-bench" ${FLYPATH_IS_TOP_LEVEL})
 option(FLYPATH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLYPATH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; see scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 
@@ -58,6 +59,9 @@ if(FLYPATH_BUILD_TESTS)
 endif()
 if(FLYPATH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FLYPATH_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 install(DIRECTORY scenes/shipwreck DESTINATION ${FLYPATH_INSTALL_SCENES_DIR})

@@ -37,8 +37,9 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
                        "Scene JSON file (default: the built-in shipwreck scene)");
     command.add_option("--model", options.model,
                        "Use this glTF 2.0 model (.gltf or .glb) as the subject");
-    command.add_option("--environment", options.environment,
-                       "Surroundings for --model: underwater or studio")
+    command
+        .add_option("--environment", options.environment,
+                    "Surroundings for --model: underwater or studio")
         ->check(CLI::IsMember({"underwater", "studio"}));
     command.add_flag("--allow-external-files", options.allowExternalFiles,
                      "Let glTF URIs point outside the model's folder");
@@ -201,7 +202,8 @@ CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& setti
         try {
             std::size_t used = 0;
             values[i] = std::stod(parts[i], &used);
-            if (used != parts[i].size() || !std::isfinite(values[i])) throw std::invalid_argument("");
+            if (used != parts[i].size() || !std::isfinite(values[i]))
+                throw std::invalid_argument("");
         } catch (const std::exception&) {
             fail(Error::badInput("--camera " + text + ": " + names[i] + " '" + parts[i] +
                                  "' is not a number or auto"));

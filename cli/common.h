@@ -1,9 +1,9 @@
 #pragma once
 // What every flypath command shares: the scene options, thread control, progress output, and
 // the mapping of errors to exit codes (0 success, 1 runtime failure, 2 bad usage or input).
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -15,7 +15,6 @@
 #include "flypath/renderer/camera.h"
 #include "flypath/renderer/expected.h"
 #include "flypath/renderer/render_scene.h"
-
 
 namespace flypath::cli {
 

@@ -1,8 +1,8 @@
 // flypath plan: the PRM camera planner (the paper's Algorithm 1) writing path.json.
 #include <algorithm>
 #include <chrono>
-#include <string_view>
 #include <iostream>
+#include <string_view>
 
 #include "commands.h"
 #include "common.h"
@@ -38,14 +38,15 @@ void addPlanOptions(CLI::App& app, PlanOptions& options) {
     app.add_option("--seed", options.seed, "Random seed (default: the scene's planner.seed)")
         ->check(kSeedValidator);
     app.add_option("--nodes", options.nodes, "Keyframes on the path")->check(CLI::Range(2, 1000));
-    app.add_option("--best-of", options.bestOf, "Plan N paths (seeds seed..seed+N-1), keep the best")
+    app.add_option("--best-of", options.bestOf,
+                   "Plan N paths (seeds seed..seed+N-1), keep the best")
         ->check(CLI::Range(1, 10000));
     app.add_option("--batch", options.batch, "Expansions evaluated together per round")
         ->check(CLI::Range(1, 4096));
 }
 
 PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
-                       const PlanOptions& options, int threads, bool quiet) {
+                    const PlanOptions& options, int threads, bool quiet) {
     PlanRequest request = PlanRequest::from(scene.settings());
     if (!options.criterion.empty()) request.criterion = *parseCriterion(options.criterion);
     if (options.seed) request.planner.seed = *options.seed;
@@ -63,8 +64,9 @@ PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         char detail[160];
-        std::snprintf(detail, sizeof detail, "path %d/%d, %zu nodes, depth %d, best %.3f, %.0f eval/s",
-                      p.plan + 1, p.plans, p.roadmapNodes, p.depthReached, p.bestQuality,
+        std::snprintf(detail, sizeof detail,
+                      "path %d/%d, %zu nodes, depth %d, best %.3f, %.0f eval/s", p.plan + 1,
+                      p.plans, p.roadmapNodes, p.depthReached, p.bestQuality,
                       elapsed > 0 ? double(p.evaluations) / elapsed : 0.0);
         progress.update(long(p.plan) * (request.planner.nodes - 1) + p.depthReached, detail);
     };
@@ -105,7 +107,8 @@ int runPlan(const PlanCommandOptions& options) {
     ThreadLimit threads(options.global.threads);
     checkOutputFile(options.output, {});
     const SceneSettings settings = resolveSceneSettings(options.scene);
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const PathFile planned = planToFile(scene, referenceFor(settings), options.plan,
                                         threads.threads(), options.global.quiet);
     orFail(writePathFile(options.output, planned));

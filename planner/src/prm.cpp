@@ -137,42 +137,56 @@ PlanStatus PrmPlanner::chooseRoot() {
     return PlanStatus::Solved;
 }
 
-int PrmPlanner::selectEven(Rng& rng, SelectionRule& rule) {
-    // The deepest high-weight nodes that have not had their share of children yet.
-    std::vector<int> pool;
-    int deepest = -1;
-    for (int index : highWeightNodes_) {
-        const RoadmapNode& node = roadmap_[static_cast<std::size_t>(index)];
-        if (!expandable(node)) continue;
-        if (node.depth > deepest) {
-            deepest = node.depth;
-            pool.clear();
+int PrmPlanner::selectEven(SelectionRule& rule) {
+    // Level by level: a level is widened (the best node of the level before it expanded again)
+    // until it holds levelBreadth valid views, then its own best view is expanded. Each step
+    // along the orbit so keeps the best of several candidates near a good parent, and the
+    // roadmap grows linearly with the path length. The best node of a level is from the
+    // high-weight list exactly when the level has a high-weight node.
+    std::vector<int> levelSize(static_cast<std::size_t>(problem_.planner.nodes), 0);
+    int deepest = 0;
+    for (const RoadmapNode& node : roadmap_) {
+        if (!node.evaluation.valid) continue;
+        levelSize[static_cast<std::size_t>(node.depth)] += 1;
+        deepest = std::max(deepest, node.depth);
+    }
+    // The first level short of views (random odd-iteration expansions can run ahead) is
+    // widened from the level before it; with none short, the deepest level goes on.
+    int level = deepest;
+    for (int l = 1; l <= deepest; ++l) {
+        if (levelSize[static_cast<std::size_t>(l)] < options_.levelBreadth) {
+            level = l - 1;
+            break;
         }
-        if (node.depth == deepest) pool.push_back(index);
     }
-    std::erase_if(pool, [&](int index) {
-        return roadmap_[static_cast<std::size_t>(index)].children >= options_.highWeightChildren;
-    });
-    if (!pool.empty()) {
-        rule = SelectionRule::HighWeight;
-        return pool[rng.index(pool.size())];
-    }
-    // Empty or exhausted list: push the frontier on from its best node (ties: lowest index).
-    int frontier = -1;
+    int chosen = -1;
     for (std::size_t i = 0; i < roadmap_.size(); ++i) {
         const RoadmapNode& node = roadmap_[i];
-        if (!expandable(node)) continue;
-        if (frontier < 0) {
-            frontier = static_cast<int>(i);
-            continue;
-        }
-        const RoadmapNode& best = roadmap_[static_cast<std::size_t>(frontier)];
-        if (node.depth > best.depth ||
-            (node.depth == best.depth && node.quality() > best.quality()))
-            frontier = static_cast<int>(i);
+        if (!expandable(node) || node.depth != level) continue;
+        // Strictly better: ties go to the lowest index.
+        if (chosen < 0 || node.quality() > roadmap_[static_cast<std::size_t>(chosen)].quality())
+            chosen = static_cast<int>(i);
     }
-    rule = SelectionRule::Frontier;
-    return frontier < 0 ? 0 : frontier;
+    if (chosen < 0) {
+        // Nothing expandable at that level: the best node of the deepest expandable level.
+        for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+            const RoadmapNode& node = roadmap_[i];
+            if (!expandable(node)) continue;
+            if (chosen < 0) {
+                chosen = static_cast<int>(i);
+                continue;
+            }
+            const RoadmapNode& best = roadmap_[static_cast<std::size_t>(chosen)];
+            if (node.depth > best.depth ||
+                (node.depth == best.depth && node.quality() > best.quality()))
+                chosen = static_cast<int>(i);
+        }
+    }
+    if (chosen < 0) chosen = 0;
+    rule = roadmap_[static_cast<std::size_t>(chosen)].quality() >= highWeight_
+               ? SelectionRule::HighWeight
+               : SelectionRule::Frontier;
+    return chosen;
 }
 
 int PrmPlanner::selectOdd(Rng& rng, SelectionRule& rule) {
@@ -212,7 +226,7 @@ int PrmPlanner::select(Rng& rng) {
     SelectionTrace trace;
     trace.iteration = iteration_;
     trace.highWeightSize = highWeightNodes_.size();
-    trace.node = iteration_ % 2 == 0 ? selectEven(rng, trace.rule) : selectOdd(rng, trace.rule);
+    trace.node = iteration_ % 2 == 0 ? selectEven(trace.rule) : selectOdd(rng, trace.rule);
     trace.threshold = threshold_;
     roadmap_[static_cast<std::size_t>(trace.node)].children += 1;
     if (observer_) observer_(trace);

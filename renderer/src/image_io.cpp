@@ -98,6 +98,9 @@ Status writeExr(const std::filesystem::path& file, const ImageBuffers& image) {
     spec.z_channel = 7;
     spec.attribute("compression", "zip");
     spec.attribute("oiio:ColorSpace", "Linear");
+    // OpenImageIO stamps EXRs with the current time unless told otherwise; a fixed stamp keeps
+    // identical renders byte-identical.
+    spec.attribute("DateTime", "2000:01:01 00:00:00");
     return writeWithOiio(file, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 

@@ -635,14 +635,15 @@ double RenderScene::clearance(const glm::dvec3& p) const {
             packet.rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
             packet.rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
         }
-        rtcIntersect8(valid, impl_->scene.get(), &context, &packet.rh);
+        // Only solid things count: seaweed sways aside and bubbles burst around a camera.
+        rtcIntersect8(valid, impl_->staticScene.get(), &context, &packet.rh);
         for (int lane = 0; lane < kPacket; ++lane) {
             const unsigned geomId = packet.rh.hit.geomID[lane];
             if (geomId == RTC_INVALID_GEOMETRY_ID) continue;
             ++hits;
             nearest = std::min(nearest, double(packet.rh.ray.tfar[lane]));
-            const GeometryInfo* found = impl_->geometryOf(packet.rh.hit.instID[0][lane], geomId);
-            if (!found) continue;
+            if (geomId >= impl_->staticGeometries.size()) continue;
+            const GeometryInfo* found = &impl_->staticGeometries[geomId];
             const GeometryInfo& info = *found;
             if (info.kind != GeometryKind::Triangles || info.id == kIdSeafloor) continue;
             const TriangleMesh& mesh = *info.mesh;

@@ -285,7 +285,6 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
         }
         roadmap.push_back(best);
     }
-    const double highWeight = s.highWeight.combo;
     double threshold = s.expansionStart.combo;
     const auto expandable = [&](const RoadmapNode& n) {
         return n.evaluation.valid && n.depth < s.nodes - 1;
@@ -294,19 +293,29 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
         Rng rng(s.seed, PrmPlanner::kExpansionStreamBase + static_cast<std::uint64_t>(iteration));
         int chosen = -1;
         if (iteration % 2 == 0) {
-            int deepest = -1;
-            std::vector<int> pool;
+            // Widen the deepest level from the best node before it until it holds 12 views,
+            // then go on from its best.
+            std::vector<int> levelSize(static_cast<std::size_t>(s.nodes), 0);
+            int deepest = 0;
+            for (const RoadmapNode& n : roadmap) {
+                if (!n.evaluation.valid) continue;
+                levelSize[static_cast<std::size_t>(n.depth)] += 1;
+                deepest = std::max(deepest, n.depth);
+            }
+            int level = deepest;
+            for (int l = 1; l <= deepest; ++l) {
+                if (levelSize[static_cast<std::size_t>(l)] < 12) {
+                    level = l - 1;
+                    break;
+                }
+            }
             for (std::size_t i = 0; i < roadmap.size(); ++i) {
                 const RoadmapNode& n = roadmap[i];
-                if (!expandable(n) || n.quality() < highWeight) continue;
-                if (n.depth > deepest) pool.clear(), deepest = n.depth;
-                if (n.depth == deepest) pool.push_back(static_cast<int>(i));
+                if (!expandable(n) || n.depth != level) continue;
+                if (chosen < 0 || n.quality() > roadmap[static_cast<std::size_t>(chosen)].quality())
+                    chosen = static_cast<int>(i);
             }
-            std::erase_if(
-                pool, [&](int i) { return roadmap[static_cast<std::size_t>(i)].children >= 4; });
-            if (!pool.empty()) {
-                chosen = pool[rng.index(pool.size())];
-            } else {
+            if (chosen < 0) {
                 for (std::size_t i = 0; i < roadmap.size(); ++i) {
                     const RoadmapNode& n = roadmap[i];
                     if (!expandable(n)) continue;

@@ -70,6 +70,14 @@ TEST(ImageIo, ExrHasTheContractChannelsAndRoundTrips) {
     }
 }
 
+TEST(ImageIo, ExrIsByteIdenticalAcrossWrites) {
+    testing::TempDir dir;
+    const ImageBuffers image = gradient(16, 9);
+    ASSERT_TRUE(writeExr(dir / "a.exr", image).ok());
+    ASSERT_TRUE(writeExr(dir / "b.exr", image).ok());
+    EXPECT_EQ(testing::readFile(dir / "a.exr"), testing::readFile(dir / "b.exr"));
+}
+
 TEST(ImageIo, PngIsEightBitSrgbAndRepeatable) {
     testing::TempDir dir;
     const ImageBuffers image = gradient(40, 30);

@@ -86,14 +86,13 @@ struct PlanProgress {
 
 // Tuning that is not part of the paper's method (no scene JSON key).
 struct PrmOptions {
-    // Even iterations expand a node of the high-weight list at the list's greatest depth, so the
-    // path grows about linearly with its length (uniform picks over the list, like the paper's
-    // loop, make the roadmap grow exponentially with path length: a random tree's depth grows
-    // with the log of its size). Each such node gets this many children; when all of the
-    // deepest ones have had theirs (or the list is empty), the even iteration expands the best
-    // node of the deepest level instead, so a stretch of the orbit with no high-weight view
-    // cannot stall the plan.
-    int highWeightChildren = 4;
+    // Even iterations work level by level along the orbit: the deepest level is widened (the
+    // best node of the level before it expanded again) until it holds this many valid views,
+    // then its own best view is expanded. Each keyframe so keeps the best of several candidates
+    // near a good parent, and the roadmap grows linearly with the path length (uniform picks
+    // over the high-weight list, like the paper's loop, make it grow exponentially: a random
+    // tree's depth grows with the log of its size).
+    int levelBreadth = 12;
     // Bounds the "keep decaying until some node qualifies" loop of the odd rule.
     int maxThresholdDecays = 10'000;
 };
@@ -132,7 +131,7 @@ public:
 private:
     PlanStatus chooseRoot();
     int select(Rng& rng);
-    int selectEven(Rng& rng, SelectionRule& rule);
+    int selectEven(SelectionRule& rule);
     int selectOdd(Rng& rng, SelectionRule& rule);
     bool expandable(const RoadmapNode& node) const;
     void insert(const CameraConfig& config, int parent, const Evaluation& evaluation);

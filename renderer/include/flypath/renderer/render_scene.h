@@ -61,8 +61,9 @@ public:
 
     // Height of the ground (seafloor or studio plane) at x, z.
     double groundHeight(double x, double z) const;
-    // Distance from p to the nearest surface, estimated by rays in fixed directions; negative
-    // when p is inside a closed object or below the ground. Thread-safe.
+    // Distance from p to the nearest solid surface (subject, ground, rocks; not seaweed or
+    // bubbles), estimated by rays in fixed directions; negative when p is inside a closed
+    // object or below the ground. Thread-safe.
     double clearance(const glm::dvec3& p) const;
 
     // Renders the view into `out` (resized as needed; buffers are reused). Deterministic: the
