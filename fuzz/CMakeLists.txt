@@ -1,0 +1,32 @@
+# libFuzzer targets (scripts/fuzz.sh builds them with clang into build-fuzz and runs each).
+# The libraries are instrumented with -fsanitize=fuzzer-no-link (scripts/fuzz.sh passes it in
+# CMAKE_CXX_FLAGS) and ASan+UBSan (FLYPATH_SANITIZE); only the fuzzer executables link libFuzzer.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "FLYPATH_BUILD_FUZZERS needs clang (libFuzzer): use scripts/fuzz.sh")
+endif()
+
+function(flypath_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE flypath::warnings flypath::renderer flypath::planner)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE
+    FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}")
+endfunction()
+
+flypath_fuzzer(fuzz_gltf_text gltf_fuzzer.cpp)
+target_compile_definitions(fuzz_gltf_text PRIVATE FLYPATH_FUZZ_EXTENSION=".gltf")
+flypath_fuzzer(fuzz_gltf_binary gltf_fuzzer.cpp)
+target_compile_definitions(fuzz_gltf_binary PRIVATE FLYPATH_FUZZ_EXTENSION=".glb")
+flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp)
+flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp)
+
+# The command line parser: every flypath source except main.cpp, so the commands register
+# their options exactly as the program does; the fuzzer parses and never runs them.
+get_target_property(cli_sources flypath SOURCES)
+list(FILTER cli_sources EXCLUDE REGEX "(^|/)main\\.cpp$")
+list(TRANSFORM cli_sources PREPEND ${CMAKE_SOURCE_DIR}/cli/)
+flypath_fuzzer(fuzz_cli_args cli_args_fuzzer.cpp ${cli_sources})
+target_include_directories(fuzz_cli_args PRIVATE ${CMAKE_SOURCE_DIR}/cli)
+target_link_libraries(fuzz_cli_args PRIVATE flypath::scoring CLI11::CLI11 TBB::tbb
+                      nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)

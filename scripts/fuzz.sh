@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan into build-fuzz/, writes the
+# seed corpora (scripts/fuzz_seeds.py) and runs every target for SECONDS each (default 60).
+# Crashes are written to build-fuzz/crashes/TARGET/ and make the script exit 1.
+#   scripts/fuzz.sh [SECONDS]
+# Needs clang-14 and libclang-rt-14-dev: FLYPATH_FUZZ=1 scripts/setup.sh installs them.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+seconds=${1:-60}
+build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
+jobs=${FLYPATH_JOBS:-$(nproc)}
+targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_scene_file fuzz_path_file fuzz_cli_args)
+
+if ! command -v clang++-14 >/dev/null; then
+  echo "fuzz.sh: clang++-14 is missing; as root run: FLYPATH_FUZZ=1 scripts/setup.sh" >&2
+  exit 1
+fi
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
+    -DFLYPATH_SANITIZE=ON -DFLYPATH_BUILD_FUZZERS=ON \
+    -DFLYPATH_BUILD_TESTS=OFF -DFLYPATH_BUILD_BENCH=OFF >/dev/null
+fi
+cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+
+corpus=$build/corpus
+python3 scripts/fuzz_seeds.py "$corpus/seeds" "${FLYPATH_BINARY:-$root/build/flypath}"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}
+
+failed=()
+for target in "${targets[@]}"; do
+  seeds=$corpus/seeds/${target#fuzz_}
+  work=$corpus/$target     # grows across runs: what the fuzzer learned is kept
+  crashes=$build/crashes/$target
+  mkdir -p "$work" "$crashes" "$seeds"
+  echo "== $target: ${seconds}s" >&2
+  # -rss_limit_mb: a run over this is a finding (memory must stay bounded by the limits).
+  if ! "$build/$target" "$work" "$seeds" -max_total_time="$seconds" -timeout=10 \
+      -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
+      2>"$build/$target.log"; then
+    failed+=("$target")
+    tail -n 40 "$build/$target.log" >&2
+  else
+    grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$build/$target.log" >&2 || true
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: findings in ${failed[*]} (inputs in $build/crashes/)" >&2
+  exit 1
+fi
+echo "fuzz.sh: no findings" >&2
