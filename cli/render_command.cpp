@@ -57,9 +57,7 @@ FrameRange parseFrames(const std::string& text, long count) {
 int runRender(const RenderCommandOptions& options) {
     ThreadLimit threads(options.global.threads);
     const PathFile path = orFail(readPathFile(options.path));
-    FrameSettings settings;
-    settings.width = path.render.width;
-    settings.height = path.render.height;
+    FrameSettings settings = path.render;
     settings.fps = options.fps.value_or(path.render.fps);
     settings.seconds = options.seconds.value_or(path.render.seconds);
     settings.spp = options.spp.value_or(path.render.spp);

@@ -9,13 +9,8 @@
 
 namespace flypath::cli {
 
-struct FrameSettings {
-    int width = 1280;
-    int height = 720;
-    double fps = 30.0;
-    double seconds = 15.0;
-    int spp = 4;
-};
+// Size, rate, duration and samples of the frames: the scene's render settings.
+using FrameSettings = RenderSettings;
 
 // The constant-speed spline through the path's keyframes.
 CameraSpline splineFor(const PathFile& path);

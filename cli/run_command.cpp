@@ -47,12 +47,7 @@ int runRun(const RunOptions& options) {
                                      options.global.quiet);
     orFail(writePathFile(out / "path.json", path));
 
-    FrameSettings frames;
-    frames.width = scene.settings().render.width;
-    frames.height = scene.settings().render.height;
-    frames.fps = scene.settings().render.fps;
-    frames.seconds = scene.settings().render.seconds;
-    frames.spp = scene.settings().render.spp;
+    FrameSettings frames = scene.settings().render;
     if (options.preview) {
         frames.width = kPreviewWidth;
         frames.height = kPreviewHeight;

@@ -47,6 +47,26 @@ struct alignas(32) RayPacket {
     RTCRay8 r;
 };
 
+// One lane of a packet: a ray from origin along the unit direction, up to tfar, no hit yet.
+void setRay(RayHitPacket& packet, int lane, const glm::dvec3& origin, const glm::dvec3& direction,
+            float tfar) {
+    RTCRayHit8& rh = packet.rh;
+    rh.ray.org_x[lane] = float(origin.x);
+    rh.ray.org_y[lane] = float(origin.y);
+    rh.ray.org_z[lane] = float(origin.z);
+    rh.ray.dir_x[lane] = float(direction.x);
+    rh.ray.dir_y[lane] = float(direction.y);
+    rh.ray.dir_z[lane] = float(direction.z);
+    rh.ray.tnear[lane] = 0.0f;
+    rh.ray.tfar[lane] = tfar;
+    rh.ray.time[lane] = 0.0f;
+    rh.ray.mask[lane] = 0xFFFFFFFFu;
+    rh.ray.id[lane] = unsigned(lane);
+    rh.ray.flags[lane] = 0;
+    rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+}
+
 // A surface point ready to shade.
 struct SurfaceHit {
     bool hit = false;
@@ -127,7 +147,7 @@ struct RenderScene::Impl {
     void poseAnimated();
 
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for.
-    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool material) const;
+    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
@@ -246,7 +266,7 @@ void RenderScene::Impl::poseAnimated() {
     rtcCommitScene(scene.get());
 }
 
-SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool material) const {
+SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial) const {
     SurfaceHit s;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = geometryOf(rh.hit.instID[0][lane], geomId);
@@ -274,7 +294,7 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool mater
         const double len = glm::length(n);
         s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
         s.shadingNormal = s.normal;
-        if (!material) return s;
+        if (!withMaterial) return s;
 
         glm::dvec3 albedo{0.7};
         if (info.id == kIdSeafloor) {
@@ -311,7 +331,7 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool mater
     const double len = glm::length(ng);
     s.normal = len > 0.0 ? ng / len : -direction;
     s.shadingNormal = s.normal;
-    if (!material) return s;
+    if (!withMaterial) return s;
     if (info.kind == GeometryKind::Curves) {
         const std::size_t strand = prim / Environment::kSeaweedSegments;
         const auto& strands = environment.seaweed();
@@ -420,20 +440,7 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                     const double ey = (1.0 - 2.0 * py / options.height) * tanHalf;
                     const glm::dvec3 d = glm::normalize(right * ex + up * ey - back);
                     directions[lane] = d;
-                    packet.rh.ray.org_x[lane] = float(pose.position.x);
-                    packet.rh.ray.org_y[lane] = float(pose.position.y);
-                    packet.rh.ray.org_z[lane] = float(pose.position.z);
-                    packet.rh.ray.dir_x[lane] = float(d.x);
-                    packet.rh.ray.dir_y[lane] = float(d.y);
-                    packet.rh.ray.dir_z[lane] = float(d.z);
-                    packet.rh.ray.tnear[lane] = 0.0f;
-                    packet.rh.ray.tfar[lane] = kInfinity;
-                    packet.rh.ray.time[lane] = 0.0f;
-                    packet.rh.ray.mask[lane] = 0xFFFFFFFFu;
-                    packet.rh.ray.id[lane] = unsigned(lane);
-                    packet.rh.ray.flags[lane] = 0;
-                    packet.rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-                    packet.rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+                    setRay(packet, lane, pose.position, d, kInfinity);
                 }
                 rtcIntersect8(valid, scene.get(), &primaryContext, &packet.rh);
 
@@ -620,20 +627,7 @@ double RenderScene::clearance(const glm::dvec3& p) const {
         for (int lane = 0; lane < kPacket; ++lane) {
             valid[lane] = -1;
             const glm::dvec3& d = impl_->clearanceDirections[first + lane];
-            packet.rh.ray.org_x[lane] = float(p.x);
-            packet.rh.ray.org_y[lane] = float(p.y);
-            packet.rh.ray.org_z[lane] = float(p.z);
-            packet.rh.ray.dir_x[lane] = float(d.x);
-            packet.rh.ray.dir_y[lane] = float(d.y);
-            packet.rh.ray.dir_z[lane] = float(d.z);
-            packet.rh.ray.tnear[lane] = 0.0f;
-            packet.rh.ray.tfar[lane] = kClearanceRange;
-            packet.rh.ray.time[lane] = 0.0f;
-            packet.rh.ray.mask[lane] = 0xFFFFFFFFu;
-            packet.rh.ray.id[lane] = unsigned(lane);
-            packet.rh.ray.flags[lane] = 0;
-            packet.rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-            packet.rh.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
+            setRay(packet, lane, p, d, kClearanceRange);
         }
         // Only solid things count: seaweed sways aside and bubbles burst around a camera.
         rtcIntersect8(valid, impl_->staticScene.get(), &context, &packet.rh);
