@@ -48,6 +48,21 @@ inline std::filesystem::path writeSmallScene(const std::filesystem::path& folder
     return file;
 }
 
+// The built-in scene made cheap for the report and study: fewer root candidates and six
+// keyframes, tiny evaluations, a 3 s playback at 10 fps; the subject is the built-in wreck.
+inline std::filesystem::path writeSixKeyframeScene(const std::filesystem::path& folder) {
+    nlohmann::json scene = nlohmann::json::parse(readFile(flypath::testing::builtInScene()));
+    scene["subject"]["model"] = wreckModel().string();
+    scene["planner"]["root_candidates"] = 20;
+    scene["planner"]["nodes"] = 6;
+    scene["evaluation"]["size"] = {80, 60};
+    scene["render"]["fps"] = 10.0;
+    scene["render"]["seconds"] = 3.0;
+    const auto file = folder / "small.json";
+    std::ofstream(file) << scene.dump(2);
+    return file;
+}
+
 inline nlohmann::json readJson(const std::filesystem::path& file) {
     return nlohmann::json::parse(readFile(file));
 }

@@ -11,37 +11,25 @@
 #include <vector>
 
 #include "flypath/renderer/image_io.h"
+#include "cli/cli_fixtures.h"
 #include "support/test_support.h"
 
 namespace flypath {
 namespace {
+
+using cli_testing::writeSixKeyframeScene;
 
 using testing::readFile;
 using testing::runFlypath;
 using testing::runProgram;
 using testing::TempDir;
 
-// The built-in scene made cheap: fewer root candidates and keyframes, tiny evaluations, a short
-// playback; the subject is the built-in wreck by absolute path.
-std::filesystem::path writeSmallScene(const std::filesystem::path& folder) {
-    nlohmann::json scene = nlohmann::json::parse(readFile(testing::builtInScene()));
-    scene["subject"]["model"] = (testing::builtInScene().parent_path() / "wreck.glb").string();
-    scene["planner"]["root_candidates"] = 20;
-    scene["planner"]["nodes"] = 6;
-    scene["evaluation"]["size"] = {80, 60};
-    scene["render"]["fps"] = 10.0;
-    scene["render"]["seconds"] = 3.0;
-    const auto file = folder / "small.json";
-    std::ofstream(file) << scene.dump(2);
-    return file;
-}
-
 // Planned once for the whole suite: planning is the slow part, the report is what is tested.
 class ReportTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         folder_ = std::make_unique<TempDir>();
-        const auto scene = writeSmallScene(folder_->path());
+        const auto scene = writeSixKeyframeScene(folder_->path());
         const auto result = runFlypath(
             {"plan", scene.string(), "-o", pathJson().string(), "--threads", "2", "--quiet"});
         ASSERT_EQ(result.exitCode, 0) << result.err;

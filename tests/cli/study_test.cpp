@@ -7,27 +7,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_fixtures.h"
 #include "support/test_support.h"
 
 namespace flypath {
 namespace {
 
+using cli_testing::writeSixKeyframeScene;
+
 using testing::readFile;
 using testing::runFlypath;
 using testing::TempDir;
-
-std::filesystem::path writeSmallScene(const std::filesystem::path& folder) {
-    nlohmann::json scene = nlohmann::json::parse(readFile(testing::builtInScene()));
-    scene["subject"]["model"] = (testing::builtInScene().parent_path() / "wreck.glb").string();
-    scene["planner"]["root_candidates"] = 20;
-    scene["planner"]["nodes"] = 6;
-    scene["evaluation"]["size"] = {80, 60};
-    scene["render"]["fps"] = 10.0;
-    scene["render"]["seconds"] = 3.0;
-    const auto file = folder / "small.json";
-    std::ofstream(file) << scene.dump(2);
-    return file;
-}
 
 // Timing is the one thing allowed to differ between runs.
 nlohmann::json withoutTiming(nlohmann::json json) {
@@ -55,7 +45,7 @@ class StudyTest : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         folder_ = std::make_unique<TempDir>();
-        scene_ = writeSmallScene(folder_->path());
+        scene_ = writeSixKeyframeScene(folder_->path());
         const auto whole = folder_->path() / "whole";
         result_ = runFlypath({"study", scene_.string(), "--paths", "2", "--seed", "3", "-o",
                               whole.string(), "--threads", "2", "--quiet"});
@@ -143,7 +133,7 @@ TEST_F(StudyTest, ShardsMergeIntoTheUnshardedResult) {
 
 TEST(StudyVariations, PathTypesChangeTheSettings) {
     TempDir out;
-    const auto scene = writeSmallScene(out.path());
+    const auto scene = writeSixKeyframeScene(out.path());
     const auto result =
         runFlypath({"study", scene.string(), "--variations", "--only", "circular,many-nodes",
                     "--paths", "1", "-o", (out / "types").string(), "--threads", "2", "--quiet"});
