@@ -327,6 +327,97 @@ void Environment::bubbleSpheres(double t, std::vector<glm::vec4>& out) const {
     }
 }
 
+void Environment::seaweedMesh(double t, TriangleMesh& out) const {
+    constexpr int rings = kSeaweedSegments + 1;
+    constexpr int sides = kSeaweedSides;
+    constexpr std::size_t perStrand = std::size_t(rings) * sides + 1;  // the rings and a tip
+    std::vector<glm::vec4> centre;
+    seaweedVertices(t, centre);
+    const std::size_t strands = seaweed_.size();
+    if (out.positions.size() != strands * perStrand) {
+        out = TriangleMesh{};
+        out.positions.resize(strands * perStrand);
+        out.normals.resize(strands * perStrand);
+        out.colors.resize(strands * perStrand);
+        out.triangles.reserve(strands * (2 * (rings - 1) + 1) * sides);
+        for (std::size_t s = 0; s < strands; ++s) {
+            const auto first = unsigned(s * perStrand);
+            const unsigned tip = first + unsigned(rings * sides);
+            for (int i = 0; i < rings; ++i) {
+                // Darker at the root, where the strands shade each other.
+                const float shade = 0.6f + 0.4f * float(i) / float(kSeaweedSegments);
+                for (int k = 0; k < sides; ++k) {
+                    out.colors[first + i * sides + k] = glm::vec4(seaweed_[s].color * shade, 1.0f);
+                }
+            }
+            out.colors[tip] = glm::vec4(seaweed_[s].color, 1.0f);
+            for (int i = 0; i + 1 < rings; ++i) {
+                for (int k = 0; k < sides; ++k) {
+                    const unsigned a = first + unsigned(i * sides + k);
+                    const unsigned b = first + unsigned(i * sides + (k + 1) % sides);
+                    out.triangles.push_back({a, b, a + sides});
+                    out.triangles.push_back({b, b + sides, a + sides});
+                }
+            }
+            for (int k = 0; k < sides; ++k) {
+                const unsigned last = first + unsigned((rings - 1) * sides);
+                out.triangles.push_back({last + k, last + (k + 1) % sides, tip});
+            }
+        }
+    }
+    for (std::size_t s = 0; s < strands; ++s) {
+        const glm::vec4* c = &centre[s * rings];
+        const std::size_t first = s * perStrand;
+        glm::vec3 tangent{0.0f, 1.0f, 0.0f};
+        for (int i = 0; i < rings; ++i) {
+            const glm::vec3 ahead = glm::vec3(c[std::min(i + 1, rings - 1)]);
+            const glm::vec3 behind = glm::vec3(c[std::max(i - 1, 0)]);
+            const glm::vec3 d = ahead - behind;
+            if (glm::dot(d, d) > 0.0f) tangent = glm::normalize(d);
+            // A frame around the tangent from a fixed reference axis: strands stand roughly
+            // upright, so the frame turns smoothly along them.
+            const glm::vec3 reference =
+                std::abs(tangent.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 0, 1);
+            const glm::vec3 a = glm::normalize(reference - glm::dot(reference, tangent) * tangent);
+            const glm::vec3 b = glm::cross(tangent, a);
+            for (int k = 0; k < sides; ++k) {
+                const float angle = glm::two_pi<float>() * float(k) / float(sides);
+                const glm::vec3 radial = std::cos(angle) * a + std::sin(angle) * b;
+                out.positions[first + i * sides + k] = glm::vec3(c[i]) + c[i].w * radial;
+                out.normals[first + i * sides + k] = radial;
+            }
+        }
+        const glm::vec4 end = c[rings - 1];
+        out.positions[first + rings * sides] = glm::vec3(end) + end.w * tangent;
+        out.normals[first + rings * sides] = tangent;
+    }
+}
+
+void Environment::bubbleMesh(double t, TriangleMesh& out) const {
+    static const TriangleMesh unit = icosphere(kBubbleSubdivisions);
+    std::vector<glm::vec4> spheres;
+    bubbleSpheres(t, spheres);
+    const std::size_t perBubble = unit.positions.size();
+    if (out.positions.size() != spheres.size() * perBubble) {
+        out = TriangleMesh{};
+        out.positions.resize(spheres.size() * perBubble);
+        out.normals.resize(spheres.size() * perBubble);
+        out.colors.assign(spheres.size() * perBubble, glm::vec4(0.70f, 0.82f, 0.86f, 1.0f));
+        out.triangles.reserve(spheres.size() * unit.triangles.size());
+        for (std::size_t b = 0; b < spheres.size(); ++b) {
+            const auto first = unsigned(b * perBubble);
+            for (const glm::uvec3& tri : unit.triangles) out.triangles.push_back(tri + first);
+        }
+    }
+    for (std::size_t b = 0; b < spheres.size(); ++b) {
+        for (std::size_t v = 0; v < perBubble; ++v) {
+            out.positions[b * perBubble + v] =
+                glm::vec3(spheres[b]) + spheres[b].w * unit.positions[v];
+            out.normals[b * perBubble + v] = unit.positions[v];
+        }
+    }
+}
+
 namespace {
 constexpr int kCausticTileSize = 256;  // tile sizes must be powers of two
 constexpr int kCausticCellsPerTile = 6;

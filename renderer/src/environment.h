@@ -47,7 +47,9 @@ struct BubbleStream {
 class Environment {
 public:
     static constexpr int kSeaweedSegments = 6;
+    static constexpr int kSeaweedSides = 5;  // of the tube around each strand
     static constexpr int kBubblesPerStream = 12;
+    static constexpr int kBubbleSubdivisions = 1;  // of the icosahedron: 80 triangles a bubble
 
     // `scale` stretches every distance (1 for the built-in scene; models brought with --model
     // are scaled to their size).
@@ -67,6 +69,12 @@ public:
     void seaweedVertices(double t, std::vector<glm::vec4>& out) const;
     // Bubble spheres (x, y, z, radius) at time t.
     void bubbleSpheres(double t, std::vector<glm::vec4>& out) const;
+    // The same, as triangle meshes the ray caster traces with the static geometry's
+    // intersector: a closed tube around every strand, an icosphere for every bubble. Vertices
+    // (positions and radial normals) follow t; triangles and colours are the same for every t,
+    // so re-posing `out` keeps its topology and only rewrites vertices.
+    void seaweedMesh(double t, TriangleMesh& out) const;
+    void bubbleMesh(double t, TriangleMesh& out) const;
 
     // Light pattern of the animated caustics on a surface at (x, z): about 1 on average.
     double caustics(double x, double z, double t) const;

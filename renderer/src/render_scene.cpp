@@ -22,7 +22,11 @@ namespace flypath {
 namespace {
 
 constexpr int kPacket = 8;
-constexpr int kTileWidth = 16;  // two packets of 8 pixels per tile row
+// A packet is a 4x2 block of pixels: square blocks keep the eight rays of a packet close
+// together through the BVH, which row packets of 8x1 do not.
+constexpr int kPacketWidth = 4;
+constexpr int kPacketHeight = 2;
+constexpr int kTileWidth = 16;
 constexpr int kTileHeight = 8;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // The built-in wreck's bounding radius: models brought with --model are scaled against it.
@@ -31,10 +35,7 @@ constexpr double kReferenceRadius = 13.0;
 constexpr int kClearanceRays = 32;
 constexpr float kClearanceRange = 1000.0f;
 
-enum class GeometryKind { Triangles, Curves, Spheres };
-
 struct GeometryInfo {
-    GeometryKind kind = GeometryKind::Triangles;
     ObjectId id = kIdNothing;
     const TriangleMesh* mesh = nullptr;
     int material = -1;
@@ -120,16 +121,19 @@ struct RenderScene::Impl {
     embree::ErrorSink errors;
     embree::Device device;
     // Two levels, so re-posing the animated elements for a new time t rebuilds only their
-    // small BVHs: the static geometry (subject, ground, rocks) sits in its own scene, committed
-    // once and instanced into the top scene next to the seaweed and bubbles.
+    // small BVH: the static geometry (subject, ground, rocks) sits in a scene of its own,
+    // committed once and instanced into the top scene, which holds the seaweed and bubbles.
+    // Everything is triangles, so every ray meets one intersector and two BVHs: Embree curves
+    // and points beside the instance cost a quarter of the built-in scene's ray-cast time.
     embree::Scene staticScene;
     embree::Scene scene;
-    std::vector<GeometryInfo> staticGeometries;  // by geometry id in staticScene
-    std::vector<GeometryInfo> topGeometries;     // by geometry id in scene
+    // Hits in the instanced static scene, and hits on the top scene's own (animated) geometry.
+    std::array<std::vector<GeometryInfo>, 2> geometries;
+    static constexpr unsigned kStaticInstance = 0, kAnimatedInstance = 1;
     unsigned seaweedGeometry = RTC_INVALID_GEOMETRY_ID;
     unsigned bubbleGeometry = RTC_INVALID_GEOMETRY_ID;
-    std::vector<glm::vec4> seaweedVertices;
-    std::vector<glm::vec4> bubbleSpheres;
+    TriangleMesh seaweedMesh;
+    TriangleMesh bubbleMesh;
 
     glm::dvec3 sun{0.0, 1.0, 0.0};
     std::array<glm::dvec3, kClearanceRays> clearanceDirections{};
@@ -138,10 +142,13 @@ struct RenderScene::Impl {
         : settings(std::move(s)), subject(std::move(m)), environment(settings, scale) {}
 
     Status buildEmbree();
-    unsigned attachTriangles(const TriangleMesh& mesh, ObjectId id, int material);
+    unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
+                             ObjectId id, int material);
+    void attachInstance(RTCScene instanced);
     // What a hit is: the instance id tells the static geometry from the animated.
     const GeometryInfo* geometryOf(unsigned instId, unsigned geomId) const {
-        const auto& table = instId != RTC_INVALID_GEOMETRY_ID ? staticGeometries : topGeometries;
+        const auto& table = geometries[instId == RTC_INVALID_GEOMETRY_ID ? kAnimatedInstance
+                                                                         : kStaticInstance];
         return geomId < table.size() ? &table[geomId] : nullptr;
     }
     void poseAnimated();
@@ -156,7 +163,8 @@ struct RenderScene::Impl {
                     ImageBuffers& out) const;
 };
 
-unsigned RenderScene::Impl::attachTriangles(const TriangleMesh& mesh, ObjectId id, int material) {
+unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
+                                            const TriangleMesh& mesh, ObjectId id, int material) {
     RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
         g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
@@ -170,11 +178,22 @@ unsigned RenderScene::Impl::attachTriangles(const TriangleMesh& mesh, ObjectId i
         std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
     }
     rtcCommitGeometry(g);
-    const unsigned geomId = rtcAttachGeometry(staticScene.get(), g);
+    const unsigned geomId = rtcAttachGeometry(target, g);
     rtcReleaseGeometry(g);  // the scene holds the reference now
-    if (staticGeometries.size() <= geomId) staticGeometries.resize(geomId + 1);
-    staticGeometries[geomId] = {GeometryKind::Triangles, id, &mesh, material};
+    auto& table = geometries[instance];
+    if (table.size() <= geomId) table.resize(geomId + 1);
+    table[geomId] = {id, &mesh, material};
     return geomId;
+}
+
+void RenderScene::Impl::attachInstance(RTCScene instanced) {
+    RTCGeometry instance = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(instance, instanced);
+    const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
+    rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
+    rtcCommitGeometry(instance);
+    rtcAttachGeometry(scene.get(), instance);
+    rtcReleaseGeometry(instance);
 }
 
 Status RenderScene::Impl::buildEmbree() {
@@ -190,54 +209,28 @@ Status RenderScene::Impl::buildEmbree() {
     scene = embree::Scene(rtcNewScene(device.get()));
 
     for (const TriangleMesh& mesh : subject.meshes) {
-        if (!mesh.triangles.empty()) attachTriangles(mesh, kIdSubject, mesh.material);
+        if (!mesh.triangles.empty()) {
+            attachTriangles(staticScene.get(), kStaticInstance, mesh, kIdSubject, mesh.material);
+        }
     }
     groundMesh = environment.ground().mesh();
-    attachTriangles(groundMesh, kIdSeafloor, -1);
+    attachTriangles(staticScene.get(), kStaticInstance, groundMesh, kIdSeafloor, -1);
     if (!environment.rocks().triangles.empty()) {
-        attachTriangles(environment.rocks(), kIdRocks, -1);
+        attachTriangles(staticScene.get(), kStaticInstance, environment.rocks(), kIdRocks, -1);
     }
     rtcCommitScene(staticScene.get());
-    {
-        RTCGeometry instance = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
-        rtcSetGeometryInstancedScene(instance, staticScene.get());
-        const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
-        rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
-        rtcCommitGeometry(instance);
-        rtcAttachGeometry(scene.get(), instance);
-        rtcReleaseGeometry(instance);
-    }
+    attachInstance(staticScene.get());
 
-    const std::size_t strands = environment.seaweed().size();
-    if (strands > 0) {
-        RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-        const std::size_t verticesPerStrand = Environment::kSeaweedSegments + 1;
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sizeof(glm::vec4),
-                                strands * verticesPerStrand);
-        auto* segments = static_cast<unsigned*>(
-            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned),
-                                    strands * Environment::kSeaweedSegments));
-        for (std::size_t s = 0; s < strands; ++s) {
-            for (int i = 0; i < Environment::kSeaweedSegments; ++i) {
-                segments[s * Environment::kSeaweedSegments + i] =
-                    unsigned(s * verticesPerStrand + i);
-            }
-        }
-        seaweedGeometry = rtcAttachGeometry(scene.get(), g);
-        rtcReleaseGeometry(g);
-        if (topGeometries.size() <= seaweedGeometry) topGeometries.resize(seaweedGeometry + 1);
-        topGeometries[seaweedGeometry] = {GeometryKind::Curves, kIdSeaweed, nullptr, -1};
+    // The top scene is rebuilt for every t: a fast build of some 20k triangles.
+    environment.seaweedMesh(time, seaweedMesh);
+    environment.bubbleMesh(time, bubbleMesh);
+    if (!seaweedMesh.triangles.empty()) {
+        seaweedGeometry =
+            attachTriangles(scene.get(), kAnimatedInstance, seaweedMesh, kIdSeaweed, -1);
     }
-    const std::size_t bubbles =
-        environment.bubbleStreams().size() * Environment::kBubblesPerStream;
-    if (bubbles > 0) {
-        RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sizeof(glm::vec4),
-                                bubbles);
-        bubbleGeometry = rtcAttachGeometry(scene.get(), g);
-        rtcReleaseGeometry(g);
-        if (topGeometries.size() <= bubbleGeometry) topGeometries.resize(bubbleGeometry + 1);
-        topGeometries[bubbleGeometry] = {GeometryKind::Spheres, kIdBubbles, nullptr, -1};
+    if (!bubbleMesh.triangles.empty()) {
+        bubbleGeometry =
+            attachTriangles(scene.get(), kAnimatedInstance, bubbleMesh, kIdBubbles, -1);
     }
     poseAnimated();
     if (errors.code != RTC_ERROR_NONE) {
@@ -247,21 +240,19 @@ Status RenderScene::Impl::buildEmbree() {
 }
 
 void RenderScene::Impl::poseAnimated() {
-    if (seaweedGeometry != RTC_INVALID_GEOMETRY_ID) {
-        environment.seaweedVertices(time, seaweedVertices);
-        RTCGeometry g = rtcGetGeometry(scene.get(), seaweedGeometry);
-        auto* dst = static_cast<glm::vec4*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
-        std::copy(seaweedVertices.begin(), seaweedVertices.end(), dst);
+    const auto update = [&](unsigned geomId, const TriangleMesh& mesh) {
+        if (geomId == RTC_INVALID_GEOMETRY_ID) return;
+        RTCGeometry g = rtcGetGeometry(scene.get(), geomId);
+        auto* dst = static_cast<glm::vec3*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+        std::copy(mesh.positions.begin(), mesh.positions.end(), dst);
         rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
         rtcCommitGeometry(g);
-    }
-    if (bubbleGeometry != RTC_INVALID_GEOMETRY_ID) {
-        environment.bubbleSpheres(time, bubbleSpheres);
-        RTCGeometry g = rtcGetGeometry(scene.get(), bubbleGeometry);
-        auto* dst = static_cast<glm::vec4*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
-        std::copy(bubbleSpheres.begin(), bubbleSpheres.end(), dst);
-        rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
-        rtcCommitGeometry(g);
+    };
+    if (seaweedGeometry != RTC_INVALID_GEOMETRY_ID || bubbleGeometry != RTC_INVALID_GEOMETRY_ID) {
+        environment.seaweedMesh(time, seaweedMesh);
+        environment.bubbleMesh(time, bubbleMesh);
+        update(seaweedGeometry, seaweedMesh);
+        update(bubbleGeometry, bubbleMesh);
     }
     rtcCommitScene(scene.get());
 }
@@ -281,67 +272,48 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     const unsigned prim = rh.hit.primID[lane];
     const float u = rh.hit.u[lane], v = rh.hit.v[lane];
 
-    if (info.kind == GeometryKind::Triangles) {
-        const TriangleMesh& mesh = *info.mesh;
-        const glm::uvec3 tri = mesh.triangles[prim];
-        const float w = 1.0f - u - v;
-        const glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y],
-                        p2 = mesh.positions[tri.z];
-        glm::dvec3 n = mesh.normals.empty()
-                           ? glm::dvec3(glm::cross(p1 - p0, p2 - p0))
-                           : glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
-                                        v * mesh.normals[tri.z]);
-        const double len = glm::length(n);
-        s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
-        s.shadingNormal = s.normal;
-        if (!withMaterial) return s;
-
-        glm::dvec3 albedo{0.7};
-        if (info.id == kIdSeafloor) {
-            if (environment.underwater()) {
-                albedo = environment.sandColor(s.position.x, s.position.z);
-                s.shadingNormal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
-            } else {
-                albedo = settings.studio.groundColor;
-            }
-        } else {
-            glm::dvec4 color{1.0};
-            if (!mesh.colors.empty()) {
-                color = glm::dvec4(w * mesh.colors[tri.x] + u * mesh.colors[tri.y] +
-                                   v * mesh.colors[tri.z]);
-            }
-            if (info.material >= 0 && info.material < int(subject.materials.size())) {
-                const Material& material = subject.materials[info.material];
-                color *= glm::dvec4(material.baseColorFactor);
-                if (material.baseColorTexture >= 0 &&
-                    material.baseColorTexture < int(subject.textures.size()) &&
-                    !mesh.uvs.empty()) {
-                    const glm::vec2 uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] +
-                                         v * mesh.uvs[tri.z];
-                    color *= glm::dvec4(subject.textures[material.baseColorTexture].sample(uv));
-                }
-            }
-            albedo = glm::dvec3(color);
-        }
-        s.albedo = albedo;
-        return s;
-    }
-
-    glm::dvec3 ng{rh.hit.Ng_x[lane], rh.hit.Ng_y[lane], rh.hit.Ng_z[lane]};
-    const double len = glm::length(ng);
-    s.normal = len > 0.0 ? ng / len : -direction;
+    const TriangleMesh& mesh = *info.mesh;
+    const glm::uvec3 tri = mesh.triangles[prim];
+    const float w = 1.0f - u - v;
+    const glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y],
+                    p2 = mesh.positions[tri.z];
+    glm::dvec3 n = mesh.normals.empty()
+                       ? glm::dvec3(glm::cross(p1 - p0, p2 - p0))
+                       : glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
+                                    v * mesh.normals[tri.z]);
+    const double len = glm::length(n);
+    s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
     s.shadingNormal = s.normal;
     if (!withMaterial) return s;
-    if (info.kind == GeometryKind::Curves) {
-        const std::size_t strand = prim / Environment::kSeaweedSegments;
-        const auto& strands = environment.seaweed();
-        s.albedo = strand < strands.size() ? glm::dvec3(strands[strand].color)
-                                           : glm::dvec3(0.1, 0.3, 0.1);
-        // Darker at the root where the strands shade each other.
-        s.albedo *= 0.6 + 0.4 * double(u);
+
+    glm::dvec3 albedo{0.7};
+    if (info.id == kIdSeafloor) {
+        if (environment.underwater()) {
+            albedo = environment.sandColor(s.position.x, s.position.z);
+            s.shadingNormal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
+        } else {
+            albedo = settings.studio.groundColor;
+        }
     } else {
-        s.albedo = {0.70, 0.82, 0.86};
+        glm::dvec4 color{1.0};
+        if (!mesh.colors.empty()) {
+            color = glm::dvec4(w * mesh.colors[tri.x] + u * mesh.colors[tri.y] +
+                               v * mesh.colors[tri.z]);
+        }
+        if (info.material >= 0 && info.material < int(subject.materials.size())) {
+            const Material& material = subject.materials[info.material];
+            color *= glm::dvec4(material.baseColorFactor);
+            if (material.baseColorTexture >= 0 &&
+                material.baseColorTexture < int(subject.textures.size()) &&
+                !mesh.uvs.empty()) {
+                const glm::vec2 uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] +
+                                     v * mesh.uvs[tri.z];
+                color *= glm::dvec4(subject.textures[material.baseColorTexture].sample(uv));
+            }
+        }
+        albedo = glm::dvec3(color);
     }
+    s.albedo = albedo;
     return s;
 }
 
@@ -414,6 +386,12 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
     const bool shadeColor = options.shade && !options.castOnly;
     const int spp = shadeColor ? std::max(1, options.spp) : 1;
     const float shadowBias = float(1e-3 * environment.scale());
+    // Primary directions in single precision, as Embree takes them: pixel (px, py) looks along
+    // right * (px * sx - ax) + up * (ay - py * sy) - back, normalized.
+    const glm::vec3 rightF(right), upF(up), backF(back);
+    const float sx = float(2.0 * tanHalf * aspect / options.width);
+    const float sy = float(2.0 * tanHalf / options.height);
+    const float ax = float(tanHalf * aspect), ay = float(tanHalf);
 
     RTCIntersectContext primaryContext;
     rtcInitIntersectContext(&primaryContext);
@@ -423,30 +401,38 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
 
     const int x1 = std::min(x0 + kTileWidth, options.width);
     const int y1 = std::min(y0 + kTileHeight, options.height);
-    for (int y = y0; y < y1; ++y) {
-        for (int xs = x0; xs < x1; xs += kPacket) {
-            const int lanes = std::min(kPacket, x1 - xs);
+    for (int ys = y0; ys < y1; ys += kPacketHeight) {
+        for (int xs = x0; xs < x1; xs += kPacketWidth) {
+            // Lane l is pixel (xs + l % 4, ys + l / 4); lanes outside the image stay invalid.
+            std::array<std::size_t, kPacket> pixels{};
+            std::array<bool, kPacket> inside{};
+            for (int lane = 0; lane < kPacket; ++lane) {
+                const int x = xs + lane % kPacketWidth, y = ys + lane / kPacketWidth;
+                inside[lane] = x < x1 && y < y1;
+                pixels[lane] = inside[lane] ? std::size_t(y) * options.width + x : 0;
+            }
             std::array<glm::dvec3, kPacket> accumulated{};
             for (int sample = 0; sample < spp; ++sample) {
                 const glm::dvec2 offset = sampleOffset(sample);
                 alignas(32) int valid[kPacket];
                 RayHitPacket packet;
                 std::array<glm::dvec3, kPacket> directions{};
+                const float ox = float(xs) + float(offset.x), oy = float(ys) + float(offset.y);
                 for (int lane = 0; lane < kPacket; ++lane) {
-                    valid[lane] = lane < lanes ? -1 : 0;
-                    const double px = double(xs + lane) + offset.x;
-                    const double py = double(y) + offset.y;
-                    const double ex = (2.0 * px / options.width - 1.0) * tanHalf * aspect;
-                    const double ey = (1.0 - 2.0 * py / options.height) * tanHalf;
-                    const glm::dvec3 d = glm::normalize(right * ex + up * ey - back);
-                    directions[lane] = d;
-                    setRay(packet, lane, pose.position, d, kInfinity);
+                    valid[lane] = inside[lane] ? -1 : 0;
+                    const float ex = (ox + float(lane % kPacketWidth)) * sx - ax;
+                    const float ey = ay - (oy + float(lane / kPacketWidth)) * sy;
+                    glm::vec3 d = rightF * ex + upF * ey - backF;
+                    d *= 1.0f / std::sqrt(glm::dot(d, d));
+                    directions[lane] = glm::dvec3(d);
+                    setRay(packet, lane, pose.position, directions[lane], kInfinity);
                 }
                 rtcIntersect8(valid, scene.get(), &primaryContext, &packet.rh);
 
                 if (options.castOnly) {
-                    for (int lane = 0; lane < lanes; ++lane) {
-                        const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+                    for (int lane = 0; lane < kPacket; ++lane) {
+                        if (!inside[lane]) continue;
+                        const std::size_t pixel = pixels[lane];
                         const unsigned geomId = packet.rh.hit.geomID[lane];
                         const GeometryInfo* info =
                             geomId == RTC_INVALID_GEOMETRY_ID
@@ -458,13 +444,14 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                     continue;
                 }
                 std::array<SurfaceHit, kPacket> hits;
-                for (int lane = 0; lane < lanes; ++lane) {
-                    hits[lane] = surface(packet.rh, lane, shadeColor);
+                for (int lane = 0; lane < kPacket; ++lane) {
+                    if (inside[lane]) hits[lane] = surface(packet.rh, lane, shadeColor);
                 }
 
                 if (sample == 0) {
-                    for (int lane = 0; lane < lanes; ++lane) {
-                        const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+                    for (int lane = 0; lane < kPacket; ++lane) {
+                        if (!inside[lane]) continue;
+                        const std::size_t pixel = pixels[lane];
                         const SurfaceHit& hit = hits[lane];
                         out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
                         out.id[pixel] = hit.id;
@@ -482,7 +469,7 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                 RayPacket shadow;
                 for (int lane = 0; lane < kPacket; ++lane) {
                     shadowValid[lane] = 0;
-                    if (lane >= lanes || !hits[lane].hit) continue;
+                    if (!inside[lane] || !hits[lane].hit) continue;
                     const glm::dvec3& sn = hits[lane].shadingNormal;
                     const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
                     if (glm::dot(n, sun) <= 0.0) continue;
@@ -502,15 +489,17 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                     shadow.r.flags[lane] = 0;
                 }
                 rtcOccluded8(shadowValid, scene.get(), &shadowContext, &shadow.r);
-                for (int lane = 0; lane < lanes; ++lane) {
+                for (int lane = 0; lane < kPacket; ++lane) {
+                    if (!inside[lane]) continue;
                     const double visibility =
                         shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
                     accumulated[lane] += shade(hits[lane], directions[lane], visibility);
                 }
             }
             if (!shadeColor) continue;
-            for (int lane = 0; lane < lanes; ++lane) {
-                const std::size_t pixel = std::size_t(y) * options.width + xs + lane;
+            for (int lane = 0; lane < kPacket; ++lane) {
+                if (!inside[lane]) continue;
+                const std::size_t pixel = pixels[lane];
                 const glm::dvec3 c = accumulated[lane] / double(spp);
                 out.color[4 * pixel + 0] = float(c.r);
                 out.color[4 * pixel + 1] = float(c.g);
@@ -636,10 +625,11 @@ double RenderScene::clearance(const glm::dvec3& p) const {
             if (geomId == RTC_INVALID_GEOMETRY_ID) continue;
             ++hits;
             nearest = std::min(nearest, double(packet.rh.ray.tfar[lane]));
-            if (geomId >= impl_->staticGeometries.size()) continue;
-            const GeometryInfo* found = &impl_->staticGeometries[geomId];
+            const auto& table = impl_->geometries[Impl::kStaticInstance];
+            if (geomId >= table.size()) continue;
+            const GeometryInfo* found = &table[geomId];
             const GeometryInfo& info = *found;
-            if (info.kind != GeometryKind::Triangles || info.id == kIdSeafloor) continue;
+            if (info.id == kIdSeafloor) continue;
             const TriangleMesh& mesh = *info.mesh;
             const glm::uvec3 tri = mesh.triangles[packet.rh.hit.primID[lane]];
             const glm::dvec3 n = glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),

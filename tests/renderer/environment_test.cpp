@@ -74,6 +74,65 @@ TEST(Environment, SeaweedSwaysAndBubblesRiseWithTime) {
     EXPECT_GT(rose, int(bubbles0.size()) * 3 / 4);  // the rest wrapped back to the source
 }
 
+// The traced seaweed and bubble meshes wrap the curves and spheres they stand for, and keep
+// their topology from one t to the next (re-posing rewrites vertices only).
+TEST(Environment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
+    Environment environment(builtInSettings(), 1.0);
+    environment.populate(wreckBounds());
+    for (double t : {0.0, 1.7}) {
+        std::vector<glm::vec4> centre, spheres;
+        environment.seaweedVertices(t, centre);
+        environment.bubbleSpheres(t, spheres);
+        TriangleMesh weed, bubbles;
+        environment.seaweedMesh(t, weed);
+        environment.bubbleMesh(t, bubbles);
+
+        constexpr int rings = Environment::kSeaweedSegments + 1;
+        constexpr int sides = Environment::kSeaweedSides;
+        const std::size_t strands = environment.seaweed().size();
+        ASSERT_EQ(weed.positions.size(), strands * (rings * sides + 1));
+        ASSERT_EQ(weed.triangles.size(), strands * (2 * (rings - 1) + 1) * sides);
+        for (std::size_t s = 0; s < strands; ++s) {
+            for (int i = 0; i < rings; ++i) {
+                const glm::vec4 c = centre[s * rings + i];
+                for (int k = 0; k < sides; ++k) {
+                    const std::size_t v = s * (rings * sides + 1) + i * sides + k;
+                    // On the tube's circle, with the radial direction as normal.
+                    EXPECT_NEAR(glm::length(weed.positions[v] - glm::vec3(c)), c.w, 1e-5);
+                    EXPECT_NEAR(glm::length(weed.normals[v]), 1.0, 1e-5);
+                    EXPECT_NEAR(glm::dot(weed.normals[v], weed.positions[v] - glm::vec3(c)),
+                                c.w, 1e-5);
+                }
+            }
+        }
+        for (const glm::uvec3& tri : weed.triangles) {
+            ASSERT_LT(std::max({tri.x, tri.y, tri.z}), weed.positions.size());
+        }
+
+        ASSERT_FALSE(spheres.empty());
+        const std::size_t perBubble = bubbles.positions.size() / spheres.size();
+        ASSERT_EQ(bubbles.positions.size(), spheres.size() * perBubble);
+        EXPECT_EQ(perBubble, 42u);  // an icosahedron subdivided once
+        for (std::size_t b = 0; b < spheres.size(); ++b) {
+            for (std::size_t v = 0; v < perBubble; ++v) {
+                EXPECT_NEAR(glm::length(bubbles.positions[b * perBubble + v] -
+                                        glm::vec3(spheres[b])),
+                            spheres[b].w, 1e-5);
+            }
+        }
+    }
+    // Same topology at any t: the renderer re-poses the Embree buffers in place.
+    TriangleMesh a, b;
+    environment.seaweedMesh(0.0, a);
+    environment.seaweedMesh(3.0, b);
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_EQ(a.colors, b.colors);
+    EXPECT_NE(a.positions, b.positions);
+    TriangleMesh posedInPlace = a;
+    environment.seaweedMesh(3.0, posedInPlace);
+    EXPECT_EQ(posedInPlace.positions, b.positions);
+}
+
 class BuiltInUnderwaterScene : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
@@ -135,7 +194,9 @@ TEST_F(BuiltInUnderwaterScene, AnimationChangesOnlySeaweedBubblesAndCausticLight
         changed += differs;
         movingChanged += differs && moving;
         // Open water with nothing moving in it looks the same at any time.
-        if (at0.id[i] == kIdNothing && at1.id[i] == kIdNothing) EXPECT_FALSE(differs);
+        if (at0.id[i] == kIdNothing && at1.id[i] == kIdNothing) {
+            EXPECT_FALSE(differs);
+        }
     }
     EXPECT_GT(changed, 0);
     EXPECT_GT(movingChanged, 0);
