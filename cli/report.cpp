@@ -163,6 +163,7 @@ std::vector<ScoredView> scoreViews(const RenderScene& scene, Criterion criterion
     const SceneSettings& settings = scene.settings();
     RenderOptions render = evaluator.renderOptions();
     render.shade = true;  // people see the view in colour, whatever the detector needed
+    render.subjectOnly = false;  // and in full
     render.parallel = true;
     std::vector<ScoredView> views;
     ImageBuffers shaded;

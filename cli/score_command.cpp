@@ -57,6 +57,7 @@ int runScore(const ScoreOptions& options) {
         // The overlay shows the view in colour, whatever the detector needed.
         RenderOptions render = evaluator.renderOptions();
         render.shade = true;
+        render.subjectOnly = false;  // and in full
         render.parallel = true;
         ImageBuffers shaded;
         scene.render(poseFromConfig(config, resolved.orbit, resolved.camera.fovDeg), render,

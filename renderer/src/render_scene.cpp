@@ -35,6 +35,15 @@ constexpr double kReferenceRadius = 13.0;
 constexpr int kClearanceRays = 32;
 constexpr float kClearanceRange = 1000.0f;
 
+// Which packets (4x2 pixel blocks) of an image may show the subject.
+struct PacketMask {
+    int columns = 0;
+    std::vector<std::uint8_t> marks;  // row-major, columns per row; 1 = trace
+    bool traced(int x, int y) const {
+        return marks[std::size_t(y / kPacketHeight) * columns + x / kPacketWidth] != 0;
+    }
+};
+
 struct GeometryInfo {
     ObjectId id = kIdNothing;
     const TriangleMesh* mesh = nullptr;
@@ -159,7 +168,14 @@ struct RenderScene::Impl {
     glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
                            double visibility) const;
-    void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0,
+    // Marks the packets that can show the subject: those under the screen bounding box (a
+    // pixel wider) of one of its triangles, each of which lies in front of the camera and so
+    // projects inside its vertices' hull. False (trace everything) when some of the subject is
+    // behind the camera.
+    bool subjectPackets(const CameraPose& pose, int width, int height, PacketMask& mask) const;
+    // The pixels [x0, x1) x [y0, y1) of one tile; with a mask, only its marked packets.
+    void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0, int x1,
+                    int y1, const PacketMask* mask,
                     ImageBuffers& out) const;
 };
 
@@ -376,8 +392,50 @@ glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& dir
     return color;
 }
 
+bool RenderScene::Impl::subjectPackets(const CameraPose& pose, int width, int height,
+                                       PacketMask& mask) const {
+    const glm::mat3 eye(eyeFromWorld(pose));
+    const glm::vec3 origin(pose.position);
+    const auto tanHalf = float(std::tan(glm::radians(pose.fovDeg) * 0.5));
+    // Eye space to pixel coordinates (x right, y down), as the primary rays are generated.
+    const float fx = 0.5f * float(width) / (tanHalf * float(width) / float(height));
+    const float fy = 0.5f * float(height) / tanHalf;
+    const float cx = 0.5f * float(width), cy = 0.5f * float(height);
+    mask.columns = (width + kPacketWidth - 1) / kPacketWidth;
+    const int rows = (height + kPacketHeight - 1) / kPacketHeight;
+    mask.marks.assign(std::size_t(mask.columns) * rows, 0);
+    thread_local std::vector<glm::vec2> projected;
+    for (const TriangleMesh& mesh : subject.meshes) {
+        if (mesh.triangles.empty()) continue;
+        projected.resize(mesh.positions.size());
+        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+            const glm::vec3 e = eye * (mesh.positions[v] - origin);
+            if (e.z > -1e-4f) return false;
+            const float inv = -1.0f / e.z;
+            projected[v] = {cx + fx * e.x * inv, cy - fy * e.y * inv};
+        }
+        for (const glm::uvec3& tri : mesh.triangles) {
+            const glm::vec2 a = projected[tri.x], b = projected[tri.y], c = projected[tri.z];
+            // One pixel of margin for rounding; pixels are covered by their sample positions.
+            const float x0 = std::min({a.x, b.x, c.x}) - 1.0f, x1 = std::max({a.x, b.x, c.x}) + 1.0f;
+            const float y0 = std::min({a.y, b.y, c.y}) - 1.0f, y1 = std::max({a.y, b.y, c.y}) + 1.0f;
+            if (x1 < 0.0f || y1 < 0.0f || x0 >= float(width) || y0 >= float(height)) continue;
+            const int px0 = std::max(0, int(x0)) / kPacketWidth;
+            const int px1 = std::min(width - 1, int(x1)) / kPacketWidth;
+            const int py0 = std::max(0, int(y0)) / kPacketHeight;
+            const int py1 = std::min(height - 1, int(y1)) / kPacketHeight;
+            for (int py = py0; py <= py1; ++py) {
+                std::uint8_t* row = &mask.marks[std::size_t(py) * mask.columns];
+                std::fill(row + px0, row + px1 + 1, std::uint8_t(1));
+            }
+        }
+    }
+    return true;
+}
+
 void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& options, int x0,
-                                   int y0, ImageBuffers& out) const {
+                                   int y0, int x1, int y1, const PacketMask* mask,
+                                   ImageBuffers& out) const {
     const glm::dmat3 eyeFromWorldM = eyeFromWorld(pose);
     const glm::dmat3 worldFromEye = glm::transpose(eyeFromWorldM);
     const glm::dvec3 right = worldFromEye[0], up = worldFromEye[1], back = worldFromEye[2];
@@ -399,10 +457,9 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
     RTCIntersectContext shadowContext;
     rtcInitIntersectContext(&shadowContext);
 
-    const int x1 = std::min(x0 + kTileWidth, options.width);
-    const int y1 = std::min(y0 + kTileHeight, options.height);
     for (int ys = y0; ys < y1; ys += kPacketHeight) {
         for (int xs = x0; xs < x1; xs += kPacketWidth) {
+            if (mask && !mask->traced(xs, ys)) continue;
             // Lane l is pixel (xs + l % 4, ys + l / 4); lanes outside the image stay invalid.
             std::array<std::size_t, kPacket> pixels{};
             std::array<bool, kPacket> inside{};
@@ -660,12 +717,24 @@ void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
     }
     out.depth.resize(pixels);
     out.id.resize(pixels);
+    PacketMask mask;
+    bool masked = false;
+    if (options.subjectOnly && !options.castOnly) {
+        masked = impl_->subjectPackets(pose, options.width, options.height, mask);
+        // Untraced pixels read as open water.
+        std::fill(out.normal.begin(), out.normal.end(), 0.0f);
+        std::fill(out.depth.begin(), out.depth.end(), kInfinity);
+        std::fill(out.id.begin(), out.id.end(), std::uint8_t(kIdNothing));
+        std::fill(out.color.begin(), out.color.end(), 0.0f);
+    }
     const int tilesX = (options.width + kTileWidth - 1) / kTileWidth;
     const int tilesY = (options.height + kTileHeight - 1) / kTileHeight;
     auto renderTiles = [&](int begin, int end) {
         for (int tile = begin; tile < end; ++tile) {
-            impl_->renderTile(pose, options, (tile % tilesX) * kTileWidth,
-                              (tile / tilesX) * kTileHeight, out);
+            const int x = (tile % tilesX) * kTileWidth, y = (tile / tilesX) * kTileHeight;
+            impl_->renderTile(pose, options, x, y, std::min(x + kTileWidth, options.width),
+                              std::min(y + kTileHeight, options.height),
+                              masked ? &mask : nullptr, out);
         }
     };
     if (options.parallel) {

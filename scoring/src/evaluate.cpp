@@ -35,6 +35,8 @@ RenderOptions ViewEvaluator::renderOptions() const {
     options.spp = evaluation.spp;
     // The mask detector reads only ids and normals: primary rays, no shading, no shadow rays.
     options.shade = scoring_.detector == Detector::Contour;
+    // The mask scores read only subject pixels: trace just the subject's screen rectangle.
+    options.subjectOnly = scoring_.detector == Detector::Mask;
     // evaluate() is already parallel over views.
     options.parallel = false;
     return options;

@@ -26,6 +26,10 @@ struct RenderOptions {
     // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
     // evaluation throughput is measured against.
     bool castOnly = false;
+    // Trace only the pixels that can show the subject (the screen rectangle of its projected
+    // vertices); the rest read as open water (id nothing, depth infinite, normal and colour 0).
+    // What the mask detector's scores need, exactly, at a fraction of the rays.
+    bool subjectOnly = false;
 };
 
 struct SceneStats {
