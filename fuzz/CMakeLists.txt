@@ -10,16 +10,16 @@ function(flypath_fuzzer name)
   target_link_libraries(${name} PRIVATE flypath::warnings flypath::renderer flypath::planner)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  target_compile_definitions(${name} PRIVATE
-    FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}")
 endfunction()
 
-flypath_fuzzer(fuzz_gltf_text gltf_fuzzer.cpp)
+# Each target's body is in *_target.cpp (declared in fuzz_targets.h), which the regression
+# tests (tests/*/fuzz_regression_test.cpp) compile too; *_fuzzer.cpp is libFuzzer's entry point.
+flypath_fuzzer(fuzz_gltf_text gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_gltf_text PRIVATE FLYPATH_FUZZ_EXTENSION=".gltf")
-flypath_fuzzer(fuzz_gltf_binary gltf_fuzzer.cpp)
+flypath_fuzzer(fuzz_gltf_binary gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_gltf_binary PRIVATE FLYPATH_FUZZ_EXTENSION=".glb")
-flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp)
-flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp)
+flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp scene_file_target.cpp)
+flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp path_file_target.cpp)
 
 # The command line parser: every flypath source except main.cpp, so the commands register
 # their options exactly as the program does; the fuzzer parses and never runs them.

@@ -5,18 +5,27 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace flypath::fuzzing {
 
+inline std::filesystem::path scratchPath() {
+    return std::filesystem::temp_directory_path() / ("flypath-fuzz-" + std::to_string(::getpid()));
+}
+
 inline const std::filesystem::path& scratchFolder() {
     static const std::filesystem::path folder = [] {
-        auto path =
-            std::filesystem::temp_directory_path() / ("flypath-fuzz-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(path);
-        return path;
+        std::filesystem::create_directories(scratchPath());
+        // libFuzzer ends a timed run with exit(): the folder goes with it. (The handler runs
+        // after `folder` is destroyed, so it names the folder afresh.)
+        std::atexit([] {
+            std::error_code ignored;
+            std::filesystem::remove_all(scratchPath(), ignored);
+        });
+        return scratchPath();
     }();
     return folder;
 }

@@ -18,7 +18,7 @@ if ! command -v clang++-14 >/dev/null; then
 fi
 if [ ! -f "$build/build.ninja" ]; then
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_CXX_COMPILER=clang++-14 \
     -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
     -DFLYPATH_SANITIZE=ON -DFLYPATH_BUILD_FUZZERS=ON \
     -DFLYPATH_BUILD_TESTS=OFF -DFLYPATH_BUILD_BENCH=OFF >/dev/null
@@ -38,10 +38,11 @@ for target in "${targets[@]}"; do
   crashes=$build/crashes/$target
   mkdir -p "$work" "$crashes" "$seeds"
   echo "== $target: ${seconds}s" >&2
-  # -rss_limit_mb: a run over this is a finding (memory must stay bounded by the limits).
-  if ! "$build/$target" "$work" "$seeds" -max_total_time="$seconds" -timeout=10 \
-      -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
-      2>"$build/$target.log"; then
+  # -rss_limit_mb: a run over this, or one allocation over it, is a finding (memory must
+  # stay bounded by the limits). -timeout: an input taking longer is a hang.
+  if ! "$build/$target" "$work" "$seeds" -dict="$corpus/seeds/${target#fuzz_}.dict" \
+      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -artifact_prefix="$crashes/" -print_final_stats=1 2>"$build/$target.log"; then
     failed+=("$target")
     tail -n 40 "$build/$target.log" >&2
   else

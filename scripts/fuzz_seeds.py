@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Writes the fuzzers' seed corpora: small hand-written glTF/GLB models covering what the loader
-supports (index types, node hierarchies, matrices, colours, textures), the built-in scene and
-wreck, a planned path.json and typical command lines. Nothing here is committed as binary data.
+supports (index types, node hierarchies, matrices, colours, textures, file URIs), a piece of the
+built-in wreck, the built-in scene, path.json files (hand-written, and planned when a flypath
+binary is given) and typical command lines. Nothing here is committed as binary data.
 
 usage: fuzz_seeds.py OUT_DIR [FLYPATH_BINARY]
 """
 import base64
 import json
 import os
-import shutil
 import struct
 import subprocess
 import sys
@@ -130,6 +130,46 @@ def models():
     return out
 
 
+def wreck_piece(triangles=200):
+    """The first triangles of the built-in wreck with the vertices they use, as (document,
+    builder): the real model's layout (float POSITION, NORMAL, COLOR_0, uint32 indices, its
+    material) in a seed small enough to mutate (libFuzzer truncates inputs over 1 MB)."""
+    with open(os.path.join(SHIPWRECK, "wreck.glb"), "rb") as f:
+        data = f.read()
+    json_length = struct.unpack_from("<I", data, 12)[0]
+    doc = json.loads(data[20:20 + json_length])
+    binary = data[20 + json_length + 8:]
+
+    def read(accessor_index, fmt, width):
+        accessor = doc["accessors"][accessor_index]
+        view = doc["bufferViews"][accessor["bufferView"]]
+        start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+        values = struct.unpack_from("<%d%s" % (accessor["count"] * width, fmt), binary, start)
+        return [values[i:i + width] for i in range(0, len(values), width)]
+
+    primitive = doc["meshes"][0]["primitives"][0]
+    corners = [i[0] for i in read(primitive["indices"], "I", 1)[:3 * triangles]]
+    used = sorted(set(corners))
+    renumber = {v: i for i, v in enumerate(used)}
+    b = Builder()
+    attributes = {}
+    for semantic, accessor in sorted(primitive["attributes"].items()):
+        width = {"VEC2": 2, "VEC3": 3, "VEC4": 4}[doc["accessors"][accessor]["type"]]
+        values = read(accessor, "f", width)
+        attributes[semantic] = b.accessor("f", 5126, doc["accessors"][accessor]["type"],
+                                          [values[v] for v in used], 34962,
+                                          minmax=semantic == "POSITION")
+    indices = b.accessor("I", 5125, "SCALAR", [renumber[c] for c in corners], 34963)
+    piece = b.document({
+        "asset": dict(doc["asset"], generator="scripts/fuzz_seeds.py (part of the wreck)"),
+        "meshes": [{"name": doc["meshes"][0].get("name", "wreck"),
+                    "primitives": [{"attributes": attributes, "indices": indices,
+                                    "material": 0, "mode": 4}]}],
+        "materials": doc["materials"], "nodes": doc["nodes"], "scenes": doc["scenes"],
+        "scene": doc.get("scene", 0)})
+    return piece, b
+
+
 def glb(doc, data):
     text = json.dumps(doc, separators=(",", ":")).encode()
     text += b" " * ((4 - len(text) % 4) % 4)
@@ -146,17 +186,93 @@ def write(folder, name, payload):
         f.write(payload)
 
 
+# libFuzzer dictionaries (OUT_DIR/TARGET.dict): the names a mutation is unlikely to spell by
+# chance, and numbers at the edges of every range (huge, tiny, negative, integer limits).
+NUMBERS = ["0", "-0", "1", "-1", "0.5", "1e-300", "-1e-300", "1e-6", "1e10", "-1e10",
+           "1.0000001e10", "1e11", "1e18", "1e19", "3.5e38", "1e300", "-1e300", "1e309",
+           "2147483647", "2147483648", "-2147483649", "4294967295", "4294967296",
+           "9223372036854775807", "9223372036854775808", "18446744073709551615",
+           "18446744073709551616", "65535", "65536", "16384", "16385", "1000001", "1e6"]
+GLTF_KEYS = ["asset", "version", "generator", "scene", "scenes", "nodes", "children", "mesh",
+             "meshes", "primitives", "attributes", "POSITION", "NORMAL", "TEXCOORD_0",
+             "COLOR_0", "indices", "mode", "material", "materials", "pbrMetallicRoughness",
+             "baseColorFactor", "baseColorTexture", "texCoord", "index", "textures", "source",
+             "sampler", "samplers", "images", "uri", "mimeType", "bufferView", "bufferViews",
+             "buffer", "buffers", "byteOffset", "byteLength", "byteStride", "accessors",
+             "componentType", "normalized", "count", "type", "SCALAR", "VEC2", "VEC3", "VEC4",
+             "MAT4", "min", "max", "sparse", "matrix", "translation", "rotation", "scale",
+             "targets", "extensionsUsed", "extensionsRequired", "KHR_mesh_quantization",
+             "extras", "5120", "5121", "5122", "5123", "5125", "5126", "34962", "34963",
+             "data:application/octet-stream;base64,", "data:image/png;base64,", "model.gltf",
+             "image/png", "image/jpeg", "../", "%2e%2e/", "/etc/passwd"]
+SCENE_KEYS = ["description", "seed", "subject", "model", "wreck.glb", "translation",
+              "rotation_deg", "scale", "place_on_ground", "environment", "underwater", "studio",
+              "type", "water_color", "fog_density", "absorption", "seafloor_extent",
+              "seafloor_resolution", "slope", "ripple_amplitude", "ripple_wavelength",
+              "dune_amplitude", "rocks", "rock_size_min", "rock_size_max", "seaweed",
+              "seaweed_height_min", "seaweed_height_max", "seaweed_sway", "bubbles",
+              "bubble_radius", "bubble_rise_speed", "caustics_strength", "caustics_scale",
+              "caustics_speed", "sun_elevation_deg", "sun_azimuth_deg", "sun_intensity",
+              "ambient", "shadow_fade_depth", "surface_height", "ground_color", "sky_color",
+              "orbit", "centre", "radius_min", "radius_max", "radius_delta", "z_scale",
+              "arc_deg", "max_height", "min_clearance", "camera", "fov_deg", "height_min",
+              "height_max", "pitch_min_deg", "pitch_max_deg", "height_delta",
+              "pitch_delta_deg", "planner", "nodes", "root_candidates", "batch", "criterion",
+              "thirds", "normals", "combo", "flat", "random", "max_evaluations", "high_weight",
+              "expansion_start", "expansion_decay", "pitch_limit_min_deg",
+              "pitch_limit_max_deg", "evaluation", "size", "subject_detector", "mask",
+              "contour", "threshold", "normal_threshold", "spp", "render", "fps", "seconds"]
+PATH_KEYS = SCENE_KEYS + [
+    "format", "flypath-path", "keyframes", "angle_deg", "radius", "height", "pitch_deg",
+    "position", "direction", "up", "thirds_error", "normals_fraction", "weight", "quality",
+    "valid", "clearance", "average_quality", "roadmap", "evaluations", "tree", "parent",
+    "depth", "timing", "threads", "playback", "frames_checked", "worst_frame",
+    "thirds_error_min", "thirds_error_max", "raised_keyframes", "settings", "aspect", "width",
+    "best_of"]
+CLI_WORDS = ["plan", "render", "still", "score", "run", "export-gltf", "report", "study",
+             "--help", "--help-all", "-h", "-o", "--output", "-q", "--quiet", "--threads",
+             "--model", "--environment", "underwater", "studio", "--allow-external-files",
+             "--camera", "auto", "--keyframe", "path.json:0", "--size", "--spp", "--fps",
+             "--seconds", "--frames", "--format", "png", "exr", "--video", "--criterion",
+             "--seed", "--nodes", "--best-of", "--batch", "--detector", "--overlay", "--time",
+             "--out", "--preview", "--with-model", "--paths", "--variations", "--shard",
+             "--merge", "--only", "--no-top-image", "0:10", "1/2", "64x36", "=", "--"]
+
+
+def dictionary(words, quoted):
+    def escape(text):
+        return "".join(c if 32 <= ord(c) < 127 and c not in '"\\' else "\\x%02x" % ord(c)
+                       for c in text)
+    entries = ['"\\"%s\\""' % escape(w) if quoted else '"%s"' % escape(w) for w in words]
+    return "\n".join(entries + ['"%s"' % n for n in NUMBERS]) + "\n"
+
+
 def main():
     out = sys.argv[1]
     flypath = sys.argv[2] if len(sys.argv) > 2 else os.path.join(ROOT, "build", "flypath")
 
-    for name, doc, b in models():
+    seeds = models()
+    piece, piece_builder = wreck_piece()
+    seeds.append(("wreck_piece", piece, piece_builder))
+    for name, doc, b in seeds:
         write(os.path.join(out, "gltf_text"), name + ".gltf", json.dumps(doc, indent=1))
         binary = b.document({k: v for k, v in doc.items()
                              if k not in ("asset", "accessors", "bufferViews", "buffers")},
                             embed=False)
+        binary["asset"] = doc["asset"]
         write(os.path.join(out, "gltf_binary"), name + ".glb", glb(binary, b.data))
-    shutil.copy(os.path.join(SHIPWRECK, "wreck.glb"), os.path.join(out, "gltf_binary"))
+    # A buffer and an image named by file: the fuzzer writes its input as model.gltf, so the
+    # buffer is the document itself (padded to the byteLength it declares); the image is
+    # missing, which loads without the texture.
+    document = json.dumps({
+        "asset": {"version": "2.0"}, "buffers": [{"uri": "model.gltf", "byteLength": 1024}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "material": 0}]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "textures": [{"source": 0}], "images": [{"uri": "missing%20image.png"}],
+        "nodes": [{"mesh": 0}]}, indent=1)
+    write(os.path.join(out, "gltf_text"), "file_uris.gltf", document.ljust(1023) + "\n")
 
     with open(os.path.join(SHIPWRECK, "scene.json")) as f:
         scene = json.load(f)
@@ -187,14 +303,46 @@ def main():
     else:
         print("fuzz_seeds: %s not built; path_file corpus has only hand-written seeds" % flypath,
               file=sys.stderr)
-    write(os.path.join(out, "path_file"), "minimal.json", json.dumps({
-        "format": "flypath-path", "version": 1, "scene": "/tmp/scene.json", "criterion": "combo",
-        "seed": 7, "camera": {"fov_deg": 50, "aspect": 1.3333},
-        "keyframes": [{"index": i, "angle_deg": 90 * i, "radius": 27, "height": 8,
-                       "pitch_deg": 20, "position": [27, 8, 0], "direction": [-1, -0.3, 0],
-                       "up": [0, 1, 0], "thirds_error": 0.01, "normals_fraction": 0.2,
-                       "weight": 1.2, "quality": 1.2} for i in range(2)],
-        "average_quality": 1.2, "roadmap": {"nodes": 2, "evaluations": 2}}))
+    keyframes = [{"index": i, "angle_deg": 90 * i, "radius": 27, "height": 8, "pitch_deg": 20,
+                  "position": [27 - 5 * i, 8, 3 * i], "direction": [-1, -0.3, 0.1 * i],
+                  "up": [0, 1, 0], "thirds_error": 0.01, "normals_fraction": 0.2,
+                  "weight": 1.2, "quality": 1.2} for i in range(3)]
+    minimal = {"format": "flypath-path", "version": 1, "scene": "/tmp/scene.json",
+               "criterion": "combo", "seed": 7, "camera": {"fov_deg": 50, "aspect": 1.3333},
+               "keyframes": keyframes[:2], "average_quality": 1.2,
+               "roadmap": {"nodes": 2, "evaluations": 2},
+               "playback": {"min_clearance": 3.2, "frames_checked": 450}}
+    write(os.path.join(out, "path_file"), "minimal.json", json.dumps(minimal))
+    # Every optional field, written by hand in the order pathFileToJson uses.
+    full = dict(minimal, scene={"model": "/models/statue.glb", "environment": "studio"},
+                keyframes=[dict(k, valid=True, clearance=4.5) for k in keyframes],
+                roadmap={"nodes": 3, "evaluations": 9, "tree": [
+                    {"parent": i - 1, "depth": i, "angle_deg": 90 * i, "radius": 27,
+                     "height": 8, "pitch_deg": 20, "quality": 1.1, "valid": i != 1}
+                    for i in range(3)]},
+                timing={"seconds": 0.5, "threads": 2},
+                playback={"min_clearance": 3.2, "frames_checked": 450, "worst_frame": 17,
+                          "fps": 30, "seconds": 15, "thirds_error_min": 0.0,
+                          "thirds_error_max": 0.3, "raised_keyframes": [1]},
+                settings={
+                    "orbit": {"centre": [0, 1, 0], "radius_min": 25, "radius_max": 30,
+                              "radius_delta": 1, "z_scale": 0.75, "arc_deg": 360,
+                              "max_height": 20, "min_clearance": 1.5},
+                    "camera": {"fov_deg": 50, "height_min": 4, "height_max": 12,
+                               "pitch_min_deg": 0, "pitch_max_deg": 45, "height_delta": 2.5,
+                               "pitch_delta_deg": 7.5},
+                    "planner": {"nodes": 3, "root_candidates": 20, "batch": 8,
+                                "criterion": "combo", "seed": 7, "max_evaluations": 50000,
+                                "high_weight": {"thirds": 0.96, "normals": 0.25, "combo": 1.21},
+                                "expansion_start": {"thirds": 0.8, "normals": 0.1,
+                                                    "combo": 0.9},
+                                "expansion_decay": 0.995, "pitch_limit_min_deg": -10,
+                                "pitch_limit_max_deg": 60, "best_of": 1},
+                    "evaluation": {"width": 80, "height": 60, "subject_detector": "mask",
+                                   "threshold": 60, "normal_threshold": 0.7, "spp": 1},
+                    "render": {"width": 1280, "height": 720, "fps": 30, "seconds": 15,
+                               "spp": 4}})
+    write(os.path.join(out, "path_file"), "full.json", json.dumps(full, indent=1))
 
     lines = [
         ["plan", "scene.json", "-o", "path.json", "--criterion", "thirds", "--seed", "3",
@@ -215,6 +363,11 @@ def main():
     ]
     for i, line in enumerate(lines):
         write(os.path.join(out, "cli_args"), "line%02d.txt" % i, "\n".join(line))
+
+    for target, words, quoted in (("gltf_text", GLTF_KEYS, True), ("gltf_binary", GLTF_KEYS, True),
+                                  ("scene_file", SCENE_KEYS, True),
+                                  ("path_file", PATH_KEYS, True), ("cli_args", CLI_WORDS, False)):
+        write(out, target + ".dict", dictionary(words, quoted))
 
 
 if __name__ == "__main__":
