@@ -1,6 +1,8 @@
 #include "flypath/planner/prm.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <utility>
 
 namespace flypath {
@@ -103,6 +105,8 @@ void PrmPlanner::insert(const CameraConfig& config, int parent, const Evaluation
     node.evaluation = evaluation;
     const int index = static_cast<int>(roadmap_.size());
     roadmap_.push_back(node);
+    chainSums_.push_back((parent < 0 ? 0.0 : chainSums_[static_cast<std::size_t>(parent)]) +
+                         node.quality());
     if (evaluation.valid && evaluation.quality >= highWeight_) highWeightNodes_.push_back(index);
     if (evaluation.valid) {
         depthReached_ = std::max(depthReached_, node.depth);
@@ -131,13 +135,171 @@ PlanStatus PrmPlanner::chooseRoot() {
             best = static_cast<int>(i);
     }
     if (best < 0) return PlanStatus::NoValidRoot;
+    for (std::size_t i = 0; i < evaluations.size(); ++i) {
+        if (!evaluations[i].valid || !evaluations[i].scores.subjectSeen) continue;
+        rootPoints_.push_back({candidates[i].pitchDeg, candidates[i].height, candidates[i].radius});
+        rootOffsets_.push_back(evaluations[i].scores.thirdsOffset);
+    }
     insert(candidates[static_cast<std::size_t>(best)], -1,
            evaluations[static_cast<std::size_t>(best)]);
     reportProgress();
     return PlanStatus::Solved;
 }
 
-int PrmPlanner::selectEven(SelectionRule& rule) {
+namespace {
+
+// Least squares fit of offset ~ a + b . (x - mean) over points (x in R^3), by the normal
+// equations with Gaussian elimination; false when the system is singular.
+struct LinearFit {
+    std::array<double, 3> mean{};
+    std::array<double, 4> coefficients{};  // a, then the slopes
+};
+
+bool fitLinear(const std::vector<std::array<double, 3>>& xs, const std::vector<double>& ys,
+               LinearFit& fit) {
+    const std::size_t n = xs.size();
+    if (n < 6) return false;
+    fit.mean = {0.0, 0.0, 0.0};
+    for (const auto& x : xs)
+        for (int k = 0; k < 3; ++k) fit.mean[k] += x[k] / double(n);
+    std::array<std::array<double, 5>, 4> m{};  // augmented normal equations
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::array<double, 4> row{1.0, xs[i][0] - fit.mean[0], xs[i][1] - fit.mean[1],
+                                        xs[i][2] - fit.mean[2]};
+        for (int r = 0; r < 4; ++r) {
+            for (int c = 0; c < 4; ++c) m[r][c] += row[r] * row[c];
+            m[r][4] += row[r] * ys[i];
+        }
+    }
+    for (int col = 0; col < 4; ++col) {
+        int pivot = col;
+        for (int r = col + 1; r < 4; ++r)
+            if (std::abs(m[r][col]) > std::abs(m[pivot][col])) pivot = r;
+        if (std::abs(m[pivot][col]) < 1e-12) return false;
+        std::swap(m[col], m[pivot]);
+        for (int r = 0; r < 4; ++r) {
+            if (r == col) continue;
+            const double f = m[r][col] / m[col][col];
+            for (int c = col; c < 5; ++c) m[r][c] -= f * m[col][c];
+        }
+    }
+    for (int r = 0; r < 4; ++r) fit.coefficients[r] = m[r][4] / m[r][r];
+    return true;
+}
+
+}  // namespace
+
+bool PrmPlanner::framingFit(int level, double& pitchSlope, std::vector<int>& members) const {
+    if (!options_.refineFraming ||
+        (problem_.criterion != Criterion::Thirds && problem_.criterion != Criterion::Combo))
+        return false;
+    members.clear();
+    std::vector<std::array<double, 3>> xs;
+    std::vector<double> offsets;
+    for (std::size_t i = 0; i < roadmap_.size(); ++i) {
+        const RoadmapNode& node = roadmap_[i];
+        if (node.depth != level || !node.evaluation.valid || !node.evaluation.scores.subjectSeen)
+            continue;
+        members.push_back(static_cast<int>(i));
+        xs.push_back({node.config.pitchDeg, node.config.height, node.config.radius});
+        offsets.push_back(node.evaluation.scores.thirdsOffset);
+    }
+    LinearFit fit;
+    if (!fitLinear(xs, offsets, fit)) return false;
+    pitchSlope = fit.coefficients[1];  // offset per degree of pitch
+    return std::abs(pitchSlope) >= 1e-4;
+}
+
+int PrmPlanner::refineLevel(int level, std::optional<CameraConfig>& refined) {
+    if (level < 1) return -1;
+    const auto l = static_cast<std::size_t>(level);
+    if (refinedLevels_.size() <= l) refinedLevels_.resize(l + 1, 0);
+    // One refinement round per level: the even selections of the round that first sees the
+    // level complete. The roadmap does not change within a round, so the fit is the same for
+    // each of them and the k-th takes the level's k-th best view.
+    if (refinedLevels_[l] && refiningLevel_ != level) return -1;
+    // Before the last level every even selection of the round refines: an expansion there
+    // would end the path with a random child.
+    if (refinementsThisRound_ >= options_.refineCandidates && level != problem_.planner.nodes - 2)
+        return -1;
+
+    std::vector<int> members;
+    double pitchSlope = 0.0;
+    if (!framingFit(level, pitchSlope, members)) return -1;
+
+    // The level's best views by their chains' mean quality, best first (ties by roadmap order).
+    std::stable_sort(members.begin(), members.end(),
+                     [&](int a, int b) { return chainMean(a) > chainMean(b); });
+    const auto rank = static_cast<std::size_t>(refinementsThisRound_);
+    if (rank >= members.size()) return -1;
+    const RoadmapNode& view = roadmap_[static_cast<std::size_t>(members[rank])];
+    if (view.parent < 0) return -1;
+    const RoadmapNode& parent = roadmap_[static_cast<std::size_t>(view.parent)];
+    const CameraSettings& camera = problem_.camera;
+    const PlannerSettings& planner = problem_.planner;
+    const double target = view.config.pitchDeg - view.evaluation.scores.thirdsOffset / pitchSlope;
+    const double lo =
+        std::max(parent.config.pitchDeg - camera.pitchDeltaDeg, planner.pitchLimitMinDeg);
+    const double hi =
+        std::min(parent.config.pitchDeg + camera.pitchDeltaDeg, planner.pitchLimitMaxDeg);
+    if (lo > hi) return -1;
+    const double pitch = std::clamp(target, lo, hi);
+    if (std::abs(pitch - view.config.pitchDeg) < 1e-6) return -1;
+
+    refinedLevels_[l] = 1;
+    refiningLevel_ = level;
+    ++refinementsThisRound_;
+    CameraConfig child = view.config;
+    child.pitchDeg = pitch;
+    refined = child;
+    return view.parent;
+}
+
+bool PrmPlanner::aimFinal(int from, std::optional<CameraConfig>& aimed) {
+    // The completion rule takes the first valid view at the last depth, so the last keyframe
+    // would be one random child. Its first even child is aimed instead: the parent's height
+    // and radius one arc step on, pitched by the parent's level fit onto the thirds line.
+    const RoadmapNode& parent = roadmap_[static_cast<std::size_t>(from)];
+    if (finalAimed_ || parent.depth != problem_.planner.nodes - 2) return false;
+    // Not while the parent's level is being refined: the refined views are evaluated with this
+    // round, and the aim starts from the best of them in the next.
+    if (refiningLevel_ == parent.depth) return false;
+    std::vector<int> members;
+    double pitchSlope = 0.0;
+    if (!framingFit(parent.depth, pitchSlope, members)) return false;
+    if (!parent.evaluation.scores.subjectSeen) return false;
+    const OrbitSettings& orbit = problem_.orbit;
+    const CameraSettings& camera = problem_.camera;
+    const PlannerSettings& planner = problem_.planner;
+    CameraConfig child = parent.config;
+    child.angleDeg = orbit.arcDeg;
+    const glm::dvec3 position = orbitPosition(child, orbit);
+    child.height = std::max(std::min(child.height, orbit.maxHeight),
+                            problem_.groundHeight(position.x, position.z) + orbit.minClearance);
+    double target = parent.config.pitchDeg - parent.evaluation.scores.thirdsOffset / pitchSlope;
+    // A closed orbit ends where it began: the root candidates, all evaluated at that very
+    // angle, say better than the parent's level where the line is. From the root's own offset,
+    // the fit over the candidates carries it to the child's height, radius and pitch.
+    LinearFit rootFit;
+    const RoadmapNode& root = roadmap_.front();
+    if (std::abs(orbit.arcDeg - 360.0) < 1e-9 && root.evaluation.scores.subjectSeen &&
+        fitLinear(rootPoints_, rootOffsets_, rootFit) &&
+        std::abs(rootFit.coefficients[1]) >= 1e-4) {
+        const auto& k = rootFit.coefficients;
+        const double atChild = root.evaluation.scores.thirdsOffset +
+                               k[2] * (child.height - root.config.height) +
+                               k[3] * (child.radius - root.config.radius);
+        target = root.config.pitchDeg - atChild / k[1];
+    }
+    child.pitchDeg = std::clamp(std::clamp(target, parent.config.pitchDeg - camera.pitchDeltaDeg,
+                                           parent.config.pitchDeg + camera.pitchDeltaDeg),
+                                planner.pitchLimitMinDeg, planner.pitchLimitMaxDeg);
+    finalAimed_ = true;
+    aimed = child;
+    return true;
+}
+
+int PrmPlanner::selectEven(SelectionRule& rule, std::optional<CameraConfig>& refined) {
     // Level by level: a level is widened (the best node of the level before it expanded again)
     // until it holds levelBreadth valid views, then its own best view is expanded. Each step
     // along the orbit so keeps the best of several candidates near a good parent, and the
@@ -159,12 +321,15 @@ int PrmPlanner::selectEven(SelectionRule& rule) {
             break;
         }
     }
+    // The level's node whose chain from the root has the best mean quality: the path is a
+    // chain, and a fine view grown from a poor parent (an odd, random expansion) would take
+    // its poor parent into the path with it.
     int chosen = -1;
     for (std::size_t i = 0; i < roadmap_.size(); ++i) {
         const RoadmapNode& node = roadmap_[i];
         if (!expandable(node) || node.depth != level) continue;
         // Strictly better: ties go to the lowest index.
-        if (chosen < 0 || node.quality() > roadmap_[static_cast<std::size_t>(chosen)].quality())
+        if (chosen < 0 || chainMean(static_cast<int>(i)) > chainMean(chosen))
             chosen = static_cast<int>(i);
     }
     if (chosen < 0) {
@@ -183,6 +348,17 @@ int PrmPlanner::selectEven(SelectionRule& rule) {
         }
     }
     if (chosen < 0) chosen = 0;
+    if (roadmap_[static_cast<std::size_t>(chosen)].depth == level) {
+        const int parent = refineLevel(level, refined);
+        if (parent >= 0) {
+            rule = SelectionRule::Refine;
+            return parent;
+        }
+        if (aimFinal(chosen, refined)) {
+            rule = SelectionRule::Refine;
+            return chosen;
+        }
+    }
     rule = roadmap_[static_cast<std::size_t>(chosen)].quality() >= highWeight_
                ? SelectionRule::HighWeight
                : SelectionRule::Frontier;
@@ -193,9 +369,19 @@ int PrmPlanner::selectOdd(Rng& rng, SelectionRule& rule) {
     // The paper redraws random nodes until one is above the threshold; drawing uniformly from
     // the nodes above it is the same distribution and always ends. When none is above it, the
     // threshold keeps decaying (a bounded number of times).
+    // Past the paper: these exploring expansions never grow the last level, whose first valid
+    // view ends the search; the path is completed by the even, best-first rule (unless no
+    // other node is expandable, as with nodes = 2).
+    const int last = problem_.planner.nodes - 2;
+    bool earlier = false;
+    for (const RoadmapNode& node : roadmap_)
+        earlier = earlier || (expandable(node) && node.depth < last);
+    const auto explorable = [&](const RoadmapNode& node) {
+        return expandable(node) && (!earlier || node.depth < last);
+    };
     int best = -1;
     for (std::size_t i = 0; i < roadmap_.size(); ++i) {
-        if (!expandable(roadmap_[i])) continue;
+        if (!explorable(roadmap_[i])) continue;
         if (best < 0 || roadmap_[i].quality() > roadmap_[static_cast<std::size_t>(best)].quality())
             best = static_cast<int>(i);
     }
@@ -215,18 +401,18 @@ int PrmPlanner::selectOdd(Rng& rng, SelectionRule& rule) {
     }
     std::vector<int> pool;
     for (std::size_t i = 0; i < roadmap_.size(); ++i) {
-        if (expandable(roadmap_[i]) && roadmap_[i].quality() >= threshold_)
+        if (explorable(roadmap_[i]) && roadmap_[i].quality() >= threshold_)
             pool.push_back(static_cast<int>(i));
     }
     rule = SelectionRule::Threshold;
     return pool[rng.index(pool.size())];
 }
 
-int PrmPlanner::select(Rng& rng) {
+int PrmPlanner::select(Rng& rng, std::optional<CameraConfig>& refined) {
     SelectionTrace trace;
     trace.iteration = iteration_;
     trace.highWeightSize = highWeightNodes_.size();
-    trace.node = iteration_ % 2 == 0 ? selectEven(trace.rule) : selectOdd(rng, trace.rule);
+    trace.node = iteration_ % 2 == 0 ? selectEven(trace.rule, refined) : selectOdd(rng, trace.rule);
     trace.threshold = threshold_;
     roadmap_[static_cast<std::size_t>(trace.node)].children += 1;
     if (observer_) observer_(trace);
@@ -264,13 +450,17 @@ PlanStatus PrmPlanner::solve(const Termination& termination) {
         const long round = std::min<long>(planner.batch, remaining);
         children.clear();
         parents.clear();
+        refinementsThisRound_ = 0;
+        refiningLevel_ = -1;
         // Selection and generation are serial and see only the roadmap as it was at the start
         // of the round, so the round's output depends on the seed alone, never on threads.
         for (long k = 0; k < round; ++k) {
             Rng rng(planner.seed, kExpansionStreamBase + static_cast<std::uint64_t>(iteration_));
-            const int parent = select(rng);
+            std::optional<CameraConfig> refined;
+            const int parent = select(rng, refined);
             const RoadmapNode& node = roadmap_[static_cast<std::size_t>(parent)];
-            children.push_back(makeChild(node.config, node.depth + 1, problem_, rng));
+            children.push_back(refined ? *refined
+                                       : makeChild(node.config, node.depth + 1, problem_, rng));
             parents.push_back(parent);
             threshold_ *= planner.expansionDecay;
             ++iteration_;

@@ -237,9 +237,12 @@ ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings) 
         scores.bbox = {scan.minX, scan.minY, scan.maxX - scan.minX + 1, scan.maxY - scan.minY + 1};
     }
 
-    scores.thirdsError = scores.subjectSeen
-                             ? std::abs(double(scores.bbox.y) / double(view.height) - 1.0 / 3.0)
-                             : 1.0;
+    if (scores.subjectSeen) {
+        scores.thirdsOffset = double(scores.bbox.y) / double(view.height) - 1.0 / 3.0;
+        scores.thirdsError = std::abs(scores.thirdsOffset);
+    } else {
+        scores.thirdsError = 1.0;
+    }
     scores.weight = (1.0 - scores.thirdsError) + scores.normalsFraction;
     return scores;
 }

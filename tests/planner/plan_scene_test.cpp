@@ -24,7 +24,7 @@ Means keyframeMeans(const PlannedPath& path) {
     return m;
 }
 
-TEST(PlanScene, CriteriaBeatTheRandomBaselineOverFiveSeeds) {
+TEST(PlanScene, CriteriaBeatTheFlatAndRandomBaselinesOverFiveSeeds) {
     auto settings = loadSceneFile(testing::builtInScene());
     ASSERT_TRUE(settings.ok()) << settings.error().message;
     // At the default evaluation size (320x240): at 160x120 one pixel row is 0.008 of thirds
@@ -56,10 +56,12 @@ TEST(PlanScene, CriteriaBeatTheRandomBaselineOverFiveSeeds) {
     const Means random = mean(Criterion::Random);
     EXPECT_LT(thirds.thirdsError, random.thirdsError);
     EXPECT_GT(combo.weight, random.weight);
-    // Against flat the margin is within seed noise on this scene: the best of 200 root views,
-    // held at constant height and pitch, frames a wreck that looks alike from every angle
-    // about as well as the roadmap does (the paper's viewers ranked flat above combo, too).
-    // Recorded for the report, not asserted.
+    // Flat keeps the best of 200 root views at one height and pitch all around a wreck that
+    // looks alike from every side: the margin comes from re-aiming every level onto the
+    // thirds line (PrmOptions::refineFraming). Measured: thirds 0.004 against flat 0.026,
+    // combo 1.062 against flat 1.034.
+    EXPECT_LT(thirds.thirdsError, flat.thirdsError);
+    EXPECT_GT(combo.weight, flat.weight);
     RecordProperty("thirds_error_thirds_flat_random",
                    std::to_string(thirds.thirdsError) + " " + std::to_string(flat.thirdsError) +
                        " " + std::to_string(random.thirdsError));

@@ -294,7 +294,8 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
         int chosen = -1;
         if (iteration % 2 == 0) {
             // Widen the deepest level from the best node before it until it holds 12 views,
-            // then go on from its best.
+            // then go on from its best. (The analytic scorer reports no thirds offsets, so
+            // there is no framing refinement to reproduce.)
             std::vector<int> levelSize(static_cast<std::size_t>(s.nodes), 0);
             int deepest = 0;
             for (const RoadmapNode& n : roadmap) {
@@ -309,10 +310,19 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
                     break;
                 }
             }
+            // The level's node whose chain from the root has the best mean quality.
+            const auto chainMean = [&](int node) {
+                std::vector<double> chain;
+                for (int k = node; k >= 0; k = roadmap[static_cast<std::size_t>(k)].parent)
+                    chain.push_back(roadmap[static_cast<std::size_t>(k)].quality());
+                double sum = 0.0;
+                for (auto q = chain.rbegin(); q != chain.rend(); ++q) sum += *q;  // root first
+                return sum / double(chain.size());
+            };
             for (std::size_t i = 0; i < roadmap.size(); ++i) {
                 const RoadmapNode& n = roadmap[i];
                 if (!expandable(n) || n.depth != level) continue;
-                if (chosen < 0 || n.quality() > roadmap[static_cast<std::size_t>(chosen)].quality())
+                if (chosen < 0 || chainMean(static_cast<int>(i)) > chainMean(chosen))
                     chosen = static_cast<int>(i);
             }
             if (chosen < 0) {
@@ -329,13 +339,20 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
                 }
             }
         } else {
+            // Odd expansions do not grow the last level while another is expandable.
+            bool earlier = false;
+            for (const RoadmapNode& n : roadmap)
+                earlier = earlier || (expandable(n) && n.depth < s.nodes - 2);
+            const auto explorable = [&](const RoadmapNode& n) {
+                return expandable(n) && (!earlier || n.depth < s.nodes - 2);
+            };
             double best = -1.0;
             for (const RoadmapNode& n : roadmap)
-                if (expandable(n)) best = std::max(best, n.quality());
+                if (explorable(n)) best = std::max(best, n.quality());
             while (threshold > best) threshold *= s.expansionDecay;
             std::vector<int> pool;
             for (std::size_t i = 0; i < roadmap.size(); ++i)
-                if (expandable(roadmap[i]) && roadmap[i].quality() >= threshold)
+                if (explorable(roadmap[i]) && roadmap[i].quality() >= threshold)
                     pool.push_back(static_cast<int>(i));
             chosen = pool[rng.index(pool.size())];
         }
@@ -481,6 +498,120 @@ TEST(Prm, ProgressReportsGrowth) {
     EXPECT_EQ(reports.back().evaluations, planner.evaluations());
     for (std::size_t i = 1; i < reports.size(); ++i)
         EXPECT_GE(reports[i].bestQuality, reports[i - 1].bestQuality);
+}
+
+}  // namespace
+}  // namespace flypath
+
+namespace flypath {
+namespace {
+
+// A scorer that reports signed thirds offsets: the subject's top edge sits on the thirds line
+// at a pitch that depends on angle and height, and moves 0.027 of the image per degree.
+Evaluation framingEvaluation(const CameraConfig& c, Criterion criterion) {
+    Evaluation e;
+    e.valid = c.height >= 3.0;
+    const double ideal = 14.0 + 0.8 * (c.height - 8.0) + 6.0 * std::sin(glm::radians(c.angleDeg));
+    const double offset = 0.027 * (ideal - c.pitchDeg) + 0.002 * std::sin(0.7 * c.pitchDeg);
+    e.scores.subjectSeen = true;
+    e.scores.thirdsOffset = offset;
+    e.scores.thirdsError = std::min(1.0, std::abs(offset));
+    e.scores.normalsFraction = 0.3 - 0.002 * std::abs(c.pitchDeg - 20.0);
+    e.scores.weight = (1.0 - e.scores.thirdsError) + e.scores.normalsFraction;
+    e.quality = e.valid ? quality(e.scores, criterion) : 0.0;
+    e.clearance = c.height;
+    return e;
+}
+
+PlanningProblem framingProblem(Criterion criterion, std::uint64_t seed) {
+    PlanningProblem problem = analyticProblem(8, seed);
+    problem.criterion = criterion;
+    problem.scorer = [criterion](const std::vector<CameraConfig>& configs) {
+        std::vector<Evaluation> result(configs.size());
+        tbb::parallel_for(std::size_t{0}, configs.size(), [&](std::size_t i) {
+            result[i] = framingEvaluation(configs[i], criterion);
+        });
+        return result;
+    };
+    return problem;
+}
+
+double meanPathThirdsError(const PrmPlanner& planner) {
+    double sum = 0.0;
+    for (int node : planner.path())
+        sum += planner.roadmap()[static_cast<std::size_t>(node)].evaluation.scores.thirdsError;
+    return sum / double(planner.path().size());
+}
+
+TEST(PrmFraming, RefinementPutsKeyframesOnTheThirdsLineWithinTheDeltas) {
+    for (Criterion criterion : {Criterion::Thirds, Criterion::Combo}) {
+        double withRefinement = 0.0, without = 0.0;
+        for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+            const PlanningProblem problem = framingProblem(criterion, seed);
+            PrmPlanner planner(problem);
+            std::vector<SelectionTrace> traces;
+            planner.setSelectionObserver([&](const SelectionTrace& t) { traces.push_back(t); });
+            ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
+            withRefinement += meanPathThirdsError(planner) / 5.0;
+
+            // Refinements are even selections; their children keep to the parent's deltas.
+            int refinements = 0;
+            for (const SelectionTrace& t : traces) {
+                if (t.rule != SelectionRule::Refine) continue;
+                ++refinements;
+                EXPECT_EQ(t.iteration % 2, 0);
+            }
+            EXPECT_GE(refinements, problem.planner.nodes - 2);  // every level and the last
+            for (std::size_t i = 1; i < planner.roadmap().size(); ++i) {
+                const RoadmapNode& child = planner.roadmap()[i];
+                const RoadmapNode& parent =
+                    planner.roadmap()[static_cast<std::size_t>(child.parent)];
+                EXPECT_EQ(child.depth, parent.depth + 1);
+                EXPECT_LE(std::abs(child.config.pitchDeg - parent.config.pitchDeg),
+                          problem.camera.pitchDeltaDeg + 1e-9);
+                EXPECT_LE(std::abs(child.config.radius - parent.config.radius),
+                          problem.orbit.radiusDelta + 1e-9);
+            }
+
+            PrmOptions off;
+            off.refineFraming = false;
+            PrmPlanner plain(problem, off);
+            ASSERT_EQ(plain.solve(Termination{}), PlanStatus::Solved);
+            without += meanPathThirdsError(plain) / 5.0;
+        }
+        // Random children within +-7.5 degrees miss the line by a fraction of their spread;
+        // the Newton step on a near-linear offset lands on it.
+        EXPECT_LT(withRefinement, 0.5 * without) << criterionName(criterion);
+        EXPECT_LT(withRefinement, 0.01) << criterionName(criterion);
+    }
+}
+
+TEST(PrmFraming, NormalsCriterionIsNotRefined) {
+    const PlanningProblem problem = framingProblem(Criterion::Normals, 3);
+    PrmPlanner planner(problem);
+    std::vector<SelectionTrace> traces;
+    planner.setSelectionObserver([&](const SelectionTrace& t) { traces.push_back(t); });
+    ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
+    for (const SelectionTrace& t : traces) EXPECT_NE(t.rule, SelectionRule::Refine);
+}
+
+TEST(PrmFraming, RefinedPlansDoNotDependOnTheThreadCount) {
+    for (int batch : {1, 8}) {
+        std::vector<std::vector<RoadmapNode>> roadmaps;
+        for (int threads : {1, 2, 4}) {
+            tbb::task_arena arena(threads);
+            arena.execute([&] {
+                PlanningProblem problem = framingProblem(Criterion::Combo, 11);
+                problem.planner.batch = batch;
+                PrmPlanner planner(problem);
+                ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
+                roadmaps.push_back(planner.roadmap());
+            });
+        }
+        ASSERT_EQ(roadmaps.size(), 3u);
+        expectSameRoadmap(roadmaps[0], roadmaps[1]);
+        expectSameRoadmap(roadmaps[0], roadmaps[2]);
+    }
 }
 
 }  // namespace

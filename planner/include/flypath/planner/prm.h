@@ -3,8 +3,10 @@
 // the planner is handed a sampler description (the settings), a clamp description (limits and
 // the ground height under the camera) and a batch scorer; `solve` returns a status and the
 // roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic scorer.
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "flypath/planner/random.h"
@@ -65,6 +67,7 @@ enum class SelectionRule {
     Frontier,      // even iteration, high-weight list empty or exhausted: best deepest node
     Threshold,     // odd iteration: a uniformly random node above the expansion threshold
     BestFallback,  // odd iteration, nothing reached the threshold after maxThresholdDecays decays
+    Refine,        // even iteration: a framing refinement of a completed level (PrmOptions)
 };
 
 struct SelectionTrace {
@@ -93,6 +96,16 @@ struct PrmOptions {
     // over the high-weight list, like the paper's loop, make it grow exponentially: a random
     // tree's depth grows with the log of its size).
     int levelBreadth = 12;
+    // Framing refinement (thirds and combo criteria), past the paper: once a level is complete,
+    // the even selections of the next round re-aim its best views instead of expanding. The
+    // signed thirds offset (top/H - 1/3) of the level's views is fitted linearly in pitch,
+    // height and radius, and each of the level's refineCandidates best views gets a sibling
+    // (same parent, height and radius) at the pitch a Newton step puts on the thirds line,
+    // clamped to the parent's pitch delta. Random children find the line only to within their
+    // spread; the step finds it to about a pixel. Off, or when the fit has no pitch slope (no
+    // offsets, as with scorers that do not report them), selection is exactly as without it.
+    bool refineFraming = true;
+    int refineCandidates = 3;
     // Bounds the "keep decaying until some node qualifies" loop of the odd rule.
     int maxThresholdDecays = 10'000;
 };
@@ -130,8 +143,15 @@ public:
 
 private:
     PlanStatus chooseRoot();
-    int select(Rng& rng);
-    int selectEven(SelectionRule& rule);
+    // The node to expand; `refined` is set when the rule made the child itself (Refine).
+    int select(Rng& rng, std::optional<CameraConfig>& refined);
+    int selectEven(SelectionRule& rule, std::optional<CameraConfig>& refined);
+    // A framing refinement of `level` for the round's next even selection, if one applies.
+    int refineLevel(int level, std::optional<CameraConfig>& refined);
+    // The level's pitch slope of the thirds offset, and its valid views with the subject seen.
+    bool framingFit(int level, double& pitchSlope, std::vector<int>& members) const;
+    // The first even child into the last level, aimed by its parent's level fit.
+    bool aimFinal(int from, std::optional<CameraConfig>& aimed);
     int selectOdd(Rng& rng, SelectionRule& rule);
     bool expandable(const RoadmapNode& node) const;
     void insert(const CameraConfig& config, int parent, const Evaluation& evaluation);
@@ -150,6 +170,18 @@ private:
     int completed_ = -1;
     int depthReached_ = 0;
     int bestNode_ = -1;
+    std::vector<char> refinedLevels_;  // levels whose refinement round has been selected
+    int refinementsThisRound_ = 0;
+    int refiningLevel_ = -1;           // the level being refined in this round
+    bool finalAimed_ = false;
+    // Valid root candidates with the subject in view: (pitch, height, radius) and thirds offset.
+    std::vector<std::array<double, 3>> rootPoints_;
+    std::vector<double> rootOffsets_;
+    std::vector<double> chainSums_;  // by node: sum of the qualities root..node
+    double chainMean(int node) const {
+        const auto i = static_cast<std::size_t>(node);
+        return chainSums_[i] / (roadmap_[i].depth + 1);
+    }
 };
 
 }  // namespace flypath

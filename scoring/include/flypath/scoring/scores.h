@@ -34,6 +34,7 @@ struct PixelBox {
 
 struct ViewScores {
     double thirdsError = 1.0;      // |top/H - 1/3|; 1 with no subject in view
+    double thirdsOffset = 0.0;     // top/H - 1/3, signed (> 0: top edge below the line); 0 unseen
     double normalsFraction = 0.0;  // facing subject pixels / (W x H)
     double weight = 0.0;           // (1 - thirdsError) + normalsFraction
     PixelBox bbox;                 // the detected subject's bounding box
