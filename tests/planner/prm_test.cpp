@@ -293,9 +293,10 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
         Rng rng(s.seed, PrmPlanner::kExpansionStreamBase + static_cast<std::uint64_t>(iteration));
         int chosen = -1;
         if (iteration % 2 == 0) {
-            // Widen the deepest level from the best node before it until it holds 12 views,
-            // then go on from its best. (The analytic scorer reports no thirds offsets, so
-            // there is no framing refinement to reproduce.)
+            // Widen the deepest level from the best node before it until it holds
+            // levelBreadth views, then go on from its best.
+            // (The analytic scorer reports no thirds offsets, so there is no framing
+            // refinement to reproduce.)
             std::vector<int> levelSize(static_cast<std::size_t>(s.nodes), 0);
             int deepest = 0;
             for (const RoadmapNode& n : roadmap) {
@@ -305,7 +306,7 @@ std::vector<RoadmapNode> sequentialReference(const PlanningProblem& problem) {
             }
             int level = deepest;
             for (int l = 1; l <= deepest; ++l) {
-                if (levelSize[static_cast<std::size_t>(l)] < 12) {
+                if (levelSize[static_cast<std::size_t>(l)] < PrmOptions{}.levelBreadth) {
                     level = l - 1;
                     break;
                 }

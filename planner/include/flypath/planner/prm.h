@@ -94,8 +94,9 @@ struct PrmOptions {
     // then its own best view is expanded. Each keyframe so keeps the best of several candidates
     // near a good parent, and the roadmap grows linearly with the path length (uniform picks
     // over the high-weight list, like the paper's loop, make it grow exponentially: a random
-    // tree's depth grows with the log of its size).
-    int levelBreadth = 12;
+    // tree's depth grows with the log of its size). 8 with the framing refinement below: on
+    // the built-in scene it plans better paths than 12 without it, in fewer evaluations.
+    int levelBreadth = 8;
     // Framing refinement (thirds and combo criteria), past the paper: once a level is complete,
     // the even selections of the next round re-aim its best views instead of expanding. The
     // signed thirds offset (top/H - 1/3) of the level's views is fitted linearly in pitch,
