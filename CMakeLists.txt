@@ -38,9 +38,11 @@ target_compile_options(flypath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 add_library(flypath_options INTERFACE)
 add_library(flypath::options ALIAS flypath_options)
 if(FLYPATH_SANITIZE)
-  target_compile_options(flypath_options INTERFACE -fsanitize=address,undefined
-                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_link_options(flypath_options INTERFACE -fsanitize=address,undefined)
+  # float-cast-overflow (a double too large for the integer or float it is converted to) is not
+  # part of GCC's "undefined" group; every report aborts the run (-fno-sanitize-recover=all).
+  target_compile_options(flypath_options INTERFACE -fsanitize=address,undefined,float-cast-overflow
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(flypath_options INTERFACE -fsanitize=address,undefined,float-cast-overflow)
 endif()
 
 # Where the built-in scenes are found: an installed tree first, then the source tree.

@@ -21,13 +21,15 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_s
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 
-# The executables directly (not ctest): the other modules' tests are not built here.
+# The executables directly (not ctest): the other modules' tests are not built here. A
+# sanitizer report aborts its executable, which fails the run like a failed test.
 failed=()
 for t in "${targets[@]}"; do
   echo "== $t (ASan+UBSan)" >&2
   "$build/$t" --gtest_brief=1 "$@" || failed+=("$t")
 done
 if [ ${#failed[@]} -gt 0 ]; then
-  echo "sanitize.sh: failures in ${failed[*]}" >&2
+  echo "sanitize.sh: failures in ${failed[*]} (after ${SECONDS}s)" >&2
   exit 1
 fi
+echo "sanitize.sh: passed in ${SECONDS}s" >&2
