@@ -1,7 +1,10 @@
 // Fuzz target body: the path.json reader (pathFileFromJson); what it accepts must write back
 // (pathFileToJson) to a file it accepts again, and must be safe for what render, report and
-// export-gltf do with it before any heavy work: the playback spline through the keyframes and
-// the frame count of the path's render settings.
+// export-gltf do with it: the playback spline through the keyframes, the frame count of the
+// path's render settings, and tiny renders from a keyframe and a frame, at the frame's time,
+// of a scene built once (a one-triangle model in the studio; the path's own scene is a file
+// the fuzzer cannot name).
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -9,7 +12,37 @@
 
 #include "flypath/planner/path_file.h"
 #include "flypath/planner/spline.h"
+#include "flypath/renderer/render_scene.h"
 #include "fuzz_targets.h"
+
+namespace {
+
+flypath::RenderScene& studioScene() {
+    static flypath::RenderScene scene = [] {
+        flypath::Model model;
+        flypath::TriangleMesh mesh;
+        mesh.positions = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}};
+        mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+        mesh.triangles = {{0, 1, 2}};
+        model.meshes.push_back(mesh);
+        flypath::Expected<flypath::RenderScene> built = flypath::RenderScene::fromModel(
+            std::move(model), flypath::sceneForModel("triangle.glb", "studio"));
+        if (!built) throw flypath::fuzzing::FuzzFinding(built.error().message);
+        return std::move(built).value();
+    }();
+    return scene;
+}
+
+void render(const flypath::CameraPose& pose) {
+    flypath::RenderOptions options;
+    options.width = 4;
+    options.height = 3;
+    options.parallel = false;
+    flypath::ImageBuffers out;
+    studioScene().render(pose, options, out);
+}
+
+}  // namespace
 
 void flypath::fuzzing::runPathFileInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);
@@ -31,6 +64,10 @@ void flypath::fuzzing::runPathFileInput(const std::uint8_t* data, std::size_t si
         (void)x;
     }
     const long count = flypath::playbackFrameCount(path->render.fps, path->render.seconds);
-    volatile double last = flypath::playbackFrameParameter(count - 1, count);
-    (void)last;
+    const long frame = std::max(0L, count - 1);
+    flypath::CameraPose pose = spline.poseAt(flypath::playbackFrameParameter(frame, count));
+    pose.fovDeg = path->fovDeg;
+    studioScene().setTime(double(frame) / path->render.fps);  // what render_job does
+    render(pose);
+    render(spline.keyframes().front());
 }
