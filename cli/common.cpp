@@ -209,6 +209,14 @@ CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& setti
                                  "' is not a number or auto"));
         }
     }
+    // The bound scene files and models have: past it, single-precision ray casting overflows.
+    constexpr double kMaxMagnitude = 1e10;
+    for (int i = 0; i < 4; ++i) {
+        if (std::fabs(values[i]) > kMaxMagnitude) {
+            fail(Error::badInput("--camera " + text + ": " + names[i] + " " + parts[i] +
+                                 " is larger than 1e10 in magnitude"));
+        }
+    }
     if (values[1] <= 0.0) fail(Error::badInput("--camera " + text + ": RADIUS must be > 0"));
     return {values[0], values[1], values[2], values[3]};
 }

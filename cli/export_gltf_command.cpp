@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "flypath/planner/spline.h"
 #include "gltf_camera.h"
 #include "keyframe_ref.h"
 
@@ -31,6 +32,15 @@ int runExport(const ExportOptions& options) {
     frames.fps = options.fps.value_or(path.render.fps);
     frames.seconds = options.seconds.value_or(path.render.seconds);
     if (!options.size.empty()) std::tie(frames.width, frames.height) = parseSize(options.size, "--size");
+    // One animation key a frame, as render has frames: the same limit (the path's fps x seconds
+    // asked for 1e11 keys and ran out of memory before).
+    constexpr long kMaxFrames = 1'000'000;
+    const long count = playbackFrameCount(frames.fps, frames.seconds);
+    if (count > kMaxFrames) {
+        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
+                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
+                             " (a fixed limit)"));
+    }
     if (options.withModel) {
         const RenderScene scene =
             buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);

@@ -11,7 +11,7 @@ function(flypath_module_tests module)
   set(target flypath_${module}_tests)
   add_executable(${target} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                             ${CMAKE_SOURCE_DIR}/renderer/src)
+                             ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/fuzz)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(${target} PRIVATE flypath::warnings flypath::renderer flypath::scoring
                         flypath::planner GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
@@ -21,11 +21,22 @@ function(flypath_module_tests module)
     FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"
     FLYPATH_BINARY="$<TARGET_FILE:flypath>"
     FLYPATH_WRECKGEN_BINARY="$<TARGET_FILE:flypath-wreckgen>"
-    FLYPATH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-  add_dependencies(${target} flypath flypath-wreckgen)
+    FLYPATH_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp"
+    FLYPATH_FUZZ_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/fuzz")
+  # Only the cli and scenes suites run the programs; the others need not wait for them (the
+  # sanitizer run, scripts/sanitize.sh, builds just those).
+  if(module STREQUAL "cli" OR module STREQUAL "scenes")
+    add_dependencies(${target} flypath flypath-wreckgen)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 foreach(module renderer scoring planner scenes cli)
   flypath_module_tests(${module})
 endforeach()
+
+# The fuzz targets' bodies (fuzz/*_target.cpp): the fuzz_regression_test.cpp files replay the
+# stored findings (data/fuzz/TARGET/) through them, exactly as libFuzzer ran them.
+target_sources(flypath_renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/gltf_target.cpp
+               ${CMAKE_SOURCE_DIR}/fuzz/scene_file_target.cpp)
+target_sources(flypath_planner_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/path_file_target.cpp)

@@ -28,6 +28,12 @@ namespace fs = std::filesystem;
 // recursively, so unbounded nesting would overflow the stack.
 constexpr int kMaxJsonNesting = 128;
 
+// The largest world coordinate of a placed vertex (scene files bound theirs the same way).
+// Embree intersects in single precision with products of three distances, so distances in the
+// scene must stay well below the cube root of FLT_MAX (7e12): the model, its studio ground of
+// 60 radii and the camera orbit all fit, and geo-referenced millimetre scans (5e9) still load.
+constexpr double kMaxCoordinate = 1e10;
+
 Error fail(const std::string& fileLabel, const std::string& what) {
     return Error::badInput(fileLabel + ": " + what);
 }
@@ -532,12 +538,17 @@ Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
     const glm::dmat4& worldFromMesh = instance.worldFromMesh;
     mesh.positions.reserve(geometry.positions.size());
     for (const glm::vec3& p : geometry.positions) {
-        const glm::vec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
-        if (!std::isfinite(world.x) || !std::isfinite(world.y) || !std::isfinite(world.z)) {
+        const glm::dvec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
+        // NaN fails the comparison too. Past the bound, sizes computed in float (the bounding
+        // sphere, Embree's intersection tests) overflow and the scene becomes NaN.
+        if (!(std::fabs(world.x) <= kMaxCoordinate && std::fabs(world.y) <= kMaxCoordinate &&
+              std::fabs(world.z) <= kMaxCoordinate)) {
             return fail(fileLabel, "node " + std::to_string(instance.node) + " moves " + where +
-                                       " to a non-finite position (its transform is too large)");
+                                       " to a position beyond +-1e10, the largest coordinate "
+                                       "flypath renders (its transform or coordinates are too "
+                                       "large)");
         }
-        mesh.positions.push_back(world);
+        mesh.positions.push_back(glm::vec3(world));
     }
     mesh.triangles = geometry.triangles;
     // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so

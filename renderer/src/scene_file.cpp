@@ -35,6 +35,12 @@ constexpr int kMaxBatch = 4096;
 constexpr long kMaxEvaluations = 1'000'000'000;
 constexpr int kMaxEnvironmentElements = 100'000;  // rocks, seaweed strands, bubbles
 constexpr double kMaxSeafloorCellsPerSide = 8192.0;
+// Every number's magnitude: positions, lengths and intensities past it overflow the renderer
+// (Embree intersects in single precision; noise lattices and colours are converted to integers
+// and floats). The same bound as the glTF loader's largest coordinate.
+constexpr double kMaxMagnitude = 1e10;
+constexpr double kMinFps = 0.001;            // 1,000,000 frames then last under 32 years
+constexpr double kMinCausticsScale = 0.001;  // its reciprocal scales world positions
 constexpr std::size_t kMaxValueShownInErrors = 40;
 
 const std::initializer_list<const char*> kEnvironmentNames = {"underwater", "studio"};
@@ -90,7 +96,7 @@ struct Range {
     static Range between(double low, double high) { return {low, high, false, false}; }
 
     bool contains(double v) const {
-        if (!std::isfinite(v)) return false;
+        if (!std::isfinite(v) || std::fabs(v) > kMaxMagnitude) return false;
         if (minOpen ? v <= min : v < min) return false;
         if (maxOpen ? v >= max : v > max) return false;
         return true;
@@ -234,6 +240,10 @@ public:
             fail(path, "expected " + range.describe("a number") + ", got " + shown(value));
         }
         const double number = value.get<double>();
+        if (std::fabs(number) > kMaxMagnitude) {
+            fail(path, "expected " + range.describe("a number") + " and at most " +
+                           formatNumber(kMaxMagnitude) + " in magnitude, got " + shown(value));
+        }
         if (!range.contains(number)) {
             fail(path, "expected " + range.describe("a number") + ", got " + shown(value));
         }
@@ -326,7 +336,7 @@ void readUnderwater(Section section, UnderwaterSettings& water) {
     section.number("bubble_radius", water.bubbleRadius, kPositive);
     section.number("bubble_rise_speed", water.bubbleRiseSpeed, kNonNegative);
     section.number("caustics_strength", water.causticsStrength, kNonNegative);
-    section.number("caustics_scale", water.causticsScale, kPositive);
+    section.number("caustics_scale", water.causticsScale, Range::atLeast(kMinCausticsScale));
     section.number("caustics_speed", water.causticsSpeed, kNonNegative);
     section.number("sun_elevation_deg", water.sunElevationDeg, Range::between(0.0, 90.0));
     section.number("sun_azimuth_deg", water.sunAzimuthDeg, Range::between(-360.0, 360.0));
@@ -478,7 +488,7 @@ void readEvaluation(Section section, EvaluationSettings& evaluation) {
 
 void readRender(Section section, RenderSettings& render) {
     section.size("size", render.width, render.height);
-    section.number("fps", render.fps, Range{0.0, kMaxFps, true, false});
+    section.number("fps", render.fps, Range::between(kMinFps, kMaxFps));
     section.number("seconds", render.seconds, kPositive);
     section.integer("spp", render.spp, 1, kMaxSamplesPerPixel);
     section.finish();
@@ -559,11 +569,13 @@ Expected<SceneSettings> loadSceneFile(const fs::path& file) {
         // Comments are allowed so scene files can explain their choices.
         root = Json::parse(text.str(), nullptr, /*allow_exceptions=*/true,
                            /*ignore_comments=*/true);
-    } catch (const Json::parse_error& parseError) {
-        // what(): "[json.exception.parse_error.101] parse error at line 3, column 5: ..."
+    } catch (const Json::exception& parseError) {
+        // what(): "[json.exception.parse_error.101] parse error at line 3, column 5: ..." or,
+        // for a number too large for a double (out_of_range, not a parse_error),
+        // "[json.exception.out_of_range.406] number overflow parsing '1e400'".
         std::string detail = parseError.what();
-        const std::size_t start = detail.find("parse error");
-        if (start != std::string::npos) detail = detail.substr(start);
+        const std::size_t start = detail.find("] ");
+        if (start != std::string::npos) detail = detail.substr(start + 2);
         return Error::badInput(name + ": malformed JSON: " + detail);
     }
 

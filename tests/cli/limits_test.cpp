@@ -196,6 +196,31 @@ TEST(Limits, FrameCountIsLimited) {
     EXPECT_NE(result.err.find("8640000 frames, more than the limit of 1000000"), std::string::npos)
         << result.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "frames" / "frame_00000.png"));
+
+    // export-gltf writes a key a frame: the same limit (it ran out of memory before).
+    const CommandResult exported =
+        runFlypath({"export-gltf", path.string(), "-o", (dir / "camera.gltf").string(), "--fps",
+                    "240", "--seconds", "36000"});
+    EXPECT_EQ(exported.exitCode, kExitBadInput) << exported.err;
+    EXPECT_NE(exported.err.find("8640000 frames, more than the limit of 1000000"),
+              std::string::npos)
+        << exported.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "camera.gltf"));
+}
+
+// Past 1e10 the single-precision ray caster overflows: a camera at 1e30 failed Embree's ray
+// check and aborted.
+TEST(Limits, CameraValuesAreBounded) {
+    TempDir dir;
+    const CommandResult result =
+        runFlypath({"still", "--model", wreck().string(), "--environment", "studio", "--camera",
+                    "0,1e30,auto,20", "-o", (dir / "a.png").string(), "--size", "64x36"});
+    EXPECT_EQ(result.exitCode, kExitBadInput) << result.err;
+    EXPECT_NE(result.err.find("--camera 0,1e30,auto,20: RADIUS 1e30 is larger than 1e10 in "
+                              "magnitude"),
+              std::string::npos)
+        << result.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.png"));
 }
 
 }  // namespace
