@@ -1,5 +1,7 @@
 // libFuzzer target: the flypath command line parser. The input is split into arguments at
 // newlines (and NULs) and parsed by the same CLI11 app the program builds; no command runs.
+// Every argument also goes through the value parsers the commands apply after parsing
+// (--size WxH and --camera ANGLE,RADIUS,HEIGHT,PITCH).
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -35,6 +37,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         app.exit(e, out, err);
     } catch (const CLI::ParseError& e) {
         err << flypath::cli::parseErrorMessage(app, e);
+    }
+    const flypath::SceneSettings settings;
+    for (const std::string& arg : args) {
+        try {
+            (void)flypath::cli::parseSize(arg, "--size");
+        } catch (const flypath::cli::CommandError&) {
+        }
+        try {
+            (void)flypath::cli::parseCameraSpec(arg, settings);
+        } catch (const flypath::cli::CommandError&) {
+        }
     }
     return 0;
 }
