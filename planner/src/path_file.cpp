@@ -90,10 +90,16 @@ const Json& object(const Json& value, const std::string& field) {
     return value;
 }
 
+// As in scene files: past 1e10 the single-precision ray caster and the frame arithmetic
+// overflow (a direction of 1e300 made the spline NaN and tripped Embree's ray check).
+constexpr double kMaxMagnitude = 1e10;
+
 double number(const Json& value, const std::string& field) {
     if (!value.is_number()) throw FieldError{field, "expected a number"};
     const double x = value.get<double>();
     if (!std::isfinite(x)) throw FieldError{field, "expected a finite number"};
+    if (std::abs(x) > kMaxMagnitude)
+        throw FieldError{field, "expected a number of magnitude at most 1e10"};
     return x;
 }
 
@@ -132,6 +138,10 @@ glm::dvec3 vector3(const Json& value, const std::string& field) {
     if (!value.is_array() || value.size() != 3 || !isFiniteNumber(value[0]) ||
         !isFiniteNumber(value[1]) || !isFiniteNumber(value[2]))
         throw FieldError{field, "expected an array of 3 numbers"};
+    for (int k = 0; k < 3; ++k) {
+        if (std::abs(value[k].get<double>()) > kMaxMagnitude)
+            throw FieldError{field, "expected a number of magnitude at most 1e10"};
+    }
     return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
 }
 
@@ -223,6 +233,13 @@ void readSettings(const Json& root, PathFile& file) {
         optional(render, "fps", at, out.fps, number);
         optional(render, "seconds", at, out.seconds, number);
         optional(render, "spp", at, out.spp, smallInteger);
+        // The scene schema's ranges: a path file is a scene's plan, with its render settings.
+        if (!(out.fps >= 0.001 && out.fps <= 1000.0))
+            throw FieldError{join(at, "fps"), "expected a number in [0.001, 1000]"};
+        if (!(out.seconds > 0.0)) throw FieldError{join(at, "seconds"), "expected a number > 0"};
+        if (out.fps * out.seconds > 1'000'000.0)
+            throw FieldError{join(at, "seconds"),
+                             "fps x seconds is more than 1000000 frames"};
     }
 }
 

@@ -113,7 +113,9 @@ std::size_t CameraSpline::segmentAt(double u) const {
 
 long playbackFrameCount(double fps, double seconds) {
     const double frames = std::round(fps * seconds);
-    return std::isfinite(frames) && frames >= 2.0 ? static_cast<long>(frames) : 2;
+    if (!std::isfinite(frames) || frames < 2.0) return 2;
+    // Callers limit frame counts far below this; the clamp keeps the cast defined.
+    return static_cast<long>(std::min(frames, 1e15));
 }
 
 double playbackFrameParameter(long frame, long count) {

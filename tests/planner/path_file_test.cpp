@@ -155,6 +155,24 @@ TEST(PathFile, ErrorsNameTheField) {
               "path.json: playback.min_clearance: missing");
 }
 
+// Fuzz findings (tests/data/fuzz/path_file): huge numbers made the spline NaN or the frame
+// count overflow; they are now the reader's errors, as in scene files.
+TEST(PathFile, RejectsHugeNumbersAndRenderSettingsOutOfRange) {
+    EXPECT_EQ(errorAfter([](auto& j) {
+                  j["keyframes"][1]["direction"] = {-1.0, -1e300, 1e10};
+              }),
+              "path.json: keyframes[1].direction: expected a number of magnitude at most 1e10");
+    EXPECT_EQ(errorAfter([](auto& j) { j["keyframes"][0]["position"] = {0.0, 2e18, 0.0}; }),
+              "path.json: keyframes[0].position: expected a number of magnitude at most 1e10");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = 1e9; }),
+              "path.json: settings.render.seconds: fps x seconds is more than 1000000 frames");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["fps"] = 0.0; }),
+              "path.json: settings.render.fps: expected a number in [0.001, 1000]");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = -1.0; }),
+              "path.json: settings.render.seconds: expected a number > 0");
+    EXPECT_EQ(playbackFrameCount(30.0, 1e300), 1'000'000'000'000'000L);
+}
+
 TEST(PathFile, RejectsNonFiniteNumbers) {
     std::string text = pathFileToJson(samplePathFile());
     const std::string key = "\"average_quality\": ";
