@@ -21,8 +21,8 @@ TEST_P(PathFileFuzzRegression, ReplaysCleanly) {
 
 INSTANTIATE_TEST_SUITE_P(Stored, PathFileFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("path_file")),
-                         [](const ::testing::TestParamInfo<FuzzInput>& info) {
-                             return testing::fuzzInputTestName(info.param);
+                         [](const ::testing::TestParamInfo<FuzzInput>& param) {
+                             return testing::fuzzInputTestName(param.param);
                          });
 
 }  // namespace
