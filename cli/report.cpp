@@ -1,7 +1,5 @@
 #include "report.h"
 
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 #include <sstream>
 
 #include "common.h"
+#include "flypath/planner/plan_scene.h"
 #include "flypath/planner/prm.h"
 #include "flypath/planner/spline.h"
 #include "flypath/renderer/atomic_file.h"
@@ -684,24 +683,6 @@ std::string lineChart(const LineChart& chart) {
     return svg.str();
 }
 
-// Thirds error of every playback frame, rendered small the way the planner's framing check does.
-std::vector<double> frameThirdsErrors(const RenderScene& scene, const PathFile& path,
-                                      const std::vector<CameraPose>& poses) {
-    const ViewEvaluator evaluator(scene, path.criterion);
-    RenderOptions options = evaluator.renderOptions();
-    options.width = 160;
-    options.height = 120;
-    options.parallel = false;  // the frames are the parallel dimension
-    std::vector<double> errors(poses.size());
-    tbb::enumerable_thread_specific<ImageBuffers> buffers;
-    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
-        ImageBuffers& view = buffers.local();
-        scene.render(poses[f], options, view);
-        errors[f] = scoreView(view, evaluator.scoring()).thirdsError;
-    });
-    return errors;
-}
-
 // ---------------------------------------------------------------------------------------------
 // The page.
 
@@ -1011,7 +992,8 @@ void writeReport(const RenderScene& scene, const PathFile& path, const std::file
         std::vector<CameraPose> poses =
             playbackPoses(spline, path.playback.fps, path.playback.seconds);
         for (CameraPose& pose : poses) pose.fovDeg = path.fovDeg;
-        const std::vector<double> errors = frameThirdsErrors(scene, path, poses);
+        const std::vector<double> errors =
+            frameThirdsErrors(scene, path.criterion, poses, 160, 120);  // as `plan` checks
         LineChart chart{"Thirds error of every video frame", "time (s)", "thirds error"};
         chart.colour = "#d6246e";
         chart.markers = false;

@@ -43,19 +43,9 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     };
     FrameThirdsScorer thirds;
     if (request.checkFraming) {
-        thirds = [&scene, &evaluator, &request](const std::vector<CameraPose>& poses) {
-            std::vector<double> errors(poses.size());
-            RenderOptions options = evaluator.renderOptions();
-            options.width = std::max(request.framingWidth, 1);
-            options.height = std::max(request.framingHeight, 1);
-            options.parallel = false;  // the frames are the parallel dimension
-            tbb::enumerable_thread_specific<ImageBuffers> buffers;
-            tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
-                ImageBuffers& view = buffers.local();
-                scene.render(poses[f], options, view);
-                errors[f] = scoreView(view, evaluator.scoring()).thirdsError;
-            });
-            return errors;
+        thirds = [&scene, &request](const std::vector<CameraPose>& poses) {
+            return frameThirdsErrors(scene, request.criterion, poses, request.framingWidth,
+                                     request.framingHeight);
         };
     }
     std::vector<CameraConfig> configs;
@@ -95,6 +85,24 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     result.playback.seconds = request.playback.seconds;
     result.playback.raisedKeyframes = repaired->raisedKeyframes;
     return result;
+}
+
+std::vector<double> frameThirdsErrors(const RenderScene& scene, Criterion criterion,
+                                      const std::vector<CameraPose>& poses, int width,
+                                      int height) {
+    const ViewEvaluator evaluator(scene, criterion);
+    RenderOptions options = evaluator.renderOptions();
+    options.width = std::max(width, 1);
+    options.height = std::max(height, 1);
+    options.parallel = false;  // the frames are the parallel dimension
+    std::vector<double> errors(poses.size());
+    tbb::enumerable_thread_specific<ImageBuffers> buffers;
+    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
+        ImageBuffers& view = buffers.local();
+        scene.render(poses[f], options, view);
+        errors[f] = scoreView(view, evaluator.scoring()).thirdsError;
+    });
+    return errors;
 }
 
 PathFile makePathFile(const ScenePlan& plan, const RenderScene& scene,

@@ -36,6 +36,13 @@ struct ScenePlan {
 Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& request,
                               const PlanCallbacks& callbacks = {});
 
+// The thirds error of every pose, each rendered width x height the way the criterion's
+// evaluations are (the playback framing check, and the report's chart of it). Parallel over
+// the poses; the result does not depend on the thread count.
+std::vector<double> frameThirdsErrors(const RenderScene& scene, Criterion criterion,
+                                      const std::vector<CameraPose>& poses, int width,
+                                      int height);
+
 // path.json contents for a scene plan (timing left for the caller to fill in).
 PathFile makePathFile(const ScenePlan& plan, const RenderScene& scene,
                       const SceneReference& reference, const PlanRequest& request);
