@@ -4,6 +4,7 @@
 # Crashes are written to build-fuzz/crashes/TARGET/ and make the script exit 1.
 #   scripts/fuzz.sh [SECONDS]
 # Needs clang-14 and libclang-rt-14-dev: FLYPATH_FUZZ=1 scripts/setup.sh installs them.
+# FLYPATH_BINARY (default build/flypath, skipped when missing) plans the path.json seed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -12,8 +13,10 @@ build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
 targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_scene_file fuzz_path_file fuzz_cli_args)
 
-if ! command -v clang++-14 >/dev/null; then
-  echo "fuzz.sh: clang++-14 is missing; as root run: FLYPATH_FUZZ=1 scripts/setup.sh" >&2
+if ! command -v clang++-14 >/dev/null ||
+    ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
+  echo "fuzz.sh: clang++-14 or libFuzzer's runtime (libclang-rt-14-dev) is missing;" \
+    "as root run: FLYPATH_FUZZ=1 scripts/setup.sh" >&2
   exit 1
 fi
 if [ ! -f "$build/build.ninja" ]; then
@@ -26,6 +29,7 @@ fi
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 
 corpus=$build/corpus
+rm -rf "$corpus/seeds"  # written afresh, so seeds the generator no longer makes do not linger
 python3 scripts/fuzz_seeds.py "$corpus/seeds" "${FLYPATH_BINARY:-$root/build/flypath}"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
