@@ -63,6 +63,23 @@ void expectSameRoadmap(const std::vector<RoadmapNode>& a, const std::vector<Road
     }
 }
 
+// Solves the problem make() returns in task arenas of 1, 2 and 4 threads; the roadmaps must match.
+template <typename MakeProblem>
+void expectSameRoadmapOnAnyThreadCount(MakeProblem make) {
+    std::vector<std::vector<RoadmapNode>> roadmaps;
+    for (int threads : {1, 2, 4}) {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            PrmPlanner planner(make());
+            ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
+            roadmaps.push_back(planner.roadmap());
+        });
+    }
+    ASSERT_EQ(roadmaps.size(), 3u);
+    expectSameRoadmap(roadmaps[0], roadmaps[1]);
+    expectSameRoadmap(roadmaps[0], roadmaps[2]);
+}
+
 TEST(Prm, SolvesAndThePathIsAChainFromRootToLeaf) {
     PrmPlanner planner(analyticProblem());
     ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
@@ -393,20 +410,11 @@ TEST(Prm, BatchOfOneIsThePapersSequentialLoop) {
 
 TEST(Prm, OutputDoesNotDependOnTheThreadCount) {
     for (int batch : {1, 3, 8}) {
-        std::vector<std::vector<RoadmapNode>> roadmaps;
-        for (int threads : {1, 2, 4}) {
-            tbb::task_arena arena(threads);
-            arena.execute([&] {
-                PlanningProblem problem = analyticProblem(batch);
-                problem.planner.nodes = 24;
-                PrmPlanner planner(problem);
-                ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
-                roadmaps.push_back(planner.roadmap());
-            });
-        }
-        ASSERT_EQ(roadmaps.size(), 3u);
-        expectSameRoadmap(roadmaps[0], roadmaps[1]);
-        expectSameRoadmap(roadmaps[0], roadmaps[2]);
+        expectSameRoadmapOnAnyThreadCount([batch] {
+            PlanningProblem problem = analyticProblem(batch);
+            problem.planner.nodes = 24;
+            return problem;
+        });
     }
 }
 
@@ -598,20 +606,11 @@ TEST(PrmFraming, NormalsCriterionIsNotRefined) {
 
 TEST(PrmFraming, RefinedPlansDoNotDependOnTheThreadCount) {
     for (int batch : {1, 8}) {
-        std::vector<std::vector<RoadmapNode>> roadmaps;
-        for (int threads : {1, 2, 4}) {
-            tbb::task_arena arena(threads);
-            arena.execute([&] {
-                PlanningProblem problem = framingProblem(Criterion::Combo, 11);
-                problem.planner.batch = batch;
-                PrmPlanner planner(problem);
-                ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
-                roadmaps.push_back(planner.roadmap());
-            });
-        }
-        ASSERT_EQ(roadmaps.size(), 3u);
-        expectSameRoadmap(roadmaps[0], roadmaps[1]);
-        expectSameRoadmap(roadmaps[0], roadmaps[2]);
+        expectSameRoadmapOnAnyThreadCount([batch] {
+            PlanningProblem problem = framingProblem(Criterion::Combo, 11);
+            problem.planner.batch = batch;
+            return problem;
+        });
     }
 }
 
