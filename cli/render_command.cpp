@@ -120,7 +120,8 @@ Command addRenderCommand(CLI::App& root) {
     app->add_option("--spp", options->spp, "Samples per pixel (default 4)")
         ->check(CLI::Range(1, 1024));
     app->add_option("--frames", options->frames,
-                    "Render only frames A..B-1 (shards; numbering as in the full render)");
+                    "Render only frames A..B-1 (shards; numbering as in the full render)")
+        ->type_name("A:B");
     app->add_option("--format", options->format, "Frame format")
         ->check(CLI::IsMember({"png", "exr"}))
         ->capture_default_str();
