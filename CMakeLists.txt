@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# build/flypath and build/flypath-bench, as SPEC section 2 says.
+# build/flypath and build/flypath-bench, where the README says they are.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 set(FLYPATH_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
@@ -49,9 +49,13 @@ endif()
 set(FLYPATH_SOURCE_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set(FLYPATH_INSTALL_SCENES_DIR ${CMAKE_INSTALL_DATADIR}/flypath/scenes)
 
+# One library per module, each depending only on the ones above it (README "Architecture").
+add_subdirectory(core)
+add_subdirectory(assets)
 add_subdirectory(renderer)
 add_subdirectory(scoring)
 add_subdirectory(planner)
+add_subdirectory(pipeline)
 add_subdirectory(scenes)
 add_subdirectory(cli)
 

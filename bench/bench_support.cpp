@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <memory>
 
+#include "flypath/assets/scene_file.h"
+#include "flypath/pipeline/scene_loader.h"
+
 namespace flypath {
 
 // The built-in scene, built once for every benchmark that needs it; null (with the reason in
@@ -27,7 +30,7 @@ const RenderScene* builtInScene(std::string& error) {
         }
         settings->evaluation.width = 320;
         settings->evaluation.height = 240;
-        Expected<RenderScene> built = RenderScene::build(std::move(settings).value());
+        Expected<RenderScene> built = loadRenderScene(std::move(settings).value());
         if (!built) {
             loadError = built.error().message;
             return nullptr;

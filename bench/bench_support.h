@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/camera.h"
+#include "flypath/core/camera.h"
 #include "flypath/renderer/render_scene.h"
 
 namespace flypath {

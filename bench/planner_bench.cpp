@@ -4,9 +4,11 @@
 #include <optional>
 #include <string>
 
-#include "flypath/planner/plan_scene.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/settings.h"
+#include "flypath/pipeline/plan_scene.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
-#include "flypath/renderer/scene_settings.h"
 
 namespace {
 
@@ -30,7 +32,7 @@ const LoadedScene& builtInScene() {
             return result;
         }
         flypath::Expected<flypath::RenderScene> scene =
-            flypath::RenderScene::build(std::move(settings.value()));
+            flypath::loadRenderScene(std::move(settings.value()));
         if (!scene) {
             result.error = scene.error().message;
             return result;

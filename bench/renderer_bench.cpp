@@ -5,12 +5,13 @@
 #include <tbb/parallel_for.h>
 
 #include "bench_support.h"
-#include "flypath/renderer/image.h"
+#include "flypath/core/image.h"
+#include "flypath/pipeline/scene_loader.h"
 
 namespace flypath {
 namespace {
 
-// SPEC section 8: the same viewpoints as BM_EvaluateViewpoints, primary rays only (closest hit,
+// BENCHMARKS.md: the same viewpoints as BM_EvaluateViewpoints, primary rays only (closest hit,
 // nothing shaded, nothing scored), one view per task on the pool as the evaluator runs them.
 void BM_BareRayCast(benchmark::State& state) {
     std::string error;
@@ -40,12 +41,12 @@ void BM_BareRayCast(benchmark::State& state) {
     }
     const double views = double(state.iterations()) * double(poses.size());
     state.counters["views_per_second"] = benchmark::Counter(views, benchmark::Counter::kIsRate);
-    state.counters["rays_per_second"] = benchmark::Counter(
-        views * options.width * options.height, benchmark::Counter::kIsRate);
+    state.counters["rays_per_second"] =
+        benchmark::Counter(views * options.width * options.height, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BareRayCast)->Arg(64)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// SPEC section 8: 1280x720 final frames (4 samples a pixel, shaded, shadows), tiles on the pool.
+// BENCHMARKS.md: 1280x720 final frames (4 samples a pixel, shaded, shadows), tiles on the pool.
 void BM_RenderFrame(benchmark::State& state) {
     std::string error;
     const RenderScene* scene = builtInScene(error);
@@ -54,8 +55,8 @@ void BM_RenderFrame(benchmark::State& state) {
         return;
     }
     const SceneSettings& settings = scene->settings();
-    const CameraPose pose = poseFromConfig(sampleViewpoints(settings, 8)[3], settings.orbit,
-                                           settings.camera.fovDeg);
+    const CameraPose pose =
+        poseFromConfig(sampleViewpoints(settings, 8)[3], settings.orbit, settings.camera.fovDeg);
     RenderOptions options;
     options.width = 1280;
     options.height = 720;
@@ -81,7 +82,7 @@ void BM_SetTime(benchmark::State& state) {
         return;
     }
     // A scene of its own: setTime changes it.
-    static Expected<RenderScene> scene = RenderScene::build(shared->settings());
+    static Expected<RenderScene> scene = loadRenderScene(shared->settings());
     if (!scene) {
         state.SkipWithError(scene.error().message.c_str());
         return;

@@ -7,11 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/render_scene.h"
-#include "flypath/renderer/scene_settings.h"
-#include "flypath/scoring/evaluate.h"
-#include "flypath/scoring/scores.h"
 #include "bench_support.h"
+#include "flypath/core/settings.h"
+#include "flypath/pipeline/evaluate.h"
+#include "flypath/renderer/render_scene.h"
+#include "flypath/scoring/evaluation.h"
+#include "flypath/scoring/scores.h"
 
 namespace flypath {
 namespace {
@@ -64,7 +65,7 @@ void BM_Score(benchmark::State& state, Detector detector) {
 BENCHMARK_CAPTURE(BM_Score, mask, Detector::Mask)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Score, contour, Detector::Contour)->Unit(benchmark::kMicrosecond);
 
-// SPEC section 8: full evaluations (render the evaluation buffers, score) of the built-in
+// BENCHMARKS.md: full evaluations (render the evaluation buffers, score) of the built-in
 // scene at 320x240, combo criterion, a batch of 64 on the pool as the planner evaluates.
 void BM_EvaluateViewpoints(benchmark::State& state) {
     std::string error;

@@ -1,7 +1,6 @@
 #pragma once
 // Each command adds its subcommand to the root app and returns what to run when chosen.
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <vector>
 

@@ -13,8 +13,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "flypath/renderer/atomic_file.h"
-#include "flypath/renderer/scene_settings.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/atomic_file.h"
+#include "flypath/core/settings.h"
+#include "flypath/pipeline/scene_loader.h"
 
 namespace flypath::cli {
 
@@ -72,13 +74,12 @@ struct ModelLimit {
     std::uint64_t largest;  // beyond this a model could not be held in memory anyway
 };
 constexpr ModelLimit kFileMegabytes{"FLYPATH_MAX_FILE_MB", "maxFileBytes", 1024, 1u << 20};
-constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000,
-                                2'000'000'000};
+constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000, 2'000'000'000};
 constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
 constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};
 constexpr ModelLimit kNodeDepth{"FLYPATH_MAX_NODE_DEPTH", "maxNodeDepth", 256, 100'000};
-constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide,
-                                              &kNodes, &kNodeDepth};
+constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide, &kNodes,
+                                              &kNodeDepth};
 
 std::uint64_t limitFromEnvironment(const ModelLimit& limit) {
     const char* text = std::getenv(limit.variable);
@@ -123,7 +124,7 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
     BuildOptions build;
     build.allowExternalFiles = allowExternalFiles;
     build.limits = modelLimits();
-    Expected<RenderScene> built = RenderScene::build(settings, build);
+    Expected<RenderScene> built = loadRenderScene(settings, build);
     if (!built) {
         Error error = built.error();
         error.message = withRaiseHint(std::move(error.message));

@@ -12,8 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/camera.h"
-#include "flypath/renderer/expected.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/expected.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
 
 namespace flypath::cli {

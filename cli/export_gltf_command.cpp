@@ -31,7 +31,8 @@ int runExport(const ExportOptions& options) {
     frames.height = path.render.height;
     frames.fps = options.fps.value_or(path.render.fps);
     frames.seconds = options.seconds.value_or(path.render.seconds);
-    if (!options.size.empty()) std::tie(frames.width, frames.height) = parseSize(options.size, "--size");
+    if (!options.size.empty())
+        std::tie(frames.width, frames.height) = parseSize(options.size, "--size");
     // One animation key a frame, as render has frames: the same limit (the path's fps x seconds
     // asked for 1e11 keys and ran out of memory before).
     constexpr long kMaxFrames = 1'000'000;

@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <cstring>
-
 #include <glm/gtc/quaternion.hpp>
 
-#include "flypath/renderer/atomic_file.h"
+#include "flypath/core/atomic_file.h"
 
 namespace flypath::cli {
 
@@ -66,20 +65,19 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
         primitive.mode = TINYGLTF_MODE_TRIANGLES;
         primitive.attributes["POSITION"] =
             buffers.add(mesh.positions, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
-                        TINYGLTF_TARGET_ARRAY_BUFFER,
-                        {bounds.min.x, bounds.min.y, bounds.min.z},
+                        TINYGLTF_TARGET_ARRAY_BUFFER, {bounds.min.x, bounds.min.y, bounds.min.z},
                         {bounds.max.x, bounds.max.y, bounds.max.z});
-        primitive.attributes["NORMAL"] = buffers.add(mesh.normals, TINYGLTF_TYPE_VEC3,
-                                                     TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                                     TINYGLTF_TARGET_ARRAY_BUFFER);
+        primitive.attributes["NORMAL"] =
+            buffers.add(mesh.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                        TINYGLTF_TARGET_ARRAY_BUFFER);
         if (!mesh.colors.empty()) {
-            primitive.attributes["COLOR_0"] = buffers.add(mesh.colors, TINYGLTF_TYPE_VEC4,
-                                                          TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                                          TINYGLTF_TARGET_ARRAY_BUFFER);
+            primitive.attributes["COLOR_0"] =
+                buffers.add(mesh.colors, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                            TINYGLTF_TARGET_ARRAY_BUFFER);
         }
-        primitive.indices = buffers.add(mesh.triangles, TINYGLTF_TYPE_SCALAR,
-                                        TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        primitive.indices =
+            buffers.add(mesh.triangles, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
         tinygltf::Material material;
         material.name = "subject material " + std::to_string(m);
         glm::vec4 factor{1.0f};
@@ -109,7 +107,8 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
 Status writeCameraGltf(const std::filesystem::path& file, const PathFile& path,
                        const FrameSettings& frames, const Model* subject) {
     std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     if (ext != ".gltf" && ext != ".glb") {
         return Error::badInput(file.string() + ": expected a .gltf or .glb file name");
     }

@@ -2,9 +2,9 @@
 // The fly-through's camera as a glTF 2.0 animation, for Blender, three.js and friends.
 #include <filesystem>
 
-#include "flypath/planner/path_file.h"
-#include "flypath/renderer/expected.h"
-#include "flypath/renderer/mesh.h"
+#include "flypath/assets/path_file.h"
+#include "flypath/core/expected.h"
+#include "flypath/core/mesh.h"
 #include "render_job.h"
 
 namespace flypath::cli {

@@ -1,6 +1,7 @@
 #include "keyframe_ref.h"
 
 #include "common.h"
+#include "flypath/assets/scene_file.h"
 
 namespace flypath::cli {
 

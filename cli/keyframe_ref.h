@@ -2,9 +2,9 @@
 // Reading back what a path file names: its scene, and "PATH.json:K" keyframe references.
 #include <string>
 
-#include "flypath/planner/path_file.h"
-#include "flypath/renderer/camera.h"
-#include "flypath/renderer/scene_settings.h"
+#include "flypath/assets/path_file.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/settings.h"
 
 namespace flypath::cli {
 

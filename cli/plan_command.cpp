@@ -6,9 +6,9 @@
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/planner/path_file.h"
-#include "flypath/planner/plan_scene.h"
-#include "flypath/renderer/atomic_file.h"
+#include "flypath/assets/path_file.h"
+#include "flypath/core/atomic_file.h"
+#include "flypath/pipeline/plan_scene.h"
 #include "interrupt.h"
 #include "plan_job.h"
 

@@ -1,11 +1,10 @@
 #pragma once
 // Planning as `plan` and `run` share it.
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 
-#include <CLI/CLI.hpp>
-
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/path_file.h"
 #include "flypath/renderer/render_scene.h"
 
 namespace flypath::cli {
@@ -21,7 +20,7 @@ void addPlanOptions(CLI::App& app, PlanOptions& options);
 
 // Plans on the scene with progress on stderr; the file's timing is filled in.
 PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
-                       const PlanOptions& options, int threads, bool quiet);
+                    const PlanOptions& options, int threads, bool quiet);
 SceneReference referenceFor(const SceneSettings& settings);
 
 }  // namespace flypath::cli

@@ -3,8 +3,8 @@
 #include <optional>
 
 #include "commands.h"
-#include "flypath/renderer/atomic_file.h"
 #include "common.h"
+#include "flypath/core/atomic_file.h"
 #include "interrupt.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
@@ -48,8 +48,8 @@ FrameRange parseFrames(const std::string& text, long count) {
     }
     if (a < 0 || b <= a || b > count) {
         fail(Error::badInput("--frames " + text + ": the sequence has frames 0.." +
-                             std::to_string(count - 1) + "; need 0 <= A < B <= " +
-                             std::to_string(count)));
+                             std::to_string(count - 1) +
+                             "; need 0 <= A < B <= " + std::to_string(count)));
     }
     return {a, b};
 }
@@ -76,8 +76,9 @@ int runRender(const RenderCommandOptions& options) {
     const FrameRange range = parseFrames(options.frames, count);
     if (!options.video.empty()) {
         if (options.format != "png") {
-            fail(Error::badInput("--video needs --format png (the video is encoded from the PNG "
-                                 "frames)"));
+            fail(
+                Error::badInput("--video needs --format png (the video is encoded from the PNG "
+                                "frames)"));
         }
         checkOutputFile(options.video, {".mp4"});
     }

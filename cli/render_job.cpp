@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "common.h"
-#include "flypath/renderer/atomic_file.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
+#include "flypath/core/atomic_file.h"
 #include "interrupt.h"
 #include "keyframe_ref.h"
 #include "video.h"

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/path_file.h"
 #include "flypath/planner/spline.h"
 #include "flypath/renderer/render_scene.h"
 

@@ -11,11 +11,13 @@
 #include <sstream>
 
 #include "common.h"
-#include "flypath/planner/plan_scene.h"
+#include "flypath/assets/image_io.h"
+#include "flypath/core/atomic_file.h"
+#include "flypath/pipeline/plan_scene.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/planner/prm.h"
 #include "flypath/planner/spline.h"
-#include "flypath/renderer/atomic_file.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/overlay.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
@@ -161,7 +163,7 @@ std::vector<ScoredView> scoreViews(const RenderScene& scene, Criterion criterion
     const std::vector<Evaluation> evaluations = evaluator.evaluate(configs);
     const SceneSettings& settings = scene.settings();
     RenderOptions render = evaluator.renderOptions();
-    render.shade = true;  // people see the view in colour, whatever the detector needed
+    render.shade = true;         // people see the view in colour, whatever the detector needed
     render.subjectOnly = false;  // and in full
     render.parallel = true;
     std::vector<ScoredView> views;
@@ -421,7 +423,7 @@ std::string topViewImage(const RenderScene& scene, const PathFile& path, const T
     clear.underwater.fogDensity = 0.0;
     clear.underwater.causticsStrength = 0.0;
     clear.underwater.absorption = glm::dvec3(0.0);
-    Expected<RenderScene> built = RenderScene::build(clear);
+    Expected<RenderScene> built = loadRenderScene(clear);
     if (!built) {
         if (!quiet)
             std::fprintf(stderr, "report: no top view image (%s)\n", built.error().message.c_str());

@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/path_file.h"
+#include "flypath/pipeline/evaluate.h"
 #include "flypath/renderer/render_scene.h"
-#include "flypath/scoring/evaluate.h"
+#include "flypath/scoring/evaluation.h"
 
 namespace flypath::cli {
 

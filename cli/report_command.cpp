@@ -1,7 +1,7 @@
 // flypath report: the HTML page that shows where the camera goes and why.
 #include "commands.h"
 #include "common.h"
-#include "flypath/renderer/atomic_file.h"
+#include "flypath/core/atomic_file.h"
 #include "keyframe_ref.h"
 #include "report.h"
 

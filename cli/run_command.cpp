@@ -4,8 +4,8 @@
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/renderer/atomic_file.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
+#include "flypath/core/atomic_file.h"
 #include "gltf_camera.h"
 #include "keyframe_ref.h"
 #include "plan_job.h"

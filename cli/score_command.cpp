@@ -1,11 +1,11 @@
 // flypath score: one view's scores as JSON, and an overlay that shows why.
-#include <nlohmann/json.hpp>
-
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/scoring/evaluate.h"
+#include "flypath/pipeline/evaluate.h"
+#include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/overlay.h"
 #include "flypath/scoring/scores.h"
 
@@ -28,11 +28,12 @@ int runScore(const ScoreOptions& options) {
     SceneSettings settings = resolveSceneSettings(options.scene);
     parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     if (!options.detector.empty()) settings.evaluation.subjectDetector = options.detector;
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const SceneSettings& resolved = scene.settings();
-    const Criterion criterion = parseCriterion(
-        options.criterion.empty() ? resolved.planner.criterion : options.criterion)
-                                    .value_or(Criterion::Combo);
+    const Criterion criterion =
+        parseCriterion(options.criterion.empty() ? resolved.planner.criterion : options.criterion)
+            .value_or(Criterion::Combo);
     const CameraConfig config = parseCameraSpec(options.camera, resolved);
 
     const ViewEvaluator evaluator(scene, criterion);

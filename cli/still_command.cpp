@@ -1,7 +1,7 @@
 // flypath still: one view of the scene, as a PNG or a multi-channel EXR.
 #include "commands.h"
 #include "common.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 #include "keyframe_ref.h"
 
 namespace flypath::cli {
@@ -24,15 +24,17 @@ int runStill(const StillOptions& options) {
     const auto [width, height] = parseSize(options.size, "--size");
     checkOutputFile(options.output, {".png", ".exr"});
     if (options.camera.empty() == options.keyframe.empty()) {
-        fail(Error::badInput("give exactly one of --camera ANGLE,RADIUS,HEIGHT,PITCH or "
-                             "--keyframe PATH.json:K"));
+        fail(
+            Error::badInput("give exactly one of --camera ANGLE,RADIUS,HEIGHT,PITCH or "
+                            "--keyframe PATH.json:K"));
     }
     SceneSettings settings;
     CameraPose pose;
     if (!options.keyframe.empty()) {
         if (!options.scene.scene.empty() || !options.scene.model.empty()) {
-            fail(Error::badInput("--keyframe takes the scene from the path file; "
-                                 "give no SCENE or --model"));
+            fail(
+                Error::badInput("--keyframe takes the scene from the path file; "
+                                "give no SCENE or --model"));
         }
         KeyframeView view = loadKeyframe(options.keyframe);
         settings = std::move(view.settings);
@@ -41,7 +43,8 @@ int runStill(const StillOptions& options) {
         settings = resolveSceneSettings(options.scene);
         parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     }
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     if (options.keyframe.empty()) {
         pose = poseFromConfig(parseCameraSpec(options.camera, scene.settings()),
                               scene.settings().orbit, scene.settings().camera.fovDeg);
@@ -61,8 +64,9 @@ int runStill(const StillOptions& options) {
 
 Command addStillCommand(CLI::App& root) {
     auto options = std::make_shared<StillOptions>();
-    CLI::App* app = root.add_subcommand("still", "Render one view as PNG (8-bit sRGB) or EXR "
-                                                 "(R,G,B,A,N.X,N.Y,N.Z,Z,id)");
+    CLI::App* app = root.add_subcommand("still",
+                                        "Render one view as PNG (8-bit sRGB) or EXR "
+                                        "(R,G,B,A,N.X,N.Y,N.Z,Z,id)");
     addSceneOptions(*app, options->scene);
     app->add_option("--camera", options->camera,
                     "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)");

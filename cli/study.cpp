@@ -11,11 +11,12 @@
 #include <set>
 #include <sstream>
 
+#include "flypath/assets/image_io.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/atomic_file.h"
+#include "flypath/pipeline/evaluate.h"
+#include "flypath/pipeline/plan_scene.h"
 #include "flypath/planner/plan.h"
-#include "flypath/planner/plan_scene.h"
-#include "flypath/renderer/atomic_file.h"
-#include "flypath/renderer/image_io.h"
-#include "flypath/scoring/evaluate.h"
 #include "interrupt.h"
 #include "plan_job.h"
 #include "report.h"

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "common.h"
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/path_file.h"
 
 namespace flypath::cli {
 

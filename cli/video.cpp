@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "flypath/renderer/atomic_file.h"
+#include "flypath/core/atomic_file.h"
 #include "interrupt.h"
 
 extern char** environ;
@@ -52,7 +52,8 @@ Status spawnFfmpeg(const std::vector<std::string>& args, const std::filesystem::
 
     int fds[2] = {-1, -1};
     if (stdinPipe && ::pipe2(fds, O_CLOEXEC) != 0) {
-        return Error::runtime(std::string("cannot create a pipe to ffmpeg: ") + std::strerror(errno));
+        return Error::runtime(std::string("cannot create a pipe to ffmpeg: ") +
+                              std::strerror(errno));
     }
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
@@ -82,7 +83,8 @@ Status waitFor(int pid, const std::filesystem::path& file, const std::filesystem
         const pid_t done = ::waitpid(pid, &status, WNOHANG);
         if (done == pid) break;
         if (done < 0 && errno != EINTR) {
-            return Error::runtime(file.string() + ": lost track of ffmpeg: " + std::strerror(errno));
+            return Error::runtime(file.string() +
+                                  ": lost track of ffmpeg: " + std::strerror(errno));
         }
         if (interrupted()) {
             ::kill(pid, SIGTERM);
@@ -99,8 +101,8 @@ Status waitFor(int pid, const std::filesystem::path& file, const std::filesystem
 }
 
 std::vector<std::string> encoderArgs() {
-    return {"-c:v", "libx264", "-preset", "medium", "-crf", kQuality, "-pix_fmt", "yuv420p",
-            "-threads", kEncoderThreads, "-movflags", "+faststart", "-f", "mp4"};
+    return {"-c:v",    "libx264",  "-preset",       "medium",    "-crf",       kQuality, "-pix_fmt",
+            "yuv420p", "-threads", kEncoderThreads, "-movflags", "+faststart", "-f",     "mp4"};
 }
 
 }  // namespace
@@ -124,10 +126,13 @@ Status VideoEncoder::open(const std::filesystem::path& file, int width, int heig
     log_ = temporary_;
     log_ += ".log";
     frameBytes_ = std::size_t(width) * std::size_t(height) * 3;
-    std::vector<std::string> args{"-y", "-hide_banner", "-loglevel", "error",
-                                  "-f", "rawvideo", "-pix_fmt", "rgb24", "-s",
-                                  std::to_string(width) + "x" + std::to_string(height), "-r",
-                                  fpsText(fps), "-i", "pipe:0"};
+    std::vector<std::string> args{"-y",        "-hide_banner",
+                                  "-loglevel", "error",
+                                  "-f",        "rawvideo",
+                                  "-pix_fmt",  "rgb24",
+                                  "-s",        std::to_string(width) + "x" + std::to_string(height),
+                                  "-r",        fpsText(fps),
+                                  "-i",        "pipe:0"};
     for (auto& a : encoderArgs()) args.push_back(a);
     args.push_back("-r");
     args.push_back(fpsText(fps));
@@ -169,9 +174,10 @@ Status encodePngSequence(const std::filesystem::path& file, const std::string& p
     const std::filesystem::path temporary = temporarySibling(file);
     std::filesystem::path log = temporary;
     log += ".log";
-    std::vector<std::string> args{"-y", "-hide_banner", "-loglevel", "error", "-framerate",
-                                  fpsText(fps), "-start_number", std::to_string(firstFrame),
-                                  "-i", pattern, "-frames:v", std::to_string(frames)};
+    std::vector<std::string> args{
+        "-y",         "-hide_banner", "-loglevel",     "error",
+        "-framerate", fpsText(fps),   "-start_number", std::to_string(firstFrame),
+        "-i",         pattern,        "-frames:v",     std::to_string(frames)};
     for (auto& a : encoderArgs()) args.push_back(a);
     args.push_back(temporary.string());
     int pid = -1;

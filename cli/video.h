@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/expected.h"
+#include "flypath/core/expected.h"
 
 namespace flypath::cli {
 

@@ -7,7 +7,7 @@ endif()
 
 function(flypath_fuzzer name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE flypath::warnings flypath::renderer flypath::planner)
+  target_link_libraries(${name} PRIVATE flypath::warnings flypath::pipeline)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()

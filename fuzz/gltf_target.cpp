@@ -7,9 +7,10 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "flypath/renderer/gltf_loader.h"
+#include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/settings.h"
 #include "flypath/renderer/render_scene.h"
-#include "flypath/renderer/scene_settings.h"
 #include "fuzz_support.h"
 #include "fuzz_targets.h"
 

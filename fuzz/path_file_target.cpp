@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/path_file.h"
+#include "flypath/assets/scene_file.h"
 #include "flypath/planner/spline.h"
 #include "flypath/renderer/render_scene.h"
 #include "fuzz_targets.h"

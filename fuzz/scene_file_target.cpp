@@ -11,8 +11,10 @@
 #include <fstream>
 #include <string>
 
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/settings.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
-#include "flypath/renderer/scene_settings.h"
 #include "fuzz_support.h"
 #include "fuzz_targets.h"
 
@@ -51,7 +53,7 @@ void useScene(flypath::SceneSettings settings) {
     options.limits.maxFileBytes = 1 << 20;
     options.limits.maxTriangles = 10'000;
     options.limits.maxTextureDimension = 256;
-    flypath::Expected<flypath::RenderScene> scene = flypath::RenderScene::build(settings, options);
+    flypath::Expected<flypath::RenderScene> scene = flypath::loadRenderScene(settings, options);
     if (!scene) return;
     const flypath::SceneSettings& s = scene->settings();
     (void)scene->groundHeight(s.orbit.centre.x, s.orbit.centre.z);

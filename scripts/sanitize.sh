@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the renderer, scoring and planner unit tests with AddressSanitizer and
+# Builds the module unit tests (all but cli and scenes) with AddressSanitizer and
 # UndefinedBehaviorSanitizer (CMakePresets.json "sanitize", build-sanitize/) and runs them.
 # Any sanitizer report fails the run. Extra arguments go to the test executables
 # (e.g. --gtest_filter='GltfLoader*').
@@ -10,7 +10,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
 build=build-sanitize
 jobs=${FLYPATH_JOBS:-$(nproc)}
-read -r -a targets <<<"${FLYPATH_SANITIZE_TARGETS:-flypath_renderer_tests flypath_scoring_tests flypath_planner_tests}"
+read -r -a targets <<<"${FLYPATH_SANITIZE_TARGETS:-flypath_core_tests flypath_assets_tests flypath_renderer_tests flypath_scoring_tests flypath_planner_tests flypath_pipeline_tests}"
 
 if [ ! -f "$build/build.ninja" ]; then
   cmake --preset sanitize >/dev/null

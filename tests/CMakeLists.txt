@@ -11,10 +11,11 @@ function(flypath_module_tests module)
   set(target flypath_${module}_tests)
   add_executable(${target} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
-                             ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/fuzz)
+                             ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/assets/src
+                             ${CMAKE_SOURCE_DIR}/fuzz)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(${target} PRIVATE flypath::warnings flypath::renderer flypath::scoring
-                        flypath::planner GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
+  target_link_libraries(${target} PRIVATE flypath::warnings flypath::core flypath::assets
+                        flypath::renderer flypath::scoring flypath::planner flypath::pipeline GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
                         nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS}
                         OpenImageIO::OpenImageIO)
   target_compile_definitions(${target} PRIVATE
@@ -31,12 +32,12 @@ function(flypath_module_tests module)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module renderer scoring planner scenes cli)
+foreach(module core assets renderer scoring planner pipeline scenes cli)
   flypath_module_tests(${module})
 endforeach()
 
 # The fuzz targets' bodies (fuzz/*_target.cpp): the fuzz_regression_test.cpp files replay the
 # stored findings (data/fuzz/TARGET/) through them, exactly as libFuzzer ran them.
-target_sources(flypath_renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/gltf_target.cpp
+target_sources(flypath_assets_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/gltf_target.cpp
                ${CMAKE_SOURCE_DIR}/fuzz/scene_file_target.cpp)
-target_sources(flypath_planner_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/path_file_target.cpp)
+target_sources(flypath_pipeline_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/path_file_target.cpp)

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "flypath/planner/plan.h"
+#include "flypath/scoring/evaluation.h"
 
 namespace flypath {
 namespace {

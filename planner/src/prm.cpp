@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "flypath/scoring/evaluation.h"
+
 namespace flypath {
 
 double criterionValue(const CriterionValues& values, Criterion criterion) {

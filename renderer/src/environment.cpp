@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/constants.hpp>
 
 #include "procedural.h"
@@ -176,8 +175,8 @@ void Environment::buildRocks(const Bounds& subject) {
     for (int r = 0; r < water_.rocks; ++r) {
         // Small rocks are common and large ones rare: size ~ min + (max-min) u^2.
         const double u = random.uniform();
-        const double size = scale_ * (water_.rockSizeMin +
-                                      (water_.rockSizeMax - water_.rockSizeMin) * u * u);
+        const double size =
+            scale_ * (water_.rockSizeMin + (water_.rockSizeMax - water_.rockSizeMin) * u * u);
         double x = 0.0, z = 0.0;
         for (int attempt = 0; attempt < 32; ++attempt) {
             const double angle = random.uniform(0.0, glm::two_pi<double>());
@@ -228,9 +227,8 @@ void Environment::buildSeaweed(const Bounds& subject) {
         const bool nearSubject = !subject.empty() && (c % 2 == 0);
         for (int attempt = 0; attempt < 32; ++attempt) {
             const double angle = random.uniform(0.0, glm::two_pi<double>());
-            const double dist = nearSubject
-                                    ? subject.radius() * random.uniform(0.6, 1.3)
-                                    : spread * std::sqrt(random.uniform(0.05, 1.0));
+            const double dist = nearSubject ? subject.radius() * random.uniform(0.6, 1.3)
+                                            : spread * std::sqrt(random.uniform(0.05, 1.0));
             cx = (subject.empty() ? 0.0 : subject.centre().x) + dist * std::cos(angle);
             cz = (subject.empty() ? 0.0 : subject.centre().z) + dist * std::sin(angle);
             if (footprintDistance(subject, cx, cz) > 0.4 * scale_) break;
@@ -239,18 +237,18 @@ void Environment::buildSeaweed(const Bounds& subject) {
             SeaweedStrand strand;
             const double x = cx + random.uniform(-1.2, 1.2) * scale_;
             const double z = cz + random.uniform(-1.2, 1.2) * scale_;
-            strand.root = glm::vec3(float(x), float(ground_.heightAt(x, z) - 0.05 * scale_),
-                                    float(z));
-            strand.height = float(
-                scale_ * random.uniform(water_.seaweedHeightMin, water_.seaweedHeightMax));
+            strand.root =
+                glm::vec3(float(x), float(ground_.heightAt(x, z) - 0.05 * scale_), float(z));
+            strand.height =
+                float(scale_ * random.uniform(water_.seaweedHeightMin, water_.seaweedHeightMax));
             strand.radius = float(scale_ * random.uniform(0.035, 0.07));
             strand.phase = float(random.uniform(0.0, glm::two_pi<double>()));
             const double swayAngle = random.uniform(-0.5, 0.5);
             strand.swayDirection = {float(std::cos(swayAngle)), float(std::sin(swayAngle))};
             strand.lean = {float(random.uniform(-0.25, 0.25)), float(random.uniform(-0.25, 0.25))};
-            strand.color = glm::vec3(float(random.uniform(0.10, 0.22)),
-                                     float(random.uniform(0.26, 0.40)),
-                                     float(random.uniform(0.06, 0.12)));
+            strand.color =
+                glm::vec3(float(random.uniform(0.10, 0.22)), float(random.uniform(0.26, 0.40)),
+                          float(random.uniform(0.06, 0.12)));
             seaweed_.push_back(strand);
         }
     }
@@ -287,18 +285,18 @@ void Environment::seaweedVertices(double t, std::vector<glm::vec4>& out) const {
     std::size_t k = 0;
     for (const SeaweedStrand& strand : seaweed_) {
         const double sway = water_.seaweedSway * scale_ * std::sin(1.3 * t + strand.phase);
-        const double flutter = 0.3 * water_.seaweedSway * scale_ * std::sin(3.1 * t + 2 * strand.phase);
+        const double flutter =
+            0.3 * water_.seaweedSway * scale_ * std::sin(3.1 * t + 2 * strand.phase);
         for (int i = 0; i <= kSeaweedSegments; ++i) {
             const double s = double(i) / kSeaweedSegments;
             const double bend = s * s;  // the root is anchored, the tip moves most
             const double offset = bend * sway + s * s * s * flutter;
             const glm::dvec3 p =
                 glm::dvec3(strand.root) +
-                glm::dvec3((strand.lean.x * bend) * strand.height +
-                               offset * strand.swayDirection.x,
-                           s * strand.height,
-                           (strand.lean.y * bend) * strand.height +
-                               offset * strand.swayDirection.y);
+                glm::dvec3(
+                    (strand.lean.x * bend) * strand.height + offset * strand.swayDirection.x,
+                    s * strand.height,
+                    (strand.lean.y * bend) * strand.height + offset * strand.swayDirection.y);
             const double radius = strand.radius * (1.0 - 0.6 * s);
             out[k++] = glm::vec4(glm::vec3(p), float(radius));
         }
@@ -318,11 +316,11 @@ void Environment::bubbleSpheres(double t, std::vector<glm::vec4>& out) const {
             const double wobble = 0.15 * scale_ * (0.3 + rise);
             const double phase = 6.0 * t + 2.4 * b + 7.0 * stream.phase;
             // Bubbles grow a little as they rise into lower pressure.
-            const double radius = stream.radius * (0.8 + 0.5 * rise) *
-                                  (1.0 + 0.25 * std::sin(1.7 * double(b)));
-            out[k++] = glm::vec4(float(stream.source.x + wobble * std::sin(phase)), float(y),
-                                 float(stream.source.z + wobble * std::cos(0.8 * phase)),
-                                 float(radius));
+            const double radius =
+                stream.radius * (0.8 + 0.5 * rise) * (1.0 + 0.25 * std::sin(1.7 * double(b)));
+            out[k++] =
+                glm::vec4(float(stream.source.x + wobble * std::sin(phase)), float(y),
+                          float(stream.source.z + wobble * std::cos(0.8 * phase)), float(radius));
         }
     }
 }
@@ -466,8 +464,8 @@ void Environment::bakeTiles() {
                 for (int di = -1; di <= 1; ++di) {
                     const int i = ci + di, j = cj + dj;
                     const int wi = (i + cells) % cells, wj = (j + cells) % cells;
-                    const glm::dvec2 q = points[std::size_t(wj) * cells + wi] +
-                                         glm::dvec2(i - wi, j - wj);
+                    const glm::dvec2 q =
+                        points[std::size_t(wj) * cells + wi] + glm::dvec2(i - wi, j - wj);
                     const double d = glm::length(p - q);
                     if (d < f1) {
                         f2 = f1;
@@ -490,7 +488,9 @@ void Environment::bakeTiles() {
         for (int x = 0; x < kSandTileSize; ++x) {
             const double u = double(x) / kSandTileSize, v = double(y) / kSandTileSize;
             // Blend of the noise and its wrapped copies makes it periodic.
-            auto n = [&](double a, double b) { return procedural::fbm2(sandSeed, a * 16, b * 16, 3); };
+            auto n = [&](double a, double b) {
+                return procedural::fbm2(sandSeed, a * 16, b * 16, 3);
+            };
             const double value = (1 - u) * (1 - v) * n(u, v) + u * (1 - v) * n(u - 1, v) +
                                  (1 - u) * v * n(u, v - 1) + u * v * n(u - 1, v - 1);
             sandTile_.values[std::size_t(y) * kSandTileSize + x] = float(value);
@@ -505,8 +505,8 @@ double Environment::caustics(double x, double z, double t) const {
     const double speed = water_.causticsSpeed * 0.05;
     // Two layers drifting across each other: their product flickers like real caustics.
     const double a = causticTile_.sample(x / scale + speed * t, z / scale + 0.6 * speed * t);
-    const double b = causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t,
-                                         x / (1.37 * scale) - speed * t);
+    const double b =
+        causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t, x / (1.37 * scale) - speed * t);
     const double network = std::sqrt(a * b) + 0.25 * (a + b);
     return 1.0 + water_.causticsStrength * (1.6 * network - 0.45);
 }
@@ -518,7 +518,8 @@ glm::dvec3 Environment::sandColor(double x, double z) const {
     const double cell = 0.3 * scale_;
     const double speckle =
         procedural::unit(procedural::hash(seed_ ^ kSandSalt, std::int64_t(std::floor(x / cell)),
-                                          std::int64_t(std::floor(z / cell)))) - 0.5;
+                                          std::int64_t(std::floor(z / cell)))) -
+        0.5;
     const glm::dvec3 light{0.56, 0.50, 0.39}, dark{0.36, 0.33, 0.27};
     return glm::mix(dark, light, std::clamp(0.55 + 0.6 * n + 0.08 * speckle, 0.0, 1.0));
 }

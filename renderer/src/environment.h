@@ -3,12 +3,11 @@
 // bubbles, all generated from the scene seed. Static parts are triangle meshes; seaweed and
 // bubbles are re-posed for every time t.
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <vector>
 
-#include <glm/glm.hpp>
-
-#include "flypath/renderer/mesh.h"
-#include "flypath/renderer/scene_settings.h"
+#include "flypath/core/mesh.h"
+#include "flypath/core/settings.h"
 
 namespace flypath {
 

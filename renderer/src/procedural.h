@@ -4,7 +4,6 @@
 // distributions (whose output differs between standard libraries).
 #include <cmath>
 #include <cstdint>
-
 #include <glm/glm.hpp>
 
 namespace flypath::procedural {

@@ -8,14 +8,12 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <limits>
-
 #include <glm/gtc/constants.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <limits>
 
 #include "embree_handles.h"
 #include "environment.h"
-#include "flypath/renderer/gltf_loader.h"
 
 namespace flypath {
 
@@ -88,14 +86,6 @@ struct SurfaceHit {
     glm::dvec3 albedo{0.0};
 };
 
-glm::dmat4 placementMatrix(const SubjectSettings& subject) {
-    glm::dmat4 m = glm::translate(glm::dmat4(1.0), subject.translation);
-    m = glm::rotate(m, glm::radians(subject.rotationDeg.z), glm::dvec3(0, 0, 1));
-    m = glm::rotate(m, glm::radians(subject.rotationDeg.y), glm::dvec3(0, 1, 0));
-    m = glm::rotate(m, glm::radians(subject.rotationDeg.x), glm::dvec3(1, 0, 0));
-    return glm::scale(m, glm::dvec3(subject.scale));
-}
-
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
     const double el = glm::radians(elevationDeg), az = glm::radians(azimuthDeg);
     return {std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)};
@@ -156,8 +146,8 @@ struct RenderScene::Impl {
     void attachInstance(RTCScene instanced);
     // What a hit is: the instance id tells the static geometry from the animated.
     const GeometryInfo* geometryOf(unsigned instId, unsigned geomId) const {
-        const auto& table = geometries[instId == RTC_INVALID_GEOMETRY_ID ? kAnimatedInstance
-                                                                         : kStaticInstance];
+        const auto& table =
+            geometries[instId == RTC_INVALID_GEOMETRY_ID ? kAnimatedInstance : kStaticInstance];
         return geomId < table.size() ? &table[geomId] : nullptr;
     }
     void poseAnimated();
@@ -175,8 +165,7 @@ struct RenderScene::Impl {
     bool subjectPackets(const CameraPose& pose, int width, int height, PacketMask& mask) const;
     // The pixels [x0, x1) x [y0, y1) of one tile; with a mask, only its marked packets.
     void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0, int x1,
-                    int y1, const PacketMask* mask,
-                    ImageBuffers& out) const;
+                    int y1, const PacketMask* mask, ImageBuffers& out) const;
 };
 
 unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
@@ -320,10 +309,9 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
             const Material& material = subject.materials[info.material];
             color *= glm::dvec4(material.baseColorFactor);
             if (material.baseColorTexture >= 0 &&
-                material.baseColorTexture < int(subject.textures.size()) &&
-                !mesh.uvs.empty()) {
-                const glm::vec2 uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] +
-                                     v * mesh.uvs[tri.z];
+                material.baseColorTexture < int(subject.textures.size()) && !mesh.uvs.empty()) {
+                const glm::vec2 uv =
+                    w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
                 color *= glm::dvec4(subject.textures[material.baseColorTexture].sample(uv));
             }
         }
@@ -360,8 +348,7 @@ glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec
     const double shadowStrength = std::exp(-depth / (water.shadowFadeDepth * environment.scale()));
     const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
     const double caustic = environment.caustics(hit.position.x, hit.position.z, time);
-    return water.sunIntensity * ndl * shadow * caustic * throughWater *
-           glm::dvec3(1.0, 0.97, 0.90);
+    return water.sunIntensity * ndl * shadow * caustic * throughWater * glm::dvec3(1.0, 0.97, 0.90);
 }
 
 glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& direction,
@@ -417,8 +404,10 @@ bool RenderScene::Impl::subjectPackets(const CameraPose& pose, int width, int he
         for (const glm::uvec3& tri : mesh.triangles) {
             const glm::vec2 a = projected[tri.x], b = projected[tri.y], c = projected[tri.z];
             // One pixel of margin for rounding; pixels are covered by their sample positions.
-            const float x0 = std::min({a.x, b.x, c.x}) - 1.0f, x1 = std::max({a.x, b.x, c.x}) + 1.0f;
-            const float y0 = std::min({a.y, b.y, c.y}) - 1.0f, y1 = std::max({a.y, b.y, c.y}) + 1.0f;
+            const float x0 = std::min({a.x, b.x, c.x}) - 1.0f,
+                        x1 = std::max({a.x, b.x, c.x}) + 1.0f;
+            const float y0 = std::min({a.y, b.y, c.y}) - 1.0f,
+                        y1 = std::max({a.y, b.y, c.y}) + 1.0f;
             if (x1 < 0.0f || y1 < 0.0f || x0 >= float(width) || y0 >= float(height)) continue;
             const int px0 = std::max(0, int(x0)) / kPacketWidth;
             const int px1 = std::min(width - 1, int(x1)) / kPacketWidth;
@@ -512,8 +501,7 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                         const SurfaceHit& hit = hits[lane];
                         out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
                         out.id[pixel] = hit.id;
-                        const glm::dvec3 n = hit.hit ? eyeFromWorldM * hit.normal
-                                                     : glm::dvec3(0.0);
+                        const glm::dvec3 n = hit.hit ? eyeFromWorldM * hit.normal : glm::dvec3(0.0);
                         out.normal[3 * pixel + 0] = float(n.x);
                         out.normal[3 * pixel + 1] = float(n.y);
                         out.normal[3 * pixel + 2] = float(n.z);
@@ -571,15 +559,6 @@ RenderScene::RenderScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RenderScene::RenderScene(RenderScene&&) noexcept = default;
 RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
 RenderScene::~RenderScene() = default;
-
-Expected<RenderScene> RenderScene::build(SceneSettings settings, const BuildOptions& options) {
-    GltfLoadOptions loadOptions = options.limits;
-    loadOptions.allowExternalFiles = options.allowExternalFiles;
-    Expected<Model> model =
-        loadGltf(settings.subject.model, loadOptions, glm::mat4(placementMatrix(settings.subject)));
-    if (!model) return model.error();
-    return fromModel(std::move(model).value(), std::move(settings));
-}
 
 Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings) {
     Bounds bounds = model.bounds();
@@ -689,8 +668,9 @@ double RenderScene::clearance(const glm::dvec3& p) const {
             if (info.id == kIdSeafloor) continue;
             const TriangleMesh& mesh = *info.mesh;
             const glm::uvec3 tri = mesh.triangles[packet.rh.hit.primID[lane]];
-            const glm::dvec3 n = glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),
-                                            glm::dvec3(mesh.positions[tri.z] - mesh.positions[tri.x]));
+            const glm::dvec3 n =
+                glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),
+                           glm::dvec3(mesh.positions[tri.z] - mesh.positions[tri.x]));
             if (glm::dot(n, impl_->clearanceDirections[first + lane]) > 0.0) ++backFaces;
         }
     }
@@ -733,13 +713,14 @@ void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
         for (int tile = begin; tile < end; ++tile) {
             const int x = (tile % tilesX) * kTileWidth, y = (tile / tilesX) * kTileHeight;
             impl_->renderTile(pose, options, x, y, std::min(x + kTileWidth, options.width),
-                              std::min(y + kTileHeight, options.height),
-                              masked ? &mask : nullptr, out);
+                              std::min(y + kTileHeight, options.height), masked ? &mask : nullptr,
+                              out);
         }
     };
     if (options.parallel) {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY),
-                          [&](const tbb::blocked_range<int>& r) { renderTiles(r.begin(), r.end()); });
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, tilesX * tilesY),
+            [&](const tbb::blocked_range<int>& r) { renderTiles(r.begin(), r.end()); });
     } else {
         renderTiles(0, tilesX * tilesY);
     }

@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 

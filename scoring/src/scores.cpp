@@ -1,4 +1,4 @@
-// Viewpoint scores (SPEC section 4). The renderer's buffers are read in place through cv::Mat
+// Viewpoint scores (README "Commands", score). The renderer's buffers are read in place through cv::Mat
 // headers; the only images this file makes are the contour detector's 8-bit ones, and those
 // live in thread_local buffers so that scoring a view allocates nothing once warmed up.
 #include "flypath/scoring/scores.h"
@@ -14,50 +14,9 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
-
-std::optional<Detector> parseDetector(const std::string& name) {
-    if (name == "mask") return Detector::Mask;
-    if (name == "contour") return Detector::Contour;
-    return std::nullopt;
-}
-
-std::optional<Criterion> parseCriterion(const std::string& name) {
-    if (name == "thirds") return Criterion::Thirds;
-    if (name == "normals") return Criterion::Normals;
-    if (name == "combo") return Criterion::Combo;
-    if (name == "flat") return Criterion::Flat;
-    if (name == "random") return Criterion::Random;
-    return std::nullopt;
-}
-
-const char* detectorName(Detector detector) {
-    switch (detector) {
-        case Detector::Mask:
-            return "mask";
-        case Detector::Contour:
-            return "contour";
-    }
-    return "mask";
-}
-
-const char* criterionName(Criterion criterion) {
-    switch (criterion) {
-        case Criterion::Thirds:
-            return "thirds";
-        case Criterion::Normals:
-            return "normals";
-        case Criterion::Combo:
-            return "combo";
-        case Criterion::Flat:
-            return "flat";
-        case Criterion::Random:
-            return "random";
-    }
-    return "combo";
-}
 
 ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
     ScoringSettings settings;

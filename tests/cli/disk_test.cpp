@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/atomic_file.h"
+#include "flypath/core/atomic_file.h"
 #include "support/test_support.h"
 
 namespace flypath {

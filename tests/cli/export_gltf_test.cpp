@@ -9,9 +9,9 @@
 #include <memory>
 
 #include "cli/cli_fixtures.h"
-#include "flypath/planner/path_file.h"
+#include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/path_file.h"
 #include "flypath/planner/spline.h"
-#include "flypath/renderer/gltf_loader.h"
 
 namespace flypath {
 namespace {

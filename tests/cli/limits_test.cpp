@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 #include "support/test_support.h"
 
 namespace flypath {

@@ -1,4 +1,4 @@
-// flypath plan, end to end: every path.json field of SPEC section 7, thread independence, the
+// flypath plan, end to end: every path.json field of README "The path file", thread independence, the
 // criteria and baselines, --best-of, --nodes, --batch, --model, and bad input.
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli/cli_fixtures.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 namespace {

@@ -10,8 +10,8 @@
 #include <set>
 #include <vector>
 
-#include "flypath/renderer/image_io.h"
 #include "cli/cli_fixtures.h"
+#include "flypath/assets/image_io.h"
 #include "support/test_support.h"
 
 namespace flypath {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/cli_fixtures.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 namespace {

@@ -1,12 +1,12 @@
 // flypath score, end to end: the JSON contract, and its values recomputed from the AOVs that
-// `still` writes for the same camera (SPEC section 4), the overlay and the contour detector.
+// `still` writes for the same camera (README "Commands", score), the overlay and the contour detector.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 
 #include "cli/cli_fixtures.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 namespace {
@@ -32,7 +32,7 @@ struct ExpectedScores {
     int bbox[4] = {0, 0, 0, 0};
 };
 
-// SPEC section 4, from the id and eye-space normal channels: the mask detector's bounding box,
+// README "Commands" (score), from the id and eye-space normal channels: the mask detector's bounding box,
 // thirds_error = |top/H - 1/3|, normals_fraction = subject pixels with n.z > 0.7 over W*H.
 ExpectedScores scoresFromAovs(const ImageBuffers& image) {
     ExpectedScores expected;

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 #include "support/test_support.h"
 
 extern char** environ;

@@ -9,7 +9,7 @@
 #include <regex>
 
 #include "cli/cli_fixtures.h"
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 namespace {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flypath/planner/plan.h"
+#include "flypath/scoring/evaluation.h"
 
 namespace flypath {
 namespace {

@@ -10,6 +10,8 @@
 #include <glm/gtc/constants.hpp>
 #include <map>
 
+#include "flypath/scoring/evaluation.h"
+
 namespace flypath {
 namespace {
 

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "flypath/assets/scene_file.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
 #include "support/test_support.h"
 
@@ -100,8 +102,8 @@ TEST(Environment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
                     // On the tube's circle, with the radial direction as normal.
                     EXPECT_NEAR(glm::length(weed.positions[v] - glm::vec3(c)), c.w, 1e-5);
                     EXPECT_NEAR(glm::length(weed.normals[v]), 1.0, 1e-5);
-                    EXPECT_NEAR(glm::dot(weed.normals[v], weed.positions[v] - glm::vec3(c)),
-                                c.w, 1e-5);
+                    EXPECT_NEAR(glm::dot(weed.normals[v], weed.positions[v] - glm::vec3(c)), c.w,
+                                1e-5);
                 }
             }
         }
@@ -115,9 +117,9 @@ TEST(Environment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
         EXPECT_EQ(perBubble, 42u);  // an icosahedron subdivided once
         for (std::size_t b = 0; b < spheres.size(); ++b) {
             for (std::size_t v = 0; v < perBubble; ++v) {
-                EXPECT_NEAR(glm::length(bubbles.positions[b * perBubble + v] -
-                                        glm::vec3(spheres[b])),
-                            spheres[b].w, 1e-5);
+                EXPECT_NEAR(
+                    glm::length(bubbles.positions[b * perBubble + v] - glm::vec3(spheres[b])),
+                    spheres[b].w, 1e-5);
             }
         }
     }
@@ -136,7 +138,7 @@ TEST(Environment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
 class BuiltInUnderwaterScene : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        auto scene = RenderScene::build(builtInSettings());
+        auto scene = loadRenderScene(builtInSettings());
         ASSERT_TRUE(scene.ok()) << scene.error().message;
         scene_ = new RenderScene(std::move(scene).value());
     }

@@ -5,7 +5,6 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
-
 #include <glm/gtc/constants.hpp>
 
 namespace flypath {
@@ -153,7 +152,7 @@ TEST(RenderScene, ClearanceMeasuresDistanceAndDetectsInside) {
     RenderScene scene = studioScene(sphere({0.0, 10.0, 0.0}, 2.0, 64, 128));
     // 3 units from the sphere's surface, 13 above the floor.
     EXPECT_NEAR(scene.clearance({5.0, 10.0, 0.0}), 3.0, 0.15);
-    EXPECT_LT(scene.clearance({0.0, 10.0, 0.0}), 0.0);  // inside
+    EXPECT_LT(scene.clearance({0.0, 10.0, 0.0}), 0.0);   // inside
     EXPECT_LT(scene.clearance({20.0, -1.0, 0.0}), 0.0);  // under the floor
     EXPECT_NEAR(scene.groundHeight(3.0, 4.0), 0.0, 1e-9);
 }

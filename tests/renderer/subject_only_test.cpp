@@ -4,9 +4,11 @@
 
 #include <cstddef>
 
-#include "flypath/renderer/camera.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/settings.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
-#include "flypath/renderer/scene_settings.h"
 #include "support/test_support.h"
 
 namespace flypath {
@@ -17,7 +19,7 @@ protected:
     static void SetUpTestSuite() {
         auto settings = loadSceneFile(testing::builtInScene());
         ASSERT_TRUE(settings.ok()) << settings.error().message;
-        auto scene = RenderScene::build(settings.value());
+        auto scene = loadRenderScene(settings.value());
         ASSERT_TRUE(scene.ok()) << scene.error().message;
         scene_ = new RenderScene(std::move(scene).value());
     }
@@ -69,8 +71,8 @@ TEST_F(SubjectOnly, SubjectPixelsMatchAFullRenderAllAroundTheOrbit) {
     for (int k = 0; k < 12; ++k) {
         CameraConfig config;
         config.angleDeg = 30.0 * k;
-        config.radius = settings.orbit.radiusMin + (k % 3) * 0.5 * (settings.orbit.radiusMax -
-                                                                    settings.orbit.radiusMin);
+        config.radius = settings.orbit.radiusMin +
+                        (k % 3) * 0.5 * (settings.orbit.radiusMax - settings.orbit.radiusMin);
         config.height = settings.camera.heightMin + (k % 4) * 2.5;
         config.pitchDeg = settings.camera.pitchMinDeg + (k % 5) * 10.0;
         const Counts counts =

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-#include "flypath/renderer/gltf_loader.h"
+#include "flypath/assets/gltf_loader.h"
 #include "support/test_support.h"
 
 namespace flypath {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 #include "support/test_support.h"
 
 namespace flypath {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "flypath/renderer/image_io.h"
+#include "flypath/assets/image_io.h"
 
 namespace flypath {
 namespace {

@@ -5,8 +5,8 @@
 #include <functional>
 #include <vector>
 
+#include "flypath/core/expected.h"
 #include "flypath/planner/prm.h"
-#include "flypath/renderer/expected.h"
 
 namespace flypath {
 

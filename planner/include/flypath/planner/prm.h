@@ -1,5 +1,5 @@
 #pragma once
-// The paper's PRM (Algorithm 1, SPEC section 5), deterministic and parallel, after OMPL's shape:
+// The paper's PRM (Algorithm 1; README "Commands", plan), deterministic and parallel, after OMPL's shape:
 // the planner is handed a sampler description (the settings), a clamp description (limits and
 // the ground height under the camera) and a batch scorer; `solve` returns a status and the
 // roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic scorer.
@@ -9,17 +9,17 @@
 #include <optional>
 #include <vector>
 
-#include "flypath/planner/random.h"
-#include "flypath/renderer/camera.h"
-#include "flypath/renderer/scene_settings.h"
-#include "flypath/scoring/evaluate.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/random.h"
+#include "flypath/core/settings.h"
+#include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/scores.h"
 
 namespace flypath {
 
 // Evaluates a batch of configurations; results in input order, one per configuration. The
-// production scorer is ViewEvaluator::evaluate (the TBB pool is inside it). Invalid cameras
-// come back with valid = false and quality 0.
+// production scorer is ViewEvaluator::evaluate (pipeline/evaluate.h; the TBB pool is inside it).
+// Invalid cameras come back with valid = false and quality 0.
 using BatchScorer = std::function<std::vector<Evaluation>(const std::vector<CameraConfig>&)>;
 // Height of the ground at (x, z), for the children's clearance clamp.
 using GroundHeight = std::function<double(double x, double z)>;
@@ -173,7 +173,7 @@ private:
     int bestNode_ = -1;
     std::vector<char> refinedLevels_;  // levels whose refinement round has been selected
     int refinementsThisRound_ = 0;
-    int refiningLevel_ = -1;           // the level being refined in this round
+    int refiningLevel_ = -1;  // the level being refined in this round
     bool finalAimed_ = false;
     // Valid root candidates with the subject in view: (pitch, height, radius) and thirds offset.
     std::vector<std::array<double, 3>> rootPoints_;

@@ -6,8 +6,8 @@
 #include <functional>
 #include <vector>
 
-#include "flypath/renderer/camera.h"
-#include "flypath/renderer/expected.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/expected.h"
 
 namespace flypath {
 

@@ -3,19 +3,13 @@
 // Embree itself stays private to the renderer module.
 #include <memory>
 
-#include "flypath/renderer/camera.h"
-#include "flypath/renderer/expected.h"
-#include "flypath/renderer/gltf_loader.h"
-#include "flypath/renderer/image.h"
-#include "flypath/renderer/mesh.h"
-#include "flypath/renderer/scene_settings.h"
+#include "flypath/core/camera.h"
+#include "flypath/core/expected.h"
+#include "flypath/core/image.h"
+#include "flypath/core/mesh.h"
+#include "flypath/core/settings.h"
 
 namespace flypath {
-
-struct BuildOptions {
-    bool allowExternalFiles = false;  // glTF URIs outside the model's folder
-    GltfLoadOptions limits;           // the subject's size limits (its allowExternalFiles is unused)
-};
 
 struct RenderOptions {
     int width = 320;
@@ -41,10 +35,10 @@ struct SceneStats {
 
 class RenderScene {
 public:
-    // Loads the subject, generates the environment from the scene seed, resolves the orbit
-    // centre (and, for --model scenes, scales orbit and camera ranges to the model).
-    static Expected<RenderScene> build(SceneSettings settings, const BuildOptions& options = {});
-    // For tests and tools: a scene from a model already in memory.
+    // A scene from a model in memory (world space, the subject placement applied): generates
+    // the environment from the scene seed, resolves the orbit centre and, for --model scenes,
+    // scales orbit and camera ranges to the model. Files are read by the assets module
+    // (pipeline/scene_loader.h loads a scene's model and calls this).
     static Expected<RenderScene> fromModel(Model model, SceneSettings settings);
 
     RenderScene(RenderScene&&) noexcept;

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "flypath/renderer/expected.h"
-#include "flypath/renderer/image.h"
+#include "flypath/core/expected.h"
+#include "flypath/core/image.h"
 #include "flypath/scoring/scores.h"
 
 namespace flypath {

@@ -1,21 +1,13 @@
 #pragma once
-// Viewpoint scores (SPEC section 4): rule of thirds, camera-facing normals, their combination.
+// Viewpoint scores (README "Commands", score): rule of thirds, camera-facing normals, their combination.
 // Computed from the renderer's buffers; OpenCV stays private to this module.
 #include <optional>
 #include <string>
 
-#include "flypath/renderer/image.h"
-#include "flypath/renderer/scene_settings.h"
+#include "flypath/core/image.h"
+#include "flypath/core/settings.h"
 
 namespace flypath {
-
-enum class Detector { Mask, Contour };
-enum class Criterion { Thirds, Normals, Combo, Flat, Random };
-
-std::optional<Detector> parseDetector(const std::string& name);
-std::optional<Criterion> parseCriterion(const std::string& name);
-const char* detectorName(Detector detector);
-const char* criterionName(Criterion criterion);
 
 struct ScoringSettings {
     Detector detector = Detector::Mask;

@@ -1,0 +1,29 @@
+#pragma once
+// glTF 2.0 loading (.gltf and .glb) with validation before use, as the Khronos validator
+// would: every error is reported as "FILE: what is wrong (which element)".
+#include <cstdint>
+#include <filesystem>
+#include <glm/glm.hpp>
+
+#include "flypath/core/expected.h"
+#include "flypath/core/mesh.h"
+
+namespace flypath {
+
+struct GltfLoadOptions {
+    // Buffer and image URIs may not leave the model's folder unless this is set.
+    bool allowExternalFiles = false;
+    std::uint64_t maxFileBytes = 1ull << 30;  // 1 GiB
+    std::uint64_t maxTriangles = 20'000'000;
+    int maxTextureDimension = 16384;
+    std::uint64_t maxNodes = 100'000;
+    int maxNodeDepth = 256;
+};
+
+// Loads every mesh of the default scene (or of all root nodes when there is none), applies the
+// node transforms and `placement` (the scene file's subject placement), and returns world-space
+// triangles.
+Expected<Model> loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options = {},
+                         const glm::mat4& placement = glm::mat4(1.0f));
+
+}  // namespace flypath

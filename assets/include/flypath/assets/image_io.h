@@ -1,0 +1,29 @@
+#pragma once
+// Writing and reading image buffers through OpenImageIO (kept private to this module).
+// Every write goes to a temporary name in the same folder and is renamed when complete.
+#include <filesystem>
+
+#include "flypath/core/expected.h"
+#include "flypath/core/image.h"
+
+namespace flypath {
+
+// 8-bit sRGB PNG of the colour buffer (alpha dropped: frames are opaque).
+Status writePng(const std::filesystem::path& file, const ImageBuffers& image);
+// Any 8-bit sRGB RGB image (overlays, contact sheets): rgb is width * height * 3 bytes.
+Status writePngRgb8(const std::filesystem::path& file, int width, int height,
+                    const std::uint8_t* rgb);
+// Multi-channel EXR: R,G,B,A, N.X,N.Y,N.Z (eye-space normal), Z (depth), id.
+Status writeExr(const std::filesystem::path& file, const ImageBuffers& image);
+// Either, chosen by the extension (.png or .exr).
+Status writeImage(const std::filesystem::path& file, const ImageBuffers& image);
+
+// Reads an EXR written by writeExr back into buffers.
+Expected<ImageBuffers> readExr(const std::filesystem::path& file);
+// Reads any 8-bit image as RGB (for tests and the report).
+Expected<ImageBuffers> readPngAsColor(const std::filesystem::path& file);
+
+// sRGB transfer, exact and shared by every 8-bit writer.
+std::uint8_t linearToSrgb8(float linear);
+
+}  // namespace flypath

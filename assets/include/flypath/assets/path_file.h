@@ -1,0 +1,88 @@
+#pragma once
+// path.json (README "The path file"): everything render, still --keyframe, report and export-gltf need,
+// written atomically (temporary file + rename) and read back with errors naming the field.
+// Doubles are written with round-trip precision: read(write(x)) == x exactly.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "flypath/core/camera.h"
+#include "flypath/core/expected.h"
+#include "flypath/core/settings.h"
+
+namespace flypath {
+
+// What was planned: a scene file, or (--model) a model in an environment. Paths absolute.
+struct SceneReference {
+    std::filesystem::path sceneFile;
+    std::filesystem::path model;
+    std::string environment = "underwater";
+    bool isModel() const { return !model.empty(); }
+};
+
+struct PathKeyframe {
+    int index = 0;
+    CameraConfig config;
+    CameraPose pose;  // position, direction, up (fovDeg is the file's camera.fov_deg)
+    double thirdsError = 1.0;
+    double normalsFraction = 0.0;
+    double weight = 0.0;
+    double quality = 0.0;
+    bool valid = true;
+    double clearance = 0.0;  // at the keyframe, as the evaluator measured it
+};
+
+// One roadmap node, for the report's roadmap view ("roadmap.tree").
+struct PathRoadmapNode {
+    int parent = -1;
+    int depth = 0;
+    CameraConfig config;
+    double quality = 0.0;
+    bool valid = true;
+};
+
+struct PathPlayback {
+    double minClearance = 0.0;
+    long framesChecked = 0;
+    long worstFrame = 0;
+    bool framingChecked = false;  // thirds_error_min/max only present when true
+    double thirdsErrorMin = 0.0;
+    double thirdsErrorMax = 0.0;
+    double fps = 30.0;
+    double seconds = 15.0;
+    std::vector<int> raisedKeyframes;  // keyframes the clearance repair lifted
+};
+
+struct PathFile {
+    SceneReference scene;
+    Criterion criterion = Criterion::Combo;
+    std::uint64_t seed = 0;
+    double fovDeg = 50.0;
+    double aspect = 4.0 / 3.0;
+    std::vector<PathKeyframe> keyframes;
+    double averageQuality = 0.0;
+    long roadmapNodes = 0;
+    long evaluations = 0;
+    std::vector<PathRoadmapNode> roadmap;  // optional in the file
+    double seconds = 0.0;  // timing: the only part that may differ between identical runs
+    int threads = 1;
+    PathPlayback playback;
+    int bestOf = 1;
+    // Settings snapshot ("settings"): what the plan used, orbit centre resolved. Optional in
+    // the file; absent values keep these defaults.
+    OrbitSettings orbit;
+    CameraSettings camera;
+    PlannerSettings planner;
+    EvaluationSettings evaluation;
+    RenderSettings render;
+};
+
+std::string pathFileToJson(const PathFile& file);
+// `name` prefixes every error: "path.json: keyframes[3].position: expected an array of 3 numbers".
+Expected<PathFile> pathFileFromJson(const std::string& text, const std::string& name);
+
+Status writePathFile(const std::filesystem::path& file, const PathFile& contents);
+Expected<PathFile> readPathFile(const std::filesystem::path& file);
+
+}  // namespace flypath

@@ -1,0 +1,703 @@
+// glTF 2.0 loading: read the file ourselves (limits, .glb framing), let tinygltf parse the JSON
+// with file access and image decoding under our control, validate everything, and only then
+// read accessors, flatten the node hierarchy and decode the base colour textures.
+#include "flypath/assets/gltf_loader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <map>
+#include <optional>
+#include <set>
+#include <system_error>
+#include <unordered_map>
+
+#include "gltf_materials.h"
+#include "gltf_validate.h"
+
+namespace flypath {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Deeper JSON than this is no glTF anyone wrote by hand or tool; tinygltf converts `extras`
+// recursively, so unbounded nesting would overflow the stack.
+constexpr int kMaxJsonNesting = 128;
+
+// The largest world coordinate of a placed vertex (scene files bound theirs the same way).
+// Embree intersects in single precision with products of three distances, so distances in the
+// scene must stay well below the cube root of FLT_MAX (7e12): the model, its studio ground of
+// 60 radii and the camera orbit all fit, and geo-referenced millimetre scans (5e9) still load.
+constexpr double kMaxCoordinate = 1e10;
+
+Error fail(const std::string& fileLabel, const std::string& what) {
+    return Error::badInput(fileLabel + ": " + what);
+}
+
+// Reads a regular file of at most `maxBytes`; the reason it cannot otherwise.
+std::optional<std::string> readWholeFile(const fs::path& file, std::uint64_t maxBytes,
+                                         std::vector<unsigned char>& bytes) {
+    std::error_code error;
+    const fs::file_status status = fs::status(file, error);
+    if (error || !fs::exists(status)) return "file not found";
+    if (fs::is_directory(status)) return "is a directory, not a file";
+    if (!fs::is_regular_file(status)) return "is not a regular file";
+    const std::uintmax_t size = fs::file_size(file, error);
+    if (error) return "cannot read its size (" + error.message() + ")";
+    if (size > maxBytes) {
+        return "is " + std::to_string(size) + " bytes, larger than the limit maxFileBytes (" +
+               std::to_string(maxBytes) + ")";
+    }
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return "cannot be opened";
+    bytes.resize(static_cast<std::size_t>(size));
+    if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) {
+        return "cannot be read";
+    }
+    return std::nullopt;
+}
+
+bool isInsideFolder(const fs::path& folder, const fs::path& candidate) {
+    auto folderPart = folder.begin();
+    auto candidatePart = candidate.begin();
+    for (; folderPart != folder.end(); ++folderPart, ++candidatePart) {
+        if (folderPart->empty()) continue;  // a trailing separator
+        if (candidatePart == candidate.end() || *folderPart != *candidatePart) return false;
+    }
+    return true;
+}
+
+// The same decoding tinygltf applies to buffer and image URIs before it opens them.
+std::string percentDecode(const std::string& uri) {
+    auto hexValue = [](char c) -> int {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        return 0;
+    };
+    std::string decoded;
+    for (std::size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '+') {
+            decoded += ' ';
+        } else if (uri[i] == '%' && uri.size() > i + 2) {
+            decoded += static_cast<char>(hexValue(uri[i + 1]) * 16 + hexValue(uri[i + 2]));
+            i += 2;
+        } else {
+            decoded += uri[i];
+        }
+    }
+    return decoded;
+}
+
+// File access for the URIs inside a model: tinygltf calls these for buffers and images.
+struct FileAccess {
+    fs::path folder;         // canonical folder of the model
+    std::string basePrefix;  // what tinygltf puts in front of a URI: folder + "/"
+    bool allowExternalFiles = false;
+    std::uint64_t maxFileBytes = 0;
+    std::map<std::string, std::string> refusals;  // decoded URI -> why it was not opened
+
+    // Why a (decoded) URI may not be opened, or nothing when it may.
+    std::optional<std::string> refusal(const std::string& uri) const {
+        if (uri.empty()) return "is empty";
+        const fs::path relative(uri);
+        if (relative.is_absolute() && !allowExternalFiles) {
+            return "is an absolute path (external files are not allowed)";
+        }
+        std::error_code error;
+        const fs::path target = relative.is_absolute() ? relative : folder / relative;
+        const fs::path resolved = fs::weakly_canonical(target, error);
+        if (error) return "cannot be resolved (" + error.message() + ")";
+        if (!allowExternalFiles && !isInsideFolder(folder, resolved)) {
+            return "leaves the model's folder (external files are not allowed)";
+        }
+        const fs::file_status status = fs::status(resolved, error);
+        if (error || !fs::exists(status)) return "was not found";
+        if (!fs::is_regular_file(status)) return "is not a regular file";
+        return std::nullopt;
+    }
+
+    // The URI part of a path tinygltf built, or nothing for a path outside the model folder
+    // (tinygltf also searches the working directory, which we never want).
+    std::optional<std::string> uriOf(const std::string& path) const {
+        if (path.rfind(basePrefix, 0) != 0) return std::nullopt;
+        return path.substr(basePrefix.size());
+    }
+
+    static bool fileExists(const std::string& path, void* user) {
+        auto* access = static_cast<FileAccess*>(user);
+        try {
+            const std::optional<std::string> uri = access->uriOf(path);
+            if (!uri)
+                return fs::path(path).is_absolute() && access->allowExternalFiles &&
+                       !access->refusal(path);
+            if (auto reason = access->refusal(*uri)) {
+                access->refusals[*uri] = *reason;
+                return false;
+            }
+            return true;
+        } catch (...) {
+            return false;
+        }
+    }
+
+    static std::string expandFilePath(const std::string& path, void* user) {
+        auto* access = static_cast<FileAccess*>(user);
+        // tinygltf joins even absolute URIs to the folder; give them back when allowed.
+        const std::optional<std::string> uri = access->uriOf(path);
+        if (uri && access->allowExternalFiles && fs::path(*uri).is_absolute()) return *uri;
+        return path;
+    }
+
+    static bool readFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                         void* user) {
+        auto* access = static_cast<FileAccess*>(user);
+        try {
+            if (auto reason = readWholeFile(path, access->maxFileBytes, *out)) {
+                if (err) *err += *reason;
+                const std::optional<std::string> uri = access->uriOf(path);
+                access->refusals[uri.value_or(path)] = *reason;
+                return false;
+            }
+            return true;
+        } catch (...) {
+            if (err) *err += "cannot be read";
+            return false;
+        }
+    }
+
+    static bool writeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                          void*) {
+        if (err) *err += "flypath never writes files while loading";
+        return false;
+    }
+};
+
+// Keeps the encoded bytes of URI images; bufferView images are read after validation, because
+// tinygltf 2.7 hands the callback a pointer it never range-checked.
+bool captureImageBytes(tinygltf::Image* image, const int imageIndex, std::string*, std::string*,
+                       int, int, const unsigned char* bytes, int size, void* user) {
+    if (image == nullptr || image->bufferView >= 0 || bytes == nullptr || size <= 0) return true;
+    try {
+        auto* images = static_cast<gltf::EncodedImages*>(user);
+        (*images)[imageIndex].assign(bytes, bytes + size);
+    } catch (...) {
+        // Out of memory for one image is a material problem: it loads without the texture.
+    }
+    return true;
+}
+
+int jsonNestingDepth(const unsigned char* text, std::size_t size) {
+    int depth = 0;
+    int deepest = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < size; ++i) {
+        const unsigned char c = text[i];
+        if (inString) {
+            if (c == '\\') {
+                ++i;
+            } else if (c == '"') {
+                inString = false;
+            }
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '{' || c == '[') {
+            deepest = std::max(deepest, ++depth);
+        } else if (c == '}' || c == ']') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
+std::uint32_t readLittleEndian32(const unsigned char* bytes) {
+    return std::uint32_t(bytes[0]) | std::uint32_t(bytes[1]) << 8 | std::uint32_t(bytes[2]) << 16 |
+           std::uint32_t(bytes[3]) << 24;
+}
+
+// Checks the .glb header and chunk table against the file size; the JSON chunk on success.
+Expected<std::pair<std::size_t, std::size_t>> checkGlbFraming(
+    const std::vector<unsigned char>& bytes, const std::string& fileLabel) {
+    const std::size_t size = bytes.size();
+    if (size < 20) {
+        return fail(fileLabel, "truncated .glb: " + std::to_string(size) +
+                                   " bytes, but the header and JSON chunk header need 20");
+    }
+    const std::uint32_t version = readLittleEndian32(&bytes[4]);
+    const std::uint32_t length = readLittleEndian32(&bytes[8]);
+    if (version != 2) {
+        return fail(fileLabel, "is binary glTF version " + std::to_string(version) +
+                                   "; only version 2 is supported");
+    }
+    if (length > size) {
+        return fail(fileLabel, "truncated .glb: the header says " + std::to_string(length) +
+                                   " bytes, but the file has " + std::to_string(size));
+    }
+    const std::uint64_t jsonLength = readLittleEndian32(&bytes[12]);
+    if (readLittleEndian32(&bytes[16]) != 0x4E4F534Au) {
+        return fail(fileLabel, "the first .glb chunk is not JSON");
+    }
+    const std::uint64_t jsonEnd = 20 + jsonLength;
+    if (jsonLength == 0 || jsonEnd > length) {
+        return fail(fileLabel, "truncated .glb: the JSON chunk needs bytes 20.." +
+                                   std::to_string(jsonEnd) + ", but the file has " +
+                                   std::to_string(length));
+    }
+    if (jsonEnd < length) {
+        if (jsonEnd + 8 > length) {
+            return fail(fileLabel, "truncated .glb: the BIN chunk header is incomplete");
+        }
+        const std::uint64_t binLength = readLittleEndian32(&bytes[jsonEnd]);
+        if (jsonEnd + 8 + binLength > length) {
+            return fail(fileLabel, "truncated .glb: the BIN chunk needs bytes " +
+                                       std::to_string(jsonEnd + 8) + ".." +
+                                       std::to_string(jsonEnd + 8 + binLength) +
+                                       ", but the file has " + std::to_string(length));
+        }
+        if (readLittleEndian32(&bytes[jsonEnd + 4]) != 0x004E4942u) {
+            return fail(fileLabel, "the second .glb chunk is not BIN");
+        }
+    }
+    return std::pair<std::size_t, std::size_t>{20, static_cast<std::size_t>(jsonLength)};
+}
+
+std::string oneLine(std::string text) {
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text;
+}
+
+// Parses the document with tinygltf. The returned model holds every buffer; images that came
+// from a URI are in `encodedImages`.
+Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string& fileLabel,
+                                        const GltfLoadOptions& options,
+                                        gltf::EncodedImages& encodedImages) {
+    std::vector<unsigned char> bytes;
+    if (auto reason = readWholeFile(file, options.maxFileBytes, bytes)) {
+        return fail(fileLabel, *reason);
+    }
+    if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) {
+        return fail(fileLabel, "is larger than 4 GiB, which glTF does not allow");
+    }
+
+    std::error_code error;
+    const fs::path folder = fs::weakly_canonical(fs::absolute(file, error).parent_path(), error);
+    FileAccess access;
+    access.folder = folder;
+    access.basePrefix = folder.string() + "/";
+    access.allowExternalFiles = options.allowExternalFiles;
+    access.maxFileBytes = options.maxFileBytes;
+
+    tinygltf::TinyGLTF parser;
+    parser.SetFsCallbacks({&FileAccess::fileExists, &FileAccess::expandFilePath,
+                           &FileAccess::readFile, &FileAccess::writeFile, &access});
+    parser.SetImageLoader(&captureImageBytes, &encodedImages);
+
+    const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+    std::size_t jsonBegin = 0;
+    std::size_t jsonLength = bytes.size();
+    if (binary) {
+        auto chunk = checkGlbFraming(bytes, fileLabel);
+        if (!chunk) return chunk.error();
+        std::tie(jsonBegin, jsonLength) = *chunk;
+    } else {
+        const auto firstText = std::find_if(bytes.begin(), bytes.end(), [](unsigned char c) {
+            return c != ' ' && c != '\t' && c != '\r' && c != '\n';
+        });
+        if (firstText == bytes.end() || *firstText != '{') {
+            const bool glbName = file.extension() == ".glb" || file.extension() == ".GLB";
+            return fail(fileLabel, glbName ? "is not binary glTF (it does not start with \"glTF\")"
+                                           : "is neither glTF JSON nor binary glTF");
+        }
+    }
+    if (jsonNestingDepth(bytes.data() + jsonBegin, jsonLength) > kMaxJsonNesting) {
+        return fail(fileLabel,
+                    "its JSON nests deeper than " + std::to_string(kMaxJsonNesting) + " levels");
+    }
+
+    tinygltf::Model document;
+    std::string errors;
+    std::string warnings;
+    bool parsed = false;
+    try {
+        if (binary) {
+            const std::uint32_t length = readLittleEndian32(&bytes[8]);
+            parsed = parser.LoadBinaryFromMemory(&document, &errors, &warnings, bytes.data(),
+                                                 length, folder.string());
+        } else {
+            parsed = parser.LoadASCIIFromString(
+                &document, &errors, &warnings, reinterpret_cast<const char*>(bytes.data()),
+                static_cast<unsigned int>(bytes.size()), folder.string());
+        }
+    } catch (const std::exception& exception) {
+        errors += exception.what();
+        parsed = false;
+    } catch (...) {
+        errors += "unknown parser failure";
+        parsed = false;
+    }
+    if (!parsed) {
+        // tinygltf parses buffers first and stops at the one it could not load.
+        for (const auto& [uri, reason] : access.refusals) {
+            return fail(fileLabel, "buffer " + std::to_string(document.buffers.size()) + " uri \"" +
+                                       uri + "\" " + reason);
+        }
+        return fail(fileLabel, "invalid glTF: " + oneLine(errors));
+    }
+
+    // A URI image tinygltf could not open only warned; one that escapes the folder is an error.
+    for (std::size_t i = 0; i < document.images.size(); ++i) {
+        const std::string& uri = document.images[i].uri;
+        if (uri.empty() || uri.rfind("data:", 0) == 0) continue;
+        const std::string decoded = percentDecode(uri);
+        const std::optional<std::string> reason = access.refusal(decoded);
+        if (reason && reason->find("not allowed") != std::string::npos) {
+            return fail(fileLabel,
+                        "image " + std::to_string(i) + " uri \"" + uri + "\" " + *reason);
+        }
+    }
+    return document;
+}
+
+// A mesh placed in the world by a node.
+struct MeshInstance {
+    int node = -1;
+    int mesh = -1;
+    glm::dmat4 worldFromMesh{1.0};
+};
+
+glm::dmat4 parentFromNode(const tinygltf::Node& node) {
+    if (node.matrix.size() == 16) return glm::make_mat4(node.matrix.data());
+    glm::dvec3 translation(0.0);
+    glm::dquat rotation(1.0, 0.0, 0.0, 0.0);
+    glm::dvec3 scale(1.0);
+    if (node.translation.size() == 3) translation = glm::make_vec3(node.translation.data());
+    if (node.rotation.size() == 4) {
+        // glTF stores x, y, z, w; glm's constructor takes w first.
+        rotation = glm::normalize(
+            glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
+    }
+    if (node.scale.size() == 3) scale = glm::make_vec3(node.scale.data());
+    return glm::translate(glm::dmat4(1.0), translation) * glm::mat4_cast(rotation) *
+           glm::scale(glm::dmat4(1.0), scale);
+}
+
+std::vector<MeshInstance> collectInstances(const tinygltf::Model& document,
+                                           const glm::dmat4& worldFromScene) {
+    std::vector<MeshInstance> instances;
+    std::vector<std::pair<int, glm::dmat4>> stack;  // node, sceneFromParent
+    const std::vector<int> roots = gltf::rootNodes(document);
+    for (auto it = roots.rbegin(); it != roots.rend(); ++it)
+        stack.emplace_back(*it, worldFromScene);
+    while (!stack.empty()) {
+        const auto [nodeIndex, worldFromParent] = stack.back();
+        stack.pop_back();
+        const tinygltf::Node& node = document.nodes[nodeIndex];
+        const glm::dmat4 worldFromNode = worldFromParent * parentFromNode(node);
+        if (node.mesh >= 0) instances.push_back({nodeIndex, node.mesh, worldFromNode});
+        for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) {
+            stack.emplace_back(*child, worldFromNode);
+        }
+    }
+    return instances;
+}
+
+int attributeAccessor(const tinygltf::Primitive& primitive, const char* semantic) {
+    auto it = primitive.attributes.find(semantic);
+    return it == primitive.attributes.end() ? -1 : it->second;
+}
+
+bool isLoadable(const tinygltf::Primitive& primitive) {
+    return primitive.mode == TINYGLTF_MODE_TRIANGLES &&
+           attributeAccessor(primitive, "POSITION") >= 0;
+}
+
+std::uint64_t triangleCountOf(const tinygltf::Model& document,
+                              const tinygltf::Primitive& primitive) {
+    if (!isLoadable(primitive)) return 0;
+    const int source =
+        primitive.indices >= 0 ? primitive.indices : attributeAccessor(primitive, "POSITION");
+    return document.accessors[source].count / 3;
+}
+
+// One primitive's vertices in mesh space, reduced to the vertices its triangles use.
+struct PrimitiveGeometry {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // empty when the file has none
+    std::vector<glm::vec2> uvs;
+    std::vector<glm::vec4> colors;
+    std::vector<glm::uvec3> triangles;
+    int material = -1;
+};
+
+PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
+                                  const tinygltf::Primitive& primitive) {
+    PrimitiveGeometry geometry;
+    const int positionAccessor = attributeAccessor(primitive, "POSITION");
+    const std::size_t vertexCount = document.accessors[positionAccessor].count;
+    std::vector<std::uint32_t> corners;
+    if (primitive.indices >= 0) {
+        corners = gltf::readIndices(document, primitive.indices);
+    } else {
+        corners.resize(vertexCount);
+        for (std::size_t i = 0; i < vertexCount; ++i) corners[i] = static_cast<std::uint32_t>(i);
+    }
+    corners.resize(corners.size() / 3 * 3);
+
+    // Renumber the used vertices so an instance never copies vertices no triangle touches.
+    // A table indexed by vertex is fastest, but a few triangles over a huge vertex array
+    // (possible without a bufferView) get a hash map instead.
+    std::vector<std::uint32_t> usedVertices;
+    if (vertexCount <= 4 * corners.size() + 1024) {
+        constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
+        std::vector<std::uint32_t> newIndex(vertexCount, kUnused);
+        for (std::uint32_t& corner : corners) {
+            if (newIndex[corner] == kUnused) {
+                newIndex[corner] = static_cast<std::uint32_t>(usedVertices.size());
+                usedVertices.push_back(corner);
+            }
+            corner = newIndex[corner];
+        }
+    } else {
+        std::unordered_map<std::uint32_t, std::uint32_t> newIndex;
+        for (std::uint32_t& corner : corners) {
+            auto [it, added] =
+                newIndex.emplace(corner, static_cast<std::uint32_t>(usedVertices.size()));
+            if (added) usedVertices.push_back(corner);
+            corner = it->second;
+        }
+    }
+    geometry.triangles.reserve(corners.size() / 3);
+    for (std::size_t i = 0; i < corners.size(); i += 3) {
+        geometry.triangles.emplace_back(corners[i], corners[i + 1], corners[i + 2]);
+    }
+
+    auto gather = [&](int accessor, auto& out, auto makeValue) {
+        if (accessor < 0) return;
+        const int components = gltf::componentCount(document.accessors[accessor].type);
+        if (document.accessors[accessor].bufferView < 0) {
+            const std::vector<float> zeros(4, 0.0f);  // no bufferView: every element is zero
+            out.assign(usedVertices.size(), makeValue(zeros.data(), components));
+            return;
+        }
+        const std::vector<float> values = gltf::readFloats(document, accessor);
+        out.reserve(usedVertices.size());
+        for (std::uint32_t v : usedVertices)
+            out.push_back(makeValue(&values[std::size_t{v} * components], components));
+    };
+    gather(positionAccessor, geometry.positions,
+           [](const float* p, int) { return glm::vec3(p[0], p[1], p[2]); });
+    gather(attributeAccessor(primitive, "NORMAL"), geometry.normals,
+           [](const float* n, int) { return glm::vec3(n[0], n[1], n[2]); });
+    gather(attributeAccessor(primitive, "TEXCOORD_0"), geometry.uvs,
+           [](const float* t, int) { return glm::vec2(t[0], t[1]); });
+    gather(attributeAccessor(primitive, "COLOR_0"), geometry.colors,
+           [](const float* c, int components) {
+               return glm::vec4(c[0], c[1], c[2], components == 4 ? c[3] : 1.0f);
+           });
+    return geometry;
+}
+
+// Area-weighted vertex normals: the cross product of two edges is twice the area times the
+// face normal, so summing them weights each face by its area.
+std::vector<glm::vec3> areaWeightedNormals(const std::vector<glm::vec3>& positions,
+                                           const std::vector<glm::uvec3>& triangles) {
+    std::vector<glm::dvec3> sums(positions.size(), glm::dvec3(0.0));
+    for (const glm::uvec3& t : triangles) {
+        const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
+        const glm::dvec3 faceNormal = glm::cross(b - a, c - a);
+        sums[t.x] += faceNormal;
+        sums[t.y] += faceNormal;
+        sums[t.z] += faceNormal;
+    }
+    std::vector<glm::vec3> normals(positions.size());
+    for (std::size_t i = 0; i < sums.size(); ++i) {
+        const double length = glm::length(sums[i]);
+        normals[i] = length > 0.0 && std::isfinite(length) ? glm::vec3(sums[i] / length)
+                                                           : glm::vec3(0.0f, 1.0f, 0.0f);
+    }
+    return normals;
+}
+
+// Transforms normals like the inverse transpose but stays defined for singular matrices:
+// cofactor(M) = det(M) * inverse(M)^T, so only the sign of det needs fixing.
+glm::dmat3 normalFromMesh(const glm::dmat3& m) {
+    const glm::dmat3 cofactor(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]),
+                              glm::cross(m[0], m[1]));
+    return glm::determinant(m) < 0.0 ? -cofactor : cofactor;
+}
+
+Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
+                                     const MeshInstance& instance, const std::string& fileLabel,
+                                     const std::string& where) {
+    TriangleMesh mesh;
+    const glm::dmat4& worldFromMesh = instance.worldFromMesh;
+    mesh.positions.reserve(geometry.positions.size());
+    for (const glm::vec3& p : geometry.positions) {
+        const glm::dvec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
+        // NaN fails the comparison too. Past the bound, sizes computed in float (the bounding
+        // sphere, Embree's intersection tests) overflow and the scene becomes NaN.
+        if (!(std::fabs(world.x) <= kMaxCoordinate && std::fabs(world.y) <= kMaxCoordinate &&
+              std::fabs(world.z) <= kMaxCoordinate)) {
+            return fail(fileLabel, "node " + std::to_string(instance.node) + " moves " + where +
+                                       " to a position beyond +-1e10, the largest coordinate "
+                                       "flypath renders (its transform or coordinates are too "
+                                       "large)");
+        }
+        mesh.positions.push_back(glm::vec3(world));
+    }
+    mesh.triangles = geometry.triangles;
+    // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so
+    // the front faces stay front faces.
+    const glm::dmat3 linear(worldFromMesh);
+    if (glm::determinant(linear) < 0.0) {
+        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+    }
+
+    std::vector<bool> degenerate;
+    if (!geometry.normals.empty()) {
+        const glm::dmat3 normalMatrix = normalFromMesh(linear);
+        mesh.normals.reserve(geometry.normals.size());
+        degenerate.assign(geometry.normals.size(), false);
+        for (std::size_t i = 0; i < geometry.normals.size(); ++i) {
+            const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
+            const double length = glm::length(n);
+            const bool usable = length > 1e-30 && std::isfinite(length);
+            degenerate[i] = !usable;
+            mesh.normals.push_back(usable ? glm::vec3(n / length) : glm::vec3(0.0f));
+        }
+    }
+    const bool anyDegenerate =
+        std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
+    if (mesh.normals.empty() || anyDegenerate) {
+        const std::vector<glm::vec3> computed = areaWeightedNormals(mesh.positions, mesh.triangles);
+        if (mesh.normals.empty()) {
+            mesh.normals = computed;
+        } else {
+            for (std::size_t i = 0; i < degenerate.size(); ++i) {
+                if (degenerate[i]) mesh.normals[i] = computed[i];
+            }
+        }
+    }
+    mesh.uvs = geometry.uvs;
+    mesh.colors = geometry.colors;
+    mesh.material = geometry.material;
+    return mesh;
+}
+
+Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedImages& images,
+                           const std::string& fileLabel, const GltfLoadOptions& options,
+                           const glm::mat4& placement) {
+    Model model;
+    auto warn = [&](const std::string& what) { model.warnings.push_back(fileLabel + ": " + what); };
+
+    const std::vector<MeshInstance> instances = collectInstances(document, glm::dmat4(placement));
+    std::uint64_t triangles = 0;
+    for (const MeshInstance& instance : instances) {
+        for (const tinygltf::Primitive& primitive : document.meshes[instance.mesh].primitives) {
+            triangles += triangleCountOf(document, primitive);
+            if (triangles > options.maxTriangles) {
+                return fail(fileLabel,
+                            "has more triangles in its scene than the limit maxTriangles (" +
+                                std::to_string(options.maxTriangles) + ")");
+            }
+        }
+    }
+    if (triangles == 0) {
+        const std::string scene = document.defaultScene >= 0
+                                      ? "scene " + std::to_string(document.defaultScene)
+                                      : std::string("the scene (all root nodes)");
+        return fail(fileLabel, scene +
+                                   " has no triangles (no node with a mesh primitive of mode "
+                                   "TRIANGLES with POSITION)");
+    }
+
+    // Warn once per primitive, however many nodes instance its mesh.
+    std::set<int> usedMeshes;
+    for (const MeshInstance& instance : instances) usedMeshes.insert(instance.mesh);
+    std::map<std::pair<int, int>, PrimitiveGeometry> decoded;
+    for (int meshIndex : usedMeshes) {
+        const auto& primitives = document.meshes[meshIndex].primitives;
+        for (std::size_t p = 0; p < primitives.size(); ++p) {
+            const tinygltf::Primitive& primitive = primitives[p];
+            const std::string where =
+                "mesh " + std::to_string(meshIndex) + " primitive " + std::to_string(p);
+            if (primitive.mode != TINYGLTF_MODE_TRIANGLES) {
+                warn(where + " has mode " + std::to_string(primitive.mode) +
+                     " (not TRIANGLES); skipped");
+                continue;
+            }
+            if (attributeAccessor(primitive, "POSITION") < 0) {
+                warn(where + " has no POSITION attribute; skipped");
+                continue;
+            }
+            PrimitiveGeometry geometry = decodePrimitive(document, primitive);
+            const std::size_t corners =
+                document
+                    .accessors[primitive.indices >= 0 ? primitive.indices
+                                                      : attributeAccessor(primitive, "POSITION")]
+                    .count;
+            if (corners % 3 != 0) {
+                warn(where + " has " + std::to_string(corners) +
+                     " triangle corners, not a multiple of 3; the last " +
+                     std::to_string(corners % 3) + " are ignored");
+            }
+            if (primitive.material >= 0 &&
+                static_cast<std::size_t>(primitive.material) < document.materials.size()) {
+                geometry.material = primitive.material;
+            } else if (primitive.material != -1) {
+                warn(where + " refers to material " + std::to_string(primitive.material) +
+                     ", but there are " + std::to_string(document.materials.size()) +
+                     " materials; using the default material");
+            }
+            decoded.emplace(std::make_pair(meshIndex, static_cast<int>(p)), std::move(geometry));
+        }
+    }
+
+    for (const MeshInstance& instance : instances) {
+        const auto& primitives = document.meshes[instance.mesh].primitives;
+        for (std::size_t p = 0; p < primitives.size(); ++p) {
+            auto it = decoded.find({instance.mesh, static_cast<int>(p)});
+            if (it == decoded.end() || it->second.triangles.empty()) continue;
+            const std::string where =
+                "mesh " + std::to_string(instance.mesh) + " primitive " + std::to_string(p);
+            Expected<TriangleMesh> mesh = placeInstance(it->second, instance, fileLabel, where);
+            if (!mesh) return mesh.error();
+            model.meshes.push_back(std::move(mesh).value());
+        }
+    }
+    if (model.meshes.empty()) {
+        return fail(fileLabel, "has no triangles (every triangle primitive is empty)");
+    }
+
+    if (auto status = gltf::buildMaterials(document, images, fileLabel, options, model); !status) {
+        return status.error();
+    }
+    return model;
+}
+
+}  // namespace
+
+Expected<Model> loadGltf(const std::filesystem::path& file, const GltfLoadOptions& options,
+                         const glm::mat4& placement) {
+    const std::string fileLabel = file.string();
+    try {
+        gltf::EncodedImages images;
+        Expected<tinygltf::Model> document = parseDocument(file, fileLabel, options, images);
+        if (!document) return document.error();
+        if (auto status = gltf::validateModel(*document, fileLabel, options); !status) {
+            return status.error();
+        }
+        return buildModel(*document, images, fileLabel, options, placement);
+    } catch (const std::bad_alloc&) {
+        return fail(fileLabel, "needs more memory than is available");
+    } catch (const std::exception& exception) {
+        return fail(fileLabel, std::string("could not be loaded: ") + exception.what());
+    }
+}
+
+}  // namespace flypath

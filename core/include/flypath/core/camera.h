@@ -1,0 +1,45 @@
+#pragma once
+// Camera configurations on the orbit (README "Commands", score) and the poses they give.
+#include <glm/glm.hpp>
+
+namespace flypath {
+
+// A point of the planner's configuration space.
+struct CameraConfig {
+    double angleDeg = 0.0;  // position on the orbit
+    double radius = 0.0;    // x radius of the orbit ellipse
+    double height = 0.0;    // world y of the camera
+    double pitchDeg = 0.0;  // degrees below the horizon
+};
+
+struct OrbitSettings {
+    glm::dvec3 centre{0.0};  // resolved: the subject's bounding-box centre unless given
+    bool centreGiven = false;
+    double radiusMin = 25.0;
+    double radiusMax = 30.0;
+    double radiusDelta = 1.0;
+    double zScale = 0.75;  // z radius = zScale * x radius
+    double arcDeg = 360.0;
+    double maxHeight = 20.0;
+    double minClearance = 1.5;
+};
+
+// Where a camera is and where it looks. `up` is the world up hint (0,1,0); the camera's own up
+// vector is derived from it so roll is 0.
+struct CameraPose {
+    glm::dvec3 position{0.0};
+    glm::dvec3 direction{0.0, 0.0, -1.0};
+    glm::dvec3 up{0.0, 1.0, 0.0};
+    double fovDeg = 50.0;  // vertical field of view
+};
+
+// x = cx + r cos(angle), z = cz + zScale r sin(angle), y = height; yaw looks at the orbit
+// centre, pitch tilts down from the horizon.
+glm::dvec3 orbitPosition(const CameraConfig& config, const OrbitSettings& orbit);
+CameraPose poseFromConfig(const CameraConfig& config, const OrbitSettings& orbit, double fovDeg);
+
+// The camera frame: rows are right, up and back (+z points away from the view direction), so
+// eyeFromWorld * (p - position) gives eye-space coordinates with the camera looking down -z.
+glm::dmat3 eyeFromWorld(const CameraPose& pose);
+
+}  // namespace flypath

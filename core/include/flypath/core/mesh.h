@@ -1,0 +1,64 @@
+#pragma once
+// The renderer's view of a loaded model: flattened world-space triangle meshes with their
+// materials. Built by the glTF loader (or by code, in tests and the scene generators).
+#include <cstdint>
+#include <glm/glm.hpp>
+#include <string>
+#include <vector>
+
+namespace flypath {
+
+struct Bounds {
+    glm::vec3 min{1e30f};
+    glm::vec3 max{-1e30f};
+
+    bool empty() const { return min.x > max.x; }
+    void extend(const glm::vec3& p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    void extend(const Bounds& b) {
+        if (!b.empty()) {
+            extend(b.min);
+            extend(b.max);
+        }
+    }
+    glm::vec3 centre() const { return 0.5f * (min + max); }
+    glm::vec3 size() const { return max - min; }
+    float radius() const { return 0.5f * glm::length(max - min); }
+};
+
+// An RGBA image in linear colour, sampled bilinearly with repeat wrapping.
+struct Texture {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;  // width * height * 4, linear, row 0 at the top (v = 0)
+
+    glm::vec4 sample(glm::vec2 uv) const;
+};
+
+struct Material {
+    glm::vec4 baseColorFactor{1.0f};  // linear
+    int baseColorTexture = -1;        // index into Model::textures, -1 for none
+};
+
+struct TriangleMesh {
+    std::vector<glm::vec3> positions;  // world space (node transforms applied)
+    std::vector<glm::vec3> normals;    // world space, unit; same size as positions
+    std::vector<glm::vec2> uvs;        // TEXCOORD_0, empty when absent
+    std::vector<glm::vec4> colors;     // COLOR_0 (linear RGBA), empty when absent
+    std::vector<glm::uvec3> triangles;
+    int material = -1;  // index into Model::materials, -1 for the default material
+};
+
+struct Model {
+    std::vector<TriangleMesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<std::string> warnings;  // non-fatal problems (material mistakes), for stderr
+
+    Bounds bounds() const;
+    std::size_t triangleCount() const;
+};
+
+}  // namespace flypath

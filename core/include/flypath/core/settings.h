@@ -1,0 +1,138 @@
+#pragma once
+// Everything a scene JSON file names (README "The scene file", docs/scene_schema.md), with the paper's values as defaults.
+// Parsing and validation live in scene_file.cpp; the schema is documented in README.md.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+
+#include "flypath/core/camera.h"
+#include "flypath/core/expected.h"
+
+namespace flypath {
+
+// How the subject is found in a view, and what the planner maximizes (README "Commands", score).
+enum class Detector { Mask, Contour };
+enum class Criterion { Thirds, Normals, Combo, Flat, Random };
+
+std::optional<Detector> parseDetector(const std::string& name);
+std::optional<Criterion> parseCriterion(const std::string& name);
+const char* detectorName(Detector detector);
+const char* criterionName(Criterion criterion);
+
+struct SubjectSettings {
+    std::filesystem::path model;  // absolute after loading
+    glm::dvec3 translation{0.0};
+    glm::dvec3 rotationDeg{0.0};  // applied X, then Y, then Z
+    double scale = 1.0;
+    bool placeOnGround = false;  // --model: drop the model onto the ground, centred at x=z=0
+};
+
+struct CameraSettings {
+    double fovDeg = 50.0;
+    double heightMin = 4.0;
+    double heightMax = 12.0;
+    double pitchMinDeg = 0.0;
+    double pitchMaxDeg = 45.0;
+    double heightDelta = 2.5;
+    double pitchDeltaDeg = 7.5;
+};
+
+struct CriterionValues {
+    double thirds = 0.0;
+    double normals = 0.0;
+    double combo = 0.0;
+};
+
+struct PlannerSettings {
+    int nodes = 12;
+    int rootCandidates = 200;
+    int batch = 8;
+    std::string criterion = "combo";
+    std::uint64_t seed = 7;
+    long maxEvaluations = 50'000;
+    // High-weight list membership, as qualities (thirds: 1 - 0.04).
+    CriterionValues highWeight{0.96, 0.25, 1.21};
+    // The random-node expansion threshold starts here and is multiplied by expansionDecay after
+    // every iteration, so expansion never stalls.
+    CriterionValues expansionStart{0.80, 0.10, 0.90};
+    double expansionDecay = 0.995;
+    double pitchLimitMinDeg = -10.0;  // clamp range for children (degrees below the horizon)
+    double pitchLimitMaxDeg = 60.0;
+};
+
+struct EvaluationSettings {
+    int width = 320;
+    int height = 240;
+    std::string subjectDetector = "mask";  // or "contour"
+    int threshold = 60;                    // contour detector: binary threshold on 0-255 gray
+    double normalThreshold = 0.7;
+    int spp = 1;
+};
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 720;
+    double fps = 30.0;
+    double seconds = 15.0;
+    int spp = 4;
+};
+
+struct UnderwaterSettings {
+    glm::dvec3 waterColor{0.05, 0.28, 0.32};     // linear, what far things fade into
+    double fogDensity = 0.02;                    // per scene unit (exponential scattering)
+    glm::dvec3 absorption{0.025, 0.010, 0.008};  // per unit and channel: red goes first
+    double seafloorExtent = 120.0;               // half size of the seafloor square
+    double seafloorResolution = 1.0;             // grid spacing (ripples are shaded, not meshed)
+    glm::dvec2 slope{0.08, 0.03};                // dy/dx, dy/dz
+    double rippleAmplitude = 0.05;
+    double rippleWavelength = 2.2;
+    double duneAmplitude = 0.9;
+    int rocks = 70;
+    double rockSizeMin = 0.4;
+    double rockSizeMax = 2.6;
+    int seaweed = 160;
+    double seaweedHeightMin = 1.0;
+    double seaweedHeightMax = 3.5;
+    double seaweedSway = 0.35;  // metres of sway at the tip
+    int bubbles = 120;
+    double bubbleRadius = 0.06;
+    double bubbleRiseSpeed = 0.8;
+    double causticsStrength = 0.5;
+    double causticsScale = 3.0;
+    double causticsSpeed = 0.6;
+    double sunElevationDeg = 65.0;
+    double sunAzimuthDeg = 30.0;
+    double sunIntensity = 1.7;
+    double ambient = 0.35;
+    double shadowFadeDepth = 40.0;  // shadows fade over this distance below the surface
+    double surfaceHeight = 30.0;    // world y of the water surface
+};
+
+struct StudioSettings {
+    glm::dvec3 groundColor{0.55, 0.55, 0.53};
+    glm::dvec3 skyColor{0.70, 0.78, 0.90};
+    double sunElevationDeg = 55.0;
+    double sunAzimuthDeg = 35.0;
+    double sunIntensity = 2.0;
+    double ambient = 0.45;
+};
+
+struct SceneSettings {
+    std::filesystem::path file;  // the scene file (absolute), empty for --model scenes
+    std::string description;     // free text for people reading the scene file
+    std::uint64_t seed = 1;      // environment seed
+    SubjectSettings subject;
+    std::string environment = "underwater";  // or "studio"
+    UnderwaterSettings underwater;
+    StudioSettings studio;
+    OrbitSettings orbit;
+    CameraSettings camera;
+    PlannerSettings planner;
+    EvaluationSettings evaluation;
+    RenderSettings render;
+};
+
+}  // namespace flypath

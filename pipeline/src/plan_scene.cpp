@@ -1,0 +1,155 @@
+#include "flypath/pipeline/plan_scene.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "flypath/pipeline/evaluate.h"
+#include "flypath/scoring/evaluation.h"
+
+namespace flypath {
+
+PlanRequest PlanRequest::from(const SceneSettings& settings) {
+    PlanRequest request;
+    request.planner = settings.planner;
+    request.criterion = parseCriterion(settings.planner.criterion).value_or(Criterion::Combo);
+    request.playback.fps = settings.render.fps;
+    request.playback.seconds = settings.render.seconds;
+    request.playback.minClearance = settings.orbit.minClearance;
+    request.playback.maxHeight = settings.orbit.maxHeight;
+    return request;
+}
+
+Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& request,
+                              const PlanCallbacks& callbacks) {
+    const SceneSettings& settings = scene.settings();
+    const ViewEvaluator evaluator(scene, request.criterion);
+    PlanningProblem problem;
+    problem.orbit = settings.orbit;
+    problem.camera = settings.camera;
+    problem.planner = request.planner;
+    problem.criterion = request.criterion;
+    problem.scorer = [&evaluator](const std::vector<CameraConfig>& configs) {
+        return evaluator.evaluate(configs);
+    };
+    problem.groundHeight = [&scene](double x, double z) { return scene.groundHeight(x, z); };
+
+    Expected<PlannedPath> planned = planBestOf(problem, request.bestOf, callbacks, request.options);
+    if (!planned) return planned.error();
+    PlannedPath path = std::move(planned.value());
+
+    const ClearanceQuery clearance = [&scene](const glm::dvec3& p) {
+        return std::min(scene.clearance(p), p.y - scene.groundHeight(p.x, p.z));
+    };
+    FrameThirdsScorer thirds;
+    if (request.checkFraming) {
+        thirds = [&scene, &request](const std::vector<CameraPose>& poses) {
+            return frameThirdsErrors(scene, request.criterion, poses, request.framingWidth,
+                                     request.framingHeight);
+        };
+    }
+    std::vector<CameraConfig> configs;
+    for (const RoadmapNode& node : path.keyframes) configs.push_back(node.config);
+    Expected<RepairedPath> repaired =
+        repairForPlayback(std::move(configs), settings.orbit, settings.camera.fovDeg,
+                          request.playback, clearance, thirds);
+    if (!repaired) return repaired.error();
+
+    // Raised keyframes are new cameras: evaluate them so path.json reports what is flown.
+    if (!repaired->raisedKeyframes.empty()) {
+        std::vector<CameraConfig> raised;
+        for (int k : repaired->raisedKeyframes)
+            raised.push_back(repaired->keyframes[static_cast<std::size_t>(k)]);
+        const std::vector<Evaluation> evaluations = evaluator.evaluate(raised);
+        path.evaluations += static_cast<long>(raised.size());
+        for (std::size_t i = 0; i < raised.size(); ++i) {
+            const auto k = static_cast<std::size_t>(repaired->raisedKeyframes[i]);
+            path.keyframes[k].config = raised[i];
+            path.keyframes[k].evaluation = evaluations[i];
+            RoadmapNode& node = path.roadmap[static_cast<std::size_t>(path.pathNodes[k])];
+            node.config = raised[i];
+            node.evaluation = evaluations[i];
+        }
+    }
+
+    ScenePlan result;
+    result.path = std::move(path);
+    const PlaybackReport& report = repaired->report;
+    result.playback.minClearance = report.minClearance;
+    result.playback.framesChecked = report.framesChecked;
+    result.playback.worstFrame = report.worstFrame;
+    result.playback.framingChecked = report.framingChecked;
+    result.playback.thirdsErrorMin = report.thirdsErrorMin;
+    result.playback.thirdsErrorMax = report.thirdsErrorMax;
+    result.playback.fps = request.playback.fps;
+    result.playback.seconds = request.playback.seconds;
+    result.playback.raisedKeyframes = repaired->raisedKeyframes;
+    return result;
+}
+
+std::vector<double> frameThirdsErrors(const RenderScene& scene, Criterion criterion,
+                                      const std::vector<CameraPose>& poses, int width, int height) {
+    const ViewEvaluator evaluator(scene, criterion);
+    RenderOptions options = evaluator.renderOptions();
+    options.width = std::max(width, 1);
+    options.height = std::max(height, 1);
+    options.parallel = false;  // the frames are the parallel dimension
+    std::vector<double> errors(poses.size());
+    tbb::enumerable_thread_specific<ImageBuffers> buffers;
+    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
+        ImageBuffers& view = buffers.local();
+        scene.render(poses[f], options, view);
+        errors[f] = scoreView(view, evaluator.scoring()).thirdsError;
+    });
+    return errors;
+}
+
+PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
+                      const SceneReference& scene, const PathPlayback& playback) {
+    PathFile file;
+    file.scene = scene;
+    file.criterion = plan.criterion;
+    file.seed = plan.seed;
+    file.fovDeg = settings.camera.fovDeg;
+    file.aspect = settings.render.height > 0
+                      ? static_cast<double>(settings.render.width) / settings.render.height
+                      : 4.0 / 3.0;
+    for (std::size_t k = 0; k < plan.keyframes.size(); ++k) {
+        const RoadmapNode& node = plan.keyframes[k];
+        PathKeyframe key;
+        key.index = static_cast<int>(k);
+        key.config = node.config;
+        key.pose = poseFromConfig(node.config, settings.orbit, settings.camera.fovDeg);
+        key.thirdsError = node.evaluation.scores.thirdsError;
+        key.normalsFraction = node.evaluation.scores.normalsFraction;
+        key.weight = node.evaluation.scores.weight;
+        key.quality = node.evaluation.quality;
+        key.valid = node.evaluation.valid;
+        key.clearance = node.evaluation.clearance;
+        file.keyframes.push_back(key);
+    }
+    file.averageQuality = plan.averageQuality();
+    file.roadmapNodes = static_cast<long>(plan.roadmap.size());
+    file.evaluations = plan.evaluations;
+    for (const RoadmapNode& node : plan.roadmap)
+        file.roadmap.push_back(
+            {node.parent, node.depth, node.config, node.quality(), node.evaluation.valid});
+    file.playback = playback;
+    file.orbit = settings.orbit;
+    file.camera = settings.camera;
+    file.planner = settings.planner;
+    file.evaluation = settings.evaluation;
+    file.render = settings.render;
+    return file;
+}
+
+PathFile makePathFile(const ScenePlan& plan, const RenderScene& scene,
+                      const SceneReference& reference, const PlanRequest& request) {
+    PathFile file = makePathFile(plan.path, scene.settings(), reference, plan.playback);
+    file.planner = request.planner;
+    file.bestOf = request.bestOf;
+    return file;
+}
+
+}  // namespace flypath

@@ -1,0 +1,132 @@
+// Every stored fuzz finding of the renderer's targets (tests/data/fuzz/gltf_text, gltf_binary,
+// scene_file), replayed through the fuzz target's body exactly as libFuzzer ran it: a clean
+// error or success, never a crash, a sanitizer report or a broken invariant. Then what each
+// finding now reports.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/scene_file.h"
+#include "flypath/core/settings.h"
+#include "fuzz_targets.h"
+#include "support/fuzz_replay.h"
+#include "support/test_support.h"
+
+namespace flypath {
+namespace {
+
+using testing::FuzzInput;
+
+class GltfTextFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
+class GltfBinaryFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
+class SceneFileFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
+
+TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
+    const FuzzInput& input = GetParam();
+    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
+    EXPECT_NO_THROW(fuzzing::runGltfInput(input.bytes.data(), input.bytes.size(), ".gltf"));
+}
+
+TEST_P(GltfBinaryFuzzRegression, ReplaysCleanly) {
+    const FuzzInput& input = GetParam();
+    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
+    EXPECT_NO_THROW(fuzzing::runGltfInput(input.bytes.data(), input.bytes.size(), ".glb"));
+}
+
+TEST_P(SceneFileFuzzRegression, ReplaysCleanly) {
+    const FuzzInput& input = GetParam();
+    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
+    EXPECT_NO_THROW(fuzzing::runSceneFileInput(input.bytes.data(), input.bytes.size()));
+}
+
+std::string paramName(const ::testing::TestParamInfo<FuzzInput>& info) {
+    return testing::fuzzInputTestName(info.param);
+}
+
+INSTANTIATE_TEST_SUITE_P(Stored, GltfTextFuzzRegression,
+                         ::testing::ValuesIn(testing::fuzzInputs("gltf_text")), paramName);
+INSTANTIATE_TEST_SUITE_P(Stored, GltfBinaryFuzzRegression,
+                         ::testing::ValuesIn(testing::fuzzInputs("gltf_binary")), paramName);
+INSTANTIATE_TEST_SUITE_P(Stored, SceneFileFuzzRegression,
+                         ::testing::ValuesIn(testing::fuzzInputs("scene_file")), paramName);
+
+// The input as a file `name` in a fresh folder.
+std::filesystem::path storedInput(const testing::TempDir& dir, const std::string& target,
+                                  const std::string& input, const std::string& name) {
+    std::filesystem::copy_file(std::filesystem::path(FLYPATH_FUZZ_DATA_DIR) / target / input,
+                               dir / name);
+    return dir / name;
+}
+
+std::string loadError(const std::filesystem::path& model) {
+    const Expected<Model> loaded = loadGltf(model);
+    if (loaded) return "(loaded)";
+    EXPECT_EQ(loaded.error().kind, Error::Kind::BadInput);
+    return loaded.error().message;
+}
+
+// Vertices of ~1e30 (text bytes read as floats) made the bounding sphere infinite in float and
+// the studio scene NaN: RenderScene::fromModel crashed in Heightfield::heightAt. Vertices of
+// ~4e12 made Embree's single-precision intersection overflow to an infinite hit distance, and
+// the shadow ray from there failed Embree's ray assertion. Both are now the loader's error.
+TEST(FuzzFindings, HugeCoordinatesAreALoaderError) {
+    const testing::TempDir dir;
+    for (const auto& [target, input, name] :
+         {std::tuple{"gltf_text", "coordinates_4e30_from_text.gltf", "model.gltf"},
+          std::tuple{"gltf_binary", "coordinates_4e12_studio_ground.glb", "model.glb"}}) {
+        const auto model = storedInput(dir, target, input, name);
+        EXPECT_NE(loadError(model).find("to a position beyond +-1e10, the largest coordinate "
+                                        "flypath renders"),
+                  std::string::npos)
+            << input << ": " << loadError(model);
+        std::filesystem::remove(model);
+    }
+}
+
+std::string sceneError(const std::string& input) {
+    const testing::TempDir dir;
+    const auto scene = storedInput(dir, "scene_file", input, "scene.json");
+    std::ofstream(dir / "wreck.glb") << "";  // the model check only needs the file
+    const Expected<SceneSettings> loaded = loadSceneFile(scene);
+    if (loaded) return "(loaded)";
+    EXPECT_EQ(loaded.error().kind, Error::Kind::BadInput);
+    return loaded.error().message;
+}
+
+// nlohmann::json throws out_of_range, not parse_error, for a number a double cannot hold;
+// loadSceneFile let it escape and the program terminated.
+TEST(FuzzFindings, NumberOverflowIsMalformedJson) {
+    const std::string error = sceneError("number_overflow.json");
+    EXPECT_NE(error.find("scene.json: malformed JSON: number overflow parsing '45.01e309'"),
+              std::string::npos)
+        << error;
+}
+
+// Values the renderer cannot hold: a camera orbit of 1e25 failed Embree's ray assertion, a
+// seafloor of 1e30 overflowed the noise lattice's integer conversion, a frame rate of 1e-300
+// put the frames at times that overflowed the caustics tile's, a scale of 1e300 overflowed
+// the float placement matrix.
+TEST(FuzzFindings, SceneNumbersAreBounded) {
+    EXPECT_NE(sceneError("orbit_radius_1e25.json")
+                  .find("orbit.radius_max: expected a number > 0 and at most 1e+10 in magnitude, "
+                        "got 1e+25"),
+              std::string::npos)
+        << sceneError("orbit_radius_1e25.json");
+    EXPECT_NE(sceneError("seafloor_extent_1e30.json")
+                  .find("environment.underwater.seafloor_extent: expected a number > 0 and at "
+                        "most 1e+10 in magnitude"),
+              std::string::npos)
+        << sceneError("seafloor_extent_1e30.json");
+    EXPECT_NE(sceneError("fps_1e-300.json")
+                  .find("render.fps: expected a number in [0.001, 1000], got 1e-300"),
+              std::string::npos)
+        << sceneError("fps_1e-300.json");
+    EXPECT_NE(sceneError("scale_1e300.json")
+                  .find("subject.scale: expected a number > 0 and at most 1e+10 in magnitude"),
+              std::string::npos)
+        << sceneError("scale_1e300.json");
+}
+
+}  // namespace
+}  // namespace flypath

@@ -1,0 +1,119 @@
+#include "flypath/assets/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "flypath/core/atomic_file.h"
+#include "support/test_support.h"
+
+namespace flypath {
+namespace {
+
+ImageBuffers gradient(int width, int height) {
+    ImageBuffers image;
+    image.width = width;
+    image.height = height;
+    const std::size_t n = image.pixelCount();
+    image.color.resize(4 * n);
+    image.normal.resize(3 * n);
+    image.depth.resize(n);
+    image.id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        image.color[4 * i + 0] = float(i % width) / float(width);
+        image.color[4 * i + 1] = float(i / width) / float(height);
+        image.color[4 * i + 2] = 0.25f;
+        image.color[4 * i + 3] = 1.0f;
+        image.normal[3 * i + 0] = 0.0f;
+        image.normal[3 * i + 1] = 0.6f;
+        image.normal[3 * i + 2] = 0.8f;
+        image.depth[i] = i % 7 == 0 ? INFINITY : float(i) * 0.5f;
+        image.id[i] = std::uint8_t(i % 6);
+    }
+    return image;
+}
+
+TEST(ImageIo, SrgbTransferIsExactAtKnownPoints) {
+    EXPECT_EQ(linearToSrgb8(0.0f), 0);
+    EXPECT_EQ(linearToSrgb8(1.0f), 255);
+    EXPECT_EQ(linearToSrgb8(2.0f), 255);
+    EXPECT_EQ(linearToSrgb8(-1.0f), 0);
+    EXPECT_EQ(linearToSrgb8(NAN), 0);
+    EXPECT_EQ(linearToSrgb8(0.2159f), 128);  // sRGB mid grey (128 / 255)
+}
+
+TEST(ImageIo, ExrHasTheContractChannelsAndRoundTrips) {
+    testing::TempDir dir;
+    const ImageBuffers image = gradient(37, 21);
+    ASSERT_TRUE(writeExr(dir / "view.exr", image).ok());
+    auto in = OIIO::ImageInput::open((dir / "view.exr").string());
+    ASSERT_TRUE(in);
+    std::vector<std::string> names = in->spec().channelnames;
+    std::sort(names.begin(), names.end());
+    std::vector<std::string> expected{"A", "B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "id"};
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(names, expected);
+    in->close();
+    auto back = readExr(dir / "view.exr");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->color, image.color);
+    EXPECT_EQ(back->normal, image.normal);
+    EXPECT_EQ(back->id, image.id);
+    for (std::size_t i = 0; i < image.depth.size(); ++i) {
+        if (std::isinf(image.depth[i])) {
+            EXPECT_TRUE(std::isinf(back->depth[i]));
+        } else {
+            EXPECT_EQ(back->depth[i], image.depth[i]);
+        }
+    }
+}
+
+TEST(ImageIo, ExrIsByteIdenticalAcrossWrites) {
+    testing::TempDir dir;
+    const ImageBuffers image = gradient(16, 9);
+    ASSERT_TRUE(writeExr(dir / "a.exr", image).ok());
+    ASSERT_TRUE(writeExr(dir / "b.exr", image).ok());
+    EXPECT_EQ(testing::readFile(dir / "a.exr"), testing::readFile(dir / "b.exr"));
+}
+
+TEST(ImageIo, PngIsEightBitSrgbAndRepeatable) {
+    testing::TempDir dir;
+    const ImageBuffers image = gradient(40, 30);
+    ASSERT_TRUE(writePng(dir / "a.png", image).ok());
+    ASSERT_TRUE(writePng(dir / "b.png", image).ok());
+    EXPECT_EQ(testing::readFile(dir / "a.png"), testing::readFile(dir / "b.png"));
+    auto back = readPngAsColor(dir / "a.png");
+    ASSERT_TRUE(back.ok());
+    const std::size_t pixel = 5 * 40 + 17;
+    EXPECT_EQ(std::lround(back->color[4 * pixel] * 255.0f), linearToSrgb8(image.color[4 * pixel]));
+}
+
+TEST(ImageIo, UnwritableFolderIsAnErrorNamingThePathAndLeavesNothing) {
+    testing::TempDir dir;
+    const ImageBuffers image = gradient(8, 8);
+    const auto target = dir / "missing" / "view.png";
+    const Status status = writePng(target, image);
+    ASSERT_FALSE(status.ok());
+    EXPECT_NE(status.error().message.find(target.string()), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(target));
+    const Status wrongType = writeImage(dir / "view.jpg", image);
+    ASSERT_FALSE(wrongType.ok());
+    EXPECT_NE(wrongType.error().message.find(".jpg"), std::string::npos);
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+        ADD_FAILURE() << "left behind: " << entry.path();
+    }
+}
+
+TEST(AtomicFile, WritesCompleteFilesOnlyAndReportsFailure) {
+    testing::TempDir dir;
+    ASSERT_TRUE(writeFileAtomically(dir / "a.txt", "hello").ok());
+    EXPECT_EQ(testing::readFile(dir / "a.txt"), "hello");
+    const Status failed = writeFileAtomically(dir / "nope" / "a.txt", "x");
+    EXPECT_FALSE(failed.ok());
+    EXPECT_NE(temporarySibling(dir / "frame.png").extension(), ".tmp");
+    EXPECT_EQ(temporarySibling(dir / "frame.png").extension(), ".png");
+}
+
+}  // namespace
+}  // namespace flypath

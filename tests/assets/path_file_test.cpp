@@ -1,0 +1,210 @@
+// path.json: round trip and the reader's errors.
+#include "flypath/assets/path_file.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "flypath/pipeline/plan_scene.h"
+#include "flypath/planner/spline.h"
+#include "support/test_support.h"
+
+namespace flypath {
+namespace {
+
+PathFile samplePathFile() {
+    PlannedPath plan;
+    plan.criterion = Criterion::Thirds;
+    plan.seed = 11;
+    plan.evaluations = 431;
+    for (int k = 0; k < 4; ++k) {
+        RoadmapNode node;
+        node.config = {120.0 * k / 3.0, 26.0 + 0.1 * k, 7.0 + k / 3.0, 21.5 - k / 7.0};
+        node.depth = k;
+        node.parent = k - 1;
+        node.evaluation.scores.thirdsError = 0.01 + k / 97.0;
+        node.evaluation.scores.normalsFraction = 0.2 + k / 89.0;
+        node.evaluation.scores.weight =
+            1.0 - node.evaluation.scores.thirdsError + node.evaluation.scores.normalsFraction;
+        node.evaluation.quality = 1.0 - node.evaluation.scores.thirdsError;
+        node.evaluation.valid = true;
+        node.evaluation.clearance = 3.0 + k / 11.0;
+        plan.keyframes.push_back(node);
+        plan.roadmap.push_back(node);
+        plan.pathNodes.push_back(k);
+    }
+    SceneSettings settings;
+    settings.orbit.centre = {1.0 / 3.0, 0.1, -2.0 / 7.0};
+    settings.orbit.arcDeg = 120.0;
+    settings.planner.seed = 9;
+    PathPlayback playback;
+    playback.minClearance = 2.0 / 3.0;
+    playback.framesChecked = 450;
+    playback.worstFrame = 17;
+    playback.framingChecked = true;
+    playback.thirdsErrorMin = 0.001;
+    playback.thirdsErrorMax = 0.3;
+    playback.raisedKeyframes = {2};
+    SceneReference scene;
+    scene.sceneFile = "/abs/scenes/shipwreck/scene.json";
+    PathFile file = makePathFile(plan, settings, scene, playback);
+    file.seconds = 0.9;
+    file.threads = 2;
+    return file;
+}
+
+TEST(PathFile, RoundTripIsExact) {
+    const testing::TempDir dir;
+    const PathFile file = samplePathFile();
+    ASSERT_TRUE(writePathFile(dir / "path.json", file));
+    EXPECT_FALSE(std::filesystem::exists(dir / "path.json.tmp"));
+    Expected<PathFile> read = readPathFile(dir / "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(pathFileToJson(*read), pathFileToJson(file));
+    ASSERT_EQ(read->keyframes.size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) {
+        const PathKeyframe& a = file.keyframes[k];
+        const PathKeyframe& b = read->keyframes[k];
+        EXPECT_EQ(a.pose.position, b.pose.position);
+        EXPECT_EQ(a.pose.direction, b.pose.direction);
+        EXPECT_EQ(a.config.height, b.config.height);
+        EXPECT_EQ(a.thirdsError, b.thirdsError);
+        EXPECT_EQ(a.clearance, b.clearance);
+    }
+    EXPECT_EQ(read->scene.sceneFile, file.scene.sceneFile);
+    EXPECT_EQ(read->criterion, Criterion::Thirds);
+    EXPECT_EQ(read->seed, 11u);
+    EXPECT_EQ(read->orbit.centre, file.orbit.centre);
+    EXPECT_EQ(read->playback.minClearance, 2.0 / 3.0);
+    EXPECT_EQ(read->playback.raisedKeyframes, std::vector<int>{2});
+    EXPECT_EQ(read->roadmap.size(), 4u);
+    EXPECT_EQ(read->evaluations, 431);
+}
+
+TEST(PathFile, HoldsTheContractFields) {
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    EXPECT_EQ(json["format"], "flypath-path");
+    EXPECT_EQ(json["version"], 1);
+    EXPECT_EQ(json["criterion"], "thirds");
+    for (const char* key : {"scene", "seed", "camera", "keyframes", "average_quality", "roadmap",
+                            "timing", "playback"})
+        EXPECT_TRUE(json.contains(key)) << key;
+    for (const char* key :
+         {"index", "angle_deg", "radius", "height", "pitch_deg", "position", "direction", "up",
+          "thirds_error", "normals_fraction", "weight", "quality"})
+        EXPECT_TRUE(json["keyframes"][0].contains(key)) << key;
+    EXPECT_EQ(json["playback"]["frames_checked"], 450);
+}
+
+TEST(PathFile, ModelScenesRoundTrip) {
+    PathFile file = samplePathFile();
+    file.scene = SceneReference{};
+    file.scene.model = "/abs/models/duck.glb";
+    file.scene.environment = "studio";
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(file));
+    EXPECT_EQ(json["scene"]["model"], "/abs/models/duck.glb");
+    EXPECT_EQ(json["scene"]["environment"], "studio");
+    Expected<PathFile> read = pathFileFromJson(pathFileToJson(file), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_TRUE(read->scene.isModel());
+    EXPECT_EQ(read->scene.environment, "studio");
+}
+
+// Applies `edit` to a valid file and returns the reader's error message.
+template <class Edit>
+std::string errorAfter(Edit edit) {
+    nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    edit(json);
+    Expected<PathFile> read = pathFileFromJson(json.dump(), "path.json");
+    if (read) return "(no error)";
+    EXPECT_EQ(read.error().kind, Error::Kind::BadInput);
+    return read.error().message;
+}
+
+TEST(PathFile, ErrorsNameTheField) {
+    EXPECT_EQ(pathFileFromJson("{not json", "path.json")
+                  .error()
+                  .message.rfind("path.json: not valid JSON", 0),
+              0u);
+    EXPECT_EQ(errorAfter([](auto& j) { j["format"] = "other"; }),
+              "path.json: format: expected \"flypath-path\"");
+    EXPECT_EQ(errorAfter([](auto& j) { j["version"] = 2; }),
+              "path.json: version: unsupported version 2 (this flypath reads version 1)");
+    EXPECT_EQ(errorAfter([](auto& j) { j.erase("seed"); }), "path.json: seed: missing");
+    EXPECT_EQ(errorAfter([](auto& j) {
+                  j["keyframes"][3]["position"] = {1, 2};
+              }),
+              "path.json: keyframes[3].position: expected an array of 3 numbers");
+    EXPECT_EQ(errorAfter([](auto& j) { j["keyframes"][1]["height"] = "high"; }),
+              "path.json: keyframes[1].height: expected a number");
+    EXPECT_EQ(errorAfter([](auto& j) { j["keyframes"][2].erase("quality"); }),
+              "path.json: keyframes[2].quality: missing");
+    EXPECT_EQ(
+        errorAfter([](auto& j) { j["keyframes"] = nlohmann::json::array({j["keyframes"][0]}); }),
+        "path.json: keyframes: expected an array of at least 2 keyframes");
+    EXPECT_EQ(errorAfter([](auto& j) { j["camera"]["fov_deg"] = nullptr; }),
+              "path.json: camera.fov_deg: expected a number");
+    EXPECT_EQ(errorAfter([](auto& j) { j["criterion"] = "pretty"; }),
+              "path.json: criterion: expected thirds, normals, combo, flat or random");
+    EXPECT_EQ(errorAfter([](auto& j) { j["scene"] = 3; }),
+              "path.json: scene: expected a scene path or {\"model\": ..., \"environment\": ...}");
+    EXPECT_EQ(errorAfter([](auto& j) { j["roadmap"].erase("evaluations"); }),
+              "path.json: roadmap.evaluations: missing");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["orbit"]["radius_min"] = true; }),
+              "path.json: settings.orbit.radius_min: expected a number");
+    EXPECT_EQ(errorAfter([](auto& j) { j["playback"].erase("min_clearance"); }),
+              "path.json: playback.min_clearance: missing");
+}
+
+// Fuzz findings (tests/data/fuzz/path_file): huge numbers made the spline NaN or the frame
+// count overflow; they are now the reader's errors, as in scene files.
+TEST(PathFile, RejectsHugeNumbersAndRenderSettingsOutOfRange) {
+    EXPECT_EQ(errorAfter([](auto& j) {
+                  j["keyframes"][1]["direction"] = {-1.0, -1e300, 1e10};
+              }),
+              "path.json: keyframes[1].direction: expected a number of magnitude at most 1e10");
+    EXPECT_EQ(errorAfter([](auto& j) {
+                  j["keyframes"][0]["position"] = {0.0, 2e18, 0.0};
+              }),
+              "path.json: keyframes[0].position: expected a number of magnitude at most 1e10");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = 1e9; }),
+              "path.json: settings.render.seconds: fps x seconds is more than 1000000 frames");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["fps"] = 0.0; }),
+              "path.json: settings.render.fps: expected a number in [0.001, 1000]");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = -1.0; }),
+              "path.json: settings.render.seconds: expected a number > 0");
+    EXPECT_EQ(playbackFrameCount(30.0, 1e300), 1'000'000'000'000'000L);
+}
+
+TEST(PathFile, RejectsNonFiniteNumbers) {
+    std::string text = pathFileToJson(samplePathFile());
+    const std::string key = "\"average_quality\": ";
+    const std::size_t at = text.find(key) + key.size();
+    text.replace(at, text.find(',', at) - at, "1e999");
+    Expected<PathFile> read = pathFileFromJson(text, "path.json");
+    ASSERT_FALSE(read);
+    // The JSON parser rejects it before any field is read; the message quotes the number.
+    EXPECT_EQ(read.error().kind, Error::Kind::BadInput);
+    EXPECT_NE(read.error().message.find("1e999"), std::string::npos) << read.error().message;
+    EXPECT_EQ(read.error().message.rfind("path.json: ", 0), 0u);
+
+    // The writer refuses to produce such a file.
+    const testing::TempDir dir;
+    PathFile file = samplePathFile();
+    file.keyframes[1].pose.position.x = std::nan("");
+    const Status status = writePathFile(dir / "path.json", file);
+    ASSERT_FALSE(status);
+    EXPECT_NE(status.error().message.find("keyframes[1].position"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(dir / "path.json"));
+}
+
+TEST(PathFile, MissingFileIsBadInput) {
+    Expected<PathFile> read = readPathFile("/nonexistent/path.json");
+    ASSERT_FALSE(read);
+    EXPECT_EQ(read.error().kind, Error::Kind::BadInput);
+    EXPECT_NE(read.error().message.find("/nonexistent/path.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flypath
