@@ -49,6 +49,19 @@ endif()
 set(FLYPATH_SOURCE_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set(FLYPATH_INSTALL_SCENES_DIR ${CMAKE_INSTALL_DATADIR}/flypath/scenes)
 
+# flypath_module(NAME SOURCES ... [PUBLIC deps ...] [PRIVATE deps ...]): the static library
+# flypath::NAME from the module folder, its public headers in include/, private ones in src/.
+function(flypath_module name)
+  cmake_parse_arguments(arg "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(flypath_${name} STATIC ${arg_SOURCES})
+  add_library(flypath::${name} ALIAS flypath_${name})
+  target_include_directories(flypath_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(flypath_${name} PUBLIC ${arg_PUBLIC}
+                        PRIVATE flypath::warnings ${arg_PRIVATE})
+  set_target_properties(flypath_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
 # One library per module, each depending only on the ones above it (README "Architecture").
 add_subdirectory(core)
 add_subdirectory(assets)
@@ -56,6 +69,7 @@ add_subdirectory(renderer)
 add_subdirectory(scoring)
 add_subdirectory(planner)
 add_subdirectory(pipeline)
+add_subdirectory(report)
 add_subdirectory(scenes)
 add_subdirectory(cli)
 

@@ -90,7 +90,7 @@ void BM_SetTime(benchmark::State& state) {
     double t = 0.0;
     for (auto _ : state) {
         t += 1.0 / 30.0;
-        scene->setTime(t);
+        if (!scene->setTime(t)) state.SkipWithError("Embree failed to pose the scene");
     }
     state.counters["updates_per_second"] =
         benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);

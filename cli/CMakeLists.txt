@@ -1,5 +1,5 @@
-add_executable(flypath
-  main.cpp
+# The commands as a library (the argument fuzzer links it too); main.cpp alone is the program.
+add_library(flypath_cli STATIC
   app.cpp
   common.cpp
   interrupt.cpp
@@ -13,12 +13,16 @@ add_executable(flypath
   run_command.cpp
   score_command.cpp
   still_command.cpp
-  report.cpp
   report_command.cpp
   study.cpp
   study_command.cpp
 )
-target_include_directories(flypath PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flypath PRIVATE flypath::warnings flypath::pipeline CLI11::CLI11 TBB::tbb nlohmann_json::nlohmann_json
-                      TinyGLTF::TinyGLTF)
+add_library(flypath::cli ALIAS flypath_cli)
+target_include_directories(flypath_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The cli headers take CLI11 and TBB's global_control (thread limits) as they are.
+target_link_libraries(flypath_cli PUBLIC flypath::report CLI11::CLI11 TBB::tbb
+                      PRIVATE flypath::warnings nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+
+add_executable(flypath main.cpp)
+target_link_libraries(flypath PRIVATE flypath::warnings flypath::cli)
 install(TARGETS flypath RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

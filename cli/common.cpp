@@ -320,4 +320,16 @@ void printWarnings(const std::vector<std::string>& warnings) {
     for (const auto& w : warnings) std::cerr << "flypath: warning: " << w << "\n";
 }
 
+void writeReportFile(const RenderScene& scene, const PathFile& path,
+                     const std::filesystem::path& html, ReportOptions options) {
+    Progress progress("report", 4, options.quiet);
+    options.progress = [&progress](int step, int steps, const std::string& what) {
+        if (step < steps)
+            progress.update(step, what);
+        else
+            progress.finish(what);
+    };
+    orFail(writeReport(scene, path, html, options));
+}
+
 }  // namespace flypath::cli

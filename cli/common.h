@@ -16,6 +16,7 @@
 #include "flypath/core/expected.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
+#include "flypath/report/report.h"
 
 namespace flypath::cli {
 
@@ -109,5 +110,9 @@ private:
 };
 
 void printWarnings(const std::vector<std::string>& warnings);
+
+// writeReport with the report's progress shown, failing the command on error.
+void writeReportFile(const RenderScene& scene, const PathFile& path,
+                     const std::filesystem::path& html, ReportOptions options);
 
 }  // namespace flypath::cli

@@ -52,25 +52,26 @@ int runExport(const ExportOptions& options) {
     return kExitSuccess;
 }
 
+void addExportOptions(CLI::App& app, ExportOptions& options) {
+    app.add_option("path", options.path, "PATH.json from flypath plan")->required();
+    app.add_option("-o,--output", options.output, "Output FILE.gltf or FILE.glb")->required();
+    app.add_option("--fps", options.fps, "Animation keys per second (default: the path's)")
+        ->check(CLI::Range(1.0, 240.0));
+    app.add_option("--seconds", options.seconds, "Duration (default: the path's)")
+        ->check(CLI::Range(0.05, 36000.0));
+    app.add_option("--size", options.size, "Frame size WxH, for the camera's aspect ratio");
+    app.add_flag("--with-model", options.withModel,
+                 "Embed the subject too, so the file opens as a complete scene");
+    app.add_flag("--allow-external-files", options.allowExternalFiles,
+                 "Let glTF URIs point outside the model's folder");
+}
+
 }  // namespace
 
 Command addExportGltfCommand(CLI::App& root) {
-    auto options = std::make_shared<ExportOptions>();
-    CLI::App* app = root.add_subcommand(
-        "export-gltf", "Write the planned camera as a glTF 2.0 animation (Blender, three.js)");
-    app->add_option("path", options->path, "PATH.json from flypath plan")->required();
-    app->add_option("-o,--output", options->output, "Output FILE.gltf or FILE.glb")->required();
-    app->add_option("--fps", options->fps, "Animation keys per second (default: the path's)")
-        ->check(CLI::Range(1.0, 240.0));
-    app->add_option("--seconds", options->seconds, "Duration (default: the path's)")
-        ->check(CLI::Range(0.05, 36000.0));
-    app->add_option("--size", options->size, "Frame size WxH, for the camera's aspect ratio");
-    app->add_flag("--with-model", options->withModel,
-                  "Embed the subject too, so the file opens as a complete scene");
-    app->add_flag("--allow-external-files", options->allowExternalFiles,
-                  "Let glTF URIs point outside the model's folder");
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runExport(*options); }};
+    return makeCommand(root, "export-gltf",
+                       "Write the planned camera as a glTF 2.0 animation (Blender, three.js)",
+                       addExportOptions, runExport);
 }
 
 }  // namespace flypath::cli

@@ -10,12 +10,6 @@ SceneSettings settingsForPath(const PathFile& path) {
     return orFail(loadSceneFile(path.scene.sceneFile));
 }
 
-CameraPose keyframePose(const PathFile& path, std::size_t k) {
-    CameraPose pose = path.keyframes.at(k).pose;
-    pose.fovDeg = path.fovDeg;
-    return pose;
-}
-
 KeyframeView loadKeyframe(const std::string& reference) {
     const auto colon = reference.rfind(':');
     if (colon == std::string::npos || colon + 1 == reference.size()) {

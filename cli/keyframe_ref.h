@@ -5,13 +5,12 @@
 #include "flypath/assets/path_file.h"
 #include "flypath/core/camera.h"
 #include "flypath/core/settings.h"
+#include "flypath/pipeline/playback.h"
 
 namespace flypath::cli {
 
 // The scene a path was planned in, from path.json's `scene`.
 SceneSettings settingsForPath(const PathFile& path);
-// The pose of keyframe k as flown (position and direction from the file, its field of view).
-CameraPose keyframePose(const PathFile& path, std::size_t k);
 
 struct KeyframeView {
     SceneSettings settings;

@@ -115,16 +115,17 @@ int runPlan(const PlanCommandOptions& options) {
     return kExitSuccess;
 }
 
+void addPlanOptions(CLI::App& app, PlanCommandOptions& options) {
+    addSceneOptions(app, options.scene);
+    app.add_option("-o,--output", options.output, "Output PATH.json")->required();
+    addPlanOptions(app, options.plan);
+}
+
 }  // namespace
 
 Command addPlanCommand(CLI::App& root) {
-    auto options = std::make_shared<PlanCommandOptions>();
-    CLI::App* app = root.add_subcommand("plan", "Plan camera keyframes around the subject (PRM)");
-    addSceneOptions(*app, options->scene);
-    app->add_option("-o,--output", options->output, "Output PATH.json")->required();
-    addPlanOptions(*app, options->plan);
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runPlan(*options); }};
+    return makeCommand(root, "plan", "Plan camera keyframes around the subject (PRM)",
+                       addPlanOptions, runPlan);
 }
 
 }  // namespace flypath::cli

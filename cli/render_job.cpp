@@ -12,21 +12,9 @@
 
 namespace flypath::cli {
 
-CameraSpline splineFor(const PathFile& path) {
-    std::vector<CameraPose> keys;
-    for (std::size_t k = 0; k < path.keyframes.size(); ++k) keys.push_back(keyframePose(path, k));
-    return CameraSpline(std::move(keys));
-}
-
-std::vector<CameraPose> framePoses(const PathFile& path, const FrameSettings& settings) {
-    std::vector<CameraPose> poses = playbackPoses(splineFor(path), settings.fps, settings.seconds);
-    for (auto& pose : poses) pose.fovDeg = path.fovDeg;
-    return poses;
-}
-
 void renderFrame(RenderScene& scene, const CameraPose& pose, long frame,
                  const FrameSettings& settings, ImageBuffers& out) {
-    scene.setTime(double(frame) / settings.fps);
+    orFail(scene.setTime(double(frame) / settings.fps));
     RenderOptions options;
     options.width = settings.width;
     options.height = settings.height;
@@ -38,14 +26,6 @@ std::string frameFileName(long frame, const std::string& format) {
     char name[64];
     std::snprintf(name, sizeof name, "frame_%05ld.%s", frame, format.c_str());
     return name;
-}
-
-std::vector<std::uint8_t> toRgb8(const ImageBuffers& image) {
-    std::vector<std::uint8_t> rgb(image.pixelCount() * 3);
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = linearToSrgb8(image.color[4 * i + c]);
-    }
-    return rgb;
 }
 
 namespace {

@@ -4,18 +4,13 @@
 #include <string>
 
 #include "flypath/assets/path_file.h"
-#include "flypath/planner/spline.h"
+#include "flypath/pipeline/playback.h"
 #include "flypath/renderer/render_scene.h"
 
 namespace flypath::cli {
 
 // Size, rate, duration and samples of the frames: the scene's render settings.
 using FrameSettings = RenderSettings;
-
-// The constant-speed spline through the path's keyframes.
-CameraSpline splineFor(const PathFile& path);
-// One pose per frame; frame f is at u = f / (count - 1).
-std::vector<CameraPose> framePoses(const PathFile& path, const FrameSettings& settings);
 
 // Frame f's image at time f / fps.
 void renderFrame(RenderScene& scene, const CameraPose& pose, long frame,
@@ -35,9 +30,6 @@ void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSetti
 // Renders every frame straight into an MP4 (no frame files).
 void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
                  const std::filesystem::path& video, bool quiet);
-
-// 8-bit sRGB RGB pixels of a frame's colour.
-std::vector<std::uint8_t> toRgb8(const ImageBuffers& image);
 
 std::string frameFileName(long frame, const std::string& format);
 

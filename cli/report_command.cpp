@@ -2,8 +2,8 @@
 #include "commands.h"
 #include "common.h"
 #include "flypath/core/atomic_file.h"
+#include "flypath/report/report.h"
 #include "keyframe_ref.h"
-#include "report.h"
 
 namespace flypath::cli {
 
@@ -26,24 +26,25 @@ int runReport(const ReportCommandOptions& options) {
     ReportOptions report;
     report.quiet = options.global.quiet;
     report.topViewImage = !options.noTopImage;
-    writeReport(scene, path, options.output, report);
+    writeReportFile(scene, path, options.output, report);
     return kExitSuccess;
+}
+
+void addReportOptions(CLI::App& app, ReportCommandOptions& options) {
+    app.add_option("path", options.path, "PATH.json written by plan or run")->required();
+    app.add_option("-o,--output", options.output, "Output FILE.html")->required();
+    app.add_flag("--no-top-image", options.noTopImage,
+                 "Draw the top view without the rendered scene under it (faster)");
+    app.add_flag("--allow-external-files", options.allowExternalFiles,
+                 "Let glTF URIs point outside the model's folder");
 }
 
 }  // namespace
 
 Command addReportCommand(CLI::App& root) {
-    auto options = std::make_shared<ReportCommandOptions>();
-    CLI::App* app = root.add_subcommand(
-        "report", "Write an offline HTML page: top view, roadmap, scored keyframes, charts");
-    app->add_option("path", options->path, "PATH.json written by plan or run")->required();
-    app->add_option("-o,--output", options->output, "Output FILE.html")->required();
-    app->add_flag("--no-top-image", options->noTopImage,
-                  "Draw the top view without the rendered scene under it (faster)");
-    app->add_flag("--allow-external-files", options->allowExternalFiles,
-                  "Let glTF URIs point outside the model's folder");
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runReport(*options); }};
+    return makeCommand(root, "report",
+                       "Write an offline HTML page: top view, roadmap, scored keyframes, charts",
+                       addReportOptions, runReport);
 }
 
 }  // namespace flypath::cli

@@ -6,11 +6,11 @@
 #include "common.h"
 #include "flypath/assets/image_io.h"
 #include "flypath/core/atomic_file.h"
+#include "flypath/report/report.h"
 #include "gltf_camera.h"
 #include "keyframe_ref.h"
 #include "plan_job.h"
 #include "render_job.h"
-#include "report.h"
 
 namespace flypath::cli {
 
@@ -70,10 +70,10 @@ int runRun(const RunOptions& options) {
 
     renderVideo(scene, path, frames, out / "flythrough.mp4", options.global.quiet);
     orFail(writeCameraGltf(out / "camera.gltf", path, frames, nullptr));
-    scene.setTime(0.0);  // the report shows the keyframes as the planner scored them
+    orFail(scene.setTime(0.0));  // the report shows the keyframes as the planner scored them
     ReportOptions report;
     report.quiet = options.global.quiet;
-    writeReport(scene, path, out / "report.html", report);
+    writeReportFile(scene, path, out / "report.html", report);
     if (!options.global.quiet) {
         std::fprintf(stderr,
                      "run: wrote %s (path.json, flythrough.mp4, keyframes/, camera.gltf, "
@@ -83,18 +83,19 @@ int runRun(const RunOptions& options) {
     return kExitSuccess;
 }
 
+void addRunOptions(CLI::App& app, RunOptions& options) {
+    addSceneOptions(app, options.scene);
+    app.add_option("--out", options.out, "Output folder")->required();
+    addPlanOptions(app, options.plan);
+    app.add_flag("--preview", options.preview, "Small and short (480x270, 5 s, 1 spp)");
+}
+
 }  // namespace
 
 Command addRunCommand(CLI::App& root) {
-    auto options = std::make_shared<RunOptions>();
-    CLI::App* app = root.add_subcommand(
-        "run", "The main job: plan, render the video and keyframe stills, export the camera");
-    addSceneOptions(*app, options->scene);
-    app->add_option("--out", options->out, "Output folder")->required();
-    addPlanOptions(*app, options->plan);
-    app->add_flag("--preview", options->preview, "Small and short (480x270, 5 s, 1 spp)");
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runRun(*options); }};
+    return makeCommand(
+        root, "run", "The main job: plan, render the video and keyframe stills, export the camera",
+        addRunOptions, runRun);
 }
 
 }  // namespace flypath::cli

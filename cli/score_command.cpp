@@ -69,24 +69,25 @@ int runScore(const ScoreOptions& options) {
     return kExitSuccess;
 }
 
+void addScoreOptions(CLI::App& app, ScoreOptions& options) {
+    addSceneOptions(app, options.scene);
+    app.add_option("--camera", options.camera,
+                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)")
+        ->required();
+    app.add_option("--overlay", options.overlay,
+                   "Also write FILE.png: the view with bounding box, thirds lines, facing pixels");
+    app.add_option("--detector", options.detector, "Subject detector (default: the scene's)")
+        ->check(CLI::IsMember({"mask", "contour"}));
+    app.add_option("--criterion", options.criterion, "Which score is the quality")
+        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
+}
+
 }  // namespace
 
 Command addScoreCommand(CLI::App& root) {
-    auto options = std::make_shared<ScoreOptions>();
-    CLI::App* app = root.add_subcommand(
-        "score", "Score one view (rule of thirds, camera-facing normals) and print JSON");
-    addSceneOptions(*app, options->scene);
-    app->add_option("--camera", options->camera,
-                    "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)")
-        ->required();
-    app->add_option("--overlay", options->overlay,
-                    "Also write FILE.png: the view with bounding box, thirds lines, facing pixels");
-    app->add_option("--detector", options->detector, "Subject detector (default: the scene's)")
-        ->check(CLI::IsMember({"mask", "contour"}));
-    app->add_option("--criterion", options->criterion, "Which score is the quality")
-        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runScore(*options); }};
+    return makeCommand(root, "score",
+                       "Score one view (rule of thirds, camera-facing normals) and print JSON",
+                       addScoreOptions, runScore);
 }
 
 }  // namespace flypath::cli

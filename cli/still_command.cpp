@@ -49,7 +49,7 @@ int runStill(const StillOptions& options) {
         pose = poseFromConfig(parseCameraSpec(options.camera, scene.settings()),
                               scene.settings().orbit, scene.settings().camera.fovDeg);
     }
-    scene.setTime(options.time);
+    orFail(scene.setTime(options.time));
     RenderOptions render;
     render.width = width;
     render.height = height;
@@ -60,26 +60,27 @@ int runStill(const StillOptions& options) {
     return kExitSuccess;
 }
 
+void addStillOptions(CLI::App& app, StillOptions& options) {
+    addSceneOptions(app, options.scene);
+    app.add_option("--camera", options.camera,
+                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)");
+    app.add_option("--keyframe", options.keyframe, "PATH.json:K, keyframe K of a planned path");
+    app.add_option("-o,--output", options.output, "Output FILE.png or FILE.exr")->required();
+    app.add_option("--size", options.size, "Image size WxH")->capture_default_str();
+    app.add_option("--spp", options.spp, "Samples per pixel")
+        ->check(CLI::Range(1, 1024))
+        ->capture_default_str();
+    app.add_option("--time", options.time, "Scene time in seconds (seaweed, bubbles, caustics)")
+        ->check(CLI::Range(0.0, 1e6));
+}
+
 }  // namespace
 
 Command addStillCommand(CLI::App& root) {
-    auto options = std::make_shared<StillOptions>();
-    CLI::App* app = root.add_subcommand("still",
-                                        "Render one view as PNG (8-bit sRGB) or EXR "
-                                        "(R,G,B,A,N.X,N.Y,N.Z,Z,id)");
-    addSceneOptions(*app, options->scene);
-    app->add_option("--camera", options->camera,
-                    "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)");
-    app->add_option("--keyframe", options->keyframe, "PATH.json:K, keyframe K of a planned path");
-    app->add_option("-o,--output", options->output, "Output FILE.png or FILE.exr")->required();
-    app->add_option("--size", options->size, "Image size WxH")->capture_default_str();
-    app->add_option("--spp", options->spp, "Samples per pixel")
-        ->check(CLI::Range(1, 1024))
-        ->capture_default_str();
-    app->add_option("--time", options->time, "Scene time in seconds (seaweed, bubbles, caustics)")
-        ->check(CLI::Range(0.0, 1e6));
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runStill(*options); }};
+    return makeCommand(root, "still",
+                       "Render one view as PNG (8-bit sRGB) or EXR "
+                       "(R,G,B,A,N.X,N.Y,N.Z,Z,id)",
+                       addStillOptions, runStill);
 }
 
 }  // namespace flypath::cli

@@ -15,37 +15,9 @@
 
 #include "common.h"
 #include "flypath/assets/path_file.h"
+#include "flypath/report/study.h"
 
 namespace flypath::cli {
-
-// One planned seed of one group, as study.json records it.
-struct StudyPlan {
-    std::uint64_t seed = 0;
-    bool ok = false;
-    std::string error;  // when !ok
-    double averageQuality = 0.0;
-    int nodes = 0;
-    long roadmapNodes = 0;
-    long evaluations = 0;
-    double seconds = 0.0;  // roadmap generation only; the only field that varies between runs
-};
-
-struct StudyGroup {
-    std::string name;  // "thirds", ..., or a path type: "large-variation", ...
-    Criterion criterion = Criterion::Combo;
-    std::string overrides;  // the scene-settings changes of a path type, in words
-    std::vector<StudyPlan> plans;
-};
-
-struct StudyRecord {
-    SceneReference scene;
-    std::string kind = "criteria";  // or "variations" (the paper's path types study)
-    int paths = 0;
-    std::uint64_t firstSeed = 0;
-    int shardIndex = 0;
-    int shardCount = 1;
-    std::vector<StudyGroup> groups;
-};
 
 struct StudyOptions {
     GlobalOptions global;
@@ -60,9 +32,5 @@ struct StudyOptions {
 };
 
 int runStudy(const StudyOptions& options);
-
-// study.json without the finish (what a shard writes) and back; errors name the file and field.
-std::string studyRecordToJson(const StudyRecord& record);
-StudyRecord studyRecordFromJson(const std::string& text, const std::string& name);
 
 }  // namespace flypath::cli

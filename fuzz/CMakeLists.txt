@@ -21,12 +21,7 @@ target_compile_definitions(fuzz_gltf_binary PRIVATE FLYPATH_FUZZ_EXTENSION=".glb
 flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp scene_file_target.cpp)
 flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp path_file_target.cpp)
 
-# The command line parser: every flypath source except main.cpp, so the commands register
-# their options exactly as the program does; the fuzzer parses and never runs them.
-get_target_property(cli_sources flypath SOURCES)
-list(FILTER cli_sources EXCLUDE REGEX "(^|/)main\\.cpp$")
-list(TRANSFORM cli_sources PREPEND ${CMAKE_SOURCE_DIR}/cli/)
-flypath_fuzzer(fuzz_cli_args cli_args_fuzzer.cpp ${cli_sources})
-target_include_directories(fuzz_cli_args PRIVATE ${CMAKE_SOURCE_DIR}/cli)
-target_link_libraries(fuzz_cli_args PRIVATE flypath::scoring CLI11::CLI11 TBB::tbb
-                      nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+# The command line parser: the cli library, so the commands register their options exactly as
+# the program does; the fuzzer parses and never runs them.
+flypath_fuzzer(fuzz_cli_args cli_args_fuzzer.cpp)
+target_link_libraries(fuzz_cli_args PRIVATE flypath::cli)

@@ -78,7 +78,7 @@ void useScene(const std::filesystem::path& file, flypath::Model model, bool unde
     const flypath::CameraPose pose = flypath::poseFromConfig(config, s.orbit, s.camera.fovDeg);
     volatile double clearance = scene->clearance(pose.position);
     (void)clearance;
-    scene->setTime(1.5);
+    (void)scene->setTime(1.5);
     flypath::RenderOptions options;
     options.width = 8;
     options.height = 6;

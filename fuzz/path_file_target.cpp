@@ -68,7 +68,7 @@ void flypath::fuzzing::runPathFileInput(const std::uint8_t* data, std::size_t si
     const long frame = std::max(0L, count - 1);
     flypath::CameraPose pose = spline.poseAt(flypath::playbackFrameParameter(frame, count));
     pose.fovDeg = path->fovDeg;
-    studioScene().setTime(double(frame) / path->render.fps);  // what render_job does
+    (void)studioScene().setTime(double(frame) / path->render.fps);  // what render_job does
     render(pose);
     render(spline.keyframes().front());
 }

@@ -57,7 +57,7 @@ void useScene(flypath::SceneSettings settings) {
     if (!scene) return;
     const flypath::SceneSettings& s = scene->settings();
     (void)scene->groundHeight(s.orbit.centre.x, s.orbit.centre.z);
-    scene->setTime(s.render.seconds);
+    (void)scene->setTime(s.render.seconds);
 
     flypath::RenderOptions evaluation;  // what the planner renders for each candidate view
     evaluation.width = 4;

@@ -15,7 +15,7 @@ function(flypath_module_tests module)
                              ${CMAKE_SOURCE_DIR}/fuzz)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(${target} PRIVATE flypath::warnings flypath::core flypath::assets
-                        flypath::renderer flypath::scoring flypath::planner flypath::pipeline GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
+                        flypath::renderer flypath::scoring flypath::planner flypath::pipeline flypath::report GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
                         nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS}
                         OpenImageIO::OpenImageIO)
   target_compile_definitions(${target} PRIVATE
@@ -32,7 +32,7 @@ function(flypath_module_tests module)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(module core assets renderer scoring planner pipeline scenes cli)
+foreach(module core assets renderer scoring planner pipeline report scenes cli)
   flypath_module_tests(${module})
 endforeach()
 

@@ -2,10 +2,13 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "flypath/core/atomic_file.h"
 
@@ -16,26 +19,41 @@ namespace {
 const char* kExrChannels[] = {"R", "G", "B", "A", "N.X", "N.Y", "N.Z", "Z", "id"};
 constexpr int kExrChannelCount = 9;
 
+// Encodes into memory, for formats whose writer takes an IOProxy; nullopt for the others.
+std::optional<Expected<std::string>> encodeWithOiio(const std::string& name,
+                                                    const OIIO::ImageSpec& spec,
+                                                    OIIO::TypeDesc format, const void* pixels) {
+    auto out = OIIO::ImageOutput::create(name);
+    if (!out) {
+        return Expected<std::string>(
+            Error::badInput(name + ": cannot write this image format (" + OIIO::geterror() + ")"));
+    }
+    if (!out->supports("ioproxy")) return std::nullopt;
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput memory(encoded);
+    bool ok =
+        out->set_ioproxy(&memory) && out->open(name, spec) && out->write_image(format, pixels);
+    ok = out->close() && ok;
+    if (!ok)
+        return Expected<std::string>(Error::runtime(name + ": cannot encode: " + out->geterror()));
+    return Expected<std::string>(std::string(encoded.begin(), encoded.end()));
+}
+
 Status writeWithOiio(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
                      OIIO::TypeDesc format, const void* pixels) {
     if (Status status = checkWritableFolder(file); !status) return status;
     const std::filesystem::path temporary = temporarySibling(file);
-    auto out = OIIO::ImageOutput::create(temporary.string());
-    if (!out) {
-        return Error::badInput(file.string() + ": cannot write this image format (" +
-                               OIIO::geterror() + ")");
-    }
     // Encode into memory and write the bytes ourselves: OIIO's PNG writer does not report a
     // failed write, so a full disk left an empty file and a success.
-    if (out->supports("ioproxy")) {
-        std::vector<unsigned char> encoded;
-        OIIO::Filesystem::IOVecOutput memory(encoded);
-        bool ok = out->set_ioproxy(&memory) && out->open(temporary.string(), spec) &&
-                  out->write_image(format, pixels);
-        ok = out->close() && ok;
-        if (!ok) return Error::runtime(file.string() + ": cannot encode: " + out->geterror());
-        return writeFileAtomically(file, std::string(encoded.begin(), encoded.end()));
+    if (auto encoded = encodeWithOiio(temporary.string(), spec, format, pixels)) {
+        if (!*encoded) {
+            Error error = encoded->error();
+            error.message = file.string() + error.message.substr(temporary.string().size());
+            return error;
+        }
+        return writeFileAtomically(file, encoded->value());
     }
+    auto out = OIIO::ImageOutput::create(temporary.string());
     bool ok = out->open(temporary.string(), spec) && out->write_image(format, pixels);
     ok = out->close() && ok;
     if (!ok) {
@@ -47,6 +65,12 @@ Status writeWithOiio(const std::filesystem::path& file, const OIIO::ImageSpec& s
     return commitTemporary(temporary, file);
 }
 
+OIIO::ImageSpec rgb8Spec(int width, int height) {
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    return spec;
+}
+
 std::string lowerExtension(const std::filesystem::path& file) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -56,28 +80,21 @@ std::string lowerExtension(const std::filesystem::path& file) {
 
 }  // namespace
 
-std::uint8_t linearToSrgb8(float linear) {
-    if (!(linear > 0.0f)) return 0;  // also NaN
-    if (linear >= 1.0f) return 255;
-    const float srgb =
-        linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
-    return std::uint8_t(std::lround(srgb * 255.0f));
-}
-
 Status writePngRgb8(const std::filesystem::path& file, int width, int height,
                     const std::uint8_t* rgb) {
-    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    return writeWithOiio(file, spec, OIIO::TypeDesc::UINT8, rgb);
+    return writeWithOiio(file, rgb8Spec(width, height), OIIO::TypeDesc::UINT8, rgb);
 }
 
+Expected<std::string> encodePngRgb8(int width, int height, const std::uint8_t* rgb) {
+    auto encoded = encodeWithOiio("image.png", rgb8Spec(width, height), OIIO::TypeDesc::UINT8, rgb);
+    if (!encoded) return Error::runtime("image.png: the PNG writer cannot encode into memory");
+    return std::move(*encoded);
+}
+
+std::string base64Encode(const std::string& bytes) { return OIIO::Strutil::base64_encode(bytes); }
+
 Status writePng(const std::filesystem::path& file, const ImageBuffers& image) {
-    std::vector<std::uint8_t> rgb(image.pixelCount() * 3, 0);
-    if (image.color.size() == image.pixelCount() * 4) {
-        for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-            for (int c = 0; c < 3; ++c) rgb[3 * i + c] = linearToSrgb8(image.color[4 * i + c]);
-        }
-    }
+    const std::vector<std::uint8_t> rgb = toRgb8(image);
     return writePngRgb8(file, image.width, image.height, rgb.data());
 }
 

@@ -1,5 +1,5 @@
-// Scene JSON (schema in docs/scene_schema.md and README "The scene file"): parsing, validation and the
-// built-in scene's location. Every problem becomes one message naming the file and the JSON
+// Scene JSON (schema in docs/scene_schema.md and README "The scene file"): parsing, validation and
+// the built-in scene's location. Every problem becomes one message naming the file and the JSON
 // path, e.g. "scene.json: orbit.radius_min: expected a number >= 0, got \"far\"".
 #include "flypath/assets/scene_file.h"
 

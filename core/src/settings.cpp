@@ -1,47 +1,48 @@
-// Names of the settings' enums, as scene files, path.json and the command line spell them.
+// Names of the settings' enums, as scene files, path.json and the command line spell them: one
+// table an enum, read both ways.
 #include "flypath/core/settings.h"
+
+#include <iterator>
+#include <utility>
 
 namespace flypath {
 
+namespace {
+
+constexpr std::pair<Detector, const char*> kDetectorNames[] = {
+    {Detector::Mask, "mask"},
+    {Detector::Contour, "contour"},
+};
+
+constexpr std::pair<Criterion, const char*> kCriterionNames[] = {
+    {Criterion::Thirds, "thirds"}, {Criterion::Normals, "normals"}, {Criterion::Combo, "combo"},
+    {Criterion::Flat, "flat"},     {Criterion::Random, "random"},
+};
+
+template <class Enum, std::size_t N>
+std::optional<Enum> parseName(const std::pair<Enum, const char*> (&table)[N],
+                              const std::string& name) {
+    for (const auto& [value, text] : table)
+        if (name == text) return value;
+    return std::nullopt;
+}
+
+template <class Enum, std::size_t N>
+const char* nameOf(const std::pair<Enum, const char*> (&table)[N], Enum value) {
+    for (const auto& [entry, text] : table)
+        if (entry == value) return text;
+    return table[0].second;
+}
+
+}  // namespace
+
 std::optional<Detector> parseDetector(const std::string& name) {
-    if (name == "mask") return Detector::Mask;
-    if (name == "contour") return Detector::Contour;
-    return std::nullopt;
+    return parseName(kDetectorNames, name);
 }
-
 std::optional<Criterion> parseCriterion(const std::string& name) {
-    if (name == "thirds") return Criterion::Thirds;
-    if (name == "normals") return Criterion::Normals;
-    if (name == "combo") return Criterion::Combo;
-    if (name == "flat") return Criterion::Flat;
-    if (name == "random") return Criterion::Random;
-    return std::nullopt;
+    return parseName(kCriterionNames, name);
 }
-
-const char* detectorName(Detector detector) {
-    switch (detector) {
-        case Detector::Mask:
-            return "mask";
-        case Detector::Contour:
-            return "contour";
-    }
-    return "mask";
-}
-
-const char* criterionName(Criterion criterion) {
-    switch (criterion) {
-        case Criterion::Thirds:
-            return "thirds";
-        case Criterion::Normals:
-            return "normals";
-        case Criterion::Combo:
-            return "combo";
-        case Criterion::Flat:
-            return "flat";
-        case Criterion::Random:
-            return "random";
-    }
-    return "combo";
-}
+const char* detectorName(Detector detector) { return nameOf(kDetectorNames, detector); }
+const char* criterionName(Criterion criterion) { return nameOf(kCriterionNames, criterion); }
 
 }  // namespace flypath

@@ -150,7 +150,7 @@ struct RenderScene::Impl {
             geometries[instId == RTC_INVALID_GEOMETRY_ID ? kAnimatedInstance : kStaticInstance];
         return geomId < table.size() ? &table[geomId] : nullptr;
     }
-    void poseAnimated();
+    Status poseAnimated();
 
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for.
     SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial) const;
@@ -237,14 +237,10 @@ Status RenderScene::Impl::buildEmbree() {
         bubbleGeometry =
             attachTriangles(scene.get(), kAnimatedInstance, bubbleMesh, kIdBubbles, -1);
     }
-    poseAnimated();
-    if (errors.code != RTC_ERROR_NONE) {
-        return Error::runtime("Embree: " + errors.message);
-    }
-    return Status::success();
+    return poseAnimated();
 }
 
-void RenderScene::Impl::poseAnimated() {
+Status RenderScene::Impl::poseAnimated() {
     const auto update = [&](unsigned geomId, const TriangleMesh& mesh) {
         if (geomId == RTC_INVALID_GEOMETRY_ID) return;
         RTCGeometry g = rtcGetGeometry(scene.get(), geomId);
@@ -260,6 +256,10 @@ void RenderScene::Impl::poseAnimated() {
         update(bubbleGeometry, bubbleMesh);
     }
     rtcCommitScene(scene.get());
+    // The error callback records the first failure (an allocation in the rebuild, say); it is
+    // reported here rather than thrown through Embree.
+    if (errors.code != RTC_ERROR_NONE) return Error::runtime("Embree: " + errors.message);
+    return Status::success();
 }
 
 SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial) const {
@@ -627,10 +627,10 @@ SceneStats RenderScene::stats() const {
     return stats;
 }
 
-void RenderScene::setTime(double seconds) {
-    if (seconds == impl_->time) return;
+Status RenderScene::setTime(double seconds) {
+    if (seconds == impl_->time) return Status::success();
     impl_->time = seconds;
-    impl_->poseAnimated();
+    return impl_->poseAnimated();
 }
 
 double RenderScene::time() const { return impl_->time; }

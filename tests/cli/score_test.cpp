@@ -1,5 +1,6 @@
 // flypath score, end to end: the JSON contract, and its values recomputed from the AOVs that
-// `still` writes for the same camera (README "Commands", score), the overlay and the contour detector.
+// `still` writes for the same camera (README "Commands", score), the overlay and the contour
+// detector.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,8 +33,9 @@ struct ExpectedScores {
     int bbox[4] = {0, 0, 0, 0};
 };
 
-// README "Commands" (score), from the id and eye-space normal channels: the mask detector's bounding box,
-// thirds_error = |top/H - 1/3|, normals_fraction = subject pixels with n.z > 0.7 over W*H.
+// README "Commands" (score), from the id and eye-space normal channels: the mask detector's
+// bounding box, thirds_error = |top/H - 1/3|, normals_fraction = subject pixels with n.z > 0.7 over
+// W*H.
 ExpectedScores scoresFromAovs(const ImageBuffers& image) {
     ExpectedScores expected;
     int minX = image.width, minY = image.height, maxX = -1, maxY = -1;

@@ -6,57 +6,20 @@
 #include <cmath>
 
 #include "flypath/scoring/evaluation.h"
+#include "support/test_support.h"
 
 namespace flypath {
 namespace {
 
-// A 4 x 3 x 4 box standing on the ground at the origin, with flat-shaded faces.
-Model boxModel() {
-    const glm::vec3 lo{-2.0f, 0.0f, -2.0f};
-    const glm::vec3 hi{2.0f, 3.0f, 2.0f};
-    TriangleMesh mesh;
-    auto face = [&](glm::vec3 normal, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d) {
-        const auto base = static_cast<unsigned>(mesh.positions.size());
-        for (const glm::vec3& p : {a, b, c, d}) {
-            mesh.positions.push_back(p);
-            mesh.normals.push_back(normal);
-        }
-        mesh.triangles.push_back({base, base + 1, base + 2});
-        mesh.triangles.push_back({base, base + 2, base + 3});
-    };
-    // Counter-clockwise seen from outside.
-    face({1, 0, 0}, {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, hi.y, hi.z}, {hi.x, lo.y, hi.z});
-    face({-1, 0, 0}, {lo.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, {lo.x, hi.y, hi.z},
-         {lo.x, hi.y, lo.z});
-    face({0, 1, 0}, {lo.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, {hi.x, hi.y, hi.z}, {hi.x, hi.y, lo.z});
-    face({0, -1, 0}, {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {hi.x, lo.y, hi.z},
-         {lo.x, lo.y, hi.z});
-    face({0, 0, 1}, {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {hi.x, hi.y, hi.z}, {lo.x, hi.y, hi.z});
-    face({0, 0, -1}, {lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z},
-         {hi.x, lo.y, lo.z});
-    Model model;
-    model.meshes.push_back(std::move(mesh));
-    return model;
-}
-
 SceneSettings studioSettings(const std::string& detector = "mask") {
-    SceneSettings settings;
-    settings.environment = "studio";
-    settings.orbit.centre = {0.0, 1.5, 0.0};
-    settings.orbit.centreGiven = true;
-    settings.orbit.radiusMin = 8.0;
-    settings.orbit.radiusMax = 12.0;
-    settings.orbit.zScale = 1.0;
-    settings.orbit.minClearance = 1.0;
-    settings.camera.fovDeg = 50.0;
-    settings.evaluation.width = 160;
-    settings.evaluation.height = 120;
+    SceneSettings settings = testing::studioBoxSettings();
     settings.evaluation.subjectDetector = detector;
     return settings;
 }
 
 RenderScene studioScene(const std::string& detector = "mask") {
-    Expected<RenderScene> scene = RenderScene::fromModel(boxModel(), studioSettings(detector));
+    Expected<RenderScene> scene =
+        RenderScene::fromModel(testing::boxModel(), studioSettings(detector));
     if (!scene.ok()) {
         ADD_FAILURE() << scene.error().message;
         std::abort();

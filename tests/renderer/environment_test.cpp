@@ -176,11 +176,11 @@ TEST_F(BuiltInUnderwaterScene, AnimationChangesOnlySeaweedBubblesAndCausticLight
     options.height = 90;
     options.spp = 1;
     ImageBuffers at0, at1;
-    scene_->setTime(0.0);
+    ASSERT_TRUE(scene_->setTime(0.0).ok());
     scene_->render(pose, options, at0);
-    scene_->setTime(1.0);
+    ASSERT_TRUE(scene_->setTime(1.0).ok());
     scene_->render(pose, options, at1);
-    scene_->setTime(0.0);
+    ASSERT_TRUE(scene_->setTime(0.0).ok());
     long changed = 0, movingChanged = 0;
     for (std::size_t i = 0; i < at0.pixelCount(); ++i) {
         const bool moving = at0.id[i] == kIdSeaweed || at0.id[i] == kIdBubbles ||
@@ -211,12 +211,12 @@ TEST_F(BuiltInUnderwaterScene, SameTimeAndSeedGiveTheSameImage) {
     options.width = 96;
     options.height = 54;
     ImageBuffers first, second;
-    scene_->setTime(2.5);
+    ASSERT_TRUE(scene_->setTime(2.5).ok());
     scene_->render(pose, options, first);
-    scene_->setTime(0.0);
-    scene_->setTime(2.5);
+    ASSERT_TRUE(scene_->setTime(0.0).ok());
+    ASSERT_TRUE(scene_->setTime(2.5).ok());
     scene_->render(pose, options, second);
-    scene_->setTime(0.0);
+    ASSERT_TRUE(scene_->setTime(0.0).ok());
     EXPECT_EQ(first.color, second.color);
     EXPECT_EQ(first.id, second.id);
 }

@@ -4,6 +4,9 @@
 #include <string>
 #include <vector>
 
+#include "flypath/core/mesh.h"
+#include "flypath/core/settings.h"
+
 namespace flypath::testing {
 
 // A fresh, empty folder under the build tree, unique per test; removed on destruction.
@@ -33,5 +36,11 @@ CommandResult runProgram(const std::string& program, const std::vector<std::stri
 
 std::string readFile(const std::filesystem::path& file);
 std::filesystem::path builtInScene();  // scenes/shipwreck/scene.json in the source tree
+
+// A 4 x 3 x 4 box standing on the ground at the origin, flat-shaded, faces counter-clockwise
+// seen from outside: a closed subject whose views have known answers.
+Model boxModel();
+// A studio scene for boxModel(): orbit radius 8-12 around its centre, 160x120 evaluations.
+SceneSettings studioBoxSettings();
 
 }  // namespace flypath::testing

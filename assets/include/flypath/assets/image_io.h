@@ -2,6 +2,7 @@
 // Writing and reading image buffers through OpenImageIO (kept private to this module).
 // Every write goes to a temporary name in the same folder and is renamed when complete.
 #include <filesystem>
+#include <string>
 
 #include "flypath/core/expected.h"
 #include "flypath/core/image.h"
@@ -23,7 +24,9 @@ Expected<ImageBuffers> readExr(const std::filesystem::path& file);
 // Reads any 8-bit image as RGB (for tests and the report).
 Expected<ImageBuffers> readPngAsColor(const std::filesystem::path& file);
 
-// sRGB transfer, exact and shared by every 8-bit writer.
-std::uint8_t linearToSrgb8(float linear);
+// An 8-bit sRGB RGB image encoded as PNG in memory (the bytes writePngRgb8 would write).
+Expected<std::string> encodePngRgb8(int width, int height, const std::uint8_t* rgb);
+// Standard base64 (RFC 4648, with padding), for data URIs.
+std::string base64Encode(const std::string& bytes);
 
 }  // namespace flypath

@@ -25,4 +25,9 @@ struct ImageBuffers {
     std::size_t pixelCount() const { return std::size_t(width) * std::size_t(height); }
 };
 
+// sRGB transfer, exact and shared by every 8-bit writer.
+std::uint8_t linearToSrgb8(float linear);
+// 8-bit sRGB RGB pixels of a colour buffer (width * height * 3 bytes).
+std::vector<std::uint8_t> toRgb8(const ImageBuffers& image);
+
 }  // namespace flypath

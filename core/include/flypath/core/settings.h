@@ -1,6 +1,7 @@
 #pragma once
-// Everything a scene JSON file names (README "The scene file", docs/scene_schema.md), with the paper's values as defaults.
-// Parsing and validation live in scene_file.cpp; the schema is documented in README.md.
+// Everything a scene JSON file names (README "The scene file", docs/scene_schema.md), with the
+// paper's values as defaults. Parsing and validation live in scene_file.cpp; the schema is
+// documented in README.md.
 #include <array>
 #include <cstdint>
 #include <filesystem>

@@ -1,7 +1,7 @@
 #pragma once
-// The paper's PRM (Algorithm 1; README "Commands", plan), deterministic and parallel, after OMPL's shape:
-// the planner is handed a sampler description (the settings), a clamp description (limits and
-// the ground height under the camera) and a batch scorer; `solve` returns a status and the
+// The paper's PRM (Algorithm 1; README "Commands", plan), deterministic and parallel, after OMPL's
+// shape: the planner is handed a sampler description (the settings), a clamp description (limits
+// and the ground height under the camera) and a batch scorer; `solve` returns a status and the
 // roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic scorer.
 #include <array>
 #include <cstdint>

@@ -53,8 +53,8 @@ public:
     const std::vector<std::string>& warnings() const;
 
     // Poses the animated elements (seaweed, bubbles, caustics) for time t in seconds. Not to be
-    // called while a render is running.
-    void setTime(double seconds);
+    // called while a render is running. An Embree failure in the rebuild is returned.
+    Status setTime(double seconds);
     double time() const;
 
     // Height of the ground (seafloor or studio plane) at x, z.

@@ -1,6 +1,6 @@
 #pragma once
-// Viewpoint scores (README "Commands", score): rule of thirds, camera-facing normals, their combination.
-// Computed from the renderer's buffers; OpenCV stays private to this module.
+// Viewpoint scores (README "Commands", score): rule of thirds, camera-facing normals, their
+// combination. Computed from the renderer's buffers; OpenCV stays private to this module.
 #include <optional>
 #include <string>
 

@@ -1,28 +1,22 @@
-#include "report.h"
-
-#include <unistd.h>
+#include "flypath/report/report.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 
-#include "common.h"
 #include "flypath/assets/image_io.h"
 #include "flypath/core/atomic_file.h"
 #include "flypath/pipeline/plan_scene.h"
+#include "flypath/pipeline/playback.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/planner/prm.h"
 #include "flypath/planner/spline.h"
 #include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/overlay.h"
-#include "keyframe_ref.h"
-#include "render_job.h"
+#include "report_css.h"
 
-namespace flypath::cli {
+namespace flypath {
 
 std::string htmlEscape(const std::string& text) {
     std::string out;
@@ -60,102 +54,33 @@ std::string formatNumber(double value, int decimals) {
 
 namespace {
 
-std::string base64(const std::string& bytes) {
-    static const char kAlphabet[] =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((bytes.size() + 2) / 3 * 4);
-    std::size_t i = 0;
-    for (; i + 2 < bytes.size(); i += 3) {
-        const auto n = (std::uint32_t(std::uint8_t(bytes[i])) << 16) |
-                       (std::uint32_t(std::uint8_t(bytes[i + 1])) << 8) |
-                       std::uint32_t(std::uint8_t(bytes[i + 2]));
-        for (int shift : {18, 12, 6, 0}) out += kAlphabet[(n >> shift) & 63];
-    }
-    if (i < bytes.size()) {
-        std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16;
-        if (i + 1 < bytes.size()) n |= std::uint32_t(std::uint8_t(bytes[i + 1])) << 8;
-        out += kAlphabet[(n >> 18) & 63];
-        out += kAlphabet[(n >> 12) & 63];
-        out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
-        out += '=';
-    }
-    return out;
+// Inside this file a failure unwinds to writeReport, which returns it as a Status; nothing is
+// thrown out of the module.
+struct ReportFailure {
+    Error error;
+};
+
+template <class T>
+T orThrow(Expected<T> value) {
+    if (!value) throw ReportFailure{value.error()};
+    return std::move(value).value();
 }
 
-// The PNG encoder lives behind the renderer's image_io (OpenImageIO stays private there), and it
-// writes files: encode through a private temporary file.
-std::string encodePng(int width, int height, const std::vector<std::uint8_t>& rgb) {
-    static std::atomic<int> counter{0};
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() /
-        ("flypath-report-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + ".png");
-    orFail(writePngRgb8(file, width, height, rgb.data()));
-    std::ifstream in(file, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::error_code ec;
-    std::filesystem::remove(file, ec);
-    if (bytes.empty()) fail(Error::runtime(file.string() + ": could not read back the PNG"));
-    return bytes;
+std::string dataUri(int width, int height, const std::vector<std::uint8_t>& rgb) {
+    return orThrow(pngDataUri(width, height, rgb));
 }
 
 }  // namespace
 
-std::string pngDataUri(int width, int height, const std::vector<std::uint8_t>& rgb) {
-    return "data:image/png;base64," + base64(encodePng(width, height, rgb));
+Expected<std::string> pngDataUri(int width, int height, const std::vector<std::uint8_t>& rgb) {
+    if (rgb.size() != std::size_t(width) * std::size_t(height) * 3)
+        return Error::runtime("pngDataUri: the pixels are not width x height RGB");
+    Expected<std::string> png = encodePngRgb8(width, height, rgb.data());
+    if (!png) return png.error();
+    return "data:image/png;base64," + base64Encode(png.value());
 }
 
-const char* reportStyle() {
-    return R"css(
-body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, Helvetica, Arial, sans-serif;
-       margin: 0; background: #f4f5f7; color: #1d2430; line-height: 1.45; }
-main { max-width: 1120px; margin: 0 auto; padding: 24px 28px 60px; }
-h1 { font-size: 1.7em; margin: 0.2em 0 0.1em; }
-h2 { font-size: 1.3em; margin: 1.8em 0 0.4em; border-bottom: 2px solid #d6246e; padding-bottom: 4px; }
-h3 { font-size: 1.05em; margin: 1em 0 0.3em; }
-p.lead { font-size: 1.08em; }
-.caption { color: #4a5466; font-size: 0.93em; max-width: 920px; }
-section { background: #fff; border-radius: 8px; padding: 4px 20px 18px; margin-top: 18px;
-          box-shadow: 0 1px 3px rgba(0,0,0,0.08); }
-.figure { overflow-x: auto; }
-.summary { display: grid; grid-template-columns: repeat(auto-fill, minmax(200px, 1fr)); gap: 10px;
-           margin: 12px 0; }
-.stat { background: #f4f5f7; border-radius: 6px; padding: 8px 12px; }
-.stat b { display: block; font-size: 1.25em; }
-.stat span { color: #4a5466; font-size: 0.85em; }
-.sheet { display: grid; grid-template-columns: repeat(auto-fill, minmax(330px, 1fr)); gap: 14px; }
-.card { border: 1px solid #dde1e8; border-radius: 6px; padding: 8px; background: #fafbfc; }
-.card.best { border: 2px solid #2a9d5b; }
-.card.worst { border: 2px solid #c8553d; }
-.card img { width: 100%; image-rendering: pixelated; display: block; border-radius: 3px; }
-.card h3 { margin: 2px 0 6px; font-size: 1em; }
-.card p { margin: 4px 0; font-size: 0.88em; color: #333d4d; }
-table { border-collapse: collapse; font-size: 0.9em; }
-td, th { padding: 3px 8px; border-bottom: 1px solid #e3e6eb; text-align: left; vertical-align: top; }
-th { background: #eef0f4; }
-td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; }
-.scores { display: grid; grid-template-columns: repeat(5, 1fr); gap: 4px; margin-top: 6px; }
-.scores div { background: #eef0f4; border-radius: 4px; padding: 2px 5px; }
-.scores span { display: block; font-size: 0.72em; color: #4a5466; }
-.scores b { font-size: 0.86em; font-variant-numeric: tabular-nums; }
-.chip { display: inline-block; padding: 0 6px; border-radius: 9px; font-size: 0.78em; margin-right: 3px; }
-.chip.good { background: #d5f0de; color: #1b6b3a; }
-.chip.weak { background: #f3e0dc; color: #8a3322; }
-.tag { font-size: 0.8em; font-weight: normal; color: #fff; background: #2a9d5b; border-radius: 4px;
-       padding: 0 5px; margin-left: 6px; }
-.tag.worst { background: #c8553d; }
-code, pre { font-family: ui-monospace, "SFMono-Regular", Menlo, Consolas, monospace; font-size: 0.88em; }
-pre { background: #1d2430; color: #e8ecf2; padding: 10px 12px; border-radius: 6px; overflow-x: auto;
-      white-space: pre-wrap; }
-.legend span { display: inline-block; margin-right: 16px; font-size: 0.88em; }
-.swatch { display: inline-block; width: 22px; height: 10px; vertical-align: middle; margin-right: 5px;
-          border-radius: 2px; }
-.charts { display: grid; grid-template-columns: repeat(auto-fill, minmax(500px, 1fr)); gap: 10px; }
-svg text { font-family: system-ui, sans-serif; }
-video { max-width: 100%; border-radius: 6px; background: #000; }
-nav a { margin-right: 14px; color: #1d5fa8; }
-)css";
-}
+const char* reportStyle() { return kReportCss; }
 
 std::vector<ScoredView> scoreViews(const RenderScene& scene, Criterion criterion,
                                    const std::vector<CameraConfig>& configs) {
@@ -444,7 +369,7 @@ std::string topViewImage(const RenderScene& scene, const PathFile& path, const T
     options.spp = 2;
     ImageBuffers image;
     built->render(pose, options, image);
-    return pngDataUri(image.width, image.height, toRgb8(image));
+    return dataUri(image.width, image.height, toRgb8(image));
 }
 
 std::string topViewSvg(const RenderScene& scene, const PathFile& path, const QualityScale& scale,
@@ -730,7 +655,7 @@ std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const 
     if (tag == "weakest") html << "<span class=\"tag worst\">weakest view</span>";
     html << "</h3>";
     html << "<img alt=\"keyframe " << key.index << " with its score overlay\" src=\""
-         << pngDataUri(view.width, view.height, view.overlay) << "\">";
+         << dataUri(view.width, view.height, view.overlay) << "\">";
     html << "<p>" << formatNumber(key.config.angleDeg, 0) << "&deg; along the orbit, radius "
          << formatNumber(key.config.radius, 1) << ", height " << formatNumber(key.config.height, 1)
          << ", looking " << formatNumber(key.config.pitchDeg, 1) << "&deg; down.</p>";
@@ -818,10 +743,14 @@ std::string sceneName(const PathFile& path) {
 
 }  // namespace
 
-void writeReport(const RenderScene& scene, const PathFile& path, const std::filesystem::path& html,
-                 const ReportOptions& options) {
-    if (path.keyframes.empty()) fail(Error::badInput("path.json: keyframes: the path is empty"));
-    Progress progress("report", 4, options.quiet);
+namespace {
+
+Status writeReportPage(const RenderScene& scene, const PathFile& path,
+                       const std::filesystem::path& html, const ReportOptions& options) {
+    if (path.keyframes.empty()) return Error::badInput("path.json: keyframes: the path is empty");
+    auto progress = [&](int step, const std::string& what) {
+        if (options.progress) options.progress(step, 4, what);
+    };
 
     QualityScale scale;
     scale.low = 1e300;
@@ -839,9 +768,9 @@ void writeReport(const RenderScene& scene, const PathFile& path, const std::file
     std::vector<CameraConfig> configs;
     for (const PathKeyframe& key : path.keyframes) configs.push_back(key.config);
     const std::vector<ScoredView> views = scoreViews(scene, path.criterion, configs);
-    progress.update(1, "keyframe views");
+    progress(1, "keyframe views");
     const std::string topView = topViewSvg(scene, path, scale, options);
-    progress.update(2, "top view");
+    progress(2, "top view");
 
     std::size_t best = 0, worst = 0;
     double sumThirds = 0, sumNormals = 0, sumWeight = 0;
@@ -953,7 +882,7 @@ void writeReport(const RenderScene& scene, const PathFile& path, const std::file
         page << keyframeCard(path.keyframes[k], views[k], path, tag);
     }
     page << "</div>\n</section>\n";
-    progress.update(3, "charts");
+    progress(3, "charts");
 
     page << "<section id=\"along-the-path\">\n<h2>Scores along the path</h2>\n"
          << "<p class=\"caption\">Each keyframe's scores in flight order. Dashed green lines are "
@@ -1065,8 +994,20 @@ void writeReport(const RenderScene& scene, const PathFile& path, const std::file
     page << "<p class=\"caption\">Written by flypath. This page is self-contained: every image "
             "is inside it, nothing is fetched.</p>\n</main>\n</body>\n</html>\n";
 
-    orFail(writeFileAtomically(html, page.str()));
-    progress.finish(html.string());
+    if (Status status = writeFileAtomically(html, page.str()); !status) return status;
+    progress(4, html.string());
+    return Status::success();
 }
 
-}  // namespace flypath::cli
+}  // namespace
+
+Status writeReport(const RenderScene& scene, const PathFile& path,
+                   const std::filesystem::path& html, const ReportOptions& options) {
+    try {
+        return writeReportPage(scene, path, html, options);
+    } catch (const ReportFailure& failure) {
+        return failure.error;
+    }
+}
+
+}  // namespace flypath

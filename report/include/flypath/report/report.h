@@ -4,21 +4,24 @@
 // HTML, SVG and image helpers that `flypath study` shares.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "flypath/assets/path_file.h"
+#include "flypath/core/expected.h"
 #include "flypath/pipeline/evaluate.h"
 #include "flypath/renderer/render_scene.h"
 #include "flypath/scoring/evaluation.h"
 
-namespace flypath::cli {
+namespace flypath {
 
 // Text made safe for HTML element content and attribute values.
 std::string htmlEscape(const std::string& text);
-// An 8-bit RGB image as a PNG data URI, so the page needs no files beside it.
-std::string pngDataUri(int width, int height, const std::vector<std::uint8_t>& rgb);
-// The page's style sheet: system fonts only, nothing fetched.
+// An 8-bit RGB image (width * height * 3 bytes) as a PNG data URI, so the page needs no files
+// beside it.
+Expected<std::string> pngDataUri(int width, int height, const std::vector<std::uint8_t>& rgb);
+// The page's style sheet (report/report.css, built in): system fonts only, nothing fetched.
 const char* reportStyle();
 // "%.3f"-style formatting without iostream state.
 std::string formatNumber(double value, int decimals);
@@ -49,7 +52,9 @@ ContactSheet makeContactSheet(const std::vector<ScoredView>& views, int columns,
 std::string planCommandLine(const PathFile& path, const std::string& output = "path.json");
 
 struct ReportOptions {
-    bool quiet = false;
+    bool quiet = false;  // no notes on stderr (a missing top view image)
+    // Called after each of the page's `steps` parts (the last with the file written).
+    std::function<void(int step, int steps, const std::string& what)> progress;
     // The top view comes from a render looking straight down; off for quick tests.
     bool topViewImage = true;
     // Per-frame thirds error of the whole playback, rendered small.
@@ -58,7 +63,7 @@ struct ReportOptions {
 
 // Writes the report for `path` (planned in `scene`) to `html`, atomically. The video is embedded
 // when flythrough.mp4 sits beside the page.
-void writeReport(const RenderScene& scene, const PathFile& path, const std::filesystem::path& html,
-                 const ReportOptions& options);
+Status writeReport(const RenderScene& scene, const PathFile& path,
+                   const std::filesystem::path& html, const ReportOptions& options);
 
-}  // namespace flypath::cli
+}  // namespace flypath

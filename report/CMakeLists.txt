@@ -1,0 +1,14 @@
+# The report and the study as pages: data in, HTML and SVG out. The style sheet is
+# report/report.css, built into the library as a string.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.css FLYPATH_REPORT_CSS)
+set(css_header ${CMAKE_CURRENT_BINARY_DIR}/generated/report_css.h)
+file(CONFIGURE OUTPUT ${css_header} CONTENT
+"#pragma once\n// Generated from report/report.css by report/CMakeLists.txt.\nnamespace flypath {\ninline constexpr const char* kReportCss = R\"css(\n@FLYPATH_REPORT_CSS@)css\";\n}  // namespace flypath\n"
+  @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report.css)
+
+flypath_module(report
+  SOURCES src/report.cpp src/study.cpp
+  PUBLIC flypath::pipeline
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+target_include_directories(flypath_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
