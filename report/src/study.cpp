@@ -245,7 +245,6 @@ double criterionMeasure(const StudyResult& r) {
     }
 }
 
-
 std::string studyRecordToJson(const StudyRecord& record) {
     return recordJson(record).dump(2) + "\n";
 }
