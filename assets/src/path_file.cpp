@@ -204,6 +204,10 @@ void readSettings(const Json& root, PathFile& file) {
         optional(planner, "root_candidates", at, out.rootCandidates, smallInteger);
         optional(planner, "batch", at, out.batch, smallInteger);
         optional(planner, "criterion", at, out.criterion, string);
+        if (!parseCriterion(out.criterion))
+            throw FieldError{
+                join(at, "criterion"),
+                "expected thirds, normals, combo, flat or random, got \"" + out.criterion + "\""};
         optional(planner, "seed", at, out.seed, unsignedInteger);
         optional(planner, "max_evaluations", at, out.maxEvaluations, integer);
         readCriterionValues(planner, "high_weight", at, out.highWeight);
@@ -220,6 +224,9 @@ void readSettings(const Json& root, PathFile& file) {
         optional(evaluation, "width", at, out.width, smallInteger);
         optional(evaluation, "height", at, out.height, smallInteger);
         optional(evaluation, "subject_detector", at, out.subjectDetector, string);
+        if (!parseDetector(out.subjectDetector))
+            throw FieldError{join(at, "subject_detector"),
+                             "expected mask or contour, got \"" + out.subjectDetector + "\""};
         optional(evaluation, "threshold", at, out.threshold, smallInteger);
         optional(evaluation, "normal_threshold", at, out.normalThreshold, number);
         optional(evaluation, "spp", at, out.spp, smallInteger);

@@ -157,6 +157,16 @@ TEST(PathFile, ErrorsNameTheField) {
               "path.json: playback.min_clearance: missing");
 }
 
+// Enum values are checked where they are read, never left for a silent fallback later.
+TEST(PathFile, UnknownCriterionOrDetectorInTheSettingsIsAnError) {
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["planner"]["criterion"] = "prettiest"; }),
+              "path.json: settings.planner.criterion: expected thirds, normals, combo, flat or "
+              "random, got \"prettiest\"");
+    EXPECT_EQ(
+        errorAfter([](auto& j) { j["settings"]["evaluation"]["subject_detector"] = "yolo"; }),
+        "path.json: settings.evaluation.subject_detector: expected mask or contour, got \"yolo\"");
+}
+
 // Fuzz findings (tests/data/fuzz/path_file): huge numbers made the spline NaN or the frame
 // count overflow; they are now the reader's errors, as in scene files.
 TEST(PathFile, RejectsHugeNumbersAndRenderSettingsOutOfRange) {
