@@ -45,6 +45,10 @@ std::string readFile(const std::filesystem::path& file) {
     return buffer.str();
 }
 
+void writeText(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream(file, std::ios::binary) << text;
+}
+
 CommandResult runProgram(const std::string& program, const std::vector<std::string>& args) {
     TempDir scratch;
     const auto outFile = scratch / "stdout";

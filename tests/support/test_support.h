@@ -35,6 +35,7 @@ CommandResult runFlypath(const std::vector<std::string>& args);
 CommandResult runProgram(const std::string& program, const std::vector<std::string>& args);
 
 std::string readFile(const std::filesystem::path& file);
+void writeText(const std::filesystem::path& file, const std::string& text);
 std::filesystem::path builtInScene();  // scenes/shipwreck/scene.json in the source tree
 
 // A 4 x 3 x 4 box standing on the ground at the origin, flat-shaded, faces counter-clockwise
