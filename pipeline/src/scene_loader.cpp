@@ -19,7 +19,7 @@ Expected<RenderScene> loadRenderScene(SceneSettings settings, const BuildOptions
     Expected<Model> model =
         loadGltf(settings.subject.model, loadOptions, glm::mat4(placementMatrix(settings.subject)));
     if (!model) return model.error();
-    return RenderScene::fromModel(std::move(model).value(), std::move(settings));
+    return RenderScene::fromModel(std::move(model).value(), std::move(settings), options.isa);
 }
 
 }  // namespace flypath

@@ -140,7 +140,7 @@ struct RenderScene::Impl {
     Impl(SceneSettings s, Model m, double scale)
         : settings(std::move(s)), subject(std::move(m)), environment(settings, scale) {}
 
-    Status buildEmbree();
+    Status buildEmbree(RayIsa isa);
     unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
                              ObjectId id, int material);
     void attachInstance(RTCScene instanced);
@@ -201,12 +201,71 @@ void RenderScene::Impl::attachInstance(RTCScene instanced) {
     rtcReleaseGeometry(instance);
 }
 
-Status RenderScene::Impl::buildEmbree() {
-    // Pinning the widest ISA keeps images identical across CPUs with and without AVX-512.
-    device = embree::Device(rtcNewDevice("max_isa=avx2,verbose=0"));
+const char* rayIsaName(RayIsa isa) {
+    switch (isa) {
+        case RayIsa::sse2:
+            return "sse2";
+        case RayIsa::sse42:
+            return "sse4.2";
+        case RayIsa::avx:
+            return "avx";
+        case RayIsa::avx2:
+            return "avx2";
+    }
+    return "?";
+}
+
+std::optional<RayIsa> parseRayIsa(const std::string& name) {
+    for (RayIsa isa : {RayIsa::sse2, RayIsa::sse42, RayIsa::avx, RayIsa::avx2}) {
+        if (name == rayIsaName(isa)) return isa;
+    }
+    return std::nullopt;
+}
+
+bool cpuSupports(RayIsa isa) {
+    // What Embree asks of each (its SSE42, AVX and AVX2 feature sets).
+    __builtin_cpu_init();
+    const bool sse42 = __builtin_cpu_supports("sse4.2") && __builtin_cpu_supports("popcnt");
+    const bool avx = sse42 && __builtin_cpu_supports("avx");
+    const bool avx2 = avx && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                      __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+    switch (isa) {
+        case RayIsa::sse2:
+            return __builtin_cpu_supports("sse2");
+        case RayIsa::sse42:
+            return sse42;
+        case RayIsa::avx:
+            return avx;
+        case RayIsa::avx2:
+            return avx2;
+    }
+    return false;
+}
+
+RayIsa widestRayIsa() {
+    for (RayIsa isa : {RayIsa::avx2, RayIsa::avx, RayIsa::sse42}) {
+        if (cpuSupports(isa)) return isa;
+    }
+    return RayIsa::sse2;
+}
+
+Status RenderScene::Impl::buildEmbree(RayIsa isa) {
+    // One ISA per render: kernels of different widths disagree on a few edge pixels. AVX-512 is
+    // never used, so machines with and without it agree (README "Mixed CPUs").
+    if (!cpuSupports(isa)) {
+        return Error::badInput(std::string("Embree: this CPU cannot run the ") + rayIsaName(isa) +
+                               " kernels");
+    }
+    const std::string config = std::string("max_isa=") + rayIsaName(isa) + ",verbose=0";
+    device = embree::Device(rtcNewDevice(config.c_str()));
     if (!device) {
         return Error::runtime("Embree: could not create a device (" +
                               std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    }
+    const bool wide = rtcGetDeviceProperty(device.get(), RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED);
+    if (wide != (isa == RayIsa::avx || isa == RayIsa::avx2)) {
+        return Error::runtime(std::string("Embree: did not select the ") + rayIsaName(isa) +
+                              " kernels");
     }
     rtcSetDeviceErrorFunction(device.get(), embree::recordError, &errors);
     staticScene = embree::Scene(rtcNewScene(device.get()));
@@ -513,7 +572,19 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                 alignas(32) int shadowValid[kPacket];
                 RayPacket shadow;
                 for (int lane = 0; lane < kPacket; ++lane) {
+                    // Unused lanes hold a finite, empty ray (tnear > tfar): without 8-wide
+                    // kernels (SSE) Embree traces the packet as a stream, which ignores the
+                    // valid mask and skips only such rays.
                     shadowValid[lane] = 0;
+                    shadow.r.org_x[lane] = shadow.r.org_y[lane] = shadow.r.org_z[lane] = 0.0f;
+                    shadow.r.dir_x[lane] = shadow.r.dir_y[lane] = 0.0f;
+                    shadow.r.dir_z[lane] = 1.0f;
+                    shadow.r.tnear[lane] = 1.0f;
+                    shadow.r.tfar[lane] = 0.0f;
+                    shadow.r.time[lane] = 0.0f;
+                    shadow.r.mask[lane] = 0xFFFFFFFFu;
+                    shadow.r.id[lane] = unsigned(lane);
+                    shadow.r.flags[lane] = 0;
                     if (!inside[lane] || !hits[lane].hit) continue;
                     const glm::dvec3& sn = hits[lane].shadingNormal;
                     const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
@@ -560,7 +631,8 @@ RenderScene::RenderScene(RenderScene&&) noexcept = default;
 RenderScene& RenderScene::operator=(RenderScene&&) noexcept = default;
 RenderScene::~RenderScene() = default;
 
-Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings) {
+Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings,
+                                             std::optional<RayIsa> isa) {
     Bounds bounds = model.bounds();
     if (bounds.empty()) {
         return Error::badInput(settings.subject.model.string() + ": the model has no triangles");
@@ -608,7 +680,9 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
         impl->clearanceDirections[i] = {radius * std::cos(golden * i), y,
                                         radius * std::sin(golden * i)};
     }
-    if (Status status = impl->buildEmbree(); !status) return status.error();
+    if (Status status = impl->buildEmbree(isa.value_or(widestRayIsa())); !status) {
+        return status.error();
+    }
     return RenderScene(std::move(impl));
 }
 

@@ -2,6 +2,7 @@
 // A scene file's settings made into a RenderScene: the subject model read from its file
 // (assets), placed, and handed to the renderer.
 #include <glm/glm.hpp>
+#include <optional>
 
 #include "flypath/assets/gltf_loader.h"
 #include "flypath/core/expected.h"
@@ -12,7 +13,8 @@ namespace flypath {
 
 struct BuildOptions {
     bool allowExternalFiles = false;  // glTF URIs outside the model's folder
-    GltfLoadOptions limits;  // the subject's size limits (its allowExternalFiles is unused)
+    GltfLoadOptions limits;     // the subject's size limits (its allowExternalFiles is unused)
+    std::optional<RayIsa> isa;  // the Embree kernels; default widestRayIsa()
 };
 
 // The subject placement (translation, then rotation Z*Y*X, then uniform scale) as a matrix.

@@ -2,6 +2,8 @@
 // A scene ready to ray-cast: the subject model plus the generated environment, on Embree.
 // Embree itself stays private to the renderer module.
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "flypath/core/camera.h"
 #include "flypath/core/expected.h"
@@ -10,6 +12,18 @@
 #include "flypath/core/settings.h"
 
 namespace flypath {
+
+// Embree's ray kernels by instruction set. Images differ in a few edge pixels between them, so
+// renders that must add up byte for byte use one (README "Mixed CPUs").
+enum class RayIsa { sse2, sse42, avx, avx2 };
+const char* rayIsaName(RayIsa isa);  // "sse2", "sse4.2", "avx", "avx2"
+std::optional<RayIsa> parseRayIsa(const std::string& name);
+bool cpuSupports(RayIsa isa);
+RayIsa widestRayIsa();  // the widest this CPU runs, at most avx2
+
+// The sub-pixel sample pattern RenderOptions::spp draws from (the R2 sequence); frame manifests
+// record it.
+inline constexpr const char* kSamplePattern = "r2";
 
 struct RenderOptions {
     int width = 320;
@@ -39,7 +53,9 @@ public:
     // the environment from the scene seed, resolves the orbit centre and, for --model scenes,
     // scales orbit and camera ranges to the model. Files are read by the assets module
     // (pipeline/scene_loader.h loads a scene's model and calls this).
-    static Expected<RenderScene> fromModel(Model model, SceneSettings settings);
+    // `isa`: the Embree kernels, default widestRayIsa().
+    static Expected<RenderScene> fromModel(Model model, SceneSettings settings,
+                                           std::optional<RayIsa> isa = std::nullopt);
 
     RenderScene(RenderScene&&) noexcept;
     RenderScene& operator=(RenderScene&&) noexcept;
