@@ -93,12 +93,24 @@ Expected<std::string> encodePngRgb8(int width, int height, const std::uint8_t* r
 
 std::string base64Encode(const std::string& bytes) { return OIIO::Strutil::base64_encode(bytes); }
 
-Status writePng(const std::filesystem::path& file, const ImageBuffers& image) {
-    const std::vector<std::uint8_t> rgb = toRgb8(image);
-    return writePngRgb8(file, image.width, image.height, rgb.data());
+namespace {
+
+void addText(OIIO::ImageSpec& spec, const ImageText& text) {
+    for (const auto& [name, value] : text) spec.attribute(name, value);
 }
 
-Status writeExr(const std::filesystem::path& file, const ImageBuffers& image) {
+}  // namespace
+
+Status writePng(const std::filesystem::path& file, const ImageBuffers& image,
+                const ImageText& text) {
+    const std::vector<std::uint8_t> rgb = toRgb8(image);
+    OIIO::ImageSpec spec = rgb8Spec(image.width, image.height);
+    addText(spec, text);
+    return writeWithOiio(file, spec, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+Status writeExr(const std::filesystem::path& file, const ImageBuffers& image,
+                const ImageText& text) {
     const std::size_t pixels = image.pixelCount();
     std::vector<float> data(pixels * kExrChannelCount, 0.0f);
     const bool hasColor = image.color.size() == pixels * 4;
@@ -120,15 +132,30 @@ Status writeExr(const std::filesystem::path& file, const ImageBuffers& image) {
     // OpenImageIO stamps EXRs with the current time unless told otherwise; a fixed stamp keeps
     // identical renders byte-identical.
     spec.attribute("DateTime", "2000:01:01 00:00:00");
+    addText(spec, text);
     return writeWithOiio(file, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
-Status writeImage(const std::filesystem::path& file, const ImageBuffers& image) {
+Status writeImage(const std::filesystem::path& file, const ImageBuffers& image,
+                  const ImageText& text) {
     const std::string ext = lowerExtension(file);
-    if (ext == ".png") return writePng(file, image);
-    if (ext == ".exr") return writeExr(file, image);
+    if (ext == ".png") return writePng(file, image, text);
+    if (ext == ".exr") return writeExr(file, image, text);
     return Error::badInput(file.string() + ": unsupported image type '" + ext +
                            "' (use .png or .exr)");
+}
+
+Expected<ImageHeader> readImageHeader(const std::filesystem::path& file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) return Error::badInput(file.string() + ": cannot read: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    ImageHeader header;
+    header.width = spec.width;
+    header.height = spec.height;
+    for (const OIIO::ParamValue& p : spec.extra_attribs) {
+        if (p.type() == OIIO::TypeDesc::STRING) header.text[p.name().string()] = p.get_string();
+    }
+    return header;
 }
 
 Expected<ImageBuffers> readExr(const std::filesystem::path& file) {
