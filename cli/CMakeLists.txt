@@ -7,6 +7,8 @@ add_library(flypath_cli STATIC
   plan_command.cpp
   render_job.cpp
   render_command.cpp
+  frame_folder.cpp
+  encode_command.cpp
   video.cpp
   gltf_camera.cpp
   export_gltf_command.cpp
@@ -18,6 +20,7 @@ add_library(flypath_cli STATIC
   study_command.cpp
 )
 add_library(flypath::cli ALIAS flypath_cli)
+target_compile_definitions(flypath_cli PRIVATE FLYPATH_VERSION="${PROJECT_VERSION}")
 target_include_directories(flypath_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The cli headers take CLI11 and TBB's global_control (thread limits) as they are.
 target_link_libraries(flypath_cli PUBLIC flypath::report CLI11::CLI11 TBB::tbb

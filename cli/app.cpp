@@ -13,8 +13,9 @@ std::vector<Command> buildApp(CLI::App& app) {
 
     using Adder = Command (*)(CLI::App&);
     std::vector<Command> commands;
-    for (Adder add : {addRunCommand, addPlanCommand, addRenderCommand, addStillCommand,
-                      addScoreCommand, addExportGltfCommand, addReportCommand, addStudyCommand}) {
+    for (Adder add :
+         {addRunCommand, addPlanCommand, addRenderCommand, addEncodeCommand, addStillCommand,
+          addScoreCommand, addExportGltfCommand, addReportCommand, addStudyCommand}) {
         commands.push_back(add(app));
     }
     return commands;

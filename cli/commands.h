@@ -31,6 +31,7 @@ Command addStillCommand(CLI::App& root);
 Command addScoreCommand(CLI::App& root);
 Command addPlanCommand(CLI::App& root);
 Command addRenderCommand(CLI::App& root);
+Command addEncodeCommand(CLI::App& root);
 Command addExportGltfCommand(CLI::App& root);
 Command addRunCommand(CLI::App& root);
 Command addReportCommand(CLI::App& root);

@@ -1,6 +1,7 @@
 #include "common.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
@@ -21,14 +22,36 @@
 namespace flypath::cli {
 
 void addGlobalOptions(CLI::App& command, GlobalOptions& options) {
-    command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
+    command
+        .add_option(
+            "--threads", options.threads,
+            "Worker threads (default: the CPUs this process may use, at most SLURM_CPUS_PER_TASK)")
         ->check(CLI::Range(0, 4096));
     command.add_flag("--quiet,-q", options.quiet, "No progress output");
 }
 
+int defaultThreadCount() {
+    // The CPUs this process may run on (a batch system's or taskset's affinity mask)...
+    int cpus = tbb::info::default_concurrency();
+    cpu_set_t mask;
+    CPU_ZERO(&mask);
+    if (::sched_getaffinity(0, sizeof mask, &mask) == 0 && CPU_COUNT(&mask) > 0) {
+        cpus = CPU_COUNT(&mask);
+    }
+    // ...and at most what Slurm allocated per task, which it need not enforce with a mask
+    // (TaskPlugin=task/none).
+    if (const char* slurm = std::getenv("SLURM_CPUS_PER_TASK")) {
+        char* end = nullptr;
+        const long allocated = std::strtol(slurm, &end, 10);
+        if (end != slurm && *end == '\0' && allocated > 0) {
+            cpus = int(std::min<long>(cpus, allocated));
+        }
+    }
+    return std::max(1, cpus);
+}
+
 ThreadLimit::ThreadLimit(int threads) {
-    const int cores = tbb::info::default_concurrency();
-    threads_ = threads > 0 ? threads : cores;
+    threads_ = threads > 0 ? threads : defaultThreadCount();
     control_ = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                      std::size_t(threads_));
 }
@@ -120,8 +143,10 @@ GltfLoadOptions modelLimits() {
     return limits;
 }
 
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet) {
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
+                       std::optional<RayIsa> isa) {
     BuildOptions build;
+    build.isa = isa;
     build.allowExternalFiles = allowExternalFiles;
     build.limits = modelLimits();
     Expected<RenderScene> built = loadRenderScene(settings, build);
@@ -133,6 +158,22 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
     RenderScene scene = std::move(built).value();
     if (!quiet) printWarnings(scene.warnings());
     return scene;
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+    const auto slash = text.find('/');
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument("");
+        std::size_t used = 0;
+        const int index = std::stoi(text.substr(0, slash), &used);
+        if (used != slash) throw std::invalid_argument("");
+        const int count = std::stoi(text.substr(slash + 1), &used);
+        if (used != text.size() - slash - 1) throw std::invalid_argument("");
+        if (count < 1 || index < 0 || index >= count) throw std::invalid_argument("");
+        return {index, count};
+    } catch (const std::exception&) {
+        fail(Error::badInput("--shard " + text + ": expected I/K with 0 <= I < K, e.g. 0/4"));
+    }
 }
 
 void checkOutputFile(const std::filesystem::path& file,

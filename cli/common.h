@@ -40,12 +40,16 @@ inline void orFail(const Status& status) {
 
 // --threads and --quiet, on every command.
 struct GlobalOptions {
-    int threads = 0;  // 0: all cores
+    int threads = 0;  // 0: defaultThreadCount()
     bool quiet = false;
 };
 void addGlobalOptions(CLI::App& command, GlobalOptions& options);
 
-// Holds the thread limit for the duration of a command.
+// The default worker count: the CPUs in this process's affinity mask, at most
+// SLURM_CPUS_PER_TASK when that is set (README "Commands").
+int defaultThreadCount();
+
+// Holds the thread limit for the duration of a command; 0 means defaultThreadCount().
 class ThreadLimit {
 public:
     explicit ThreadLimit(int threads);
@@ -71,7 +75,12 @@ SceneSettings resolveSceneSettings(const SceneOptions& options);
 // FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
 GltfLoadOptions modelLimits();
 // Errors that hit one of those limits say which variable raises it.
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet);
+// `isa`: the Embree kernels (default the widest this CPU runs, README "Mixed CPUs").
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
+                       std::optional<RayIsa> isa = std::nullopt);
+
+// "I/K" with 0 <= I < K (--shard of render and study); fails (exit 2) otherwise.
+std::pair<int, int> parseShard(const std::string& text);
 
 // Fails before any work is done when `file` cannot be written: its extension (compared in lower
 // case) is not one of `extensions` (empty: any), its folder is missing, or the folder refuses new

@@ -5,6 +5,8 @@
 #include "commands.h"
 #include "common.h"
 #include "flypath/core/atomic_file.h"
+#include "flypath/core/sha256.h"
+#include "frame_folder.h"
 #include "interrupt.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
@@ -23,8 +25,11 @@ struct RenderCommandOptions {
     std::optional<double> seconds;
     std::optional<int> spp;
     std::string frames;
+    std::string shard;
     std::string format = "png";
+    std::string isa;
     std::string video;
+    bool clean = false;
     bool allowExternalFiles = false;
 };
 
@@ -74,6 +79,13 @@ int runRender(const RenderCommandOptions& options) {
                              " (a fixed limit; render a long film in parts)"));
     }
     const FrameRange range = parseFrames(options.frames, count);
+    const auto [shardIndex, shardCount] =
+        options.shard.empty() ? std::pair{0, 1} : parseShard(options.shard);
+    // Shard I of K: the frames f with f % K == I, as `study --shard` splits its seeds.
+    std::vector<long> frames;
+    for (long f = range.begin; f < range.end; ++f) {
+        if (f % shardCount == shardIndex) frames.push_back(f);
+    }
     if (!options.video.empty()) {
         if (options.format != "png") {
             fail(
@@ -83,26 +95,51 @@ int runRender(const RenderCommandOptions& options) {
         checkOutputFile(options.video, {".mp4"});
     }
 
-    RenderScene scene =
-        buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
-    renderFrameFiles(scene, path, settings, range, options.output, options.format,
+    FrameManifest wanted;
+    wanted.frames = count;
+    wanted.width = settings.width;
+    wanted.height = settings.height;
+    wanted.spp = settings.spp;
+    wanted.sampling = kSamplePattern;
+    wanted.format = options.format;
+    wanted.fps = settings.fps;
+    wanted.seconds = settings.seconds;
+    wanted.pathSha256 = orFail(sha256File(options.path));
+    wanted.flypathVersion = FLYPATH_VERSION;
+    if (!options.isa.empty()) {
+        const std::optional<RayIsa> isa = parseRayIsa(options.isa);
+        if (!isa || !cpuSupports(*isa)) {
+            fail(Error::badInput("--isa " + options.isa + ": this CPU runs up to " +
+                                 rayIsaName(widestRayIsa())));
+        }
+        wanted.isa = options.isa;
+    }
+
+    const std::filesystem::path folder = options.output;
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (ec || !std::filesystem::is_directory(folder)) {
+        fail(Error::badInput(folder.string() + ": cannot create the output folder (" +
+                             ec.message() + ")"));
+    }
+    checkOutputFile(folder / "frame", {});
+    const FrameManifest manifest = claimFrameFolder(folder, wanted);
+    const TemporarySweep sweep = sweepTemporaries(folder, options.clean);
+    if (!options.global.quiet && sweep.removed > 0) {
+        std::fprintf(stderr, "render: removed %ld temporary files of %s\n", sweep.removed,
+                     options.clean ? "earlier renders (--clean)" : "renders that died");
+    }
+    if (!options.global.quiet && shardCount > 1) {
+        std::fprintf(stderr, "render: shard %d/%d, %zu of %ld frames, %d threads\n", shardIndex,
+                     shardCount, frames.size(), count, threads.threads());
+    }
+
+    RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles,
+                                   options.global.quiet, parseRayIsa(manifest.isa));
+    renderFrameFiles(scene, path, settings, frames, folder, options.format, frameText(manifest),
                      options.global.quiet);
 
-    if (!options.video.empty()) {
-        // The video needs the whole sequence: a shard only makes one once the others are in.
-        for (long f = 0; f < count; ++f) {
-            if (!std::filesystem::exists(std::filesystem::path(options.output) /
-                                         frameFileName(f, "png"))) {
-                fail(Error::runtime("--video: frame " + std::to_string(f) + " is not in " +
-                                    options.output + " yet; render every shard first"));
-            }
-        }
-        const Status encoded = encodePngSequence(
-            options.video, (std::filesystem::path(options.output) / "frame_%05d.png").string(), 0,
-            count, settings.fps);
-        throwIfInterrupted("the frames are kept; the unfinished video was removed");
-        orFail(encoded);
-    }
+    if (!options.video.empty()) encodeFrameFolder(folder, options.video, options.global.quiet);
     return kExitSuccess;
 }
 
@@ -121,12 +158,24 @@ Command addRenderCommand(CLI::App& root) {
     app->add_option("--spp", options->spp, "Samples per pixel (default 4)")
         ->check(CLI::Range(1, 1024));
     app->add_option("--frames", options->frames,
-                    "Render only frames A..B-1 (shards; numbering as in the full render)")
+                    "Render only frames A..B-1 (numbering as in the full render)")
         ->type_name("A:B");
+    app->add_option("--shard", options->shard,
+                    "Render only shard I of K (0 <= I < K): the frames f with f % K == I, as "
+                    "study --shard splits; with --frames, of those frames")
+        ->type_name("I/K");
     app->add_option("--format", options->format, "Frame format")
         ->check(CLI::IsMember({"png", "exr"}))
         ->capture_default_str();
-    app->add_option("--video", options->video, "Also encode FILE.mp4 (H.264) from the frames");
+    app->add_option("--isa", options->isa,
+                    "Embree kernels for a new folder: sse2, sse4.2, avx or avx2 (default: the "
+                    "folder's, else the widest this CPU runs)")
+        ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2"}));
+    app->add_flag("--clean", options->clean,
+                  "Remove every temporary file in the folder first, also of other hosts (only "
+                  "when no other render of the folder runs)");
+    app->add_option("--video", options->video,
+                    "Also encode FILE.mp4 (H.264) once every frame is there (flypath encode)");
     app->add_flag("--allow-external-files", options->allowExternalFiles,
                   "Let glTF URIs point outside the model's folder");
     addGlobalOptions(*app, options->global);

@@ -6,6 +6,7 @@
 #include "common.h"
 #include "flypath/assets/image_io.h"
 #include "flypath/core/atomic_file.h"
+#include "frame_folder.h"
 #include "interrupt.h"
 #include "keyframe_ref.h"
 #include "video.h"
@@ -30,17 +31,6 @@ std::string frameFileName(long frame, const std::string& format) {
 
 namespace {
 
-// Temporary files that a killed render left behind: ".frame_00012.png.tmp-PID.png".
-void removeStaleTemporaries(const std::filesystem::path& folder) {
-    std::error_code ec;
-    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind(".frame_", 0) == 0 && name.find(".tmp-") != std::string::npos) {
-            std::filesystem::remove(entry.path(), ec);
-        }
-    }
-}
-
 std::string rateDetail(long done, long total, std::chrono::steady_clock::time_point start) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -53,25 +43,16 @@ std::string rateDetail(long done, long total, std::chrono::steady_clock::time_po
 }  // namespace
 
 void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
-                      FrameRange range, const std::filesystem::path& folder,
-                      const std::string& format, bool quiet) {
+                      const std::vector<long>& frames, const std::filesystem::path& folder,
+                      const std::string& format, const ImageText& text, bool quiet) {
     const std::vector<CameraPose> poses = framePoses(path, settings);
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    if (ec || !std::filesystem::is_directory(folder)) {
-        fail(Error::badInput(folder.string() + ": cannot create the output folder (" +
-                             ec.message() + ")"));
-    }
-    checkOutputFile(folder / "frame", {});
-    removeStaleTemporaries(folder);
-
     std::vector<long> todo;
-    for (long f = range.begin; f < range.end; ++f) {
-        if (!std::filesystem::exists(folder / frameFileName(f, format))) todo.push_back(f);
+    for (long f : frames) {
+        if (!frameIsComplete(folder / frameFileName(f, format), text)) todo.push_back(f);
     }
-    if (!quiet && todo.size() < std::size_t(range.end - range.begin)) {
+    if (!quiet && todo.size() < frames.size()) {
         std::fprintf(stderr, "render: %ld of %ld frames already complete, resuming\n",
-                     long(range.end - range.begin) - long(todo.size()), range.end - range.begin);
+                     long(frames.size() - todo.size()), long(frames.size()));
     }
     Progress progress("render", long(todo.size()), quiet);
     const auto start = std::chrono::steady_clock::now();
@@ -81,8 +62,14 @@ void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSetti
         // Between frames: a frame is written to a temporary name and renamed, so stopping here
         // keeps every finished frame and leaves no partial one.
         throwIfInterrupted("complete frames are kept, run again to resume");
+        // Another render of the folder may have finished it meanwhile.
+        if (frameIsComplete(folder / frameFileName(f, format), text)) {
+            ++done;
+            progress.update(done, rateDetail(done, long(todo.size()), start));
+            continue;
+        }
         renderFrame(scene, poses[std::size_t(f)], f, settings, image);
-        orFail(writeImage(folder / frameFileName(f, format), image));
+        orFail(writeImage(folder / frameFileName(f, format), image, text));
         ++done;
         progress.update(done, rateDetail(done, long(todo.size()), start));
     }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "flypath/assets/image_io.h"
 #include "flypath/assets/path_file.h"
 #include "flypath/pipeline/playback.h"
 #include "flypath/renderer/render_scene.h"
@@ -21,11 +22,12 @@ struct FrameRange {
     long end = 0;  // exclusive
 };
 
-// Renders frames [range) into folder as frame_NNNNN.png|exr, skipping complete frames already
-// there; each file is written under a temporary name and renamed when complete.
+// Renders the listed frames into folder as frame_NNNNN.png|exr, each carrying `text` in its
+// header, skipping the frames already there with the same text; each file is written under a
+// temporary name and renamed when complete.
 void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
-                      FrameRange range, const std::filesystem::path& folder,
-                      const std::string& format, bool quiet);
+                      const std::vector<long>& frames, const std::filesystem::path& folder,
+                      const std::string& format, const ImageText& text, bool quiet);
 
 // Renders every frame straight into an MP4 (no frame files).
 void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& settings,

@@ -343,22 +343,6 @@ StudyRecord mergeShards(const std::vector<std::string>& names) {
     return merged;
 }
 
-std::pair<int, int> parseShard(const std::string& text) {
-    const auto slash = text.find('/');
-    try {
-        if (slash == std::string::npos) throw std::invalid_argument("");
-        std::size_t used = 0;
-        const int index = std::stoi(text.substr(0, slash), &used);
-        if (used != slash) throw std::invalid_argument("");
-        const int count = std::stoi(text.substr(slash + 1), &used);
-        if (used != text.size() - slash - 1) throw std::invalid_argument("");
-        if (count < 1 || index < 0 || index >= count) throw std::invalid_argument("");
-        return {index, count};
-    } catch (const std::exception&) {
-        fail(Error::badInput("--shard " + text + ": expected I/K with 0 <= I < K, e.g. 0/4"));
-    }
-}
-
 }  // namespace
 
 int runStudy(const StudyOptions& options) {

@@ -1,12 +1,17 @@
-// flypath render, end to end: frame numbering and size, shards that add up to the full render,
-// resume after an interruption, thread independence, EXR frames, the MP4, and bad input.
+// flypath render, end to end: frame numbering and size, shards (--frames, --shard) that add up
+// to the full render, the frame manifest, resume after an interruption, temporaries of other
+// renders, thread independence, EXR frames, the MP4, and bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <memory>
 
 #include "cli/cli_fixtures.h"
 #include "flypath/assets/image_io.h"
+#include "flypath/core/atomic_file.h"
+#include "flypath/renderer/render_scene.h"
+#include "support/child_process.h"
 
 namespace flypath {
 namespace {
@@ -19,6 +24,20 @@ const std::vector<std::string> kSixFrames = {"--size", "64x36", "--spp", "1",   
 const std::vector<std::string> kSixFrameNames = {"frame_00000.png", "frame_00001.png",
                                                  "frame_00002.png", "frame_00003.png",
                                                  "frame_00004.png", "frame_00005.png"};
+const std::string kManifest = "flypath-frames.json";
+
+// A render folder's entries: the manifest, then the frames.
+std::vector<std::string> withManifest(std::vector<std::string> frames) {
+    frames.insert(frames.begin(), kManifest);
+    return frames;
+}
+
+// The id of a process that has exited (and been reaped): no process has it now.
+long exitedProcessId() {
+    flypath::testing::ChildProcess child("/bin/true", {}, "/dev/null", "/dev/null");
+    child.waitFor(std::chrono::seconds(10));
+    return long(child.pid());
+}
 
 class RenderCommand : public ::testing::Test {
 protected:
@@ -56,7 +75,7 @@ protected:
 TEST_F(RenderCommand, NumbersEveryFrameAtTheRequestedSize) {
     const CommandResult result = render(out / "frames");
     ASSERT_EQ(result.exitCode, 0) << describe(result);
-    EXPECT_EQ(folderEntries(out / "frames"), kSixFrameNames);
+    EXPECT_EQ(folderEntries(out / "frames"), withManifest(kSixFrameNames));
     for (const auto& name : kSixFrameNames) {
         const auto image = readPngAsColor(out / "frames" / name);
         ASSERT_TRUE(image) << image.error().message;
@@ -72,7 +91,7 @@ TEST_F(RenderCommand, PathSettingsAreTheDefault) {
     // The small scene's render section: 64x36, 1 s at 5 fps.
     const CommandResult result = runFlypath({"render", path, "-o", out / "frames", "--quiet"});
     ASSERT_EQ(result.exitCode, 0) << describe(result);
-    EXPECT_EQ(folderEntries(out / "frames").size(), 5u);
+    EXPECT_EQ(folderEntries(out / "frames").size(), 6u);  // 5 frames and the manifest
     const auto image = readPngAsColor(out / "frames" / "frame_00004.png");
     ASSERT_TRUE(image) << image.error().message;
     EXPECT_EQ(image->width, 64);
@@ -84,8 +103,9 @@ TEST_F(RenderCommand, ShardsAddUpToTheFullRender) {
     ASSERT_EQ(full.exitCode, 0) << describe(full);
     const CommandResult first = render(out / "shards", {"--frames", "0:3"});
     ASSERT_EQ(first.exitCode, 0) << describe(first);
-    EXPECT_EQ(folderEntries(out / "shards"),
-              std::vector<std::string>(kSixFrameNames.begin(), kSixFrameNames.begin() + 3));
+    EXPECT_EQ(
+        folderEntries(out / "shards"),
+        withManifest(std::vector<std::string>(kSixFrameNames.begin(), kSixFrameNames.begin() + 3)));
     const CommandResult second = render(out / "shards", {"--frames", "3:6"});
     ASSERT_EQ(second.exitCode, 0) << describe(second);
     expectSameFiles(out / "full", out / "shards");
@@ -94,15 +114,132 @@ TEST_F(RenderCommand, ShardsAddUpToTheFullRender) {
 TEST_F(RenderCommand, OpenEndedShards) {
     ASSERT_EQ(render(out / "shards", {"--frames", ":2"}).exitCode, 0);
     ASSERT_EQ(render(out / "shards", {"--frames", "2:"}).exitCode, 0);
-    EXPECT_EQ(folderEntries(out / "shards"), kSixFrameNames);
+    EXPECT_EQ(folderEntries(out / "shards"), withManifest(kSixFrameNames));
 }
 
-TEST_F(RenderCommand, ResumeRendersOnlyTheMissingFrameAndRemovesTemporaries) {
+TEST_F(RenderCommand, ShardIOfKRendersEveryKthFrameAndTheShardsAddUp) {
+    ASSERT_EQ(render(out / "full").exitCode, 0);
+    const CommandResult first = render(out / "shards", {"--shard", "1/4"});
+    ASSERT_EQ(first.exitCode, 0) << describe(first);
+    EXPECT_EQ(folderEntries(out / "shards"), withManifest({"frame_00001.png", "frame_00005.png"}));
+    for (const std::string shard : {"3/4", "0/4", "2/4"}) {
+        const CommandResult result = render(out / "shards", {"--shard", shard});
+        ASSERT_EQ(result.exitCode, 0) << describe(result);
+    }
+    expectSameFiles(out / "full", out / "shards");
+    // With --frames: shard I of K of those frames, numbered as in the full render.
+    ASSERT_EQ(render(out / "part", {"--frames", "2:6", "--shard", "0/2"}).exitCode, 0);
+    EXPECT_EQ(folderEntries(out / "part"), withManifest({"frame_00002.png", "frame_00004.png"}));
+    EXPECT_TRUE(readFile(out / "part" / "frame_00004.png") ==
+                readFile(out / "full" / "frame_00004.png"));
+}
+
+TEST_F(RenderCommand, TheManifestRecordsThePixelSettings) {
+    ASSERT_EQ(render(out / "frames", {"--shard", "0/3"}).exitCode, 0);
+    const nlohmann::json manifest = readJson(out / "frames" / kManifest);
+    EXPECT_EQ(manifest["format"], "flypath-frames");
+    EXPECT_EQ(manifest["frames"], 6);
+    EXPECT_EQ(manifest["size"], nlohmann::json({64, 36}));
+    EXPECT_EQ(manifest["spp"], 1);
+    EXPECT_EQ(manifest["sampling"], "r2");
+    EXPECT_EQ(manifest["frame_format"], "png");
+    EXPECT_EQ(manifest["fps"], 6.0);
+    EXPECT_EQ(manifest["seconds"], 1.0);
+    EXPECT_EQ(manifest["path_sha256"].get<std::string>().size(), 64u);
+    EXPECT_FALSE(manifest["flypath_version"].get<std::string>().empty());
+    const std::string isa = manifest["isa"];
+    EXPECT_TRUE(isa == "sse2" || isa == "sse4.2" || isa == "avx" || isa == "avx2") << isa;
+    // Every frame carries the manifest's ISA in its header.
+    const auto header = readImageHeader(out / "frames" / "frame_00003.png");
+    ASSERT_TRUE(header) << header.error().message;
+    EXPECT_EQ(header->text.at("flypath:isa"), isa);
+    EXPECT_EQ(header->text.at("flypath:frames").size(), 16u);
+}
+
+TEST_F(RenderCommand, OtherSettingsIntoTheSameFolderAreRefusedNamingTheDifference) {
+    ASSERT_EQ(render(out / "frames", {"--shard", "0/2"}).exitCode, 0);
+    const std::string manifest = readFile(out / "frames" / kManifest);
+    const std::vector<std::string> before = folderEntries(out / "frames");
+    struct Case {
+        std::vector<std::string> options;
+        std::string named;
+    };
+    const std::vector<Case> cases = {{{"--size", "32x18"}, "size 64x36 (this render: 32x18)"},
+                                     {{"--spp", "2"}, "spp 1 (this render: 2)"},
+                                     {{"--fps", "12"}, "fps 6 (this render: 12)"},
+                                     {{"--seconds", "2"}, "seconds 1 (this render: 2)"},
+                                     {{"--format", "exr"}, "format png (this render: exr)"}};
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.named);
+        const CommandResult result = render(out / "frames", args({"--shard", "1/2"}, c.options));
+        expectBadInput(result, kManifest);
+        EXPECT_NE(result.err.find(c.named), std::string::npos) << result.err;
+    }
+    // Another path file (the same path with one more space) is another render too.
+    writeText(out / "other.json", readFile(path) + " ");
+    const CommandResult other = runFlypath(args({"render", (out / "other.json").string(), "-o",
+                                                 (out / "frames").string(), "--shard", "1/2"},
+                                                kSixFrames));
+    expectBadInput(other, kManifest);
+    EXPECT_NE(other.err.find("path file sha256"), std::string::npos) << other.err;
+    EXPECT_EQ(folderEntries(out / "frames"), before) << "a refused render wrote files";
+    EXPECT_EQ(readFile(out / "frames" / kManifest), manifest);
+}
+
+TEST_F(RenderCommand, FramesOfOtherSettingsAreNotTakenForComplete) {
+    // A folder whose manifest was removed by hand and rendered again at another size: the old
+    // frames do not carry the new manifest's id, so they are rendered again.
+    ASSERT_EQ(render(out / "frames").exitCode, 0);
+    std::filesystem::remove(out / "frames" / kManifest);
+    const CommandResult again = render(out / "frames", {"--size", "32x18"});
+    ASSERT_EQ(again.exitCode, 0) << describe(again);
+    for (const auto& name : kSixFrameNames) {
+        const auto image = readPngAsColor(out / "frames" / name);
+        ASSERT_TRUE(image) << image.error().message;
+        EXPECT_EQ(image->width, 32) << name;
+    }
+}
+
+TEST_F(RenderCommand, TheFolderKeepsItsIsa) {
+    if (!cpuSupports(RayIsa::avx2)) GTEST_SKIP() << "this CPU has no AVX2";
+    ASSERT_EQ(render(out / "sse", {"--isa", "sse4.2", "--shard", "0/2"}).exitCode, 0);
+    EXPECT_EQ(readJson(out / "sse" / kManifest)["isa"], "sse4.2");
+    // A later task without --isa takes the folder's, though this CPU runs wider kernels.
+    ASSERT_EQ(render(out / "sse", {"--shard", "1/2"}).exitCode, 0);
+    ASSERT_EQ(render(out / "reference", {"--isa", "sse4.2"}).exitCode, 0);
+    expectSameFiles(out / "reference", out / "sse");
+    const CommandResult wider = render(out / "sse", {"--isa", "avx2"});
+    expectBadInput(wider, kManifest);
+    EXPECT_NE(wider.err.find("isa sse4.2 (this render: avx2)"), std::string::npos) << wider.err;
+}
+
+TEST_F(RenderCommand, SseAndAvx2KernelsBothRenderTheFrames) {
+    // The unused lanes of a shadow packet once held garbage that Embree's SSE path (no 8-wide
+    // kernels) traced, failing its ray-validity assertion; the SSE kernels must render.
+    if (!cpuSupports(RayIsa::avx2)) GTEST_SKIP() << "this CPU has no AVX2";
+    for (const std::string isa : {"sse2", "sse4.2", "avx", "avx2"}) {
+        SCOPED_TRACE(isa);
+        const CommandResult result = render(out / isa, {"--isa", isa, "--spp", "2"});
+        ASSERT_EQ(result.exitCode, 0) << describe(result);
+        EXPECT_EQ(folderEntries(out / isa), withManifest(kSixFrameNames));
+    }
+}
+
+TEST_F(RenderCommand, ResumeRendersOnlyTheMissingFrameAndRemovesTemporariesOfTheDead) {
     const auto frames = out / "frames";
     ASSERT_EQ(render(frames).exitCode, 0);
     const std::string missingBytes = readFile(frames / "frame_00002.png");
     std::filesystem::remove(frames / "frame_00002.png");
-    writeText(frames / ".frame_00002.png.tmp-123.png", "half a frame");
+    // A temporary of a render on this host that died (its process is gone) is removed; one of a
+    // live process (this test) and one of another host are kept: they may still be writing.
+    const std::string dead = ".frame_00002.png.tmp-" + temporaryHostTag() + "-" +
+                             std::to_string(exitedProcessId()) + ".png";
+    const std::string alive =
+        ".frame_00004.png.tmp-" + temporaryHostTag() + "-" + std::to_string(::getpid()) + ".png";
+    const std::string remote = ".frame_00001.png.tmp-node17_4026531836-4242.png";
+    writeText(frames / dead, "half a frame");
+    writeText(frames / alive, "half a frame");
+    writeText(frames / remote, "half a frame");
     // Back-date the complete frames so any rewrite shows in their times.
     const auto past = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
     std::vector<std::filesystem::file_time_type> before;
@@ -114,7 +251,9 @@ TEST_F(RenderCommand, ResumeRendersOnlyTheMissingFrameAndRemovesTemporaries) {
 
     const CommandResult resumed = render(frames);
     ASSERT_EQ(resumed.exitCode, 0) << describe(resumed);
-    EXPECT_EQ(folderEntries(frames), kSixFrameNames) << "the stale temporary must be gone";
+    std::vector<std::string> expected = withManifest(kSixFrameNames);
+    expected.insert(expected.begin(), {remote, alive});
+    EXPECT_EQ(folderEntries(frames), expected) << "only the dead render's temporary must go";
     EXPECT_TRUE(readFile(frames / "frame_00002.png") == missingBytes);
     std::size_t i = 0;
     for (const auto& name : kSixFrameNames) {
@@ -122,6 +261,10 @@ TEST_F(RenderCommand, ResumeRendersOnlyTheMissingFrameAndRemovesTemporaries) {
         EXPECT_EQ(std::filesystem::last_write_time(frames / name), before[i++])
             << name << " was rendered again";
     }
+    // --clean removes every temporary (the user says no other render runs).
+    const CommandResult cleaned = render(frames, {"--clean"});
+    ASSERT_EQ(cleaned.exitCode, 0) << describe(cleaned);
+    EXPECT_EQ(folderEntries(frames), withManifest(kSixFrameNames));
 }
 
 TEST_F(RenderCommand, OneAndTwoThreadsGiveIdenticalPngFrames) {
@@ -173,7 +316,7 @@ TEST_F(RenderCommand, VideoFromShardsWaitsForTheWholeSequence) {
     const auto video = out / "fly.mp4";
     const CommandResult partial = render(out / "frames", {"--frames", "0:3", "--video", video});
     EXPECT_EQ(partial.exitCode, 1) << describe(partial);
-    EXPECT_NE(partial.err.find("frame 3"), std::string::npos) << partial.err;
+    EXPECT_NE(partial.err.find("3 of 6 frames missing: 3-5"), std::string::npos) << partial.err;
     EXPECT_FALSE(std::filesystem::exists(video));
     const CommandResult rest = render(out / "frames", {"--frames", "3:6", "--video", video});
     EXPECT_EQ(rest.exitCode, 0) << describe(rest);
@@ -235,6 +378,14 @@ TEST_F(RenderBadInput, Frames) {
     for (const std::string frames : {"5:2", "a:b", "3", "0:7", "6:6", "-1:3", "1:2:3", "1.5:3"}) {
         SCOPED_TRACE(frames);
         expectRejected(render(out / "frames", {"--frames", frames}), "--frames");
+    }
+}
+
+TEST_F(RenderBadInput, Shards) {
+    for (const std::string shard :
+         {"2/2", "-1/2", "1/0", "0/0", "a/b", "1", "0/2/3", "0/", "/2", "1.5/3"}) {
+        SCOPED_TRACE(shard);
+        expectRejected(render(out / "frames", {"--shard", shard}), "--shard");
     }
 }
 

@@ -9,7 +9,7 @@ namespace {
 
 using namespace cli_testing;
 
-const std::vector<std::string> kCommands = {"run",   "plan",  "render",
+const std::vector<std::string> kCommands = {"run",   "plan",  "render",     "encode",
                                             "still", "score", "export-gltf"};
 
 TEST(Usage, NoCommandIsAUsageError) {
