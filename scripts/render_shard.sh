@@ -1,42 +1,80 @@
 #!/usr/bin/env bash
-# Renders one shard of a fly-through: the frame range comes from the task index of a Slurm job
-# array (SLURM_ARRAY_TASK_ID) or a Kubernetes Indexed Job (JOB_COMPLETION_INDEX), or from
-# SHARD_INDEX. Shards add up byte-for-byte to the full render, and a re-run resumes.
+# Renders shard I of K of a fly-through (flypath render --shard I/K): I is the task index of a
+# Slurm job array (SLURM_ARRAY_TASK_ID), a Kubernetes Indexed Job (JOB_COMPLETION_INDEX) or
+# SHARD_INDEX. The frame count comes from the path file (and any --fps/--seconds given), the
+# folder's manifest keeps every task on the same settings, a re-run resumes, and the threads
+# follow SLURM_CPUS_PER_TASK. README "Splitting a render over many machines" has the recipes.
 #
-#   scripts/render_shard.sh PATH.json OUT_DIR SHARDS [extra flypath render flags...]
+#   scripts/render_shard.sh PATH.json OUT_DIR SHARDS [flypath render flags...]
 #
-# Frame count = round(fps * seconds), 30 x 15 = 450 by default; pass the same --fps/--seconds
-# to every shard. When every shard is done, encode the video once:
-#   build/flypath render PATH.json -o OUT_DIR --video OUT_DIR/flythrough.mp4
+# Works as an sbatch script too (Slurm runs a copy from its spool folder): flypath is $FLYPATH,
+# else build/flypath beside the submitted script's scripts/ folder, else flypath on PATH.
+# When every shard is done, encode once:  flypath encode OUT_DIR -o flythrough.mp4
 set -euo pipefail
-if [ $# -lt 3 ]; then
-  echo "usage: $0 PATH.json OUT_DIR SHARDS [flypath render flags...]" >&2
+usage() {
+  echo "usage: render_shard.sh PATH.json OUT_DIR SHARDS [flypath render flags...]" >&2
   exit 2
-fi
+}
+[ $# -ge 3 ] || usage
 path=$1 out=$2 shards=$3
 shift 3
-index=${SLURM_ARRAY_TASK_ID:-${JOB_COMPLETION_INDEX:-${SHARD_INDEX:-}}}
-if [ -z "$index" ]; then
-  echo "$0: no task index (set SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX or SHARD_INDEX)" >&2
+if ! [[ $shards =~ ^[0-9]+$ ]] || [ "$shards" -lt 1 ]; then
+  echo "render_shard.sh: SHARDS '$shards': expected a whole number >= 1" >&2
   exit 2
 fi
-flypath=${FLYPATH:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/flypath}
-
-fps=30 seconds=15
-args=("$@")
-for ((i = 0; i < ${#args[@]}; i++)); do
-  case "${args[$i]}" in
-    --fps) fps=${args[$((i + 1))]} ;;
-    --seconds) seconds=${args[$((i + 1))]} ;;
-  esac
-done
-frames=$(awk -v f="$fps" -v s="$seconds" 'BEGIN { n = int(f * s + 0.5); if (n < 2) n = 2; print n }')
-per=$(( (frames + shards - 1) / shards ))
-begin=$(( index * per ))
-end=$(( begin + per < frames ? begin + per : frames ))
-if [ "$begin" -ge "$end" ]; then
-  echo "shard $index of $shards: no frames left (sequence has $frames)" >&2
-  exit 0
+index=${SLURM_ARRAY_TASK_ID:-${JOB_COMPLETION_INDEX:-${SHARD_INDEX:-}}}
+if [ -z "$index" ]; then
+  echo "render_shard.sh: no task index (set SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX or" \
+    "SHARD_INDEX)" >&2
+  exit 2
 fi
-echo "shard $index of $shards: frames $begin..$((end - 1)) of $frames" >&2
-exec "$flypath" render "$path" -o "$out" --frames "$begin:$end" "$@"
+if ! [[ $index =~ ^[0-9]+$ ]] || [ "$index" -ge "$shards" ]; then
+  echo "render_shard.sh: task index $index is not a shard of $shards (0..$((shards - 1)))" >&2
+  exit 2
+fi
+# A Slurm array must be exactly 0..SHARDS-1, or some shards would never be rendered.
+if [ -n "${SLURM_ARRAY_TASK_ID:-}" ] && [ -n "${SLURM_ARRAY_TASK_MIN:-}" ]; then
+  count=${SLURM_ARRAY_TASK_COUNT:-$((SLURM_ARRAY_TASK_MAX - SLURM_ARRAY_TASK_MIN + 1))}
+  if [ "$SLURM_ARRAY_TASK_MIN" != 0 ] || [ "$SLURM_ARRAY_TASK_MAX" != $((shards - 1)) ] ||
+    [ "$count" != "$shards" ]; then
+    echo "render_shard.sh: the job array ${SLURM_ARRAY_TASK_MIN}-${SLURM_ARRAY_TASK_MAX}" \
+      "($count tasks) does not cover shards 0..$((shards - 1)); submit --array=0-$((shards - 1))" >&2
+    exit 2
+  fi
+fi
+
+find_flypath() {
+  if [ -n "${FLYPATH:-}" ]; then
+    echo "$FLYPATH"
+    return
+  fi
+  local here candidates=()
+  here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+  candidates+=("$here/../build/flypath")
+  # Under sbatch this file is a copy in the spool folder; the job's Command is the original.
+  if [ -n "${SLURM_JOB_ID:-}" ] && command -v scontrol >/dev/null; then
+    local submitted
+    submitted=$(scontrol show job "$SLURM_JOB_ID" 2>/dev/null | sed -n 's/^ *Command=\([^ ]*\).*/\1/p' | head -n 1)
+    if [ -n "$submitted" ]; then
+      case $submitted in
+        /*) ;;
+        *) submitted=${SLURM_SUBMIT_DIR:-.}/$submitted ;;
+      esac
+      candidates+=("$(dirname "$submitted")/../build/flypath")
+    fi
+  fi
+  for candidate in "${candidates[@]}"; do
+    if [ -x "$candidate" ]; then
+      echo "$candidate"
+      return
+    fi
+  done
+  command -v flypath || true
+}
+flypath=$(find_flypath)
+if [ -z "$flypath" ] || [ ! -x "$flypath" ]; then
+  echo "render_shard.sh: cannot find flypath; set FLYPATH=/path/to/flypath" >&2
+  exit 2
+fi
+echo "render_shard.sh: shard $index of $shards on $(hostname) with $flypath" >&2
+exec "$flypath" render "$path" -o "$out" --shard "$index/$shards" "$@"

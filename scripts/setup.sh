@@ -10,7 +10,10 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libopencv-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libtbb-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev ffmpeg chromium clang-format
+  slurm-wlm munge
 )
+# slurm-wlm and munge: the Slurm test (tests/cli/slurm_test.cpp) starts its own single-node
+# cluster from them.
 # FLYPATH_FUZZ=1: also clang and libFuzzer's runtime, for scripts/fuzz.sh.
 if [ "${FLYPATH_FUZZ:-}" = 1 ]; then
   packages+=(clang-14 libclang-rt-14-dev)
