@@ -51,10 +51,21 @@ protected:
     }
     static void TearDownTestSuite() { planFolder.reset(); }
 
+    // kSixFrames with `options`: a setting of kSixFrames given again replaces its value.
     static CommandResult render(const std::filesystem::path& folder,
                                 const std::vector<std::string>& options = {}) {
+        std::vector<std::string> settings = kSixFrames, extra;
+        for (std::size_t i = 0; i < options.size(); ++i) {
+            const auto known = std::find(settings.begin(), settings.end(), options[i]);
+            if (options[i].rfind("--", 0) == 0 && known != settings.end() &&
+                known + 1 != settings.end() && i + 1 < options.size()) {
+                *(known + 1) = options[++i];
+            } else {
+                extra.push_back(options[i]);
+            }
+        }
         return runFlypath(
-            args(args({"render", path.string(), "-o", folder.string()}, kSixFrames), options));
+            args(args({"render", path.string(), "-o", folder.string()}, settings), extra));
     }
 
     static void expectSameFiles(const std::filesystem::path& a, const std::filesystem::path& b) {
@@ -283,8 +294,9 @@ TEST_F(RenderCommand, ExrFrames) {
     const CommandResult result = render(out / "exr", {"--format", "exr"});
     ASSERT_EQ(result.exitCode, 0) << describe(result);
     const std::vector<std::string> names = folderEntries(out / "exr");
-    ASSERT_EQ(names.size(), 6u);
-    EXPECT_EQ(names.front(), "frame_00000.exr");
+    ASSERT_EQ(names.size(), 7u);  // 6 frames and the manifest
+    EXPECT_EQ(names.front(), kManifest);
+    EXPECT_EQ(names[1], "frame_00000.exr");
     EXPECT_EQ(names.back(), "frame_00005.exr");
     const auto image = readExr(out / "exr" / "frame_00003.exr");
     ASSERT_TRUE(image) << image.error().message;
