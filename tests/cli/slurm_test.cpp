@@ -73,10 +73,26 @@ std::string lastLines(const std::filesystem::path& file, std::size_t count = 15)
 // A private single-node Slurm cluster for the lifetime of the object.
 class SingleNodeSlurm {
 public:
-    explicit SingleNodeSlurm(const std::filesystem::path& base) : base_(base) {
-        for (const char* folder : {"munge", "state", "spool", "log", "etc"})
-            std::filesystem::create_directories(base / folder);
-        std::filesystem::permissions(base, std::filesystem::perms::owner_all);
+    // The cluster's folders (state, spool, sockets, logs) go to a short private folder under
+    // /tmp: Unix socket paths (munged's, slurmstepd's in the spool) have at most 107 characters,
+    // too few for the build tree. Removed at the end.
+    SingleNodeSlurm() {
+        char folder[] = "/tmp/flypath-slurm-XXXXXX";
+        if (::mkdtemp(folder) == nullptr) {
+            why_ = "cannot make a folder under /tmp";
+            return;
+        }
+        base_ = folder;
+        const std::filesystem::path base = base_;
+        for (const char* sub : {"munge", "state", "spool", "log", "etc"})
+            std::filesystem::create_directories(base / sub);
+        // munged asks that everyone may reach its socket's folder.
+        namespace fs = std::filesystem;
+        for (const fs::path& open : {base, base / "munge"}) {
+            fs::permissions(open, fs::perms::owner_all | fs::perms::group_read |
+                                      fs::perms::group_exec | fs::perms::others_read |
+                                      fs::perms::others_exec);
+        }
         // munged wants a private key of at least 32 bytes.
         {
             std::ifstream random("/dev/urandom", std::ios::binary);
@@ -170,6 +186,8 @@ public:
         if (slurmctld_) slurmctld_->stop(SIGTERM, std::chrono::seconds(20));
         if (munged_) munged_->stop(SIGTERM, std::chrono::seconds(20));
         ::unsetenv("SLURM_CONF");
+        std::error_code ignored;
+        if (!base_.empty()) std::filesystem::remove_all(base_, ignored);
     }
 
     bool up() const { return why_.empty(); }
@@ -242,7 +260,7 @@ TEST(Slurm, AThrottledJobArrayRendersTheSameFramesAsOneProcess) {
         args(args({"render", path.string(), "-o", reference.string(), "-q"}, settings), {}));
     ASSERT_EQ(one.exitCode, 0) << describe(one);
 
-    SingleNodeSlurm slurm(work / "slurm");
+    SingleNodeSlurm slurm;
     ASSERT_TRUE(slurm.up()) << slurm.why();
     std::printf("[ slurm    ] node up in %.2f s\n", slurm.startupSeconds());
 
@@ -296,7 +314,7 @@ TEST(Slurm, AThrottledJobArrayRendersTheSameFramesAsOneProcess) {
     const std::string other = slurm.submit(
         args({"--array=0-1", "--chdir=" + work.path().string(), "--export=" + exportList,
               "--output=logs/other_%a.log", script.string(), path.string(), frames.string(), "2"},
-             args(settings, {"--size", "32x18"})));
+             {"--size", "32x18", "--spp", "1", "--fps", "6", "--seconds", "2"}));
     ASSERT_TRUE(slurm.waitFor(other, std::chrono::seconds(120))) << slurm.logs();
     EXPECT_EQ(slurm.outcomes(other), std::vector<std::string>(2, "FAILED 2:0"));
     const std::string refused = readFile(work / "logs" / "other_0.log");
