@@ -38,12 +38,14 @@ std::string numberText(double value) {
 
 // The file's bytes; nullopt when it does not exist.
 std::optional<std::string> readIfThere(const std::filesystem::path& file) {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec) && !ec) return std::nullopt;
     std::ifstream in(file, std::ios::binary);
-    if (!in) {
-        if (errno == ENOENT) return std::nullopt;
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) {
         fail(Error::runtime(file.string() + ": cannot read: " + std::strerror(errno)));
     }
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return bytes;
 }
 
 }  // namespace
@@ -259,6 +261,7 @@ void encodeFrameFolder(const std::filesystem::path& folder, const std::filesyste
         fail(Error::badInput(file.string() + ": the frames are " + manifest->format +
                              "; encode takes PNG frames (render --format png)"));
     }
+    checkOutputFile(video, {".mp4"});
     std::vector<long> missing;
     std::vector<long> foreign;
     std::vector<std::string> foreignIsas;
@@ -301,7 +304,6 @@ void encodeFrameFolder(const std::filesystem::path& folder, const std::filesyste
                              " were not rendered with the settings of " + kManifestName + isas +
                              "; remove them and render them again"));
     }
-    checkOutputFile(video, {".mp4"});
     const Status encoded = encodePngSequence(video, (folder / "frame_%05d.png").string(), 0,
                                              manifest->frames, manifest->fps);
     throwIfInterrupted("the frames are kept; the unfinished video was removed");
