@@ -38,7 +38,8 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
     command.add_option("scene", options.scene,
                        "Scene JSON file (default: the built-in shipwreck scene)");
     command.add_option("--model", options.model,
-                       "Use this glTF 2.0 model (.gltf or .glb) as the subject");
+                       "Use this model as the subject: glTF 2.0 (.gltf, .glb), OBJ (.obj, with "
+                       "its MTL and textures) or PLY (.ply)");
     command
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
@@ -120,7 +121,8 @@ GltfLoadOptions modelLimits() {
     return limits;
 }
 
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet) {
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+                       bool printModelWarnings) {
     BuildOptions build;
     build.allowExternalFiles = allowExternalFiles;
     build.limits = modelLimits();
@@ -131,7 +133,7 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
         fail(std::move(error));
     }
     RenderScene scene = std::move(built).value();
-    if (!quiet) printWarnings(scene.warnings());
+    if (printModelWarnings) printWarnings(scene.warnings());
     return scene;
 }
 

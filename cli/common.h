@@ -71,7 +71,10 @@ SceneSettings resolveSceneSettings(const SceneOptions& options);
 // FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
 GltfLoadOptions modelLimits();
 // Errors that hit one of those limits say which variable raises it.
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet);
+// The model's warnings go to stderr, even with --quiet (which silences progress only);
+// printModelWarnings is false for a scene built again from a model already warned about.
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+                       bool printModelWarnings = true);
 
 // Fails before any work is done when `file` cannot be written: its extension (compared in lower
 // case) is not one of `extensions` (empty: any), its folder is missing, or the folder refuses new

@@ -44,7 +44,7 @@ int runExport(const ExportOptions& options) {
     }
     if (options.withModel) {
         const RenderScene scene =
-            buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
+            buildScene(settingsForPath(path), options.allowExternalFiles);
         orFail(writeCameraGltf(options.output, path, frames, &scene.subject()));
     } else {
         orFail(writeCameraGltf(options.output, path, frames, nullptr));

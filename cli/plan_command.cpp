@@ -108,7 +108,7 @@ int runPlan(const PlanCommandOptions& options) {
     checkOutputFile(options.output, {});
     const SceneSettings settings = resolveSceneSettings(options.scene);
     RenderScene scene =
-        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+        buildScene(settings, options.scene.allowExternalFiles);
     const PathFile planned = planToFile(scene, referenceFor(settings), options.plan,
                                         threads.threads(), options.global.quiet);
     orFail(writePathFile(options.output, planned));

@@ -84,7 +84,7 @@ int runRender(const RenderCommandOptions& options) {
     }
 
     RenderScene scene =
-        buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
+        buildScene(settingsForPath(path), options.allowExternalFiles);
     renderFrameFiles(scene, path, settings, range, options.output, options.format,
                      options.global.quiet);
 

@@ -42,7 +42,7 @@ int runRun(const RunOptions& options) {
 
     const SceneSettings settings = resolveSceneSettings(options.scene);
     RenderScene scene =
-        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+        buildScene(settings, options.scene.allowExternalFiles);
     const PathFile path = planToFile(scene, referenceFor(settings), options.plan, threads.threads(),
                                      options.global.quiet);
     orFail(writePathFile(out / "path.json", path));

@@ -44,7 +44,7 @@ int runStill(const StillOptions& options) {
         parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     }
     RenderScene scene =
-        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+        buildScene(settings, options.scene.allowExternalFiles);
     if (options.keyframe.empty()) {
         pose = poseFromConfig(parseCameraSpec(options.camera, scene.settings()),
                               scene.settings().orbit, scene.settings().camera.fovDeg);

@@ -157,8 +157,8 @@ StudyPlan planSeed(const RenderScene& scene, const ViewEvaluator& evaluator, Cri
 }
 
 RenderScene buildGroupScene(const SceneSettings& base, const StudyGroup& group,
-                            bool allowExternalFiles, bool quiet) {
-    return buildScene(groupSettings(base, group), allowExternalFiles, quiet);
+                            bool allowExternalFiles, bool printModelWarnings) {
+    return buildScene(groupSettings(base, group), allowExternalFiles, printModelWarnings);
 }
 
 void planSeeds(StudyRecord& record, const SceneSettings& base, const StudyOptions& options) {
@@ -173,10 +173,9 @@ void planSeeds(StudyRecord& record, const SceneSettings& base, const StudyOption
         // Criteria share one scene; a path type changes the settings, so it gets its own.
         std::optional<RenderScene> own;
         if (findPathType(group.name)) {
-            own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, true));
+            own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, false));
         } else if (!shared) {
-            shared.emplace(
-                buildScene(base, options.scene.allowExternalFiles, options.global.quiet));
+            shared.emplace(buildScene(base, options.scene.allowExternalFiles));
         }
         const RenderScene& scene = own ? *own : *shared;
         const ViewEvaluator evaluator(scene, group.criterion);
@@ -221,9 +220,9 @@ void finishStudy(const StudyRecord& record, const SceneSettings& base,
         }
         std::optional<RenderScene> own;
         if (findPathType(group.name)) {
-            own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, true));
+            own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, false));
         } else if (!shared) {
-            shared.emplace(buildScene(base, options.scene.allowExternalFiles, true));
+            shared.emplace(buildScene(base, options.scene.allowExternalFiles, false));
         }
         const RenderScene& scene = own ? *own : *shared;
         // The best seed planned again, as `plan --seed` would: the playback check and repair,

@@ -14,9 +14,10 @@ struct FuzzFinding : std::logic_error {
     using std::logic_error::logic_error;
 };
 
-// The glTF loader on the bytes as a file with `extension` (".gltf" or ".glb"), every read a
-// render makes of the model, then the scene `still --model` builds around it and a tiny render.
-void runGltfInput(const std::uint8_t* data, std::size_t size, const char* extension);
+// The model loader on the bytes as a file with `extension` (".gltf", ".glb", ".obj" or ".ply"),
+// every read a render makes of the model, then the scene `still --model` builds around it and
+// a tiny render.
+void runModelInput(const std::uint8_t* data, std::size_t size, const char* extension);
 // The scene JSON reader, then the scene built from the settings, poses at the ends of every
 // range, clearance queries and tiny renders.
 void runSceneFileInput(const std::uint8_t* data, std::size_t size);

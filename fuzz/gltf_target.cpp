@@ -1,5 +1,7 @@
-// Fuzz target body: the glTF loader on one .gltf (fuzz_gltf_text) or .glb (fuzz_gltf_binary)
-// file, then every read a render makes of what it returned, then what `still --model` does
+// Fuzz target body: the model loader on one .gltf (fuzz_gltf_text), .glb (fuzz_gltf_binary),
+// .obj (fuzz_obj) or .ply (fuzz_ply) file (the glTF targets reach the Draco and meshopt
+// decoders, whose seeds scripts/fuzz.sh writes), then every read a render makes of what it
+// returned, then what `still --model` does
 // with it: the scene around the model (placed on the ground, orbit scaled to it), a clearance
 // query and a tiny render. Even-sized inputs get the studio, odd-sized ones the underwater
 // environment with a minimal seafloor (the full one takes too long per input).
@@ -7,7 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/model_loader.h"
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/settings.h"
 #include "flypath/renderer/render_scene.h"
@@ -91,8 +93,8 @@ void useScene(const std::filesystem::path& file, flypath::Model model, bool unde
 
 }  // namespace
 
-void flypath::fuzzing::runGltfInput(const std::uint8_t* data, std::size_t size,
-                                    const char* extension) {
+void flypath::fuzzing::runModelInput(const std::uint8_t* data, std::size_t size,
+                                     const char* extension) {
     const auto file = writeInput(std::string("model") + extension, data, size);
     GltfLoadOptions options;
     // Small limits keep each run fast and memory bounded; the limit checks are fuzzed too.
@@ -101,7 +103,7 @@ void flypath::fuzzing::runGltfInput(const std::uint8_t* data, std::size_t size,
     options.maxTextureDimension = 1024;
     options.maxNodes = 10'000;
     options.maxNodeDepth = 64;
-    Expected<Model> model = loadGltf(file, options);
+    Expected<Model> model = loadModel(file, options);
     if (!model) return;
     useModel(*model);
     useScene(file, std::move(model).value(), size % 2 == 1);

@@ -9,6 +9,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libopencv-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libtbb-dev libcli11-dev
+  libdraco-dev libmeshoptimizer-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev ffmpeg chromium clang-format
 )
 # FLYPATH_FUZZ=1: also clang and libFuzzer's runtime, for scripts/fuzz.sh.

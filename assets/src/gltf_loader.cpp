@@ -1,5 +1,6 @@
-// glTF 2.0 loading: read the file ourselves (limits, .glb framing), let tinygltf parse the JSON
-// with file access and image decoding under our control, validate everything, and only then
+// glTF 2.0 loading: read the file ourselves (limits, .glb framing), check the JSON against the
+// schema (gltf_schema.h), let tinygltf parse it with file access and image decoding under our
+// control, decode compressed geometry (gltf_compression.h), validate everything, and only then
 // read accessors, flatten the node hierarchy and decode the base colour textures.
 #include "flypath/assets/gltf_loader.h"
 
@@ -16,8 +17,12 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "file_sandbox.h"
+#include "gltf_compression.h"
 #include "gltf_materials.h"
+#include "gltf_schema.h"
 #include "gltf_validate.h"
+#include "mesh_placement.h"
 
 namespace flypath {
 namespace {
@@ -28,47 +33,8 @@ namespace fs = std::filesystem;
 // recursively, so unbounded nesting would overflow the stack.
 constexpr int kMaxJsonNesting = 128;
 
-// The largest world coordinate of a placed vertex (scene files bound theirs the same way).
-// Embree intersects in single precision with products of three distances, so distances in the
-// scene must stay well below the cube root of FLT_MAX (7e12): the model, its studio ground of
-// 60 radii and the camera orbit all fit, and geo-referenced millimetre scans (5e9) still load.
-constexpr double kMaxCoordinate = 1e10;
-
 Error fail(const std::string& fileLabel, const std::string& what) {
     return Error::badInput(fileLabel + ": " + what);
-}
-
-// Reads a regular file of at most `maxBytes`; the reason it cannot otherwise.
-std::optional<std::string> readWholeFile(const fs::path& file, std::uint64_t maxBytes,
-                                         std::vector<unsigned char>& bytes) {
-    std::error_code error;
-    const fs::file_status status = fs::status(file, error);
-    if (error || !fs::exists(status)) return "file not found";
-    if (fs::is_directory(status)) return "is a directory, not a file";
-    if (!fs::is_regular_file(status)) return "is not a regular file";
-    const std::uintmax_t size = fs::file_size(file, error);
-    if (error) return "cannot read its size (" + error.message() + ")";
-    if (size > maxBytes) {
-        return "is " + std::to_string(size) + " bytes, larger than the limit maxFileBytes (" +
-               std::to_string(maxBytes) + ")";
-    }
-    std::ifstream in(file, std::ios::binary);
-    if (!in) return "cannot be opened";
-    bytes.resize(static_cast<std::size_t>(size));
-    if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) {
-        return "cannot be read";
-    }
-    return std::nullopt;
-}
-
-bool isInsideFolder(const fs::path& folder, const fs::path& candidate) {
-    auto folderPart = folder.begin();
-    auto candidatePart = candidate.begin();
-    for (; folderPart != folder.end(); ++folderPart, ++candidatePart) {
-        if (folderPart->empty()) continue;  // a trailing separator
-        if (candidatePart == candidate.end() || *folderPart != *candidatePart) return false;
-    }
-    return true;
 }
 
 // The same decoding tinygltf applies to buffer and image URIs before it opens them.
@@ -95,30 +61,14 @@ std::string percentDecode(const std::string& uri) {
 
 // File access for the URIs inside a model: tinygltf calls these for buffers and images.
 struct FileAccess {
-    fs::path folder;         // canonical folder of the model
+    files::Sandbox sandbox;  // the model's folder, canonical
     std::string basePrefix;  // what tinygltf puts in front of a URI: folder + "/"
-    bool allowExternalFiles = false;
     std::uint64_t maxFileBytes = 0;
     std::map<std::string, std::string> refusals;  // decoded URI -> why it was not opened
 
     // Why a (decoded) URI may not be opened, or nothing when it may.
     std::optional<std::string> refusal(const std::string& uri) const {
-        if (uri.empty()) return "is empty";
-        const fs::path relative(uri);
-        if (relative.is_absolute() && !allowExternalFiles) {
-            return "is an absolute path (external files are not allowed)";
-        }
-        std::error_code error;
-        const fs::path target = relative.is_absolute() ? relative : folder / relative;
-        const fs::path resolved = fs::weakly_canonical(target, error);
-        if (error) return "cannot be resolved (" + error.message() + ")";
-        if (!allowExternalFiles && !isInsideFolder(folder, resolved)) {
-            return "leaves the model's folder (external files are not allowed)";
-        }
-        const fs::file_status status = fs::status(resolved, error);
-        if (error || !fs::exists(status)) return "was not found";
-        if (!fs::is_regular_file(status)) return "is not a regular file";
-        return std::nullopt;
+        return sandbox.refusal(uri);
     }
 
     // The URI part of a path tinygltf built, or nothing for a path outside the model folder
@@ -133,7 +83,7 @@ struct FileAccess {
         try {
             const std::optional<std::string> uri = access->uriOf(path);
             if (!uri)
-                return fs::path(path).is_absolute() && access->allowExternalFiles &&
+                return fs::path(path).is_absolute() && access->sandbox.allowExternalFiles() &&
                        !access->refusal(path);
             if (auto reason = access->refusal(*uri)) {
                 access->refusals[*uri] = *reason;
@@ -149,7 +99,9 @@ struct FileAccess {
         auto* access = static_cast<FileAccess*>(user);
         // tinygltf joins even absolute URIs to the folder; give them back when allowed.
         const std::optional<std::string> uri = access->uriOf(path);
-        if (uri && access->allowExternalFiles && fs::path(*uri).is_absolute()) return *uri;
+        if (uri && access->sandbox.allowExternalFiles() && fs::path(*uri).is_absolute()) {
+            return *uri;
+        }
         return path;
     }
 
@@ -157,7 +109,7 @@ struct FileAccess {
                          void* user) {
         auto* access = static_cast<FileAccess*>(user);
         try {
-            if (auto reason = readWholeFile(path, access->maxFileBytes, *out)) {
+            if (auto reason = files::readWholeFile(path, access->maxFileBytes, *out)) {
                 if (err) *err += *reason;
                 const std::optional<std::string> uri = access->uriOf(path);
                 access->refusals[uri.value_or(path)] = *reason;
@@ -271,13 +223,40 @@ std::string oneLine(std::string text) {
     return text;
 }
 
+// A glTF document as tinygltf parsed it, with compressed data decoded, and the warnings the
+// schema check gave.
+struct ParsedDocument {
+    tinygltf::Model model;
+    std::vector<std::string> warnings;
+};
+
+// The .glb bytes with the JSON chunk replaced by `text` (the BIN chunk, when any, kept).
+std::vector<unsigned char> replaceGlbJson(const std::vector<unsigned char>& bytes,
+                                          std::size_t jsonEnd, std::string text) {
+    while (text.size() % 4 != 0) text += ' ';
+    const std::uint32_t length = readLittleEndian32(&bytes[8]);
+    const std::size_t rest = length > jsonEnd ? length - jsonEnd : 0;  // the BIN chunk
+    std::vector<unsigned char> out(20 + text.size() + rest);
+    auto put32 = [&](std::size_t at, std::uint64_t v) {
+        for (int k = 0; k < 4; ++k) out[at + k] = static_cast<unsigned char>(v >> (8 * k));
+    };
+    std::memcpy(out.data(), "glTF", 4);
+    put32(4, 2);
+    put32(8, out.size());
+    put32(12, text.size());
+    put32(16, 0x4E4F534Au);
+    std::memcpy(out.data() + 20, text.data(), text.size());
+    if (rest > 0) std::memcpy(out.data() + 20 + text.size(), bytes.data() + jsonEnd, rest);
+    return out;
+}
+
 // Parses the document with tinygltf. The returned model holds every buffer; images that came
 // from a URI are in `encodedImages`.
-Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string& fileLabel,
-                                        const GltfLoadOptions& options,
-                                        gltf::EncodedImages& encodedImages) {
+Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& fileLabel,
+                                       const GltfLoadOptions& options,
+                                       gltf::EncodedImages& encodedImages) {
     std::vector<unsigned char> bytes;
-    if (auto reason = readWholeFile(file, options.maxFileBytes, bytes)) {
+    if (auto reason = files::readWholeFile(file, options.maxFileBytes, bytes)) {
         return fail(fileLabel, *reason);
     }
     if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) {
@@ -286,11 +265,10 @@ Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string&
 
     std::error_code error;
     const fs::path folder = fs::weakly_canonical(fs::absolute(file, error).parent_path(), error);
-    FileAccess access;
-    access.folder = folder;
-    access.basePrefix = folder.string() + "/";
-    access.allowExternalFiles = options.allowExternalFiles;
-    access.maxFileBytes = options.maxFileBytes;
+    FileAccess access{files::Sandbox(folder, options.allowExternalFiles),
+                      folder.string() + "/",
+                      options.maxFileBytes,
+                      {}};
 
     tinygltf::TinyGLTF parser;
     parser.SetFsCallbacks({&FileAccess::fileExists, &FileAccess::expandFilePath,
@@ -319,7 +297,36 @@ Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string&
                     "its JSON nests deeper than " + std::to_string(kMaxJsonNesting) + " levels");
     }
 
-    tinygltf::Model document;
+    // The schema first, on the file's own JSON: tinygltf ignores wrong types in silence.
+    ParsedDocument parsedDocument;
+    nlohmann::json json;
+    try {
+        json = nlohmann::json::parse(
+            bytes.begin() + static_cast<std::ptrdiff_t>(jsonBegin),
+            bytes.begin() + static_cast<std::ptrdiff_t>(jsonBegin + jsonLength));
+    } catch (const nlohmann::json::exception& exception) {
+        return fail(fileLabel, std::string("invalid glTF: the JSON does not parse (") +
+                                   exception.what() + ")");
+    }
+    Expected<gltf::SchemaResult> schema =
+        gltf::checkSchema(json, fileLabel, parsedDocument.warnings);
+    if (!schema) return schema.error();
+    bool modified = schema->modified;
+    Expected<gltf::CompressionPlan> plan =
+        gltf::prepareCompressed(json, binary, fileLabel, modified);
+    if (!plan) return plan.error();
+    if (modified) {
+        // tinygltf reads what the checks left: the JSON written again.
+        std::string text = json.dump();
+        if (binary) {
+            bytes = replaceGlbJson(bytes, jsonBegin + jsonLength, std::move(text));
+        } else {
+            bytes.assign(text.begin(), text.end());
+        }
+    }
+    json = nlohmann::json();
+
+    tinygltf::Model& document = parsedDocument.model;
     std::string errors;
     std::string warnings;
     bool parsed = false;
@@ -360,7 +367,10 @@ Expected<tinygltf::Model> parseDocument(const fs::path& file, const std::string&
                         "image " + std::to_string(i) + " uri \"" + uri + "\" " + *reason);
         }
     }
-    return document;
+    if (auto status = gltf::decodeCompressed(document, *plan, fileLabel, options); !status) {
+        return status.error();
+    }
+    return parsedDocument;
 }
 
 // A mesh placed in the world by a node.
@@ -411,32 +421,90 @@ int attributeAccessor(const tinygltf::Primitive& primitive, const char* semantic
     return it == primitive.attributes.end() ? -1 : it->second;
 }
 
-bool isLoadable(const tinygltf::Primitive& primitive) {
-    return primitive.mode == TINYGLTF_MODE_TRIANGLES &&
-           attributeAccessor(primitive, "POSITION") >= 0;
+const char* modeName(int mode) {
+    switch (mode) {
+        case TINYGLTF_MODE_POINTS:
+            return "POINTS";
+        case TINYGLTF_MODE_LINE:
+            return "LINES";
+        case TINYGLTF_MODE_LINE_LOOP:
+            return "LINE_LOOP";
+        case TINYGLTF_MODE_LINE_STRIP:
+            return "LINE_STRIP";
+        case TINYGLTF_MODE_TRIANGLES:
+            return "TRIANGLES";
+        case TINYGLTF_MODE_TRIANGLE_STRIP:
+            return "TRIANGLE_STRIP";
+        case TINYGLTF_MODE_TRIANGLE_FAN:
+            return "TRIANGLE_FAN";
+        default:
+            return "unknown";
+    }
 }
 
+bool isTriangleMode(int mode) {
+    return mode == TINYGLTF_MODE_TRIANGLES || mode == TINYGLTF_MODE_TRIANGLE_STRIP ||
+           mode == TINYGLTF_MODE_TRIANGLE_FAN;
+}
+
+bool isLoadable(const tinygltf::Primitive& primitive) {
+    return isTriangleMode(primitive.mode) && attributeAccessor(primitive, "POSITION") >= 0;
+}
+
+std::uint64_t cornerCountOf(const tinygltf::Model& document, const tinygltf::Primitive& primitive) {
+    const int source =
+        primitive.indices >= 0 ? primitive.indices : attributeAccessor(primitive, "POSITION");
+    return document.accessors[source].count;
+}
+
+// At most this many triangles (degenerate strip and fan triangles included).
 std::uint64_t triangleCountOf(const tinygltf::Model& document,
                               const tinygltf::Primitive& primitive) {
     if (!isLoadable(primitive)) return 0;
-    const int source =
-        primitive.indices >= 0 ? primitive.indices : attributeAccessor(primitive, "POSITION");
-    return document.accessors[source].count / 3;
+    const std::uint64_t corners = cornerCountOf(document, primitive);
+    if (primitive.mode == TINYGLTF_MODE_TRIANGLES) return corners / 3;
+    return corners >= 3 ? corners - 2 : 0;
 }
 
-// One primitive's vertices in mesh space, reduced to the vertices its triangles use.
-struct PrimitiveGeometry {
-    std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;  // empty when the file has none
-    std::vector<glm::vec2> uvs;
-    std::vector<glm::vec4> colors;
-    std::vector<glm::uvec3> triangles;
-    int material = -1;
+// A primitive's corner sequence as a triangle list, by its mode (glTF 2.0, "Primitive
+// Topologies"). Strip and fan triangles that repeat a vertex (how strips are joined) are
+// dropped: they have no area.
+std::vector<std::uint32_t> triangleList(std::vector<std::uint32_t> corners, int mode) {
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        corners.resize(corners.size() / 3 * 3);
+        return corners;
+    }
+    std::vector<std::uint32_t> list;
+    if (corners.size() < 3) return list;
+    list.reserve(3 * (corners.size() - 2));
+    for (std::size_t i = 0; i + 2 < corners.size(); ++i) {
+        std::uint32_t a, b, c;
+        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            // Every other triangle swaps its first two corners, so all keep the strip's winding.
+            a = corners[i + (i % 2)];
+            b = corners[i + 1 - (i % 2)];
+            c = corners[i + 2];
+        } else {
+            a = corners[i + 1];
+            b = corners[i + 2];
+            c = corners[0];
+        }
+        if (a == b || b == c || a == c) continue;
+        list.insert(list.end(), {a, b, c});
+    }
+    return list;
+}
+
+// Which uv set a primitive's base colour texture reads, and the transform to apply to it.
+struct UvChoice {
+    int set = 0;  // TEXCOORD_<set>
+    std::optional<glm::dmat3> transform;
 };
 
-PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
-                                  const tinygltf::Primitive& primitive) {
-    PrimitiveGeometry geometry;
+// One primitive's vertices in mesh space, reduced to the vertices its triangles use.
+mesh::Geometry decodePrimitive(const tinygltf::Model& document,
+                               const tinygltf::Primitive& primitive, const UvChoice& uv) {
+    mesh::Geometry geometry;
     const int positionAccessor = attributeAccessor(primitive, "POSITION");
     const std::size_t vertexCount = document.accessors[positionAccessor].count;
     std::vector<std::uint32_t> corners;
@@ -446,7 +514,7 @@ PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
         corners.resize(vertexCount);
         for (std::size_t i = 0; i < vertexCount; ++i) corners[i] = static_cast<std::uint32_t>(i);
     }
-    corners.resize(corners.size() / 3 * 3);
+    corners = triangleList(std::move(corners), primitive.mode);
 
     // Renumber the used vertices so an instance never copies vertices no triangle touches.
     // A table indexed by vertex is fastest, but a few triangles over a huge vertex array
@@ -476,25 +544,26 @@ PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
         geometry.triangles.emplace_back(corners[i], corners[i + 1], corners[i + 2]);
     }
 
+    // Only the used vertices are read: primitives that share one large vertex array (strips
+    // and fans often do) each convert just their own.
     auto gather = [&](int accessor, auto& out, auto makeValue) {
         if (accessor < 0) return;
         const int components = gltf::componentCount(document.accessors[accessor].type);
-        if (document.accessors[accessor].bufferView < 0) {
-            const std::vector<float> zeros(4, 0.0f);  // no bufferView: every element is zero
-            out.assign(usedVertices.size(), makeValue(zeros.data(), components));
-            return;
-        }
-        const std::vector<float> values = gltf::readFloats(document, accessor);
+        const std::vector<float> values = gltf::readFloats(document, accessor, usedVertices);
         out.reserve(usedVertices.size());
-        for (std::uint32_t v : usedVertices)
-            out.push_back(makeValue(&values[std::size_t{v} * components], components));
+        for (std::size_t v = 0; v < usedVertices.size(); ++v)
+            out.push_back(makeValue(&values[v * components], components));
     };
     gather(positionAccessor, geometry.positions,
            [](const float* p, int) { return glm::vec3(p[0], p[1], p[2]); });
     gather(attributeAccessor(primitive, "NORMAL"), geometry.normals,
            [](const float* n, int) { return glm::vec3(n[0], n[1], n[2]); });
-    gather(attributeAccessor(primitive, "TEXCOORD_0"), geometry.uvs,
-           [](const float* t, int) { return glm::vec2(t[0], t[1]); });
+    gather(attributeAccessor(primitive, ("TEXCOORD_" + std::to_string(uv.set)).c_str()),
+           geometry.uvs, [&](const float* t, int) {
+               if (!uv.transform) return glm::vec2(t[0], t[1]);
+               const glm::dvec3 moved = *uv.transform * glm::dvec3(t[0], t[1], 1.0);
+               return glm::vec2(moved.x, moved.y);
+           });
     gather(attributeAccessor(primitive, "COLOR_0"), geometry.colors,
            [](const float* c, int components) {
                return glm::vec4(c[0], c[1], c[2], components == 4 ? c[3] : 1.0f);
@@ -502,103 +571,19 @@ PrimitiveGeometry decodePrimitive(const tinygltf::Model& document,
     return geometry;
 }
 
-// Area-weighted vertex normals: the cross product of two edges is twice the area times the
-// face normal, so summing them weights each face by its area.
-std::vector<glm::vec3> areaWeightedNormals(const std::vector<glm::vec3>& positions,
-                                           const std::vector<glm::uvec3>& triangles) {
-    std::vector<glm::dvec3> sums(positions.size(), glm::dvec3(0.0));
-    for (const glm::uvec3& t : triangles) {
-        const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
-        const glm::dvec3 faceNormal = glm::cross(b - a, c - a);
-        sums[t.x] += faceNormal;
-        sums[t.y] += faceNormal;
-        sums[t.z] += faceNormal;
-    }
-    std::vector<glm::vec3> normals(positions.size());
-    for (std::size_t i = 0; i < sums.size(); ++i) {
-        const double length = glm::length(sums[i]);
-        normals[i] = length > 0.0 && std::isfinite(length) ? glm::vec3(sums[i] / length)
-                                                           : glm::vec3(0.0f, 1.0f, 0.0f);
-    }
-    return normals;
-}
-
-// Transforms normals like the inverse transpose but stays defined for singular matrices:
-// cofactor(M) = det(M) * inverse(M)^T, so only the sign of det needs fixing.
-glm::dmat3 normalFromMesh(const glm::dmat3& m) {
-    const glm::dmat3 cofactor(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]),
-                              glm::cross(m[0], m[1]));
-    return glm::determinant(m) < 0.0 ? -cofactor : cofactor;
-}
-
-Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
-                                     const MeshInstance& instance, const std::string& fileLabel,
-                                     const std::string& where) {
-    TriangleMesh mesh;
-    const glm::dmat4& worldFromMesh = instance.worldFromMesh;
-    mesh.positions.reserve(geometry.positions.size());
-    for (const glm::vec3& p : geometry.positions) {
-        const glm::dvec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
-        // NaN fails the comparison too. Past the bound, sizes computed in float (the bounding
-        // sphere, Embree's intersection tests) overflow and the scene becomes NaN.
-        if (!(std::fabs(world.x) <= kMaxCoordinate && std::fabs(world.y) <= kMaxCoordinate &&
-              std::fabs(world.z) <= kMaxCoordinate)) {
-            return fail(fileLabel, "node " + std::to_string(instance.node) + " moves " + where +
-                                       " to a position beyond +-1e10, the largest coordinate "
-                                       "flypath renders (its transform or coordinates are too "
-                                       "large)");
-        }
-        mesh.positions.push_back(glm::vec3(world));
-    }
-    mesh.triangles = geometry.triangles;
-    // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so
-    // the front faces stay front faces.
-    const glm::dmat3 linear(worldFromMesh);
-    if (glm::determinant(linear) < 0.0) {
-        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
-    }
-
-    std::vector<bool> degenerate;
-    if (!geometry.normals.empty()) {
-        const glm::dmat3 normalMatrix = normalFromMesh(linear);
-        mesh.normals.reserve(geometry.normals.size());
-        degenerate.assign(geometry.normals.size(), false);
-        for (std::size_t i = 0; i < geometry.normals.size(); ++i) {
-            const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
-            const double length = glm::length(n);
-            const bool usable = length > 1e-30 && std::isfinite(length);
-            degenerate[i] = !usable;
-            mesh.normals.push_back(usable ? glm::vec3(n / length) : glm::vec3(0.0f));
-        }
-    }
-    const bool anyDegenerate =
-        std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
-    if (mesh.normals.empty() || anyDegenerate) {
-        const std::vector<glm::vec3> computed = areaWeightedNormals(mesh.positions, mesh.triangles);
-        if (mesh.normals.empty()) {
-            mesh.normals = computed;
-        } else {
-            for (std::size_t i = 0; i < degenerate.size(); ++i) {
-                if (degenerate[i]) mesh.normals[i] = computed[i];
-            }
-        }
-    }
-    mesh.uvs = geometry.uvs;
-    mesh.colors = geometry.colors;
-    mesh.material = geometry.material;
-    return mesh;
-}
-
 Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedImages& images,
                            const std::string& fileLabel, const GltfLoadOptions& options,
-                           const glm::mat4& placement) {
+                           const glm::mat4& placement, std::vector<std::string> warnings) {
     Model model;
+    model.warnings = std::move(warnings);
     auto warn = [&](const std::string& what) { model.warnings.push_back(fileLabel + ": " + what); };
 
     const std::vector<MeshInstance> instances = collectInstances(document, glm::dmat4(placement));
     std::uint64_t triangles = 0;
+    bool pointsOrLines = false;
     for (const MeshInstance& instance : instances) {
         for (const tinygltf::Primitive& primitive : document.meshes[instance.mesh].primitives) {
+            pointsOrLines = pointsOrLines || !isTriangleMode(primitive.mode);
             triangles += triangleCountOf(document, primitive);
             if (triangles > options.maxTriangles) {
                 return fail(fileLabel,
@@ -611,49 +596,65 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
         const std::string scene = document.defaultScene >= 0
                                       ? "scene " + std::to_string(document.defaultScene)
                                       : std::string("the scene (all root nodes)");
+        if (pointsOrLines) {
+            return fail(fileLabel, scene +
+                                       " has no triangles: its primitives are points or lines, "
+                                       "which flypath does not support (it renders triangles, "
+                                       "triangle strips and triangle fans)");
+        }
         return fail(fileLabel, scene +
                                    " has no triangles (no node with a mesh primitive of mode "
-                                   "TRIANGLES with POSITION)");
+                                   "TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN with POSITION)");
     }
 
     // Warn once per primitive, however many nodes instance its mesh.
     std::set<int> usedMeshes;
     for (const MeshInstance& instance : instances) usedMeshes.insert(instance.mesh);
-    std::map<std::pair<int, int>, PrimitiveGeometry> decoded;
+    std::map<std::pair<int, int>, mesh::Geometry> decoded;
     for (int meshIndex : usedMeshes) {
         const auto& primitives = document.meshes[meshIndex].primitives;
         for (std::size_t p = 0; p < primitives.size(); ++p) {
             const tinygltf::Primitive& primitive = primitives[p];
             const std::string where =
                 "mesh " + std::to_string(meshIndex) + " primitive " + std::to_string(p);
-            if (primitive.mode != TINYGLTF_MODE_TRIANGLES) {
-                warn(where + " has mode " + std::to_string(primitive.mode) +
-                     " (not TRIANGLES); skipped");
+            if (!isTriangleMode(primitive.mode)) {
+                warn(where + " has mode " + std::to_string(primitive.mode) + " (" +
+                     modeName(primitive.mode) +
+                     "): points or lines, which flypath does not support; skipped");
                 continue;
             }
             if (attributeAccessor(primitive, "POSITION") < 0) {
                 warn(where + " has no POSITION attribute; skipped");
                 continue;
             }
-            PrimitiveGeometry geometry = decodePrimitive(document, primitive);
-            const std::size_t corners =
-                document
-                    .accessors[primitive.indices >= 0 ? primitive.indices
-                                                      : attributeAccessor(primitive, "POSITION")]
-                    .count;
-            if (corners % 3 != 0) {
-                warn(where + " has " + std::to_string(corners) +
-                     " triangle corners, not a multiple of 3; the last " +
-                     std::to_string(corners % 3) + " are ignored");
-            }
+            int material = -1;
             if (primitive.material >= 0 &&
                 static_cast<std::size_t>(primitive.material) < document.materials.size()) {
-                geometry.material = primitive.material;
+                material = primitive.material;
             } else if (primitive.material != -1) {
                 warn(where + " refers to material " + std::to_string(primitive.material) +
                      ", but there are " + std::to_string(document.materials.size()) +
                      " materials; using the default material");
             }
+            UvChoice uv;
+            if (const std::optional<gltf::BaseColorUvs> chosen =
+                    material >= 0 ? gltf::baseColorUvs(document, material) : std::nullopt) {
+                uv.set = chosen->texCoord;
+                uv.transform = chosen->transform;
+                const std::string semantic = "TEXCOORD_" + std::to_string(uv.set);
+                if (uv.set != 0 && attributeAccessor(primitive, semantic.c_str()) < 0) {
+                    warn(where + " has no " + semantic + ", which material " +
+                         std::to_string(material) + " baseColorTexture reads; shown untextured");
+                }
+            }
+            mesh::Geometry geometry = decodePrimitive(document, primitive, uv);
+            const std::uint64_t corners = cornerCountOf(document, primitive);
+            if (primitive.mode == TINYGLTF_MODE_TRIANGLES && corners % 3 != 0) {
+                warn(where + " has " + std::to_string(corners) +
+                     " triangle corners, not a multiple of 3; the last " +
+                     std::to_string(corners % 3) + " are ignored");
+            }
+            geometry.material = material;
             decoded.emplace(std::make_pair(meshIndex, static_cast<int>(p)), std::move(geometry));
         }
     }
@@ -663,9 +664,11 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
         for (std::size_t p = 0; p < primitives.size(); ++p) {
             auto it = decoded.find({instance.mesh, static_cast<int>(p)});
             if (it == decoded.end() || it->second.triangles.empty()) continue;
-            const std::string where =
-                "mesh " + std::to_string(instance.mesh) + " primitive " + std::to_string(p);
-            Expected<TriangleMesh> mesh = placeInstance(it->second, instance, fileLabel, where);
+            const std::string mover = "node " + std::to_string(instance.node) + " moves mesh " +
+                                      std::to_string(instance.mesh) + " primitive " +
+                                      std::to_string(p);
+            Expected<TriangleMesh> mesh =
+                mesh::place(it->second, instance.worldFromMesh, fileLabel, mover);
             if (!mesh) return mesh.error();
             model.meshes.push_back(std::move(mesh).value());
         }
@@ -687,12 +690,14 @@ Expected<Model> loadGltf(const std::filesystem::path& file, const GltfLoadOption
     const std::string fileLabel = file.string();
     try {
         gltf::EncodedImages images;
-        Expected<tinygltf::Model> document = parseDocument(file, fileLabel, options, images);
-        if (!document) return document.error();
+        Expected<ParsedDocument> parsed = parseDocument(file, fileLabel, options, images);
+        if (!parsed) return parsed.error();
+        tinygltf::Model* document = &parsed->model;
         if (auto status = gltf::validateModel(*document, fileLabel, options); !status) {
             return status.error();
         }
-        return buildModel(*document, images, fileLabel, options, placement);
+        return buildModel(*document, images, fileLabel, options, placement,
+                          std::move(parsed->warnings));
     } catch (const std::bad_alloc&) {
         return fail(fileLabel, "needs more memory than is available");
     } catch (const std::exception& exception) {

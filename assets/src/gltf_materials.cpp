@@ -66,11 +66,6 @@ private:
                  " textures; using no texture");
             return {};
         }
-        if (info.texCoord != 0) {
-            warn(textureLabel + " uses TEXCOORD_" + std::to_string(info.texCoord) +
-                 ", but only TEXCOORD_0 is loaded; using no texture");
-            return {};
-        }
         const int image = document_.textures[info.index].source;
         if (image < 0 || static_cast<std::size_t>(image) >= document_.images.size()) {
             warn(textureLabel + ": texture " + std::to_string(info.index) +
@@ -118,58 +113,7 @@ private:
             warn(label + " could not be read; using no texture");
             return -1;
         }
-        if (bytes.size > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-            warn(label + " is too large to decode; using no texture");
-            return -1;
-        }
-        const int size = static_cast<int>(bytes.size);
-        int width = 0;
-        int height = 0;
-        int channels = 0;
-        if (!stbi_info_from_memory(bytes.data, size, &width, &height, &channels)) {
-            warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
-            return -1;
-        }
-        if (width > options_.maxTextureDimension || height > options_.maxTextureDimension) {
-            return Error::badInput(fileLabel_ + ": " + label + " is " + std::to_string(width) +
-                                   "x" + std::to_string(height) +
-                                   ", larger than the limit maxTextureDimension (" +
-                                   std::to_string(options_.maxTextureDimension) + ")");
-        }
-        Texture texture;
-        const bool sixteenBit = stbi_is_16_bit_from_memory(bytes.data, size) != 0;
-        if (sixteenBit) {
-            std::unique_ptr<stbi_us, StbImageDeleter> pixels(
-                stbi_load_16_from_memory(bytes.data, size, &width, &height, &channels, 4));
-            if (!pixels) return decodeFailed(label);
-            fillTexture(texture, width, height, pixels.get(), 65535.0f);
-        } else {
-            std::unique_ptr<stbi_uc, StbImageDeleter> pixels(
-                stbi_load_from_memory(bytes.data, size, &width, &height, &channels, 4));
-            if (!pixels) return decodeFailed(label);
-            fillTexture(texture, width, height, pixels.get(), 255.0f);
-        }
-        model_.textures.push_back(std::move(texture));
-        return static_cast<int>(model_.textures.size() - 1);
-    }
-
-    Expected<int> decodeFailed(const std::string& label) {
-        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
-        return -1;
-    }
-
-    template <class Channel>
-    static void fillTexture(Texture& texture, int width, int height, const Channel* pixels,
-                            float maxValue) {
-        texture.width = width;
-        texture.height = height;
-        const std::size_t values = static_cast<std::size_t>(width) * height * 4;
-        texture.rgba.resize(values);
-        for (std::size_t i = 0; i < values; ++i) {
-            const float encoded = static_cast<float>(pixels[i]) / maxValue;
-            // Base colour texels are sRGB-encoded; alpha is linear (glTF 2.0, 3.9.2).
-            texture.rgba[i] = (i % 4 == 3) ? encoded : srgbToLinear(encoded);
-        }
+        return addTexture(bytes.data, bytes.size, label, fileLabel_, options_, model_);
     }
 
     const tinygltf::Model& document_;
@@ -180,11 +124,125 @@ private:
     std::map<int, int> textureOfImage_;
 };
 
+template <class Channel>
+void fillTexture(Texture& texture, int width, int height, const Channel* pixels, float maxValue) {
+    texture.width = width;
+    texture.height = height;
+    const std::size_t values = static_cast<std::size_t>(width) * height * 4;
+    texture.rgba.resize(values);
+    for (std::size_t i = 0; i < values; ++i) {
+        const float encoded = static_cast<float>(pixels[i]) / maxValue;
+        // Base colour texels are sRGB-encoded; alpha is linear (glTF 2.0, 3.9.2).
+        texture.rgba[i] = (i % 4 == 3) ? encoded : srgbToLinear(encoded);
+    }
+}
+
+// The transform KHR_texture_transform gives a textureInfo, when it has one.
+std::optional<glm::dmat3> textureTransform(const tinygltf::TextureInfo& info, int& texCoord) {
+    auto it = info.extensions.find("KHR_texture_transform");
+    if (it == info.extensions.end() || !it->second.IsObject()) return std::nullopt;
+    const tinygltf::Value& ext = it->second;
+    auto pair = [&](const char* key, glm::dvec2 fallback) {
+        if (!ext.Has(key)) return fallback;
+        const tinygltf::Value& v = ext.Get(key);
+        if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber()) {
+            return fallback;
+        }
+        return glm::dvec2(v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble());
+    };
+    const glm::dvec2 offset = pair("offset", glm::dvec2(0.0));
+    const glm::dvec2 scale = pair("scale", glm::dvec2(1.0));
+    double rotation = 0.0;
+    if (ext.Has("rotation") && ext.Get("rotation").IsNumber()) {
+        rotation = ext.Get("rotation").GetNumberAsDouble();
+    }
+    if (ext.Has("texCoord") && ext.Get("texCoord").IsInt() &&
+        ext.Get("texCoord").GetNumberAsInt() >= 0) {
+        texCoord = ext.Get("texCoord").GetNumberAsInt();
+    }
+    // uv' = T R S uv. R rotates counter-clockwise in uv space, where v points down, which is
+    // clockwise in the usual y-up sense: u' = cos u + sin v, v' = -sin u + cos v (the
+    // sample models, glTF-Sample-Viewer and three.js agree on this direction).
+    const double c = std::cos(rotation);
+    const double s = std::sin(rotation);
+    const glm::dmat3 translation(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+    const glm::dmat3 rotate(c, -s, 0, s, c, 0, 0, 0, 1);
+    const glm::dmat3 scaling(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+    const glm::dmat3 matrix = translation * rotate * scaling;
+    for (int col = 0; col < 3; ++col) {
+        for (int row = 0; row < 3; ++row) {
+            if (!std::isfinite(matrix[col][row])) return std::nullopt;
+        }
+    }
+    return matrix;
+}
+
 }  // namespace
 
 float srgbToLinear(float encoded) {
     if (encoded <= 0.04045f) return encoded / 12.92f;
     return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+}
+
+std::optional<BaseColorUvs> baseColorUvs(const tinygltf::Model& document, int material) {
+    if (material < 0 || static_cast<std::size_t>(material) >= document.materials.size()) {
+        return std::nullopt;
+    }
+    const tinygltf::TextureInfo& info =
+        document.materials[material].pbrMetallicRoughness.baseColorTexture;
+    if (info.index < 0) return std::nullopt;
+    BaseColorUvs uvs;
+    uvs.texCoord = std::max(info.texCoord, 0);
+    uvs.transform = textureTransform(info, uvs.texCoord);
+    return uvs;
+}
+
+Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
+                         const std::string& label, const std::string& fileLabel,
+                         const GltfLoadOptions& options, Model& model) {
+    auto warn = [&](const std::string& what) { model.warnings.push_back(fileLabel + ": " + what); };
+    if (bytes == nullptr || byteCount == 0) {
+        warn(label + " could not be read; using no texture");
+        return -1;
+    }
+    if (byteCount > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+        warn(label + " is too large to decode; using no texture");
+        return -1;
+    }
+    const int size = static_cast<int>(byteCount);
+    int width = 0;
+    int height = 0;
+    int channels = 0;
+    if (!stbi_info_from_memory(bytes, size, &width, &height, &channels)) {
+        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
+        return -1;
+    }
+    if (width > options.maxTextureDimension || height > options.maxTextureDimension) {
+        return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(width) + "x" +
+                               std::to_string(height) +
+                               ", larger than the limit maxTextureDimension (" +
+                               std::to_string(options.maxTextureDimension) + ")");
+    }
+    Texture texture;
+    const bool sixteenBit = stbi_is_16_bit_from_memory(bytes, size) != 0;
+    bool decoded = false;
+    if (sixteenBit) {
+        std::unique_ptr<stbi_us, StbImageDeleter> pixels(
+            stbi_load_16_from_memory(bytes, size, &width, &height, &channels, 4));
+        if (pixels) fillTexture(texture, width, height, pixels.get(), 65535.0f);
+        decoded = pixels != nullptr;
+    } else {
+        std::unique_ptr<stbi_uc, StbImageDeleter> pixels(
+            stbi_load_from_memory(bytes, size, &width, &height, &channels, 4));
+        if (pixels) fillTexture(texture, width, height, pixels.get(), 255.0f);
+        decoded = pixels != nullptr;
+    }
+    if (!decoded) {
+        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
+        return -1;
+    }
+    model.textures.push_back(std::move(texture));
+    return static_cast<int>(model.textures.size() - 1);
 }
 
 Status buildMaterials(const tinygltf::Model& document, const EncodedImages& encodedImages,

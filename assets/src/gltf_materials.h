@@ -2,7 +2,9 @@
 // glTF materials and base colour textures for the loader. Private to the renderer.
 #include <tiny_gltf.h>
 
+#include <glm/glm.hpp>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,22 @@ using EncodedImages = std::map<int, std::vector<unsigned char>>;
 // the default; only a texture over options.maxTextureDimension is an error.
 Status buildMaterials(const tinygltf::Model& document, const EncodedImages& encodedImages,
                       const std::string& fileLabel, const GltfLoadOptions& options, Model& model);
+
+// Which uv set a material's base colour texture reads (textureInfo.texCoord, or the
+// KHR_texture_transform texCoord that overrides it) and the transform of that extension
+// (uv' = matrix * (u, v, 1)); nothing when the material has no base colour texture.
+struct BaseColorUvs {
+    int texCoord = 0;
+    std::optional<glm::dmat3> transform;
+};
+std::optional<BaseColorUvs> baseColorUvs(const tinygltf::Model& document, int material);
+
+// Decodes an encoded image (PNG, JPEG, ...) into model.textures as linear RGBA (sRGB colour,
+// linear alpha); its index, or -1 with a warning naming `label` when it cannot be decoded. An
+// image larger than options.maxTextureDimension is an error.
+Expected<int> addTexture(const unsigned char* bytes, std::size_t size, const std::string& label,
+                         const std::string& fileLabel, const GltfLoadOptions& options,
+                         Model& model);
 
 // sRGB transfer function to linear, for colour texels.
 float srgbToLinear(float encoded);

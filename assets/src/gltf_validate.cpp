@@ -383,8 +383,8 @@ private:
                     "VEC3/VEC4 float or normalized unsigned byte/short");
             }
             if (!status) return status;
-            if (semantic == "POSITION" || semantic == "NORMAL" || semantic == "TEXCOORD_0" ||
-                semantic == "COLOR_0") {
+            if (semantic == "POSITION" || semantic == "NORMAL" ||
+                semantic.rfind("TEXCOORD_", 0) == 0 || semantic == "COLOR_0") {
                 if (auto s = checkFiniteFloats(accessorIndex); !s) return s;
             }
         }
@@ -673,7 +673,8 @@ std::uint64_t elementByteSize(int componentType, int accessorType) {
 }
 
 bool isSupportedRequiredExtension(const std::string& name) {
-    return name == "KHR_mesh_quantization";
+    return name == "KHR_mesh_quantization" || name == "KHR_draco_mesh_compression" ||
+           name == "EXT_meshopt_compression" || name == "KHR_texture_transform";
 }
 
 Status validateModel(const tinygltf::Model& model, const std::string& fileLabel,
@@ -704,6 +705,25 @@ std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex) {
     if (start == nullptr) return values;
     for (std::size_t i = 0; i < accessor.count; ++i) {
         const unsigned char* element = start + i * stride;
+        for (int c = 0; c < components; ++c) {
+            values[i * components + c] = componentAsFloat(
+                element + c * componentSize, accessor.componentType, accessor.normalized);
+        }
+    }
+    return values;
+}
+
+std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex,
+                              const std::vector<std::uint32_t>& which) {
+    const tinygltf::Accessor& accessor = model.accessors[accessorIndex];
+    const int components = componentCount(accessor.type);
+    const std::uint64_t componentSize = componentByteSize(accessor.componentType);
+    std::vector<float> values(which.size() * components, 0.0f);
+    std::uint64_t stride = 0;
+    const unsigned char* start = accessorStart(model, accessor, stride);
+    if (start == nullptr) return values;
+    for (std::size_t i = 0; i < which.size(); ++i) {
+        const unsigned char* element = start + std::uint64_t{which[i]} * stride;
         for (int c = 0; c < components; ++c) {
             values[i * components + c] = componentAsFloat(
                 element + c * componentSize, accessor.componentType, accessor.normalized);

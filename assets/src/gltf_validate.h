@@ -37,6 +37,9 @@ std::vector<int> rootNodes(const tinygltf::Model& model);
 // normalization rules for normalized integer components. An accessor without a bufferView
 // reads as zeros.
 std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex);
+// The same for the elements `which` only (each < count), in that order.
+std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex,
+                              const std::vector<std::uint32_t>& which);
 // Reads a validated scalar integer accessor (indices).
 std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, int accessorIndex);
 

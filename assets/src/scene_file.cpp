@@ -302,7 +302,9 @@ private:
 
 void readSubject(Section section, SubjectSettings& subject, const fs::path& sceneDir) {
     const Json* model = section.find("model");
-    if (!model) fail(section.pathOf("model"), "required (the subject's .gltf or .glb file)");
+    if (!model)
+        fail(section.pathOf("model"),
+             "required (the subject's model: a .gltf, .glb, .obj or .ply file)");
     const std::string modelPath = section.pathOf("model");
     const fs::path modelFile = Section::readText(*model, modelPath);
     subject.model = (sceneDir / modelFile).lexically_normal();

@@ -16,8 +16,8 @@ glm::dmat4 placementMatrix(const SubjectSettings& subject) {
 Expected<RenderScene> loadRenderScene(SceneSettings settings, const BuildOptions& options) {
     GltfLoadOptions loadOptions = options.limits;
     loadOptions.allowExternalFiles = options.allowExternalFiles;
-    Expected<Model> model =
-        loadGltf(settings.subject.model, loadOptions, glm::mat4(placementMatrix(settings.subject)));
+    Expected<Model> model = loadModel(settings.subject.model, loadOptions,
+                                      glm::mat4(placementMatrix(settings.subject)));
     if (!model) return model.error();
     return RenderScene::fromModel(std::move(model).value(), std::move(settings));
 }

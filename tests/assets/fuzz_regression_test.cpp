@@ -25,13 +25,13 @@ class SceneFileFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
 TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
     const FuzzInput& input = GetParam();
     if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runGltfInput(input.bytes.data(), input.bytes.size(), ".gltf"));
+    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".gltf"));
 }
 
 TEST_P(GltfBinaryFuzzRegression, ReplaysCleanly) {
     const FuzzInput& input = GetParam();
     if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runGltfInput(input.bytes.data(), input.bytes.size(), ".glb"));
+    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".glb"));
 }
 
 TEST_P(SceneFileFuzzRegression, ReplaysCleanly) {

@@ -13,159 +13,14 @@
 #include <string>
 #include <vector>
 
+#include "support/gltf_builder.h"
 #include "support/test_support.h"
 
 namespace flypath {
 namespace {
 
 using nlohmann::json;
-using testing::TempDir;
-
-constexpr int kUnsignedByte = 5121;
-constexpr int kUnsignedShort = 5123;
-constexpr int kUnsignedInt = 5125;
-constexpr int kFloat = 5126;
-
-std::string base64(const std::vector<unsigned char>& bytes) {
-    static const char* alphabet =
-        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (std::size_t i = 0; i < bytes.size(); i += 3) {
-        const std::uint32_t chunk = std::uint32_t(bytes[i]) << 16 |
-                                    (i + 1 < bytes.size() ? std::uint32_t(bytes[i + 1]) << 8 : 0) |
-                                    (i + 2 < bytes.size() ? std::uint32_t(bytes[i + 2]) : 0);
-        out += alphabet[(chunk >> 18) & 63];
-        out += alphabet[(chunk >> 12) & 63];
-        out += i + 1 < bytes.size() ? alphabet[(chunk >> 6) & 63] : '=';
-        out += i + 2 < bytes.size() ? alphabet[chunk & 63] : '=';
-    }
-    return out;
-}
-
-void writeBytes(const std::filesystem::path& file, const std::vector<unsigned char>& bytes) {
-    std::ofstream out(file, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
-
-void writeText(const std::filesystem::path& file, const std::string& text) {
-    writeBytes(file, std::vector<unsigned char>(text.begin(), text.end()));
-}
-
-// Builds small glTF documents by hand, so tests can also build exactly the broken ones.
-class GltfBuilder {
-public:
-    GltfBuilder() {
-        document["asset"] = {{"version", "2.0"}};
-        for (const char* array : {"buffers", "bufferViews", "accessors", "meshes", "nodes"}) {
-            document[array] = json::array();
-        }
-    }
-
-    template <class T>
-    int addView(const std::vector<T>& values) {
-        while (bin.size() % 4 != 0) bin.push_back(0);
-        const std::size_t offset = bin.size();
-        bin.resize(offset + values.size() * sizeof(T));
-        std::memcpy(bin.data() + offset, values.data(), values.size() * sizeof(T));
-        document["bufferViews"].push_back(
-            {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", values.size() * sizeof(T)}});
-        return int(document["bufferViews"].size()) - 1;
-    }
-
-    int addAccessor(int view, int componentType, std::size_t count, const std::string& type,
-                    json extra = json::object()) {
-        json accessor = {{"bufferView", view},
-                         {"componentType", componentType},
-                         {"count", count},
-                         {"type", type}};
-        accessor.update(extra);
-        document["accessors"].push_back(accessor);
-        return int(document["accessors"].size()) - 1;
-    }
-
-    int addVec3(const std::vector<glm::vec3>& points) {
-        std::vector<float> flat;
-        for (const glm::vec3& p : points) flat.insert(flat.end(), {p.x, p.y, p.z});
-        return addAccessor(addView(flat), kFloat, points.size(), "VEC3");
-    }
-
-    template <class Index>
-    int addIndices(const std::vector<Index>& indices, int componentType) {
-        return addAccessor(addView(indices), componentType, indices.size(), "SCALAR");
-    }
-
-    int addMesh(json primitive) {
-        document["meshes"].push_back({{"primitives", json::array({primitive})}});
-        return int(document["meshes"].size()) - 1;
-    }
-
-    int addNode(json node) {
-        document["nodes"].push_back(node);
-        return int(document["nodes"].size()) - 1;
-    }
-
-    void setScene(const std::vector<int>& roots) {
-        document["scenes"] = json::array({{{"nodes", roots}}});
-        document["scene"] = 0;
-    }
-
-    // The usual case: one triangle (0,0,0) (1,0,0) (0,1,0), indexed with u16, in node 0.
-    static GltfBuilder triangle() {
-        GltfBuilder builder;
-        const int positions = builder.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
-        const int indices = builder.addIndices<std::uint16_t>({0, 1, 2}, kUnsignedShort);
-        builder.addMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
-        builder.setScene({builder.addNode({{"mesh", 0}})});
-        return builder;
-    }
-
-    // A .gltf with the buffer as a data URI (or, with binName, as a .bin beside it).
-    std::filesystem::path writeGltf(const std::filesystem::path& file,
-                                    const std::string& binName = "") {
-        json out = document;
-        out["buffers"] = json::array({{{"byteLength", bin.size()}}});
-        if (bin.empty()) {
-            out["buffers"] = json::array();
-        } else if (binName.empty()) {
-            out["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
-        } else {
-            out["buffers"][0]["uri"] = binName;
-            writeBytes(file.parent_path() / binName, bin);
-        }
-        writeText(file, out.dump());
-        return file;
-    }
-
-    std::vector<unsigned char> glbBytes() const {
-        json out = document;
-        out["buffers"] = json::array({{{"byteLength", bin.size()}}});
-        std::string text = out.dump();
-        while (text.size() % 4 != 0) text += ' ';
-        std::vector<unsigned char> binChunk = bin;
-        while (binChunk.size() % 4 != 0) binChunk.push_back(0);
-        std::vector<unsigned char> bytes = {'g', 'l', 'T', 'F'};
-        auto put32 = [&](std::uint32_t v) {
-            for (int i = 0; i < 4; ++i) bytes.push_back((v >> (8 * i)) & 0xff);
-        };
-        put32(2);
-        put32(std::uint32_t(12 + 8 + text.size() + 8 + binChunk.size()));
-        put32(std::uint32_t(text.size()));
-        put32(0x4E4F534A);
-        bytes.insert(bytes.end(), text.begin(), text.end());
-        put32(std::uint32_t(binChunk.size()));
-        put32(0x004E4942);
-        bytes.insert(bytes.end(), binChunk.begin(), binChunk.end());
-        return bytes;
-    }
-
-    std::filesystem::path writeGlb(const std::filesystem::path& file) const {
-        writeBytes(file, glbBytes());
-        return file;
-    }
-
-    json document;
-    std::vector<unsigned char> bin;
-};
+using namespace testing;
 
 void expectNear(const glm::vec3& actual, const glm::vec3& expected, float tolerance = 1e-5f) {
     EXPECT_NEAR(actual.x, expected.x, tolerance) << "x";
@@ -336,19 +191,6 @@ TEST(GltfLoader, ReadsColorsAsLinearRgba) {
     EXPECT_EQ(first, glm::vec4(0.5f, 0.25f, 0, 1));
 }
 
-std::vector<unsigned char> pngBytes(int width, int height, const std::vector<unsigned char>& rgba) {
-    std::vector<unsigned char> png;
-    stbi_write_png_to_func(
-        [](void* context, void* data, int size) {
-            auto* out = static_cast<std::vector<unsigned char>*>(context);
-            out->insert(out->end(), static_cast<unsigned char*>(data),
-                        static_cast<unsigned char*>(data) + size);
-        },
-        &png, width, height, 4, rgba.data(), width * 4);
-    return png;
-}
-
-// The triangle with UVs and a material whose baseColorTexture is `image`.
 GltfBuilder texturedTriangle(json image) {
     GltfBuilder builder = GltfBuilder::triangle();
     std::vector<float> uvs = {0, 0, 1, 0, 0, 1};
@@ -566,10 +408,10 @@ TEST(GltfLoaderValidation, SceneWithoutTriangles) {
 TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
     TempDir dir;
     GltfBuilder builder = GltfBuilder::triangle();
-    builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_meshopt_compression"};
-    builder.document["extensionsRequired"] = {"EXT_meshopt_compression"};
+    builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_mesh_gpu_instancing"};
+    builder.document["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"EXT_meshopt_compression", "extensionsRequired"});
+    expectErrorMentions(loadError(file), file, {"EXT_mesh_gpu_instancing", "extensionsRequired"});
 
     // Used, not required: material-only extensions are ignored.
     builder.document.erase("extensionsRequired");

@@ -3,7 +3,7 @@
 // (assets), placed, and handed to the renderer.
 #include <glm/glm.hpp>
 
-#include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/model_loader.h"
 #include "flypath/core/expected.h"
 #include "flypath/core/settings.h"
 #include "flypath/renderer/render_scene.h"
@@ -11,7 +11,7 @@
 namespace flypath {
 
 struct BuildOptions {
-    bool allowExternalFiles = false;  // glTF URIs outside the model's folder
+    bool allowExternalFiles = false;  // files outside the model's folder (glTF URIs, MTL, textures)
     GltfLoadOptions limits;  // the subject's size limits (its allowExternalFiles is unused)
 };
 

@@ -1,0 +1,102 @@
+#include "mesh_placement.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flypath::mesh {
+namespace {
+
+// The largest world coordinate of a placed vertex (scene files bound theirs the same way).
+// Embree intersects in single precision with products of three distances, so distances in the
+// scene must stay well below the cube root of FLT_MAX (7e12): the model, its studio ground of
+// 60 radii and the camera orbit all fit, and geo-referenced millimetre scans (5e9) still load.
+constexpr double kMaxCoordinate = 1e10;
+
+// Area-weighted vertex normals: the cross product of two edges is twice the area times the
+// face normal, so summing them weights each face by its area.
+std::vector<glm::vec3> areaWeightedNormals(const std::vector<glm::vec3>& positions,
+                                           const std::vector<glm::uvec3>& triangles) {
+    std::vector<glm::dvec3> sums(positions.size(), glm::dvec3(0.0));
+    for (const glm::uvec3& t : triangles) {
+        const glm::dvec3 a(positions[t.x]), b(positions[t.y]), c(positions[t.z]);
+        const glm::dvec3 faceNormal = glm::cross(b - a, c - a);
+        sums[t.x] += faceNormal;
+        sums[t.y] += faceNormal;
+        sums[t.z] += faceNormal;
+    }
+    std::vector<glm::vec3> normals(positions.size());
+    for (std::size_t i = 0; i < sums.size(); ++i) {
+        const double length = glm::length(sums[i]);
+        normals[i] = length > 0.0 && std::isfinite(length) ? glm::vec3(sums[i] / length)
+                                                           : glm::vec3(0.0f, 1.0f, 0.0f);
+    }
+    return normals;
+}
+
+// Transforms normals like the inverse transpose but stays defined for singular matrices:
+// cofactor(M) = det(M) * inverse(M)^T, so only the sign of det needs fixing.
+glm::dmat3 normalFromMesh(const glm::dmat3& m) {
+    const glm::dmat3 cofactor(glm::cross(m[1], m[2]), glm::cross(m[2], m[0]),
+                              glm::cross(m[0], m[1]));
+    return glm::determinant(m) < 0.0 ? -cofactor : cofactor;
+}
+
+}  // namespace
+
+Expected<TriangleMesh> place(const Geometry& geometry, const glm::dmat4& worldFromMesh,
+                             const std::string& fileLabel, const std::string& mover) {
+    TriangleMesh mesh;
+    mesh.positions.reserve(geometry.positions.size());
+    for (const glm::vec3& p : geometry.positions) {
+        const glm::dvec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
+        // NaN fails the comparison too. Past the bound, sizes computed in float (the bounding
+        // sphere, Embree's intersection tests) overflow and the scene becomes NaN.
+        if (!(std::fabs(world.x) <= kMaxCoordinate && std::fabs(world.y) <= kMaxCoordinate &&
+              std::fabs(world.z) <= kMaxCoordinate)) {
+            return Error::badInput(fileLabel + ": " + mover +
+                                   " to a position beyond +-1e10, the largest coordinate "
+                                   "flypath renders (its transform or coordinates are too "
+                                   "large)");
+        }
+        mesh.positions.push_back(glm::vec3(world));
+    }
+    mesh.triangles = geometry.triangles;
+    // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so
+    // the front faces stay front faces.
+    const glm::dmat3 linear(worldFromMesh);
+    if (glm::determinant(linear) < 0.0) {
+        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+    }
+
+    std::vector<bool> degenerate;
+    if (!geometry.normals.empty()) {
+        const glm::dmat3 normalMatrix = normalFromMesh(linear);
+        mesh.normals.reserve(geometry.normals.size());
+        degenerate.assign(geometry.normals.size(), false);
+        for (std::size_t i = 0; i < geometry.normals.size(); ++i) {
+            const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
+            const double length = glm::length(n);
+            const bool usable = length > 1e-30 && std::isfinite(length);
+            degenerate[i] = !usable;
+            mesh.normals.push_back(usable ? glm::vec3(n / length) : glm::vec3(0.0f));
+        }
+    }
+    const bool anyDegenerate =
+        std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
+    if (mesh.normals.empty() || anyDegenerate) {
+        const std::vector<glm::vec3> computed = areaWeightedNormals(mesh.positions, mesh.triangles);
+        if (mesh.normals.empty()) {
+            mesh.normals = computed;
+        } else {
+            for (std::size_t i = 0; i < degenerate.size(); ++i) {
+                if (degenerate[i]) mesh.normals[i] = computed[i];
+            }
+        }
+    }
+    mesh.uvs = geometry.uvs;
+    mesh.colors = geometry.colors;
+    mesh.material = geometry.material;
+    return mesh;
+}
+
+}  // namespace flypath::mesh

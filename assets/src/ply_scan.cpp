@@ -1,0 +1,343 @@
+#include "ply_scan.h"
+
+#include <cstring>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+namespace flypath::ply {
+namespace {
+
+// Headers longer than this are no PLY any tool writes (each line declares one property).
+constexpr std::size_t kMaxHeaderBytes = 1 << 20;
+
+enum class Format { Ascii, BinaryLittleEndian, BinaryBigEndian };
+
+struct ScalarType {
+    int bytes = 0;  // 0: not a PLY type
+    bool isFloat = false;
+    bool isSigned = false;
+};
+
+ScalarType scalarType(const std::string& name) {
+    if (name == "char" || name == "int8") return {1, false, true};
+    if (name == "uchar" || name == "uint8") return {1, false, false};
+    if (name == "short" || name == "int16") return {2, false, true};
+    if (name == "ushort" || name == "uint16") return {2, false, false};
+    if (name == "int" || name == "int32") return {4, false, true};
+    if (name == "uint" || name == "uint32") return {4, false, false};
+    if (name == "float" || name == "float32") return {4, true, true};
+    if (name == "double" || name == "float64") return {8, true, true};
+    return {};
+}
+
+struct Property {
+    std::string name;
+    ScalarType value;
+    bool isList = false;
+    ScalarType count;  // lists only
+};
+
+struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<Property> properties;
+};
+
+Error fail(const std::string& fileLabel, const std::string& what) {
+    return Error::badInput(fileLabel + ": " + what);
+}
+
+class Scanner {
+public:
+    Scanner(const unsigned char* data, std::size_t size, const std::string& fileLabel,
+            const GltfLoadOptions& options)
+        : data_(data), size_(size), fileLabel_(fileLabel), options_(options) {}
+
+    Expected<Summary> run() {
+        if (auto s = readHeader(); !s) return s.error();
+        if (auto s = checkElements(); !s) return s.error();
+        const Status walked = format_ == Format::Ascii ? walkAscii() : walkBinary();
+        if (!walked) return walked.error();
+        summary_.binary = format_ != Format::Ascii;
+        return summary_;
+    }
+
+private:
+    Status readHeader() {
+        if (size_ < 4 || (std::memcmp(data_, "ply", 3) != 0 && std::memcmp(data_, "PLY", 3) != 0) ||
+            (data_[3] != '\n' && data_[3] != '\r')) {
+            return fail(fileLabel_, "is not a PLY file (it does not start with \"ply\")");
+        }
+        std::size_t end = 0;
+        const std::size_t limit = std::min(size_, kMaxHeaderBytes);
+        std::vector<std::string> lines;
+        std::size_t lineStart = 0;
+        for (; end < limit; ++end) {
+            if (data_[end] != '\n') continue;
+            std::string line(reinterpret_cast<const char*>(data_) + lineStart, end - lineStart);
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            lines.push_back(line);
+            lineStart = end + 1;
+            if (line == "end_header") break;
+        }
+        if (lines.empty() || lines.back() != "end_header") {
+            return fail(fileLabel_, size_ > kMaxHeaderBytes
+                                        ? "PLY header: no end_header in the first 1 MiB"
+                                        : "PLY header: no end_header line (truncated file?)");
+        }
+        body_ = lineStart;
+        if (lines[0] != "ply" && lines[0] != "PLY") {
+            return fail(fileLabel_, "is not a PLY file (it does not start with \"ply\")");
+        }
+        for (std::size_t i = 1; i + 1 < lines.size(); ++i) {
+            std::istringstream in(lines[i]);
+            std::string keyword;
+            in >> keyword;
+            const std::string where = "PLY header line " + std::to_string(i + 1);
+            if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+            if (keyword == "format") {
+                std::string format;
+                std::string version;
+                in >> format >> version;
+                if (format == "ascii") {
+                    format_ = Format::Ascii;
+                } else if (format == "binary_little_endian") {
+                    format_ = Format::BinaryLittleEndian;
+                } else if (format == "binary_big_endian") {
+                    format_ = Format::BinaryBigEndian;
+                } else {
+                    return fail(fileLabel_, where + ": unknown format \"" + format + "\"");
+                }
+                haveFormat_ = true;
+            } else if (keyword == "element") {
+                Element element;
+                std::string count;
+                in >> element.name >> count;
+                char* stop = nullptr;
+                element.count = std::strtoull(count.c_str(), &stop, 10);
+                if (element.name.empty() || count.empty() || *stop != '\0' || count[0] == '-') {
+                    return fail(fileLabel_,
+                                where + ": \"" + lines[i] + "\" is not \"element NAME COUNT\"");
+                }
+                elements_.push_back(element);
+            } else if (keyword == "property") {
+                if (elements_.empty()) {
+                    return fail(fileLabel_, where + ": a property before any element");
+                }
+                Property property;
+                std::string type;
+                in >> type;
+                if (type == "list") {
+                    std::string countType;
+                    std::string valueType;
+                    in >> countType >> valueType >> property.name;
+                    property.isList = true;
+                    property.count = scalarType(countType);
+                    property.value = scalarType(valueType);
+                    if (property.count.bytes == 0 || property.count.isFloat ||
+                        property.value.bytes == 0) {
+                        return fail(fileLabel_, where + ": \"" + lines[i] +
+                                                    "\" has an unknown or non-integer list type");
+                    }
+                } else {
+                    in >> property.name;
+                    property.value = scalarType(type);
+                    if (property.value.bytes == 0) {
+                        return fail(fileLabel_, where + ": unknown property type \"" + type + "\"");
+                    }
+                }
+                if (property.name.empty()) {
+                    return fail(fileLabel_, where + ": a property without a name");
+                }
+                elements_.back().properties.push_back(property);
+            } else {
+                return fail(fileLabel_, where + ": unknown keyword \"" + keyword + "\"");
+            }
+        }
+        if (!haveFormat_) return fail(fileLabel_, "PLY header: no format line");
+        return {};
+    }
+
+    Status checkElements() {
+        for (const Element& element : elements_) {
+            if (element.count > 0 && element.properties.empty()) {
+                return fail(fileLabel_, "PLY element " + element.name + " has " +
+                                            std::to_string(element.count) +
+                                            " rows but no properties");
+            }
+            if (element.name == "vertex") {
+                summary_.vertices = element.count;
+                for (const Property& p : element.properties) {
+                    if (p.name == "red" || p.name == "r" || p.name == "diffuse_red") {
+                        summary_.hasColors = true;
+                    }
+                }
+                const std::uint64_t maxVertices = 3 * options_.maxTriangles + 3;
+                if (element.count > maxVertices) {
+                    return fail(fileLabel_,
+                                "declares " + std::to_string(element.count) +
+                                    " vertices, more than 3 x the limit maxTriangles allows");
+                }
+            } else if (element.name == "face") {
+                summary_.faces = element.count;
+                if (element.count > options_.maxTriangles) {
+                    return fail(fileLabel_, "declares " + std::to_string(element.count) +
+                                                " faces, more than the limit maxTriangles (" +
+                                                std::to_string(options_.maxTriangles) + ")");
+                }
+            }
+        }
+        return {};
+    }
+
+    bool isFaceIndexList(const Element& element, const Property& property) const {
+        return element.name == "face" && property.isList &&
+               (property.name == "vertex_indices" || property.name == "vertex_index");
+    }
+
+    Status addPolygon(std::uint64_t corners) {
+        if (corners >= 3) summary_.triangles += corners - 2;
+        if (summary_.triangles > options_.maxTriangles) {
+            return fail(fileLabel_, "its faces triangulate to more than the limit maxTriangles (" +
+                                        std::to_string(options_.maxTriangles) + ")");
+        }
+        return {};
+    }
+
+    Error truncated(const Element& element, std::uint64_t row) const {
+        return fail(fileLabel_, "PLY element " + element.name + " row " + std::to_string(row) +
+                                    " of " + std::to_string(element.count) +
+                                    " is missing: the file ends early");
+    }
+
+    std::uint64_t readUnsigned(std::size_t at, const ScalarType& type, bool& negative) const {
+        std::uint64_t value = 0;
+        for (int b = 0; b < type.bytes; ++b) {
+            const int shift =
+                format_ == Format::BinaryLittleEndian ? 8 * b : 8 * (type.bytes - 1 - b);
+            value |= std::uint64_t{data_[at + b]} << shift;
+        }
+        negative = type.isSigned && (value >> (8 * type.bytes - 1)) != 0;
+        return value;
+    }
+
+    Status walkBinary() {
+        std::size_t at = body_;
+        for (const Element& element : elements_) {
+            bool fixed = true;
+            std::uint64_t rowBytes = 0;
+            for (const Property& p : element.properties) {
+                fixed = fixed && !p.isList;
+                rowBytes += static_cast<std::uint64_t>(p.value.bytes);
+            }
+            if (fixed) {
+                std::uint64_t bytes = 0;
+                if (__builtin_mul_overflow(rowBytes, element.count, &bytes) || bytes > size_ - at) {
+                    return fail(fileLabel_, "PLY element " + element.name + " declares " +
+                                                std::to_string(element.count) + " rows of " +
+                                                std::to_string(rowBytes) + " bytes, but only " +
+                                                std::to_string(size_ - at) + " bytes follow");
+                }
+                at += static_cast<std::size_t>(bytes);
+                continue;
+            }
+            for (std::uint64_t row = 0; row < element.count; ++row) {
+                for (const Property& p : element.properties) {
+                    if (!p.isList) {
+                        if (static_cast<std::size_t>(p.value.bytes) > size_ - at) {
+                            return truncated(element, row);
+                        }
+                        at += p.value.bytes;
+                        continue;
+                    }
+                    if (static_cast<std::size_t>(p.count.bytes) > size_ - at) {
+                        return truncated(element, row);
+                    }
+                    bool negative = false;
+                    const std::uint64_t n = readUnsigned(at, p.count, negative);
+                    at += p.count.bytes;
+                    if (negative || n > (size_ - at) / p.value.bytes) {
+                        return fail(
+                            fileLabel_,
+                            "PLY element " + element.name + " row " + std::to_string(row) +
+                                " property " + p.name + " is a list of " +
+                                (negative ? std::string("a negative number") : std::to_string(n)) +
+                                " values, more than the file holds");
+                    }
+                    at += static_cast<std::size_t>(n * p.value.bytes);
+                    if (isFaceIndexList(element, p)) {
+                        if (auto s = addPolygon(n); !s) return s;
+                    }
+                }
+            }
+        }
+        return {};
+    }
+
+    // The next whitespace-separated token, or false at the end of the file.
+    static bool isSpace(unsigned char c) {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+    }
+
+    bool nextToken(std::size_t& at, std::size_t& begin, std::size_t& end) const {
+        while (at < size_ && isSpace(data_[at])) ++at;
+        if (at >= size_) return false;
+        begin = at;
+        while (at < size_ && !isSpace(data_[at])) ++at;
+        end = at;
+        return true;
+    }
+
+    Status walkAscii() {
+        std::size_t at = body_;
+        std::size_t begin = 0;
+        std::size_t end = 0;
+        for (const Element& element : elements_) {
+            for (std::uint64_t row = 0; row < element.count; ++row) {
+                for (const Property& p : element.properties) {
+                    if (!nextToken(at, begin, end)) return truncated(element, row);
+                    if (!p.isList) continue;
+                    const std::string token(reinterpret_cast<const char*>(data_) + begin,
+                                            end - begin);
+                    char* stop = nullptr;
+                    const long long n = std::strtoll(token.c_str(), &stop, 10);
+                    // Each value needs at least two bytes (a digit and a separator).
+                    if (*stop != '\0' || n < 0 ||
+                        static_cast<unsigned long long>(n) > (size_ - at) / 2 + 1) {
+                        return fail(fileLabel_, "PLY element " + element.name + " row " +
+                                                    std::to_string(row) + " property " + p.name +
+                                                    " is a list of \"" + token +
+                                                    "\" values, more than the file holds");
+                    }
+                    for (long long k = 0; k < n; ++k) {
+                        if (!nextToken(at, begin, end)) return truncated(element, row);
+                    }
+                    if (isFaceIndexList(element, p)) {
+                        if (auto s = addPolygon(static_cast<std::uint64_t>(n)); !s) return s;
+                    }
+                }
+            }
+        }
+        return {};
+    }
+
+    const unsigned char* data_;
+    std::size_t size_;
+    const std::string& fileLabel_;
+    const GltfLoadOptions& options_;
+    Format format_ = Format::Ascii;
+    bool haveFormat_ = false;
+    std::size_t body_ = 0;
+    std::vector<Element> elements_;
+    Summary summary_;
+};
+
+}  // namespace
+
+Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::string& fileLabel,
+                       const GltfLoadOptions& options) {
+    return Scanner(data, size, fileLabel, options).run();
+}
+
+}  // namespace flypath::ply

@@ -1,0 +1,285 @@
+// OBJ (with MTL and textures) and PLY (with vertex colours) through Assimp onto the same Model,
+// with the glTF loader's limits, URI sandbox and error style; files written here as text.
+#include "flypath/assets/model_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "support/gltf_builder.h"
+#include "support/test_meshes.h"
+#include "support/test_support.h"
+
+namespace flypath {
+namespace {
+
+using namespace flypath::testing;
+namespace fs = std::filesystem;
+
+std::string loadError(const fs::path& file, const GltfLoadOptions& options = {}) {
+    Expected<Model> model = loadModel(file, options);
+    if (model) return "(loaded without error)";
+    EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
+    return model.error().message;
+}
+
+void expectErrorMentions(const std::string& message, const fs::path& file,
+                         std::initializer_list<const char*> parts) {
+    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
+    for (const char* part : parts) {
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
+}
+
+// The grid as OBJ text: v, vt (v up, as OBJ has it), vn, and faces v/vt/vn.
+std::string objText(const TestMesh& mesh, const std::string& header = "",
+                    const std::string& material = "") {
+    std::string text = header;
+    for (const glm::vec3& p : mesh.positions) {
+        text += "v " + std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) +
+                "\n";
+    }
+    for (const glm::vec2& t : mesh.uvs) {
+        text += "vt " + std::to_string(t.x) + " " + std::to_string(1.0f - t.y) + "\n";
+    }
+    for (const glm::vec3& n : mesh.normals) {
+        text += "vn " + std::to_string(n.x) + " " + std::to_string(n.y) + " " +
+                std::to_string(n.z) + "\n";
+    }
+    if (!material.empty()) text += "usemtl " + material + "\n";
+    for (std::size_t i = 0; i < mesh.indices.size(); i += 3) {
+        text += "f";
+        for (int k = 0; k < 3; ++k) {
+            const std::string v = std::to_string(mesh.indices[i + k] + 1);
+            text += " " + v + "/" + v + "/" + v;
+        }
+        text += "\n";
+    }
+    return text;
+}
+
+std::string plyAscii(const TestMesh& mesh) {
+    std::string text = "ply\nformat ascii 1.0\ncomment made by flypath's tests\nelement vertex " +
+                       std::to_string(mesh.positions.size()) +
+                       "\nproperty float x\nproperty float y\nproperty float z\n"
+                       "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                       "element face " +
+                       std::to_string(mesh.indices.size() / 3) +
+                       "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        const glm::vec3& p = mesh.positions[v];
+        const glm::u8vec4& c = mesh.colors[v];
+        text += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + " " +
+                std::to_string(c.r) + " " + std::to_string(c.g) + " " + std::to_string(c.b) + "\n";
+    }
+    for (std::size_t i = 0; i < mesh.indices.size(); i += 3) {
+        text += "3 " + std::to_string(mesh.indices[i]) + " " + std::to_string(mesh.indices[i + 1]) +
+                " " + std::to_string(mesh.indices[i + 2]) + "\n";
+    }
+    return text;
+}
+
+std::vector<unsigned char> plyBinary(const TestMesh& mesh, const char* countType = "uchar") {
+    const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                               std::to_string(mesh.positions.size()) +
+                               "\nproperty float x\nproperty float y\nproperty float z\n"
+                               "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                               "property uchar alpha\nelement face " +
+                               std::to_string(mesh.indices.size() / 3) + "\nproperty list " +
+                               countType + " uint vertex_indices\nend_header\n";
+    std::vector<unsigned char> bytes(header.begin(), header.end());
+    auto put = [&](const void* data, std::size_t size) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        bytes.insert(bytes.end(), b, b + size);
+    };
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+        put(&mesh.positions[v], 12);
+        put(&mesh.colors[v], 4);
+    }
+    const bool wide = std::string(countType) == "int";
+    for (std::size_t i = 0; i < mesh.indices.size(); i += 3) {
+        if (wide) {
+            const std::int32_t three = 3;
+            put(&three, 4);
+        } else {
+            const std::uint8_t three = 3;
+            put(&three, 1);
+        }
+        put(&mesh.indices[i], 12);
+    }
+    return bytes;
+}
+
+TEST(ObjLoader, LoadsGeometryUvsNormalsAndTheMtlMaterialWithItsTexture) {
+    TempDir dir;
+    const TestMesh mesh = gridMesh(6);
+    writeText(dir / "grid.mtl", "newmtl painted\nKd 0.8 0.4 0.2\nd 0.5\nmap_Kd paint.png\n");
+    const std::vector<unsigned char> texels = {255, 0, 0,   255, 0,   255, 0,   255,
+                                               0,   0, 255, 255, 255, 255, 255, 255};
+    writeBytes(dir / "paint.png", pngBytes(2, 2, texels));
+    const auto file = dir / "grid.obj";
+    writeText(file, objText(mesh, "mtllib grid.mtl\no grid\n", "painted"));
+
+    Expected<Model> model = loadModel(file);
+    ASSERT_TRUE(model) << model.error().message;
+    EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
+    EXPECT_EQ(trianglesOf(*model, mesh, 1e-5f), trianglesOf(mesh));
+    expectSameAttributes(*model, mesh, 1e-5f, true, false);
+    ASSERT_EQ(model->materials.size(), 1u);
+    EXPECT_NEAR(model->materials[0].baseColorFactor.r, 0.8f, 1e-6f);
+    EXPECT_NEAR(model->materials[0].baseColorFactor.a, 0.5f, 1e-6f);
+    ASSERT_EQ(model->materials[0].baseColorTexture, 0);
+    ASSERT_EQ(model->textures.size(), 1u);
+    EXPECT_EQ(model->textures[0].width, 2);
+    EXPECT_NEAR(model->textures[0].rgba[0], 1.0f, 1e-6f);  // texel (0,0) red, row 0 at the top
+    EXPECT_EQ(model->meshes.at(0).material, 0);
+}
+
+TEST(ObjLoader, PolygonsAreTriangulatedAndPlacementIsApplied) {
+    TempDir dir;
+    const auto file = dir / "quad.obj";
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    // Scale 2, then move 5 along x.
+    const glm::mat4 placement(glm::vec4(2, 0, 0, 0), glm::vec4(0, 2, 0, 0), glm::vec4(0, 0, 2, 0),
+                              glm::vec4(5, 0, 0, 1));
+    Expected<Model> model = loadModel(file, {}, placement);
+    ASSERT_TRUE(model) << model.error().message;
+    EXPECT_EQ(model->triangleCount(), 2u);
+    const Bounds bounds = model->bounds();
+    EXPECT_NEAR(bounds.min.x, 5.0f, 1e-6f);
+    EXPECT_NEAR(bounds.max.x, 7.0f, 1e-6f);
+    for (const glm::vec3& n : model->meshes[0].normals) EXPECT_NEAR(n.z, 1.0f, 1e-6f);
+    EXPECT_EQ(model->meshes[0].material, -1);  // no usemtl: the default material
+}
+
+TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
+    TempDir dir;
+    fs::create_directories(dir / "model");
+    writeText(dir / "outside.mtl", "newmtl m\nKd 1 0 0\n");
+    const auto escape = dir / "model" / "escape.obj";
+    writeText(escape, "mtllib ../outside.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    expectErrorMentions(loadError(escape), escape, {"../outside.mtl", "leaves the model's folder"});
+    GltfLoadOptions allow;
+    allow.allowExternalFiles = true;
+    Expected<Model> allowed = loadModel(escape, allow);
+    ASSERT_TRUE(allowed) << allowed.error().message;
+    EXPECT_NEAR(allowed->materials.at(0).baseColorFactor.g, 0.0f, 1e-6f);
+
+    writeBytes(dir / "outside.png", pngBytes(1, 1, {1, 2, 3, 255}));
+    writeText(dir / "model" / "tex.mtl", "newmtl m\nmap_Kd ../outside.png\n");
+    const auto texture = dir / "model" / "texture.obj";
+    writeText(texture,
+              "mtllib tex.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n");
+    expectErrorMentions(loadError(texture), texture, {"texture", "../outside.png", "leaves"});
+    EXPECT_TRUE(loadModel(texture, allow));
+
+    // Missing MTL and texture files: warnings, and the model loads.
+    const auto missing = dir / "model" / "missing.obj";
+    writeText(missing, "mtllib nowhere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    Expected<Model> model = loadModel(missing);
+    ASSERT_TRUE(model) << model.error().message;
+    ASSERT_FALSE(model->warnings.empty());
+    EXPECT_NE(model->warnings[0].find("nowhere.mtl"), std::string::npos) << model->warnings[0];
+}
+
+TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
+    TempDir dir;
+    const auto file = dir / "model.obj";
+    writeText(file, "v 0 0 0\nv 1 0 0\nl 1 2\n");
+    expectErrorMentions(loadError(file), file, {"no triangles", "not supported"});
+
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    expectErrorMentions(loadError(file), file, {"OBJ"});
+
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
+    GltfLoadOptions options;
+    options.maxTriangles = 1;
+    expectErrorMentions(loadError(file, options), file, {"maxTriangles (1)"});
+    options = {};
+    options.maxFileBytes = 10;
+    expectErrorMentions(loadError(file, options), file, {"maxFileBytes (10)"});
+
+    expectErrorMentions(loadError(dir / "absent.obj"), dir / "absent.obj", {"not found"});
+}
+
+TEST(PlyLoader, AsciiAndBinaryLoadWithVertexColours) {
+    TempDir dir;
+    const TestMesh mesh = gridMesh(5);
+    writeText(dir / "ascii.ply", plyAscii(mesh));
+    writeBytes(dir / "binary.ply", plyBinary(mesh));
+    writeBytes(dir / "wide.ply", plyBinary(mesh, "int"));
+    for (const char* name : {"ascii.ply", "binary.ply", "wide.ply"}) {
+        SCOPED_TRACE(name);
+        Expected<Model> model = loadModel(dir / name);
+        ASSERT_TRUE(model) << model.error().message;
+        EXPECT_TRUE(model->warnings.empty());
+        EXPECT_EQ(trianglesOf(*model, mesh, 1e-5f), trianglesOf(mesh));
+        const TriangleMesh& loaded = model->meshes.at(0);
+        ASSERT_EQ(loaded.colors.size(), loaded.positions.size());
+        for (std::size_t v = 0; v < loaded.positions.size(); ++v) {
+            const int o = vertexAt(mesh, loaded.positions[v], 1e-5f);
+            ASSERT_GE(o, 0);
+            // 8-bit PLY colours are sRGB: 255 -> 1, 0 -> 0, linear in between.
+            const float red = mesh.colors[o].r / 255.0f;
+            const float linear =
+                red <= 0.04045f ? red / 12.92f : std::pow((red + 0.055f) / 1.055f, 2.4f);
+            EXPECT_NEAR(loaded.colors[v].r, linear, 1e-5f);
+            EXPECT_NEAR(loaded.colors[v].a, 1.0f, 1e-6f);
+        }
+    }
+}
+
+TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
+    TempDir dir;
+    const TestMesh mesh = gridMesh(3);
+    const auto file = dir / "model.ply";
+
+    // A face list claiming 2^30 indices in a few bytes.
+    std::vector<unsigned char> bytes = plyBinary(mesh, "int");
+    const std::string text(bytes.begin(), bytes.end());
+    const std::size_t body = text.find("end_header\n") + 11;
+    const std::size_t firstFace = body + mesh.positions.size() * 16;
+    const std::int32_t huge = 1 << 30;
+    std::memcpy(&bytes[firstFace], &huge, 4);
+    writeBytes(file, bytes);
+    expectErrorMentions(loadError(file), file, {"face row 0", "vertex_indices", "1073741824"});
+
+    // More vertices declared than follow.
+    std::string ascii = plyAscii(mesh);
+    ascii.replace(ascii.find("element vertex 9"), 16, "element vertex 90000");
+    writeText(file, ascii);
+    expectErrorMentions(loadError(file), file, {"element vertex", "ends early"});
+
+    // The limits.
+    writeText(file, plyAscii(mesh));
+    GltfLoadOptions options;
+    options.maxTriangles = 7;
+    expectErrorMentions(loadError(file, options), file, {"maxTriangles (7)"});
+
+    // Points only, and not a PLY at all.
+    writeText(file,
+              "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+              "property float z\nend_header\n0 0 0\n");
+    expectErrorMentions(loadError(file), file, {"no faces", "point cloud"});
+    writeText(file, "solid cube\nfacet normal 0 0 1\n");
+    expectErrorMentions(loadError(file), file, {"not a PLY file"});
+}
+
+TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
+    TempDir dir;
+    // A .glb named .obj is still glTF.
+    const auto glb = GltfBuilder::triangle().writeGlb(dir / "really-gltf.obj");
+    Expected<Model> model = loadModel(glb);
+    ASSERT_TRUE(model) << model.error().message;
+    EXPECT_EQ(model->triangleCount(), 1u);
+
+    const auto unknown = dir / "model.stl";
+    writeText(unknown, "solid cube\n");
+    expectErrorMentions(loadError(unknown), unknown, {"glTF", ".obj", ".ply"});
+}
+
+}  // namespace
+}  // namespace flypath
