@@ -18,6 +18,14 @@ flypath_fuzzer(fuzz_gltf_text gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_gltf_text PRIVATE FLYPATH_FUZZ_EXTENSION=".gltf")
 flypath_fuzzer(fuzz_gltf_binary gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_gltf_binary PRIVATE FLYPATH_FUZZ_EXTENSION=".glb")
+flypath_fuzzer(fuzz_obj gltf_fuzzer.cpp gltf_target.cpp)
+target_compile_definitions(fuzz_obj PRIVATE FLYPATH_FUZZ_EXTENSION=".obj")
+flypath_fuzzer(fuzz_ply gltf_fuzzer.cpp gltf_target.cpp)
+target_compile_definitions(fuzz_ply PRIVATE FLYPATH_FUZZ_EXTENSION=".ply")
+# Writes the compressed glTF seeds (Draco and meshopt data need their encoders).
+add_executable(fuzz_compressed_seeds compressed_seeds.cpp)
+target_link_libraries(fuzz_compressed_seeds PRIVATE flypath::warnings draco::draco
+                      meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json)
 flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp scene_file_target.cpp)
 flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp path_file_target.cpp)
 

@@ -11,7 +11,7 @@ cd "$root"
 seconds=${1:-60}
 build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
-targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_scene_file fuzz_path_file fuzz_cli_args)
+targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_scene_file fuzz_path_file fuzz_cli_args)
 
 if ! command -v clang++-14 >/dev/null ||
     ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
@@ -26,11 +26,12 @@ if [ ! -f "$build/build.ninja" ]; then
     -DFLYPATH_SANITIZE=ON -DFLYPATH_BUILD_FUZZERS=ON \
     -DFLYPATH_BUILD_TESTS=OFF -DFLYPATH_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+cmake --build "$build" -j "$jobs" --target "${targets[@]}" fuzz_compressed_seeds
 
 corpus=$build/corpus
 rm -rf "$corpus/seeds"  # written afresh, so seeds the generator no longer makes do not linger
 python3 scripts/fuzz_seeds.py "$corpus/seeds" "${FLYPATH_BINARY:-$root/build/flypath}"
+"$build/fuzz_compressed_seeds" "$corpus/seeds"  # Draco and meshopt glTF seeds
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}

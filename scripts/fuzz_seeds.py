@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Writes the fuzzers' seed corpora: small hand-written glTF/GLB models covering what the loader
-supports (index types, node hierarchies, matrices, colours, textures, file URIs), a piece of the
-built-in wreck, the built-in scene, path.json files (hand-written, and planned when a flypath
-binary is given) and typical command lines. Nothing here is committed as binary data.
+supports (index types, node hierarchies, matrices, colours, textures, file URIs, strips and
+fans, texture transforms), OBJ and PLY (ASCII and binary) models, a piece of the built-in
+wreck, the built-in scene, path.json files (hand-written, and planned when a flypath binary is
+given) and typical command lines. Nothing here is committed as binary data. The compressed glTF
+seeds (Draco, meshopt) need the libraries' encoders: fuzz/compressed_seeds.cpp writes them.
 
 usage: fuzz_seeds.py OUT_DIR [FLYPATH_BINARY]
 """
@@ -114,7 +116,11 @@ def models():
         "meshes": [{"primitives": [{"attributes": {"POSITION": pos, "TEXCOORD_0": uv},
                                     "indices": idx, "material": 0}]}],
         "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}},
-                      {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}}],
+                      {"pbrMetallicRoughness": {"baseColorTexture": {
+                          "index": 1, "extensions": {"KHR_texture_transform": {
+                              "offset": [0.5, 0], "rotation": 0.3, "scale": [2, 2],
+                              "texCoord": 0}}}}}],
+        "extensionsUsed": ["KHR_texture_transform"],
         "textures": [{"source": 0, "sampler": 0}, {"source": 1}],
         "samplers": [{"wrapS": 10497, "wrapT": 33648}],
         "images": [{"bufferView": image_view, "mimeType": "image/png"},
@@ -127,6 +133,16 @@ def models():
     doc = b.document({"meshes": [{"primitives": [{"attributes": {"POSITION": pos}}]}],
                       "nodes": [{"mesh": 0}]})
     out.append(("triangle_no_scene", doc, b))
+
+    b = Builder()
+    pos = b.accessor("f", 5126, "VEC3", [(0, 0, 0), (0, 1, 0), (1, 0, 0), (1, 1, 0), (2, 0, 0)],
+                     minmax=True)
+    idx = b.accessor("H", 5123, "SCALAR", [0, 1, 2, 3, 3, 4])
+    doc = b.document({"meshes": [{"primitives": [
+        {"attributes": {"POSITION": pos}, "indices": idx, "mode": 5},
+        {"attributes": {"POSITION": pos}, "mode": 6}]}],
+        "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})
+    out.append(("strip_and_fan", doc, b))
     return out
 
 
@@ -202,6 +218,9 @@ GLTF_KEYS = ["asset", "version", "generator", "scene", "scenes", "nodes", "child
              "componentType", "normalized", "count", "type", "SCALAR", "VEC2", "VEC3", "VEC4",
              "MAT4", "min", "max", "sparse", "matrix", "translation", "rotation", "scale",
              "targets", "extensionsUsed", "extensionsRequired", "KHR_mesh_quantization",
+             "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_texture_transform",
+             "ATTRIBUTES", "TRIANGLES", "INDICES", "OCTAHEDRAL", "QUATERNION", "EXPONENTIAL",
+             "NONE", "fallback", "filter", "offset", "TEXCOORD_1", "extensions", "name",
              "extras", "5120", "5121", "5122", "5123", "5125", "5126", "34962", "34963",
              "data:application/octet-stream;base64,", "data:image/png;base64,", "model.gltf",
              "image/png", "image/jpeg", "../", "%2e%2e/", "/etc/passwd"]
@@ -237,6 +256,38 @@ CLI_WORDS = ["plan", "render", "still", "score", "run", "export-gltf", "report",
              "--seed", "--nodes", "--best-of", "--batch", "--detector", "--overlay", "--time",
              "--out", "--preview", "--with-model", "--paths", "--variations", "--shard",
              "--merge", "--only", "--no-top-image", "0:10", "1/2", "64x36", "=", "--"]
+
+
+OBJ_WORDS = ["v ", "vt ", "vn ", "f ", "l ", "p ", "o ", "g ", "s ", "usemtl ", "mtllib ",
+             "newmtl ", "Kd ", "d ", "map_Kd ", "/", "//", "-1", "\n", "model.mtl", "../"]
+PLY_WORDS = ["ply\n", "format ascii 1.0\n", "format binary_little_endian 1.0\n",
+             "format binary_big_endian 1.0\n", "element vertex ", "element face ",
+             "property float x\n", "property uchar red\n", "property list uchar int vertex_indices\n",
+             "property list int int vertex_indices\n", "end_header\n", "comment ", "double",
+             "ushort", "texture_u", "nx", "alpha"]
+
+
+def obj_ply_seeds(out):
+    """OBJ (with a material library it cannot find, and polygons, lines, negative indices) and
+    PLY (ASCII and both binary byte orders, with colours) seeds."""
+    obj = ("mtllib model.mtl\no quad\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+           "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\nusemtl red\n"
+           "f 1/1/1 2/2/1 3/3/1 4/4/1\nf -4 -3 -2\nl 1 3\n")
+    write(os.path.join(out, "obj"), "quad.obj", obj)
+    write(os.path.join(out, "obj"), "colours.obj",
+          "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\ng tri\ns 1\nf 1 2 3\n")
+    vertices = [(0, 0, 0, 255, 0, 0), (1, 0, 0, 0, 255, 0), (1, 1, 0, 0, 0, 255),
+                (0, 1, 0, 9, 9, 9)]
+    header = ("ply\nformat %s 1.0\ncomment flypath fuzz seed\nelement vertex 4\n"
+              "property float x\nproperty float y\nproperty float z\n"
+              "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+              "element face 2\nproperty list uchar int vertex_indices\nend_header\n")
+    ascii_body = "".join("%g %g %g %d %d %d\n" % v for v in vertices) + "3 0 1 2\n4 0 1 2 3\n"
+    write(os.path.join(out, "ply"), "ascii.ply", header % "ascii" + ascii_body)
+    for order, name in (("<", "binary_little_endian"), (">", "binary_big_endian")):
+        body = b"".join(struct.pack(order + "fffBBB", *v) for v in vertices)
+        body += struct.pack(order + "Biii", 3, 0, 1, 2) + struct.pack(order + "Biiii", 4, 0, 1, 2, 3)
+        write(os.path.join(out, "ply"), name + ".ply", (header % name).encode() + body)
 
 
 def dictionary(words, quoted):
@@ -364,7 +415,9 @@ def main():
     for i, line in enumerate(lines):
         write(os.path.join(out, "cli_args"), "line%02d.txt" % i, "\n".join(line))
 
+    obj_ply_seeds(out)
     for target, words, quoted in (("gltf_text", GLTF_KEYS, True), ("gltf_binary", GLTF_KEYS, True),
+                                  ("obj", OBJ_WORDS, False), ("ply", PLY_WORDS, False),
                                   ("scene_file", SCENE_KEYS, True),
                                   ("path_file", PATH_KEYS, True), ("cli_args", CLI_WORDS, False)):
         write(out, target + ".dict", dictionary(words, quoted))
