@@ -23,7 +23,7 @@ namespace flypath::cli {
 void addGlobalOptions(CLI::App& command, GlobalOptions& options) {
     command.add_option("--threads", options.threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(0, 4096));
-    command.add_flag("--quiet,-q", options.quiet, "No progress output");
+    command.add_flag("--quiet,-q", options.quiet, "No progress output (warnings still print)");
 }
 
 ThreadLimit::ThreadLimit(int threads) {

@@ -193,7 +193,9 @@ private:
         return {};
     }
 
-    Expected<int> textureFor(const std::string& path, const std::string& material) {
+    Expected<int> textureFor(std::string path, const std::string& material) {
+        // Material libraries written on Windows separate folders with backslashes.
+        std::replace(path.begin(), path.end(), '\\', '/');
         auto cached = textureOfPath_.find(path);
         if (cached != textureOfPath_.end()) return cached->second;
         const std::string label = "material \"" + material + "\" texture \"" + path + "\"";

@@ -348,6 +348,15 @@ private:
                         where + " KHR_draco_mesh_compression has no POSITION attribute");
         }
         const std::uint64_t points = model_.accessors[position].count;
+        // Bounded as an accessor without a bufferView is: nothing in the file backs the count.
+        const std::uint64_t maxPoints = options_.maxTriangles > (~std::uint64_t{0}) / 3
+                                            ? ~std::uint64_t{0}
+                                            : 3 * options_.maxTriangles + 3;
+        if (points > maxPoints) {
+            return fail(fileLabel_, "accessor " + std::to_string(position) + " (POSITION of " +
+                                        where + ") has count " + std::to_string(points) +
+                                        ", more than 3 x maxTriangles allows");
+        }
         if (primitive.mode != TINYGLTF_MODE_TRIANGLES) {
             return fail(fileLabel_, where + " KHR_draco_mesh_compression needs mode TRIANGLES");
         }

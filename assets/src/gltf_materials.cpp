@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 
+#include "gltf_schema.h"
 #include "stb_image.h"
 
 namespace flypath::gltf {
@@ -108,6 +109,7 @@ private:
             "image " + std::to_string(imageIndex) +
             (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? std::string()
                                                                    : " (\"" + image.uri + "\")");
+        if (image.uri == kUnusableImageUri) return -1;  // the schema check warned already
         const ByteSpan bytes = encodedBytes(imageIndex);
         if (bytes.data == nullptr || bytes.size == 0) {
             warn(label + " could not be read; using no texture");

@@ -679,7 +679,7 @@ private:
             // tinygltf refuses the whole file for an image without a source; an image no texture
             // can read stands in (its URI is one the loader never opens).
             warn(*broken + "; using no texture from it");
-            image = json{{"uri", "flypath-unusable-image"}};
+            image = json{{"uri", kUnusableImageUri}};
             result_.modified = true;
         }
     }

@@ -15,6 +15,10 @@
 
 namespace flypath::gltf {
 
+// The URI a malformed image is replaced with (tinygltf refuses a file with an image it cannot
+// parse); the loader never opens it, and the materials skip it in silence (already warned).
+inline constexpr const char* kUnusableImageUri = "flypath-unusable-image";
+
 struct SchemaResult {
     bool modified = false;  // elements were removed: the JSON must be written again for tinygltf
 };

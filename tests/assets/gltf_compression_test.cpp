@@ -186,6 +186,12 @@ TEST(GltfDraco, LimitsAndBrokenDataAreClearErrors) {
     std::memset(builder.bin.data(), 0x5a, 8);
     expectMentions(loadError(builder.writeGlb(file)), {"not Draco data"});
 
+    // A POSITION count nothing backs is bounded before Draco sees it.
+    builder = dracoGltf(mesh, {draco::MESH_SEQUENTIAL_ENCODING, true});
+    for (int a = 0; a < 4; ++a) builder.document["accessors"][a]["count"] = 1'000'000'000'000;
+    expectMentions(loadError(builder.writeGlb(file)),
+                   {"accessor 0 (POSITION of mesh 0 primitive 0)", "3 x maxTriangles"});
+
     // An attribute id the data does not hold.
     builder = dracoGltf(mesh);
     builder.document["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]

@@ -107,6 +107,9 @@ const std::vector<Case> kWarnings = {
     {"image uri is a number",
      [](json& d) { d["images"][0]["uri"] = 7; },
      {"image 0 uri", "not a string"}},
+    {"image without a source",
+     [](json& d) { d["images"][0] = {{"mimeType", "image/png"}}; },
+     {"image 0", "neither a uri nor a bufferView"}},
     {"sampler wrapS unknown",
      [](json& d) {
          d["samplers"] = {{{"wrapS", 1}}};

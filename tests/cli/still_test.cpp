@@ -144,6 +144,72 @@ TEST(StillCommand, ModelInStudioAndUnderwater) {
     }
 }
 
+// The box as PLY and as OBJ (with an MTL), the formats --model takes besides glTF.
+TEST(StillCommand, ModelAsPlyAndObj) {
+    TempDir in, out;
+    const std::string vertices =
+        "-1 -1 -1\n1 -1 -1\n1 1 -1\n-1 1 -1\n-1 -1 1\n1 -1 1\n1 1 1\n-1 1 1\n";
+    const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                              {3, 6, 2}, {3, 7, 6}, {0, 4, 7}, {0, 7, 3}, {1, 2, 6}, {1, 6, 5}};
+    std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 12\nproperty list uchar int vertex_indices\nend_header\n" +
+        vertices;
+    std::string obj = "mtllib box.mtl\nusemtl red\n";
+    std::size_t start = 0;
+    for (int v = 0; v < 8; ++v) {
+        const std::size_t end = vertices.find('\n', start);
+        obj += "v " + vertices.substr(start, end - start) + "\n";
+        start = end + 1;
+    }
+    for (const auto& f : faces) {
+        ply += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " +
+               std::to_string(f[2]) + "\n";
+        obj += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " +
+               std::to_string(f[2] + 1) + "\n";
+    }
+    writeText(in / "box.ply", ply);
+    writeText(in / "box.obj", obj);
+    writeText(in / "box.mtl", "newmtl red\nKd 0.8 0.1 0.1\n");
+    for (const char* name : {"box.ply", "box.obj"}) {
+        const auto file = out / (std::string(name) + ".exr");
+        const CommandResult result = still({"--model", in / name, "--environment", "studio",
+                                            "--camera", "30,auto,auto,15", "-o", file});
+        ASSERT_EQ(result.exitCode, 0) << name << describe(result);
+        EXPECT_EQ(result.err, "") << name;
+        const auto image = readExr(file);
+        ASSERT_TRUE(image) << image.error().message;
+        EXPECT_GT(subjectPixels(*image), 20) << name;
+    }
+
+    // A broken file is exit code 2 naming the file; an unknown format names what is read.
+    writeText(in / "broken.ply",
+              "ply\nformat ascii 1.0\nelement vertex 9000\nproperty float x\nend_header\n1\n");
+    writeText(in / "model.stl", "solid box\n");
+    for (const char* name : {"broken.ply", "model.stl"}) {
+        const CommandResult result =
+            still({"--model", in / name, "--camera", "30,auto,auto,15", "-o", out / "x.png"});
+        EXPECT_EQ(result.exitCode, 2) << name << describe(result);
+        EXPECT_NE(result.err.find(name), std::string::npos) << result.err;
+    }
+}
+
+// A model the loader warns about: the warning names the element, with --quiet too.
+TEST(StillCommand, ModelWarningsPrintEvenWithQuiet) {
+    TempDir in, out;
+    const auto box = writeBoxGltf(in.path());
+    nlohmann::json gltf = nlohmann::json::parse(readFile(box));
+    gltf["nodes"][0]["name"] = 17;
+    writeText(box, gltf.dump());
+    const CommandResult result =
+        still({"--model", box, "--camera", "30,auto,auto,15", "-o", out / "box.png"});
+    ASSERT_EQ(result.exitCode, 0) << describe(result);
+    EXPECT_NE(
+        result.err.find("warning: " + box.string() + ": node 0 name is an integer, not a string"),
+        std::string::npos)
+        << result.err;
+}
+
 TEST(StillCommand, KeyframeOfAPlanIsTheSameViewAsItsCamera) {
     TempDir work;
     const auto scene = writeSmallScene(work.path());
