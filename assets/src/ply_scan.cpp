@@ -1,5 +1,7 @@
 #include "ply_scan.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <sstream>
@@ -181,6 +183,13 @@ private:
                 }
             } else if (element.name == "face") {
                 summary_.faces = element.count;
+                const bool indexed =
+                    std::any_of(element.properties.begin(), element.properties.end(),
+                                [&](const Property& p) { return isFaceIndexList(element, p); });
+                // Assimp leaks the mesh it built when faces have no index list.
+                if (element.count > 0 && !indexed) {
+                    return fail(fileLabel_, "PLY element face has no vertex_indices list");
+                }
                 if (element.count > options_.maxTriangles) {
                     return fail(fileLabel_, "declares " + std::to_string(element.count) +
                                                 " faces, more than the limit maxTriangles (" +
@@ -265,6 +274,17 @@ private:
                                 (negative ? std::string("a negative number") : std::to_string(n)) +
                                 " values, more than the file holds");
                     }
+                    if (isFaceIndexList(element, p) && !p.value.isFloat) {
+                        for (std::uint64_t k = 0; k < n; ++k) {
+                            bool negativeIndex = false;
+                            const std::uint64_t index =
+                                readUnsigned(at + k * p.value.bytes, p.value, negativeIndex);
+                            if (negativeIndex || index >= summary_.vertices) {
+                                return indexOutOfRange(
+                                    row, negativeIndex ? -1.0 : static_cast<double>(index));
+                            }
+                        }
+                    }
                     at += static_cast<std::size_t>(n * p.value.bytes);
                     if (isFaceIndexList(element, p)) {
                         if (auto s = addPolygon(n); !s) return s;
@@ -276,9 +296,8 @@ private:
     }
 
     // The next whitespace-separated token, or false at the end of the file.
-    static bool isSpace(unsigned char c) {
-        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-    }
+    // The separators Assimp's ASCII reader accepts between values.
+    static bool isSpace(unsigned char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
     bool nextToken(std::size_t& at, std::size_t& begin, std::size_t& end) const {
         while (at < size_ && isSpace(data_[at])) ++at;
@@ -289,32 +308,78 @@ private:
         return true;
     }
 
+    // A value of the property's type: an integer for integer types, a decimal number for float
+    // types, nothing else (Assimp gives up half-way on anything else and leaks what it built).
+    static std::optional<double> numberOf(const std::string& token, const ScalarType& type) {
+        if (token.empty() || token.size() > 64) return std::nullopt;
+        for (char c : token) {
+            const bool digit = c >= '0' && c <= '9';
+            const bool sign = c == '-' || c == '+';
+            const bool decimal = c == '.' || c == 'e' || c == 'E';
+            if (!digit && !sign && !(type.isFloat && decimal)) return std::nullopt;
+        }
+        char* stop = nullptr;
+        const double value = std::strtod(token.c_str(), &stop);
+        if (*stop != '\0' || !std::isfinite(value)) return std::nullopt;
+        return value;
+    }
+
+    Error notANumber(const Element& element, std::uint64_t row, const Property& p,
+                     const std::string& token) const {
+        std::string shown;
+        for (char c : token.substr(0, 24)) {
+            shown += (c >= 32 && c < 127) ? std::string(1, c) : std::string("?");
+        }
+        return fail(fileLabel_, "PLY element " + element.name + " row " + std::to_string(row) +
+                                    " property " + p.name + ": \"" + shown + "\" is not " +
+                                    (p.value.isFloat && !p.isList ? "a number" : "an integer"));
+    }
+
+    Error indexOutOfRange(std::uint64_t row, double index) const {
+        return fail(fileLabel_,
+                    "PLY element face row " + std::to_string(row) + " refers to vertex " +
+                        std::to_string(static_cast<long long>(index)) + ", but there are " +
+                        std::to_string(summary_.vertices) + " vertices");
+    }
+
     Status walkAscii() {
         std::size_t at = body_;
         std::size_t begin = 0;
         std::size_t end = 0;
+        auto tokenAt = [&] {
+            return std::string(reinterpret_cast<const char*>(data_) + begin, end - begin);
+        };
         for (const Element& element : elements_) {
             for (std::uint64_t row = 0; row < element.count; ++row) {
                 for (const Property& p : element.properties) {
                     if (!nextToken(at, begin, end)) return truncated(element, row);
-                    if (!p.isList) continue;
-                    const std::string token(reinterpret_cast<const char*>(data_) + begin,
-                                            end - begin);
-                    char* stop = nullptr;
-                    const long long n = std::strtoll(token.c_str(), &stop, 10);
+                    if (!p.isList) {
+                        if (!numberOf(tokenAt(), p.value)) {
+                            return notANumber(element, row, p, tokenAt());
+                        }
+                        continue;
+                    }
+                    const std::string token = tokenAt();
+                    const std::optional<double> count = numberOf(token, p.count);
                     // Each value needs at least two bytes (a digit and a separator).
-                    if (*stop != '\0' || n < 0 ||
-                        static_cast<unsigned long long>(n) > (size_ - at) / 2 + 1) {
+                    if (!count || *count < 0 || *count > double((size_ - at) / 2 + 1)) {
                         return fail(fileLabel_, "PLY element " + element.name + " row " +
                                                     std::to_string(row) + " property " + p.name +
                                                     " is a list of \"" + token +
                                                     "\" values, more than the file holds");
                     }
-                    for (long long k = 0; k < n; ++k) {
+                    const auto n = static_cast<std::uint64_t>(*count);
+                    const bool faceIndices = isFaceIndexList(element, p);
+                    for (std::uint64_t k = 0; k < n; ++k) {
                         if (!nextToken(at, begin, end)) return truncated(element, row);
+                        const std::optional<double> value = numberOf(tokenAt(), p.value);
+                        if (!value) return notANumber(element, row, p, tokenAt());
+                        if (faceIndices && (*value < 0 || *value >= double(summary_.vertices))) {
+                            return indexOutOfRange(row, *value);
+                        }
                     }
-                    if (isFaceIndexList(element, p)) {
-                        if (auto s = addPolygon(static_cast<std::uint64_t>(n)); !s) return s;
+                    if (faceIndices) {
+                        if (auto s = addPolygon(n); !s) return s;
                     }
                 }
             }

@@ -1,12 +1,13 @@
-// Every stored fuzz finding of the renderer's targets (tests/data/fuzz/gltf_text, gltf_binary,
-// scene_file), replayed through the fuzz target's body exactly as libFuzzer ran it: a clean
-// error or success, never a crash, a sanitizer report or a broken invariant. Then what each
-// finding now reports.
+// Every stored fuzz finding of the model and scene targets (tests/data/fuzz/gltf_text,
+// gltf_binary, ply, scene_file), replayed through the fuzz target's body exactly as libFuzzer
+// ran it: a clean error or success, never a crash, a sanitizer report or a broken invariant.
+// Then what each finding now reports.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "flypath/assets/gltf_loader.h"
+#include "flypath/assets/model_loader.h"
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/settings.h"
 #include "fuzz_targets.h"
@@ -21,6 +22,7 @@ using testing::FuzzInput;
 class GltfTextFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
 class GltfBinaryFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
 class SceneFileFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
+class PlyFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
 
 TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
     const FuzzInput& input = GetParam();
@@ -32,6 +34,12 @@ TEST_P(GltfBinaryFuzzRegression, ReplaysCleanly) {
     const FuzzInput& input = GetParam();
     if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
     EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".glb"));
+}
+
+TEST_P(PlyFuzzRegression, ReplaysCleanly) {
+    const FuzzInput& input = GetParam();
+    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
+    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".ply"));
 }
 
 TEST_P(SceneFileFuzzRegression, ReplaysCleanly) {
@@ -48,6 +56,8 @@ INSTANTIATE_TEST_SUITE_P(Stored, GltfTextFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("gltf_text")), paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, GltfBinaryFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("gltf_binary")), paramName);
+INSTANTIATE_TEST_SUITE_P(Stored, PlyFuzzRegression, ::testing::ValuesIn(testing::fuzzInputs("ply")),
+                         paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, SceneFileFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("scene_file")), paramName);
 
@@ -64,6 +74,23 @@ std::string loadError(const std::filesystem::path& model) {
     if (loaded) return "(loaded)";
     EXPECT_EQ(loaded.error().kind, Error::Kind::BadInput);
     return loaded.error().message;
+}
+
+// PLY files Assimp gives up on half-way made it leak the mesh it had built (LeakSanitizer,
+// fuzz_ply): a face element without a vertex_indices list, a control character inside a value.
+// Both are now refused before Assimp reads them.
+TEST(FuzzFindings, PlyFilesAssimpWouldLeakOnAreRefusedBeforeAssimp) {
+    const testing::TempDir dir;
+    for (const auto& [input, message] : {std::pair{"face_without_index_list_assimp_leak.ply",
+                                                   "PLY element face has no vertex_indices list"},
+                                         std::pair{"control_character_in_a_value_assimp_leak.ply",
+                                                   "PLY element vertex row 2 property z"}}) {
+        const Expected<Model> loaded =
+            loadModel(storedInput(dir, "ply", input, std::string(input).substr(0, 20) + ".ply"));
+        ASSERT_FALSE(loaded) << input;
+        EXPECT_NE(loaded.error().message.find(message), std::string::npos)
+            << loaded.error().message;
+    }
 }
 
 // Vertices of ~1e30 (text bytes read as floats) made the bounding sphere infinite in float and

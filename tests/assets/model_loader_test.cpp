@@ -253,6 +253,21 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     writeText(file, ascii);
     expectErrorMentions(loadError(file), file, {"element vertex", "ends early"});
 
+    // Values Assimp would give up on half-way, and face indices past the vertices.
+    ascii = plyAscii(mesh);
+    ascii.replace(ascii.find("end_header\n") + 11, 1, "\x17");
+    writeText(file, ascii);
+    expectErrorMentions(loadError(file), file, {"element vertex row 0 property x", "not a number"});
+    ascii = plyAscii(mesh);
+    ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n3 0 1 99");
+    writeText(file, ascii);
+    expectErrorMentions(loadError(file), file, {"face row 0", "vertex 99", "9 vertices"});
+    bytes = plyBinary(mesh);
+    const std::uint32_t past = 9;
+    std::memcpy(&bytes[bytes.size() - 4], &past, 4);
+    writeBytes(file, bytes);
+    expectErrorMentions(loadError(file), file, {"face row 7", "vertex 9", "9 vertices"});
+
     // The limits.
     writeText(file, plyAscii(mesh));
     GltfLoadOptions options;
