@@ -170,6 +170,15 @@ private:
             }
             if (element.name == "vertex") {
                 summary_.vertices = element.count;
+                for (const char* axis : {"x", "y", "z"}) {
+                    const bool present =
+                        std::any_of(element.properties.begin(), element.properties.end(),
+                                    [&](const Property& p) { return !p.isList && p.name == axis; });
+                    if (!present) {
+                        return fail(fileLabel_,
+                                    std::string("PLY element vertex has no ") + axis + " property");
+                    }
+                }
                 for (const Property& p : element.properties) {
                     if (p.name == "red" || p.name == "r" || p.name == "diffuse_red") {
                         summary_.hasColors = true;
@@ -205,8 +214,14 @@ private:
                (property.name == "vertex_indices" || property.name == "vertex_index");
     }
 
-    Status addPolygon(std::uint64_t corners) {
-        if (corners >= 3) summary_.triangles += corners - 2;
+    Status addPolygon(std::uint64_t row, std::uint64_t corners) {
+        // Assimp's triangulation aborts on faces of fewer corners (an assertion, not an error).
+        if (corners < 3) {
+            return fail(fileLabel_, "PLY element face row " + std::to_string(row) + " has " +
+                                        std::to_string(corners) +
+                                        " vertex indices; a face needs at least 3");
+        }
+        summary_.triangles += corners - 2;
         if (summary_.triangles > options_.maxTriangles) {
             return fail(fileLabel_, "its faces triangulate to more than the limit maxTriangles (" +
                                         std::to_string(options_.maxTriangles) + ")");
@@ -287,7 +302,7 @@ private:
                     }
                     at += static_cast<std::size_t>(n * p.value.bytes);
                     if (isFaceIndexList(element, p)) {
-                        if (auto s = addPolygon(n); !s) return s;
+                        if (auto s = addPolygon(row, n); !s) return s;
                     }
                 }
             }
@@ -379,7 +394,7 @@ private:
                         }
                     }
                     if (faceIndices) {
-                        if (auto s = addPolygon(n); !s) return s;
+                        if (auto s = addPolygon(row, n); !s) return s;
                     }
                 }
             }

@@ -77,14 +77,17 @@ std::string loadError(const std::filesystem::path& model) {
 }
 
 // PLY files Assimp gives up on half-way made it leak the mesh it had built (LeakSanitizer,
-// fuzz_ply): a face element without a vertex_indices list, a control character inside a value.
-// Both are now refused before Assimp reads them.
+// fuzz_ply): a face element without a vertex_indices list, a control character inside a value;
+// faces of no vertex indices (over vertices without y and z) made its triangulation abort on an
+// assertion. All are now refused before Assimp reads them.
 TEST(FuzzFindings, PlyFilesAssimpWouldLeakOnAreRefusedBeforeAssimp) {
     const testing::TempDir dir;
-    for (const auto& [input, message] : {std::pair{"face_without_index_list_assimp_leak.ply",
-                                                   "PLY element face has no vertex_indices list"},
-                                         std::pair{"control_character_in_a_value_assimp_leak.ply",
-                                                   "PLY element vertex row 2 property z"}}) {
+    for (const auto& [input, message] :
+         {std::pair{"face_without_index_list_assimp_leak.ply",
+                    "PLY element face has no vertex_indices list"},
+          std::pair{"control_character_in_a_value_assimp_leak.ply",
+                    "PLY element vertex row 2 property z"},
+          std::pair{"empty_faces_assimp_assertion.ply", "PLY element vertex has no y property"}}) {
         const Expected<Model> loaded =
             loadModel(storedInput(dir, "ply", input, std::string(input).substr(0, 20) + ".ply"));
         ASSERT_FALSE(loaded) << input;

@@ -262,6 +262,10 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n3 0 1 99");
     writeText(file, ascii);
     expectErrorMentions(loadError(file), file, {"face row 0", "vertex 99", "9 vertices"});
+    ascii = plyAscii(mesh);
+    ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n0");
+    writeText(file, ascii);
+    expectErrorMentions(loadError(file), file, {"face row 0", "0 vertex indices", "at least 3"});
     bytes = plyBinary(mesh);
     const std::uint32_t past = 9;
     std::memcpy(&bytes[bytes.size() - 4], &past, 4);
