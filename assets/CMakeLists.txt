@@ -1,6 +1,6 @@
 # Every file format flypath reads or writes: glTF (validated; Draco and meshopt decoded), OBJ
-# and PLY in (through Assimp), scene JSON, path.json,
-# PNG/EXR. Third-party parsers stay private to this module.
+# and PLY in (through Assimp), scene JSON, path.json, PNG/EXR. Third-party parsers stay private
+# to this module.
 flypath_module(assets
   SOURCES src/gltf_loader.cpp src/gltf_validate.cpp src/gltf_materials.cpp src/gltf_schema.cpp
           src/gltf_compression.cpp src/mesh_placement.cpp src/file_sandbox.cpp

@@ -28,8 +28,7 @@ int runScore(const ScoreOptions& options) {
     SceneSettings settings = resolveSceneSettings(options.scene);
     parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     if (!options.detector.empty()) settings.evaluation.subjectDetector = options.detector;
-    RenderScene scene =
-        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
     const SceneSettings& resolved = scene.settings();
     const Criterion criterion =
         parseCriterion(options.criterion.empty() ? resolved.planner.criterion : options.criterion)
