@@ -27,7 +27,7 @@ void addGlobalOptions(CLI::App& command, GlobalOptions& options) {
             "--threads", options.threads,
             "Worker threads (default: the CPUs this process may use, at most SLURM_CPUS_PER_TASK)")
         ->check(CLI::Range(0, 4096));
-    command.add_flag("--quiet,-q", options.quiet, "No progress output");
+    command.add_flag("--quiet,-q", options.quiet, "No progress output (warnings still print)");
 }
 
 int defaultThreadCount() {
@@ -61,7 +61,8 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
     command.add_option("scene", options.scene,
                        "Scene JSON file (default: the built-in shipwreck scene)");
     command.add_option("--model", options.model,
-                       "Use this glTF 2.0 model (.gltf or .glb) as the subject");
+                       "Use this model as the subject: glTF 2.0 (.gltf, .glb), OBJ (.obj, with "
+                       "its MTL and textures) or PLY (.ply)");
     command
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
@@ -143,8 +144,8 @@ GltfLoadOptions modelLimits() {
     return limits;
 }
 
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
-                       std::optional<RayIsa> isa) {
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+                       bool printModelWarnings, std::optional<RayIsa> isa) {
     BuildOptions build;
     build.isa = isa;
     build.allowExternalFiles = allowExternalFiles;
@@ -156,7 +157,7 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
         fail(std::move(error));
     }
     RenderScene scene = std::move(built).value();
-    if (!quiet) printWarnings(scene.warnings());
+    if (printModelWarnings) printWarnings(scene.warnings());
     return scene;
 }
 

@@ -75,9 +75,11 @@ SceneSettings resolveSceneSettings(const SceneOptions& options);
 // FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
 GltfLoadOptions modelLimits();
 // Errors that hit one of those limits say which variable raises it.
+// The model's warnings go to stderr, even with --quiet (which silences progress only);
+// printModelWarnings is false for a scene built again from a model already warned about.
 // `isa`: the Embree kernels (default the widest this CPU runs, README "Mixed CPUs").
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
-                       std::optional<RayIsa> isa = std::nullopt);
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+                       bool printModelWarnings = true, std::optional<RayIsa> isa = std::nullopt);
 
 // "I/K" with 0 <= I < K (--shard of render and study); fails (exit 2) otherwise.
 std::pair<int, int> parseShard(const std::string& text);

@@ -43,8 +43,7 @@ int runExport(const ExportOptions& options) {
                              " (a fixed limit)"));
     }
     if (options.withModel) {
-        const RenderScene scene =
-            buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
+        const RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles);
         orFail(writeCameraGltf(options.output, path, frames, &scene.subject()));
     } else {
         orFail(writeCameraGltf(options.output, path, frames, nullptr));
