@@ -41,3 +41,6 @@ endforeach()
 target_sources(flypath_assets_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/gltf_target.cpp
                ${CMAKE_SOURCE_DIR}/fuzz/scene_file_target.cpp)
 target_sources(flypath_pipeline_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz/path_file_target.cpp)
+# The generated closed model of the large-model benchmarks (bench/closed_model.h).
+target_sources(flypath_renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/bench/closed_model.cpp)
+target_include_directories(flypath_renderer_tests PRIVATE ${CMAKE_SOURCE_DIR}/bench)

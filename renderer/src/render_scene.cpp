@@ -14,6 +14,7 @@
 
 #include "embree_handles.h"
 #include "environment.h"
+#include "subject_hierarchy.h"
 
 namespace flypath {
 
@@ -29,18 +30,15 @@ constexpr int kTileHeight = 8;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // The built-in wreck's bounding radius: models brought with --model are scaled against it.
 constexpr double kReferenceRadius = 13.0;
+// From this many subject triangles on, the static scene's BVH is built for load time and
+// memory rather than for the last percent of ray speed (measured in BENCHMARKS.md "Large
+// models"); smaller scenes, the built-in one among them, keep the high-quality build.
+constexpr std::size_t kLargeModelTriangles = 1'000'000;
+constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
+constexpr bool kLargeModelCompact = true;
 // Rays that estimate clearance: a Fibonacci sphere, a whole number of packets.
 constexpr int kClearanceRays = 32;
 constexpr float kClearanceRange = 1000.0f;
-
-// Which packets (4x2 pixel blocks) of an image may show the subject.
-struct PacketMask {
-    int columns = 0;
-    std::vector<std::uint8_t> marks;  // row-major, columns per row; 1 = trace
-    bool traced(int x, int y) const {
-        return marks[std::size_t(y / kPacketHeight) * columns + x / kPacketWidth] != 0;
-    }
-};
 
 struct GeometryInfo {
     ObjectId id = kIdNothing;
@@ -112,6 +110,8 @@ struct RenderScene::Impl {
     SceneSettings settings;
     Model subject;
     Bounds subjectBounds;
+    // The subject's boxes, for the packets a subject-only render traces.
+    SubjectHierarchy subjectTree;
     Environment environment;
     TriangleMesh groundMesh;
     std::vector<std::string> warnings;
@@ -141,8 +141,9 @@ struct RenderScene::Impl {
         : settings(std::move(s)), subject(std::move(m)), environment(settings, scale) {}
 
     Status buildEmbree();
+    // `shared`: Embree reads the mesh's arrays, which must outlive the scene unchanged.
     unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
-                             ObjectId id, int material);
+                             ObjectId id, int material, bool shared = false);
     void attachInstance(RTCScene instanced);
     // What a hit is: the instance id tells the static geometry from the animated.
     const GeometryInfo* geometryOf(unsigned instId, unsigned geomId) const {
@@ -158,29 +159,41 @@ struct RenderScene::Impl {
     glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
                            double visibility) const;
-    // Marks the packets that can show the subject: those under the screen bounding box (a
-    // pixel wider) of one of its triangles, each of which lies in front of the camera and so
-    // projects inside its vertices' hull. False (trace everything) when some of the subject is
-    // behind the camera.
-    bool subjectPackets(const CameraPose& pose, int width, int height, PacketMask& mask) const;
     // The pixels [x0, x1) x [y0, y1) of one tile; with a mask, only its marked packets.
     void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0, int x1,
                     int y1, const PacketMask* mask, ImageBuffers& out) const;
 };
 
 unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
-                                            const TriangleMesh& mesh, ObjectId id, int material) {
+                                            const TriangleMesh& mesh, ObjectId id, int material,
+                                            bool shared) {
     RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
-    auto* indices = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                mesh.triangles.size()));
-    if (vertices && !mesh.positions.empty()) {
-        std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+    // Shared, Embree reads the mesh's own arrays instead of copies (18 bytes a triangle fewer
+    // on a closed mesh). It loads a vertex with one 16-byte load, so the vertex array needs
+    // capacity for one more float after the last vertex (buildEmbree sees to it).
+    if (shared && mesh.positions.capacity() > mesh.positions.size()) {
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                   mesh.positions.data(), 0, sizeof(glm::vec3),
+                                   mesh.positions.size());
+    } else {
+        auto* vertices = static_cast<float*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                    3 * sizeof(float), mesh.positions.size()));
+        if (vertices && !mesh.positions.empty()) {
+            std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+        }
     }
-    if (indices && !mesh.triangles.empty()) {
-        std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+    if (shared) {
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                   mesh.triangles.data(), 0, sizeof(glm::uvec3),
+                                   mesh.triangles.size());
+    } else {
+        auto* indices = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), mesh.triangles.size()));
+        if (indices && !mesh.triangles.empty()) {
+            std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
+        }
     }
     rtcCommitGeometry(g);
     const unsigned geomId = rtcAttachGeometry(target, g);
@@ -210,12 +223,22 @@ Status RenderScene::Impl::buildEmbree() {
     }
     rtcSetDeviceErrorFunction(device.get(), embree::recordError, &errors);
     staticScene = embree::Scene(rtcNewScene(device.get()));
-    rtcSetSceneBuildQuality(staticScene.get(), RTC_BUILD_QUALITY_HIGH);
+    // Large subjects get a quicker, smaller build (BENCHMARKS.md "Large models"). Both
+    // builds give the same BVH on any thread count.
+    const bool large = subject.triangleCount() >= kLargeModelTriangles;
+    rtcSetSceneBuildQuality(staticScene.get(),
+                            large ? kLargeModelBuildQuality : RTC_BUILD_QUALITY_HIGH);
+    if (large && kLargeModelCompact) rtcSetSceneFlags(staticScene.get(), RTC_SCENE_FLAG_COMPACT);
     scene = embree::Scene(rtcNewScene(device.get()));
 
-    for (const TriangleMesh& mesh : subject.meshes) {
+    for (TriangleMesh& mesh : subject.meshes) {
         if (!mesh.triangles.empty()) {
-            attachTriangles(staticScene.get(), kStaticInstance, mesh, kIdSubject, mesh.material);
+            // Room for Embree's 16-byte load of the last vertex (attachTriangles).
+            if (mesh.positions.capacity() == mesh.positions.size()) {
+                mesh.positions.reserve(mesh.positions.size() + 1);
+            }
+            attachTriangles(staticScene.get(), kStaticInstance, mesh, kIdSubject, mesh.material,
+                            true);
         }
     }
     groundMesh = environment.ground().mesh();
@@ -377,49 +400,6 @@ glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& dir
         studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);
     color = hit.albedo * (ambient + directLight(hit, n, visibility));
     return color;
-}
-
-bool RenderScene::Impl::subjectPackets(const CameraPose& pose, int width, int height,
-                                       PacketMask& mask) const {
-    const glm::mat3 eye(eyeFromWorld(pose));
-    const glm::vec3 origin(pose.position);
-    const auto tanHalf = float(std::tan(glm::radians(pose.fovDeg) * 0.5));
-    // Eye space to pixel coordinates (x right, y down), as the primary rays are generated.
-    const float fx = 0.5f * float(width) / (tanHalf * float(width) / float(height));
-    const float fy = 0.5f * float(height) / tanHalf;
-    const float cx = 0.5f * float(width), cy = 0.5f * float(height);
-    mask.columns = (width + kPacketWidth - 1) / kPacketWidth;
-    const int rows = (height + kPacketHeight - 1) / kPacketHeight;
-    mask.marks.assign(std::size_t(mask.columns) * rows, 0);
-    thread_local std::vector<glm::vec2> projected;
-    for (const TriangleMesh& mesh : subject.meshes) {
-        if (mesh.triangles.empty()) continue;
-        projected.resize(mesh.positions.size());
-        for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-            const glm::vec3 e = eye * (mesh.positions[v] - origin);
-            if (e.z > -1e-4f) return false;
-            const float inv = -1.0f / e.z;
-            projected[v] = {cx + fx * e.x * inv, cy - fy * e.y * inv};
-        }
-        for (const glm::uvec3& tri : mesh.triangles) {
-            const glm::vec2 a = projected[tri.x], b = projected[tri.y], c = projected[tri.z];
-            // One pixel of margin for rounding; pixels are covered by their sample positions.
-            const float x0 = std::min({a.x, b.x, c.x}) - 1.0f,
-                        x1 = std::max({a.x, b.x, c.x}) + 1.0f;
-            const float y0 = std::min({a.y, b.y, c.y}) - 1.0f,
-                        y1 = std::max({a.y, b.y, c.y}) + 1.0f;
-            if (x1 < 0.0f || y1 < 0.0f || x0 >= float(width) || y0 >= float(height)) continue;
-            const int px0 = std::max(0, int(x0)) / kPacketWidth;
-            const int px1 = std::min(width - 1, int(x1)) / kPacketWidth;
-            const int py0 = std::max(0, int(y0)) / kPacketHeight;
-            const int py1 = std::min(height - 1, int(y1)) / kPacketHeight;
-            for (int py = py0; py <= py1; ++py) {
-                std::uint8_t* row = &mask.marks[std::size_t(py) * mask.columns];
-                std::fill(row + px0, row + px1 + 1, std::uint8_t(1));
-            }
-        }
-    }
-    return true;
 }
 
 void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& options, int x0,
@@ -608,6 +588,7 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
         impl->clearanceDirections[i] = {radius * std::cos(golden * i), y,
                                         radius * std::sin(golden * i)};
     }
+    impl->subjectTree = SubjectHierarchy(impl->subject.meshes);
     if (Status status = impl->buildEmbree(); !status) return status.error();
     return RenderScene(std::move(impl));
 }
@@ -620,6 +601,7 @@ const std::vector<std::string>& RenderScene::warnings() const { return impl_->wa
 SceneStats RenderScene::stats() const {
     SceneStats stats;
     stats.subjectTriangles = impl_->subject.triangleCount();
+    stats.subjectBoxes = impl_->subjectTree.leafCount();
     stats.environmentTriangles =
         impl_->groundMesh.triangles.size() + impl_->environment.rocks().triangles.size();
     stats.seaweedStrands = impl_->environment.seaweed().size();
@@ -700,7 +682,9 @@ void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
     PacketMask mask;
     bool masked = false;
     if (options.subjectOnly && !options.castOnly) {
-        masked = impl_->subjectPackets(pose, options.width, options.height, mask);
+        mask.packetWidth = kPacketWidth;
+        mask.packetHeight = kPacketHeight;
+        masked = impl_->subjectTree.markPackets(pose, options.width, options.height, mask);
         // Untraced pixels read as open water.
         std::fill(out.normal.begin(), out.normal.end(), 0.0f);
         std::fill(out.depth.begin(), out.depth.end(), kInfinity);

@@ -20,14 +20,18 @@ struct RenderOptions {
     // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
     // evaluation throughput is measured against.
     bool castOnly = false;
-    // Trace only the pixels that can show the subject (the screen rectangle of its projected
-    // vertices); the rest read as open water (id nothing, depth infinite, normal and colour 0).
-    // What the mask detector's scores need, exactly, at a fraction of the rays.
+    // Trace only the pixels that can show the subject; the rest read as open water (id
+    // nothing, depth infinite, normal and colour 0). What the mask detector's scores need,
+    // exactly, at a fraction of the rays. The pixels come from a hierarchy of boxes around the
+    // subject's triangles, built with the scene and at most 64 grid cells a side whatever the
+    // model's size, projected conservatively (clipped where a box crosses the camera plane),
+    // so finding them costs the same for a 30k- or an 8M-triangle model.
     bool subjectOnly = false;
 };
 
 struct SceneStats {
     std::size_t subjectTriangles = 0;
+    std::size_t subjectBoxes = 0;  // leaves of the subject's box hierarchy (subjectOnly)
     std::size_t environmentTriangles = 0;
     std::size_t seaweedStrands = 0;
     std::size_t bubbles = 0;

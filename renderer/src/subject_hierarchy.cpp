@@ -1,0 +1,270 @@
+#include "subject_hierarchy.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cfloat>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace flypath {
+
+namespace {
+
+// A node whose rectangle covers at most this many packets is marked whole: walking further
+// down would save at most this many packets of rays.
+constexpr long kStopPackets = 6;
+
+struct Box {
+    glm::vec3 min{FLT_MAX};
+    glm::vec3 max{-FLT_MAX};
+    bool empty() const { return min.x > max.x; }
+    void extend(const Box& b) {
+        min = glm::min(min, b.min);
+        max = glm::max(max, b.max);
+    }
+};
+
+// One grid cell with triangles: its integer position (to split on) and the union of the
+// bounds of the triangles whose centroid falls in it.
+struct Cell {
+    std::array<int, 3> at{};
+    std::uint32_t index = 0;
+    Box box;
+};
+
+}  // namespace
+
+SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes) {
+    Box bounds;
+    // The exact bounds of the triangles' vertices, in parallel (min and max do not depend on
+    // the order).
+    tbb::enumerable_thread_specific<Box> partial;
+    for (const TriangleMesh& mesh : meshes) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              Box& box = partial.local();
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                  const glm::uvec3 t = mesh.triangles[i];
+                                  for (unsigned v : {t.x, t.y, t.z}) {
+                                      box.min = glm::min(box.min, mesh.positions[v]);
+                                      box.max = glm::max(box.max, mesh.positions[v]);
+                                  }
+                              }
+                          });
+    }
+    for (const Box& box : partial) bounds.extend(box);
+    if (bounds.empty()) return;
+
+    const glm::vec3 extent = bounds.max - bounds.min;
+    const float longest = std::max({extent.x, extent.y, extent.z});
+    const float cellSize = longest > 0.0f ? longest / float(kGridCells) : 1.0f;
+    std::array<int, 3> dims{};
+    for (int a = 0; a < 3; ++a) {
+        dims[a] = std::clamp(int(std::ceil(extent[a] / cellSize)), 1, kGridCells);
+    }
+    const std::size_t cellCount = std::size_t(dims[0]) * dims[1] * dims[2];
+
+    // Each thread bins into a grid of its own; merging by min and max gives the same boxes
+    // whatever the thread count and schedule.
+    tbb::enumerable_thread_specific<std::vector<Box>> grids(
+        [&] { return std::vector<Box>(cellCount); });
+    for (const TriangleMesh& mesh : meshes) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              std::vector<Box>& grid = grids.local();
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                  const glm::uvec3 t = mesh.triangles[i];
+                                  const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y],
+                                                  c = mesh.positions[t.z];
+                                  const glm::vec3 centroid = (a + b + c) * (1.0f / 3.0f);
+                                  std::size_t cell = 0;
+                                  for (int axis = 2; axis >= 0; --axis) {
+                                      const int at = std::clamp(
+                                          int((centroid[axis] - bounds.min[axis]) / cellSize), 0,
+                                          dims[axis] - 1);
+                                      cell = cell * std::size_t(dims[axis]) + std::size_t(at);
+                                  }
+                                  Box& box = grid[cell];
+                                  box.min = glm::min(box.min, glm::min(a, glm::min(b, c)));
+                                  box.max = glm::max(box.max, glm::max(a, glm::max(b, c)));
+                              }
+                          });
+    }
+    std::vector<Box> merged(cellCount);
+    for (const std::vector<Box>& grid : grids) {
+        for (std::size_t i = 0; i < cellCount; ++i) merged[i].extend(grid[i]);
+    }
+    grids.clear();
+
+    std::vector<Cell> cells;
+    for (std::size_t i = 0; i < cellCount; ++i) {
+        if (merged[i].empty()) continue;
+        Cell cell;
+        cell.index = std::uint32_t(i);
+        cell.at = {int(i % dims[0]), int(i / dims[0] % dims[1]), int(i / dims[0] / dims[1])};
+        // A little wider than the triangles: single-precision rays hit within rounding of them.
+        const glm::vec3 scale = glm::max(glm::abs(merged[i].min), glm::abs(merged[i].max)) +
+                                (merged[i].max - merged[i].min);
+        const glm::vec3 pad = scale * (8.0f * FLT_EPSILON);
+        cell.box = {merged[i].min - pad, merged[i].max + pad};
+        cells.push_back(cell);
+    }
+    nodes_.reserve(2 * cells.size());
+    // Median splits on the cells' grid positions, along the widest axis: the tree depends only
+    // on the set of cells, so it is the same on any machine.
+    struct Builder {
+        std::vector<Node>& nodes;
+        Box build(Cell* begin, Cell* end) {
+            const std::size_t self = nodes.size();
+            nodes.emplace_back();
+            Box box;
+            if (end - begin == 1) {
+                box = begin->box;
+            } else {
+                std::array<int, 3> lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{-1, -1, -1};
+                for (const Cell* c = begin; c != end; ++c) {
+                    for (int a = 0; a < 3; ++a) {
+                        lo[a] = std::min(lo[a], c->at[a]);
+                        hi[a] = std::max(hi[a], c->at[a]);
+                    }
+                }
+                int axis = 0;
+                for (int a = 1; a < 3; ++a) {
+                    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+                }
+                Cell* middle = begin + (end - begin) / 2;
+                std::nth_element(begin, middle, end, [axis](const Cell& x, const Cell& y) {
+                    return x.at[axis] != y.at[axis] ? x.at[axis] < y.at[axis] : x.index < y.index;
+                });
+                box = build(begin, middle);
+                nodes[self].right = std::uint32_t(nodes.size());
+                box.extend(build(middle, end));
+            }
+            for (int a = 0; a < 3; ++a) {
+                nodes[self].min[a] = box.min[a];
+                nodes[self].max[a] = box.max[a];
+            }
+            return box;
+        }
+    };
+    Builder{nodes_}.build(cells.data(), cells.data() + cells.size());
+    nearDistance_ = std::max(1e-3f * 0.5f * glm::length(extent), 1e-6f);
+}
+
+std::size_t SubjectHierarchy::leafCount() const {
+    return std::size_t(
+        std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.right == 0; }));
+}
+
+bool SubjectHierarchy::markPackets(const CameraPose& pose, int width, int height,
+                                   PacketMask& mask) const {
+    const int columns = (width + mask.packetWidth - 1) / mask.packetWidth;
+    const int rows = (height + mask.packetHeight - 1) / mask.packetHeight;
+    mask.columns = columns;
+    mask.marks.assign(std::size_t(columns) * rows, 0);
+    if (nodes_.empty()) return true;
+
+    const glm::dmat3 eye = eyeFromWorld(pose);
+    const glm::dvec3 origin = pose.position;
+    const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
+    const double aspect = double(width) / double(height);
+    // Eye space to pixel coordinates (x right, y down), as the primary rays are generated.
+    const double fx = 0.5 * width / (tanHalf * aspect), fy = 0.5 * height / tanHalf;
+    const double cx = 0.5 * width, cy = 0.5 * height;
+    const double nearZ = nearDistance_;
+    // Points of the view frustum nearer than nearZ to the camera plane lie in this ball.
+    const double nearBall =
+        1.01 * nearZ * std::sqrt(1.0 + tanHalf * tanHalf * (1.0 + aspect * aspect));
+
+    std::array<std::uint32_t, 128> stack{};
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const std::uint32_t index = stack[--top];
+        const Node& node = nodes_[index];
+        const bool leaf = node.right == 0;
+        const glm::dvec3 lo(node.min[0], node.min[1], node.min[2]);
+        const glm::dvec3 hi(node.max[0], node.max[1], node.max[2]);
+        // The eight corners in eye space: corner k takes hi on the axes of its bits.
+        const glm::dvec3 base = eye * (lo - origin);
+        const glm::dvec3 step[3] = {eye[0] * (hi.x - lo.x), eye[1] * (hi.y - lo.y),
+                                    eye[2] * (hi.z - lo.z)};
+        std::array<glm::dvec3, 8> corner;
+        bool allFront = true, anyFront = false, allBehind = true;
+        for (int k = 0; k < 8; ++k) {
+            corner[k] = base + ((k & 1) ? step[0] : glm::dvec3(0.0)) +
+                        ((k & 2) ? step[1] : glm::dvec3(0.0)) +
+                        ((k & 4) ? step[2] : glm::dvec3(0.0));
+            const bool front = corner[k].z <= -nearZ;
+            allFront = allFront && front;
+            anyFront = anyFront || front;
+            allBehind = allBehind && corner[k].z >= 0.0;
+        }
+        // Primary rays leave the camera forward (eye z < 0).
+        if (allBehind) continue;
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        const auto project = [&](const glm::dvec3& e) {
+            const double inv = -1.0 / e.z;
+            const double x = cx + fx * e.x * inv, y = cy - fy * e.y * inv;
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+        };
+        if (allFront) {
+            for (const glm::dvec3& e : corner) project(e);
+        } else {
+            // Part of the box is nearer than the near plane (or behind the camera). Rays reach
+            // that part only close to the camera: inside nearBall of it.
+            const glm::dvec3 nearest = glm::clamp(origin, lo, hi);
+            if (glm::length(nearest - origin) <= nearBall) {
+                if (leaf) return false;
+                stack[top++] = node.right;
+                stack[top++] = index + 1;
+                continue;
+            }
+            // The rest is the box clipped to z <= -nearZ: its corners there, and where its
+            // edges cross the plane.
+            for (int k = 0; k < 8; ++k) {
+                if (corner[k].z <= -nearZ) project(corner[k]);
+                for (int bit = 1; bit < 8; bit <<= 1) {
+                    if (k & bit) continue;
+                    const glm::dvec3 &a = corner[k], &b = corner[k | bit];
+                    if ((a.z <= -nearZ) == (b.z <= -nearZ)) continue;
+                    const double s = (-nearZ - a.z) / (b.z - a.z);
+                    glm::dvec3 p = a + s * (b - a);
+                    p.z = -nearZ;
+                    project(p);
+                }
+            }
+            if (!anyFront) continue;  // nothing in front of the plane
+        }
+        // One pixel of margin for rounding; pixels are covered by their sample positions.
+        x0 -= 1.0;
+        y0 -= 1.0;
+        x1 += 1.0;
+        y1 += 1.0;
+        if (!(x1 >= 0.0 && y1 >= 0.0 && x0 < width && y0 < height)) continue;
+        const int px0 = int(std::max(0.0, x0)) / mask.packetWidth;
+        const int px1 = int(std::min(double(width - 1), x1)) / mask.packetWidth;
+        const int py0 = int(std::max(0.0, y0)) / mask.packetHeight;
+        const int py1 = int(std::min(double(height - 1), y1)) / mask.packetHeight;
+        const long packets = long(px1 - px0 + 1) * long(py1 - py0 + 1);
+        if (leaf || packets <= kStopPackets || top + 2 > int(stack.size())) {
+            for (int py = py0; py <= py1; ++py) {
+                std::uint8_t* row = &mask.marks[std::size_t(py) * columns];
+                std::fill(row + px0, row + px1 + 1, std::uint8_t(1));
+            }
+            continue;
+        }
+        stack[top++] = node.right;
+        stack[top++] = index + 1;
+    }
+    return true;
+}
+
+}  // namespace flypath
