@@ -3,7 +3,11 @@
 // read accessors, flatten the node hierarchy and decode the base colour textures.
 #include "flypath/assets/gltf_loader.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -536,19 +540,32 @@ Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
                                      const std::string& where) {
     TriangleMesh mesh;
     const glm::dmat4& worldFromMesh = instance.worldFromMesh;
-    mesh.positions.reserve(geometry.positions.size());
-    for (const glm::vec3& p : geometry.positions) {
-        const glm::dvec3 world(worldFromMesh * glm::dvec4(glm::dvec3(p), 1.0));
-        // NaN fails the comparison too. Past the bound, sizes computed in float (the bounding
-        // sphere, Embree's intersection tests) overflow and the scene becomes NaN.
-        if (!(std::fabs(world.x) <= kMaxCoordinate && std::fabs(world.y) <= kMaxCoordinate &&
-              std::fabs(world.z) <= kMaxCoordinate)) {
-            return fail(fileLabel, "node " + std::to_string(instance.node) + " moves " + where +
-                                       " to a position beyond +-1e10, the largest coordinate "
-                                       "flypath renders (its transform or coordinates are too "
-                                       "large)");
-        }
-        mesh.positions.push_back(glm::vec3(world));
+    // One spare vertex of capacity: the renderer lets Embree read the array in place, with a
+    // 16-byte load of the last vertex. Each vertex on its own, in parallel (deterministic).
+    mesh.positions.reserve(geometry.positions.size() + 1);
+    mesh.positions.resize(geometry.positions.size());
+    std::atomic<bool> tooFar{false};
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, geometry.positions.size(), 1 << 14),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                const glm::dvec3 world(worldFromMesh *
+                                       glm::dvec4(glm::dvec3(geometry.positions[i]), 1.0));
+                // NaN fails the comparison too. Past the bound, sizes computed in float (the
+                // bounding sphere, Embree's intersection tests) overflow and the scene becomes NaN.
+                if (!(std::fabs(world.x) <= kMaxCoordinate &&
+                      std::fabs(world.y) <= kMaxCoordinate &&
+                      std::fabs(world.z) <= kMaxCoordinate)) {
+                    tooFar = true;
+                }
+                mesh.positions[i] = glm::vec3(world);
+            }
+        });
+    if (tooFar) {
+        return fail(fileLabel, "node " + std::to_string(instance.node) + " moves " + where +
+                                   " to a position beyond +-1e10, the largest coordinate "
+                                   "flypath renders (its transform or coordinates are too "
+                                   "large)");
     }
     mesh.triangles = geometry.triangles;
     // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so
@@ -558,18 +575,22 @@ Expected<TriangleMesh> placeInstance(const PrimitiveGeometry& geometry,
         for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
     }
 
-    std::vector<bool> degenerate;
+    std::vector<std::uint8_t> degenerate;  // bytes: written in parallel
     if (!geometry.normals.empty()) {
         const glm::dmat3 normalMatrix = normalFromMesh(linear);
-        mesh.normals.reserve(geometry.normals.size());
-        degenerate.assign(geometry.normals.size(), false);
-        for (std::size_t i = 0; i < geometry.normals.size(); ++i) {
-            const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
-            const double length = glm::length(n);
-            const bool usable = length > 1e-30 && std::isfinite(length);
-            degenerate[i] = !usable;
-            mesh.normals.push_back(usable ? glm::vec3(n / length) : glm::vec3(0.0f));
-        }
+        mesh.normals.resize(geometry.normals.size());
+        degenerate.assign(geometry.normals.size(), 0);
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, geometry.normals.size(), 1 << 14),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+                for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                    const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
+                    const double length = glm::length(n);
+                    const bool usable = length > 1e-30 && std::isfinite(length);
+                    degenerate[i] = usable ? 0 : 1;
+                    mesh.normals[i] = usable ? glm::vec3(n / length) : glm::vec3(0.0f);
+                }
+            });
     }
     const bool anyDegenerate =
         std::find(degenerate.begin(), degenerate.end(), true) != degenerate.end();
