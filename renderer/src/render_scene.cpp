@@ -35,7 +35,6 @@ constexpr double kReferenceRadius = 13.0;
 // models"); smaller scenes, the built-in one among them, keep the high-quality build.
 constexpr std::size_t kLargeModelTriangles = 1'000'000;
 constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
-constexpr bool kLargeModelCompact = true;
 // Rays that estimate clearance: a Fibonacci sphere, a whole number of packets.
 constexpr int kClearanceRays = 32;
 constexpr float kClearanceRange = 1000.0f;
@@ -223,12 +222,12 @@ Status RenderScene::Impl::buildEmbree() {
     }
     rtcSetDeviceErrorFunction(device.get(), embree::recordError, &errors);
     staticScene = embree::Scene(rtcNewScene(device.get()));
-    // Large subjects get a quicker, smaller build (BENCHMARKS.md "Large models"). Both
-    // builds give the same BVH on any thread count.
+    // Large subjects get a quicker build without spatial splits (BENCHMARKS.md "Large
+    // models"; RTC_SCENE_FLAG_COMPACT would save 50 bytes a triangle but slow the rays by a
+    // third). Both builds give the same BVH on any thread count.
     const bool large = subject.triangleCount() >= kLargeModelTriangles;
     rtcSetSceneBuildQuality(staticScene.get(),
                             large ? kLargeModelBuildQuality : RTC_BUILD_QUALITY_HIGH);
-    if (large && kLargeModelCompact) rtcSetSceneFlags(staticScene.get(), RTC_SCENE_FLAG_COMPACT);
     scene = embree::Scene(rtcNewScene(device.get()));
 
     for (TriangleMesh& mesh : subject.meshes) {
