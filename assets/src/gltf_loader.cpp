@@ -4,7 +4,11 @@
 // read accessors, flatten the node hierarchy and decode the base colour textures.
 #include "flypath/assets/gltf_loader.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
