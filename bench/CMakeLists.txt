@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(flypath-bench ${bench_sources})
-target_link_libraries(flypath-bench PRIVATE flypath::warnings flypath::pipeline benchmark::benchmark TBB::tbb)
+# libtinygltf first (cli/CMakeLists.txt says why).
+target_link_libraries(flypath-bench PRIVATE TinyGLTF::TinyGLTF flypath::warnings flypath::pipeline benchmark::benchmark TBB::tbb)
 target_compile_definitions(flypath-bench PRIVATE
   FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}")

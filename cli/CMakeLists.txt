@@ -27,5 +27,8 @@ target_link_libraries(flypath_cli PUBLIC flypath::report CLI11::CLI11 TBB::tbb
                       PRIVATE flypath::warnings nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
 
 add_executable(flypath main.cpp)
-target_link_libraries(flypath PRIVATE flypath::warnings flypath::cli)
+# libtinygltf first: libdraco (which assets and libassimp link) exports the tinygltf it bundles,
+# another version, and the program's tinygltf calls bind to whichever comes first on the link
+# line. (Linking Draco statically is worse: its archive brings that tinygltf into the program.)
+target_link_libraries(flypath PRIVATE TinyGLTF::TinyGLTF flypath::warnings flypath::cli)
 install(TARGETS flypath RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

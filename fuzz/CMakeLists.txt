@@ -7,7 +7,8 @@ endif()
 
 function(flypath_fuzzer name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE flypath::warnings flypath::pipeline)
+  # libtinygltf first (cli/CMakeLists.txt says why).
+  target_link_libraries(${name} PRIVATE TinyGLTF::TinyGLTF flypath::warnings flypath::pipeline)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
@@ -32,4 +33,4 @@ flypath_fuzzer(fuzz_path_file path_file_fuzzer.cpp path_file_target.cpp)
 # The command line parser: the cli library, so the commands register their options exactly as
 # the program does; the fuzzer parses and never runs them.
 flypath_fuzzer(fuzz_cli_args cli_args_fuzzer.cpp)
-target_link_libraries(fuzz_cli_args PRIVATE flypath::cli)
+target_link_libraries(fuzz_cli_args PRIVATE TinyGLTF::TinyGLTF flypath::cli)

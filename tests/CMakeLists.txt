@@ -14,7 +14,8 @@ function(flypath_module_tests module)
                              ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/assets/src
                              ${CMAKE_SOURCE_DIR}/fuzz)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(${target} PRIVATE flypath::warnings flypath::core flypath::assets
+  # libtinygltf first (cli/CMakeLists.txt says why).
+  target_link_libraries(${target} PRIVATE TinyGLTF::TinyGLTF flypath::warnings flypath::core flypath::assets
                         flypath::renderer flypath::scoring flypath::planner flypath::pipeline flypath::report GTest::gtest GTest::gtest_main TinyGLTF::TinyGLTF
                         nlohmann_json::nlohmann_json TBB::tbb ${OpenCV_LIBS}
                         OpenImageIO::OpenImageIO)
