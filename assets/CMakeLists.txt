@@ -5,9 +5,9 @@ flypath_module(assets
   SOURCES src/gltf_loader.cpp src/gltf_validate.cpp src/gltf_materials.cpp src/gltf_schema.cpp
           src/gltf_compression.cpp src/mesh_placement.cpp src/file_sandbox.cpp
           src/model_loader.cpp src/assimp_loader.cpp src/ply_scan.cpp src/scene_file.cpp
-          src/path_file.cpp src/image_io.cpp
+          src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
   PUBLIC flypath::core
-  PRIVATE OpenImageIO::OpenImageIO TBB::tbb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json stb
+  PRIVATE OpenImageIO::OpenImageIO TBB::tbb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt stb
           draco::draco meshoptimizer::meshoptimizer assimp::assimp)
 target_compile_definitions(flypath_assets PRIVATE
   FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"

@@ -64,7 +64,7 @@ Expected<SceneSettings> sceneOf(int arg) {
     std::string error;
     const std::optional<fs::path> model = generatedModel(arg, error);
     if (!model) return Error::runtime(error);
-    return sceneForModel(*model, "underwater");
+    return sceneForModel(*model, EnvironmentType::Underwater);
 }
 
 // Resident and peak resident memory of this process, in bytes (Linux /proc).

@@ -24,7 +24,7 @@ target_compile_definitions(flypath_cli PRIVATE FLYPATH_VERSION="${PROJECT_VERSIO
 target_include_directories(flypath_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The cli headers take CLI11 and TBB's global_control (thread limits) as they are.
 target_link_libraries(flypath_cli PUBLIC flypath::report CLI11::CLI11 TBB::tbb
-                      PRIVATE flypath::warnings nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)
+                      PRIVATE flypath::warnings nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF fmt::fmt)
 
 add_executable(flypath main.cpp)
 # libtinygltf first: libdraco (which assets and libassimp link) exports the tinygltf it bundles,

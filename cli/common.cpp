@@ -1,6 +1,7 @@
 #include "common.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sched.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -66,7 +67,7 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
     command
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
-        ->check(CLI::IsMember({"underwater", "studio"}));
+        ->check(CLI::IsMember(enumNameList<EnvironmentType>()));
     command.add_flag("--allow-external-files", options.allowExternalFiles,
                      "Let glTF URIs point outside the model's folder");
 }
@@ -81,7 +82,7 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         if (!std::filesystem::is_regular_file(model, ec)) {
             fail(Error::badInput(options.model + ": no such model file"));
         }
-        return sceneForModel(model, options.environment);
+        return sceneForModel(model, *parseEnum<EnvironmentType>(options.environment));
     }
     const std::filesystem::path file =
         options.scene.empty() ? orFail(builtInScenePath()) : std::filesystem::path(options.scene);
@@ -330,20 +331,17 @@ void Progress::update(long done, const std::string& detail) {
         std::string bar(std::size_t(filled), '#');
         bar.resize(kWidth, '.');
         const double eta = done > 0 ? elapsed * double(total_ - done) / double(done) : 0.0;
-        char line[256];
-        std::snprintf(line, sizeof line, "\r%s [%s] %3d%% %s ETA %.0fs   ", label_.c_str(),
-                      bar.c_str(), percent, detail.c_str(), eta);
-        std::cerr << line << std::flush;
+        std::cerr << fmt::format("\r{} [{}] {:3}% {} ETA {:.0f}s   ", label_, bar, percent, detail,
+                                 eta)
+                  << std::flush;
         lastPercentPrinted_ = percent;
         return;
     }
     // Plain lines for logs: every 10 percent.
     if (percent / 10 == lastPercentPrinted_ / 10 && lastPercentPrinted_ >= 0) return;
     lastPercentPrinted_ = percent;
-    char line[256];
-    std::snprintf(line, sizeof line, "%s: %d%% %s (%.1fs)\n", label_.c_str(), percent,
-                  detail.c_str(), elapsed);
-    std::cerr << line << std::flush;
+    std::cerr << fmt::format("{}: {}% {} ({:.1f}s)\n", label_, percent, detail, elapsed)
+              << std::flush;
 }
 
 void Progress::finish(const std::string& summary) {
@@ -352,10 +350,9 @@ void Progress::finish(const std::string& summary) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (terminal_ && lastPercentPrinted_ >= 0) std::cerr << "\n";
-    char line[256];
-    std::snprintf(line, sizeof line, "%s: done in %.1fs%s%s\n", label_.c_str(), elapsed,
-                  summary.empty() ? "" : ", ", summary.c_str());
-    std::cerr << line << std::flush;
+    std::cerr << fmt::format("{}: done in {:.1f}s{}{}\n", label_, elapsed,
+                             summary.empty() ? "" : ", ", summary)
+              << std::flush;
 }
 
 void printWarnings(const std::vector<std::string>& warnings) {

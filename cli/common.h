@@ -61,6 +61,15 @@ private:
     int threads_;
 };
 
+// An enum's names (core/settings.h's table), for CLI::IsMember; parse the chosen one with
+// parseEnum.
+template <class Enum>
+std::vector<std::string> enumNameList() {
+    std::vector<std::string> names;
+    for (const auto& entry : enumNames(Enum{})) names.emplace_back(entry.name);
+    return names;
+}
+
 // [SCENE] [--model F] [--environment underwater|studio] [--allow-external-files].
 struct SceneOptions {
     std::string scene;

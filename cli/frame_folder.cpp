@@ -1,5 +1,7 @@
 #include "frame_folder.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -30,11 +32,7 @@ std::string sizeText(int width, int height) {
     return std::to_string(width) + "x" + std::to_string(height);
 }
 
-std::string numberText(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.10g", value);
-    return text;
-}
+std::string numberText(double value) { return fmt::format("{:.10g}", value); }
 
 // The file's bytes; nullopt when it does not exist.
 std::optional<std::string> readIfThere(const std::filesystem::path& file) {

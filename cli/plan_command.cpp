@@ -1,4 +1,6 @@
 // flypath plan: the PRM camera planner (the paper's Algorithm 1) writing path.json.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -34,7 +36,7 @@ const CLI::Validator kSeedValidator(
 
 void addPlanOptions(CLI::App& app, PlanOptions& options) {
     app.add_option("--criterion", options.criterion, "Viewpoint criterion or baseline")
-        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
+        ->check(CLI::IsMember(enumNameList<Criterion>()));
     app.add_option("--seed", options.seed, "Random seed (default: the scene's planner.seed)")
         ->check(kSeedValidator);
     app.add_option("--nodes", options.nodes, "Keyframes on the path")->check(CLI::Range(2, 1000));
@@ -63,11 +65,10 @@ PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
         throwIfInterrupted("no path was written");
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        char detail[160];
-        std::snprintf(detail, sizeof detail,
-                      "path %d/%d, %zu nodes, depth %d, best %.3f, %.0f eval/s", p.plan + 1,
-                      p.plans, p.roadmapNodes, p.depthReached, p.bestQuality,
-                      elapsed > 0 ? double(p.evaluations) / elapsed : 0.0);
+        const std::string detail =
+            fmt::format("path {}/{}, {} nodes, depth {}, best {:.3f}, {:.0f} eval/s", p.plan + 1,
+                        p.plans, p.roadmapNodes, p.depthReached, p.bestQuality,
+                        elapsed > 0 ? double(p.evaluations) / elapsed : 0.0);
         progress.update(long(p.plan) * (request.planner.nodes - 1) + p.depthReached, detail);
     };
     ScenePlan plan = orFail(planScene(scene, request, callbacks));
@@ -76,10 +77,8 @@ PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
     PathFile file = makePathFile(plan, scene, reference, request);
     file.seconds = seconds;
     file.threads = threads;
-    char summary[160];
-    std::snprintf(summary, sizeof summary, "%zu keyframes, average quality %.4f, roadmap %ld nodes",
-                  file.keyframes.size(), file.averageQuality, file.roadmapNodes);
-    progress.finish(summary);
+    progress.finish(fmt::format("{} keyframes, average quality {:.4f}, roadmap {} nodes",
+                                file.keyframes.size(), file.averageQuality, file.roadmapNodes));
     return file;
 }
 

@@ -1,5 +1,7 @@
 // flypath run: the main job. Plan, render the video and keyframe stills, export the camera,
 // and write the report, all into one folder.
+#include <fmt/format.h>
+
 #include <cstdio>
 
 #include "commands.h"
@@ -62,9 +64,7 @@ int runRun(const RunOptions& options) {
         const long frame =
             std::lround(spline.keyframeParameter(k) * double(std::max(1L, frameCount - 1)));
         renderFrame(scene, keyframePose(path, k), frame, frames, image);
-        char name[32];
-        std::snprintf(name, sizeof name, "%02zu.png", k);
-        orFail(writePng(out / "keyframes" / name, image));
+        orFail(writePng(out / "keyframes" / fmt::format("{:02}.png", k), image));
     }
 
     renderVideo(scene, path, frames, out / "flythrough.mp4", options.global.quiet);

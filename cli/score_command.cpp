@@ -27,12 +27,13 @@ int runScore(const ScoreOptions& options) {
     if (!options.overlay.empty()) checkOutputFile(options.overlay, {".png"});
     SceneSettings settings = resolveSceneSettings(options.scene);
     parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
-    if (!options.detector.empty()) settings.evaluation.subjectDetector = options.detector;
+    if (!options.detector.empty())
+        settings.evaluation.subjectDetector = *parseEnum<Detector>(options.detector);
     RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
     const SceneSettings& resolved = scene.settings();
-    const Criterion criterion =
-        parseCriterion(options.criterion.empty() ? resolved.planner.criterion : options.criterion)
-            .value_or(Criterion::Combo);
+    const Criterion criterion = options.criterion.empty()
+                                    ? resolved.planner.criterion
+                                    : *parseEnum<Criterion>(options.criterion);
     const CameraConfig config = parseCameraSpec(options.camera, resolved);
 
     const ViewEvaluator evaluator(scene, criterion);
@@ -76,9 +77,9 @@ void addScoreOptions(CLI::App& app, ScoreOptions& options) {
     app.add_option("--overlay", options.overlay,
                    "Also write FILE.png: the view with bounding box, thirds lines, facing pixels");
     app.add_option("--detector", options.detector, "Subject detector (default: the scene's)")
-        ->check(CLI::IsMember({"mask", "contour"}));
+        ->check(CLI::IsMember(enumNameList<Detector>()));
     app.add_option("--criterion", options.criterion, "Which score is the quality")
-        ->check(CLI::IsMember({"thirds", "normals", "combo", "flat", "random"}));
+        ->check(CLI::IsMember(enumNameList<Criterion>()));
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "study.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -183,16 +185,10 @@ void planSeeds(StudyRecord& record, const SceneSettings& base, const StudyOption
             throwIfInterrupted("no study files were written");
             group.plans.push_back(planSeed(scene, evaluator, group.criterion, seed));
             const StudyPlan& plan = group.plans.back();
-            char detail[200];
-            if (plan.ok)
-                std::snprintf(detail, sizeof detail,
-                              "%s seed %llu: quality %.4f, roadmap %ld, %.1fs", group.name.c_str(),
-                              static_cast<unsigned long long>(seed), plan.averageQuality,
-                              plan.roadmapNodes, plan.seconds);
-            else
-                std::snprintf(detail, sizeof detail, "%s seed %llu: failed (%s)",
-                              group.name.c_str(), static_cast<unsigned long long>(seed),
-                              plan.error.c_str());
+            const std::string detail =
+                plan.ok ? fmt::format("{} seed {}: quality {:.4f}, roadmap {}, {:.1f}s", group.name,
+                                      seed, plan.averageQuality, plan.roadmapNodes, plan.seconds)
+                        : fmt::format("{} seed {}: failed ({})", group.name, seed, plan.error);
             progress.update(++done, detail);
         }
     }

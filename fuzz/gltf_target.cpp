@@ -63,8 +63,8 @@ void useModel(const flypath::Model& model) {
 }
 
 void useScene(const std::filesystem::path& file, flypath::Model model, bool underwater) {
-    flypath::SceneSettings settings =
-        flypath::sceneForModel(file, underwater ? "underwater" : "studio");
+    flypath::SceneSettings settings = flypath::sceneForModel(
+        file, underwater ? flypath::EnvironmentType::Underwater : flypath::EnvironmentType::Studio);
     flypath::UnderwaterSettings& water = settings.underwater;
     water.seafloorResolution = water.seafloorExtent / 4.0;
     water.rocks = 2;

@@ -27,7 +27,8 @@ flypath::RenderScene& studioScene() {
         mesh.triangles = {{0, 1, 2}};
         model.meshes.push_back(mesh);
         flypath::Expected<flypath::RenderScene> built = flypath::RenderScene::fromModel(
-            std::move(model), flypath::sceneForModel("triangle.glb", "studio"));
+            std::move(model),
+            flypath::sceneForModel("triangle.glb", flypath::EnvironmentType::Studio));
         if (!built) throw flypath::fuzzing::FuzzFinding(built.error().message);
         return std::move(built).value();
     }();

@@ -64,7 +64,7 @@ void useScene(flypath::SceneSettings settings) {
     evaluation.height = 3;
     evaluation.spp = std::min(s.evaluation.spp, 2);
     evaluation.parallel = false;
-    evaluation.shade = s.evaluation.subjectDetector == "contour";
+    evaluation.shade = s.evaluation.subjectDetector == flypath::Detector::Contour;
     evaluation.subjectOnly = !evaluation.shade;
     flypath::RenderOptions frame = evaluation;  // a final frame
     frame.shade = true;

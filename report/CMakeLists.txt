@@ -10,5 +10,5 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 flypath_module(report
   SOURCES src/report.cpp src/study.cpp
   PUBLIC flypath::pipeline
-  PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE nlohmann_json::nlohmann_json TBB::tbb fmt::fmt)
 target_include_directories(flypath_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "flypath/core/atomic_file.h"
+#include "settings_schema.h"
 
 namespace flypath {
 namespace {
@@ -20,51 +21,15 @@ constexpr int kVersion = 1;
 
 OrderedJson vec3(const glm::dvec3& v) { return OrderedJson::array({v.x, v.y, v.z}); }
 
-OrderedJson criterionValues(const CriterionValues& values) {
-    return {{"thirds", values.thirds}, {"normals", values.normals}, {"combo", values.combo}};
-}
+constexpr int kMaxBestOf = 10'000;
 
+// The settings a plan used, as scene files hold them (settings_schema.h), plus best_of.
 OrderedJson settingsJson(const PathFile& file) {
-    const OrbitSettings& orbit = file.orbit;
-    const CameraSettings& camera = file.camera;
-    const PlannerSettings& planner = file.planner;
-    const EvaluationSettings& evaluation = file.evaluation;
-    const RenderSettings& render = file.render;
-    OrderedJson settings;
-    settings["orbit"] = {{"centre", vec3(orbit.centre)},  {"radius_min", orbit.radiusMin},
-                         {"radius_max", orbit.radiusMax}, {"radius_delta", orbit.radiusDelta},
-                         {"z_scale", orbit.zScale},       {"arc_deg", orbit.arcDeg},
-                         {"max_height", orbit.maxHeight}, {"min_clearance", orbit.minClearance}};
-    settings["camera"] = {{"fov_deg", camera.fovDeg},
-                          {"height_min", camera.heightMin},
-                          {"height_max", camera.heightMax},
-                          {"pitch_min_deg", camera.pitchMinDeg},
-                          {"pitch_max_deg", camera.pitchMaxDeg},
-                          {"height_delta", camera.heightDelta},
-                          {"pitch_delta_deg", camera.pitchDeltaDeg}};
-    settings["planner"] = {{"nodes", planner.nodes},
-                           {"root_candidates", planner.rootCandidates},
-                           {"batch", planner.batch},
-                           {"criterion", planner.criterion},
-                           {"seed", planner.seed},
-                           {"max_evaluations", planner.maxEvaluations},
-                           {"high_weight", criterionValues(planner.highWeight)},
-                           {"expansion_start", criterionValues(planner.expansionStart)},
-                           {"expansion_decay", planner.expansionDecay},
-                           {"pitch_limit_min_deg", planner.pitchLimitMinDeg},
-                           {"pitch_limit_max_deg", planner.pitchLimitMaxDeg},
-                           {"best_of", file.bestOf}};
-    settings["evaluation"] = {{"width", evaluation.width},
-                              {"height", evaluation.height},
-                              {"subject_detector", evaluation.subjectDetector},
-                              {"threshold", evaluation.threshold},
-                              {"normal_threshold", evaluation.normalThreshold},
-                              {"spp", evaluation.spp}};
-    settings["render"] = {{"width", render.width},
-                          {"height", render.height},
-                          {"fps", render.fps},
-                          {"seconds", render.seconds},
-                          {"spp", render.spp}};
+    OrderedJson settings = OrderedJson::object();
+    schema::Writer writer(settings);
+    schema::describePlanSettings(
+        writer, file.orbit, file.camera, file.planner, file.evaluation, file.render,
+        [&](schema::Writer& planner) { planner.integer("best_of", file.bestOf, 1, kMaxBestOf); });
     return settings;
 }
 
@@ -92,7 +57,7 @@ const Json& object(const Json& value, const std::string& field) {
 
 // As in scene files: past 1e10 the single-precision ray caster and the frame arithmetic
 // overflow (a direction of 1e300 made the spline NaN and tripped Embree's ray check).
-constexpr double kMaxMagnitude = 1e10;
+using schema::kMaxMagnitude;
 
 double number(const Json& value, const std::string& field) {
     if (!value.is_number()) throw FieldError{field, "expected a number"};
@@ -153,100 +118,16 @@ void optional(const Json& parent, const std::string& key, const std::string& whe
     if (it != parent.end()) out = parse(*it, join(where, key));
 }
 
-void readCriterionValues(const Json& parent, const std::string& key, const std::string& where,
-                         CriterionValues& values) {
-    auto it = parent.find(key);
-    if (it == parent.end()) return;
-    const std::string field = join(where, key);
-    object(*it, field);
-    optional(*it, "thirds", field, values.thirds, number);
-    optional(*it, "normals", field, values.normals, number);
-    optional(*it, "combo", field, values.combo, number);
-}
-
+// Absent: the defaults. Present: read and checked as a scene file's sections are.
 void readSettings(const Json& root, PathFile& file) {
     auto it = root.find("settings");
     if (it == root.end()) return;
-    const Json& settings = object(*it, "settings");
-    if (auto orbitIt = settings.find("orbit"); orbitIt != settings.end()) {
-        const std::string at = "settings.orbit";
-        const Json& orbit = object(*orbitIt, at);
-        OrbitSettings& out = file.orbit;
-        if (orbit.contains("centre")) {
-            out.centre = vector3(orbit["centre"], join(at, "centre"));
-            out.centreGiven = true;
-        }
-        optional(orbit, "radius_min", at, out.radiusMin, number);
-        optional(orbit, "radius_max", at, out.radiusMax, number);
-        optional(orbit, "radius_delta", at, out.radiusDelta, number);
-        optional(orbit, "z_scale", at, out.zScale, number);
-        optional(orbit, "arc_deg", at, out.arcDeg, number);
-        optional(orbit, "max_height", at, out.maxHeight, number);
-        optional(orbit, "min_clearance", at, out.minClearance, number);
-    }
-    if (auto cameraIt = settings.find("camera"); cameraIt != settings.end()) {
-        const std::string at = "settings.camera";
-        const Json& camera = object(*cameraIt, at);
-        CameraSettings& out = file.camera;
-        optional(camera, "fov_deg", at, out.fovDeg, number);
-        optional(camera, "height_min", at, out.heightMin, number);
-        optional(camera, "height_max", at, out.heightMax, number);
-        optional(camera, "pitch_min_deg", at, out.pitchMinDeg, number);
-        optional(camera, "pitch_max_deg", at, out.pitchMaxDeg, number);
-        optional(camera, "height_delta", at, out.heightDelta, number);
-        optional(camera, "pitch_delta_deg", at, out.pitchDeltaDeg, number);
-    }
-    if (auto plannerIt = settings.find("planner"); plannerIt != settings.end()) {
-        const std::string at = "settings.planner";
-        const Json& planner = object(*plannerIt, at);
-        PlannerSettings& out = file.planner;
-        optional(planner, "nodes", at, out.nodes, smallInteger);
-        optional(planner, "root_candidates", at, out.rootCandidates, smallInteger);
-        optional(planner, "batch", at, out.batch, smallInteger);
-        optional(planner, "criterion", at, out.criterion, string);
-        if (!parseCriterion(out.criterion))
-            throw FieldError{
-                join(at, "criterion"),
-                "expected thirds, normals, combo, flat or random, got \"" + out.criterion + "\""};
-        optional(planner, "seed", at, out.seed, unsignedInteger);
-        optional(planner, "max_evaluations", at, out.maxEvaluations, integer);
-        readCriterionValues(planner, "high_weight", at, out.highWeight);
-        readCriterionValues(planner, "expansion_start", at, out.expansionStart);
-        optional(planner, "expansion_decay", at, out.expansionDecay, number);
-        optional(planner, "pitch_limit_min_deg", at, out.pitchLimitMinDeg, number);
-        optional(planner, "pitch_limit_max_deg", at, out.pitchLimitMaxDeg, number);
-        optional(planner, "best_of", at, file.bestOf, smallInteger);
-    }
-    if (auto evaluationIt = settings.find("evaluation"); evaluationIt != settings.end()) {
-        const std::string at = "settings.evaluation";
-        const Json& evaluation = object(*evaluationIt, at);
-        EvaluationSettings& out = file.evaluation;
-        optional(evaluation, "width", at, out.width, smallInteger);
-        optional(evaluation, "height", at, out.height, smallInteger);
-        optional(evaluation, "subject_detector", at, out.subjectDetector, string);
-        if (!parseDetector(out.subjectDetector))
-            throw FieldError{join(at, "subject_detector"),
-                             "expected mask or contour, got \"" + out.subjectDetector + "\""};
-        optional(evaluation, "threshold", at, out.threshold, smallInteger);
-        optional(evaluation, "normal_threshold", at, out.normalThreshold, number);
-        optional(evaluation, "spp", at, out.spp, smallInteger);
-    }
-    if (auto renderIt = settings.find("render"); renderIt != settings.end()) {
-        const std::string at = "settings.render";
-        const Json& render = object(*renderIt, at);
-        RenderSettings& out = file.render;
-        optional(render, "width", at, out.width, smallInteger);
-        optional(render, "height", at, out.height, smallInteger);
-        optional(render, "fps", at, out.fps, number);
-        optional(render, "seconds", at, out.seconds, number);
-        optional(render, "spp", at, out.spp, smallInteger);
-        // The scene schema's ranges: a path file is a scene's plan, with its render settings.
-        if (!(out.fps >= 0.001 && out.fps <= 1000.0))
-            throw FieldError{join(at, "fps"), "expected a number in [0.001, 1000]"};
-        if (!(out.seconds > 0.0)) throw FieldError{join(at, "seconds"), "expected a number > 0"};
-        if (out.fps * out.seconds > 1'000'000.0)
-            throw FieldError{join(at, "seconds"), "fps x seconds is more than 1000000 frames"};
-    }
+    schema::Reader settings(*it, "settings");
+    schema::describePlanSettings(
+        settings, file.orbit, file.camera, file.planner, file.evaluation, file.render,
+        [&](schema::Reader& planner) { planner.integer("best_of", file.bestOf, 1, kMaxBestOf); });
+    settings.finish();
+    schema::checkAcrossSections(file.orbit, file.camera, file.planner, "settings.");
 }
 
 SceneReference readScene(const Json& value) {
@@ -260,9 +141,9 @@ SceneReference readScene(const Json& value) {
         throw FieldError{"scene", R"(expected a scene path or {"model": ..., "environment": ...})"};
     scene.model = string(require(value, "model", "scene"), "scene.model");
     if (scene.model.empty()) throw FieldError{"scene.model", "expected a non-empty path"};
-    optional(value, "environment", "scene", scene.environment, string);
-    if (scene.environment != "underwater" && scene.environment != "studio")
-        throw FieldError{"scene.environment", R"(expected "underwater" or "studio")"};
+    if (auto environment = value.find("environment"); environment != value.end())
+        scene.environment =
+            schema::Reader::readChoice<EnvironmentType>(*environment, "scene.environment");
     return scene;
 }
 
@@ -389,7 +270,7 @@ std::string pathFileToJson(const PathFile& file) {
     root["version"] = kVersion;
     if (file.scene.isModel()) {
         root["scene"] = {{"model", file.scene.model.string()},
-                         {"environment", file.scene.environment}};
+                         {"environment", enumName(file.scene.environment)}};
     } else {
         root["scene"] = file.scene.sceneFile.string();
     }
@@ -459,6 +340,8 @@ Expected<PathFile> pathFileFromJson(const std::string& text, const std::string& 
         return readPathJson(root);
     } catch (const FieldError& error) {
         return Error::badInput(name + ": " + error.field + ": " + error.problem);
+    } catch (const schema::Problem& problem) {
+        return Error::badInput(name + ": " + problem.jsonPath + ": " + problem.problem);
     }
 }
 

@@ -1,48 +1,30 @@
 // Names of the settings' enums, as scene files, path.json and the command line spell them: one
-// table an enum, read both ways.
+// table an enum, read both ways (parseEnum, enumName in settings.h).
 #include "flypath/core/settings.h"
-
-#include <iterator>
-#include <utility>
 
 namespace flypath {
 
 namespace {
 
-constexpr std::pair<Detector, const char*> kDetectorNames[] = {
+constexpr EnumName<Detector> kDetectorNames[] = {
     {Detector::Mask, "mask"},
     {Detector::Contour, "contour"},
 };
 
-constexpr std::pair<Criterion, const char*> kCriterionNames[] = {
+constexpr EnumName<Criterion> kCriterionNames[] = {
     {Criterion::Thirds, "thirds"}, {Criterion::Normals, "normals"}, {Criterion::Combo, "combo"},
     {Criterion::Flat, "flat"},     {Criterion::Random, "random"},
 };
 
-template <class Enum, std::size_t N>
-std::optional<Enum> parseName(const std::pair<Enum, const char*> (&table)[N],
-                              const std::string& name) {
-    for (const auto& [value, text] : table)
-        if (name == text) return value;
-    return std::nullopt;
-}
-
-template <class Enum, std::size_t N>
-const char* nameOf(const std::pair<Enum, const char*> (&table)[N], Enum value) {
-    for (const auto& [entry, text] : table)
-        if (entry == value) return text;
-    return table[0].second;
-}
+constexpr EnumName<EnvironmentType> kEnvironmentNames[] = {
+    {EnvironmentType::Underwater, "underwater"},
+    {EnvironmentType::Studio, "studio"},
+};
 
 }  // namespace
 
-std::optional<Detector> parseDetector(const std::string& name) {
-    return parseName(kDetectorNames, name);
-}
-std::optional<Criterion> parseCriterion(const std::string& name) {
-    return parseName(kCriterionNames, name);
-}
-const char* detectorName(Detector detector) { return nameOf(kDetectorNames, detector); }
-const char* criterionName(Criterion criterion) { return nameOf(kCriterionNames, criterion); }
+std::span<const EnumName<Detector>> enumNames(Detector) { return kDetectorNames; }
+std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNames; }
+std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
 
 }  // namespace flypath

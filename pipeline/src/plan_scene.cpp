@@ -13,7 +13,7 @@ namespace flypath {
 PlanRequest PlanRequest::from(const SceneSettings& settings) {
     PlanRequest request;
     request.planner = settings.planner;
-    request.criterion = parseCriterion(settings.planner.criterion).value_or(Criterion::Combo);
+    request.criterion = settings.planner.criterion;
     request.playback.fps = settings.render.fps;
     request.playback.seconds = settings.render.seconds;
     request.playback.minClearance = settings.orbit.minClearance;

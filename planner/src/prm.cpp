@@ -41,7 +41,7 @@ const char* planStatusName(PlanStatus status) {
 
 PrmPlanner::PrmPlanner(PlanningProblem problem, PrmOptions options)
     : problem_(std::move(problem)), options_(options) {
-    highWeight_ = criterionValue(problem_.planner.highWeight, problem_.criterion);
+    highWeight_ = highWeightQuality(problem_.planner, problem_.criterion);
     threshold_ = criterionValue(problem_.planner.expansionStart, problem_.criterion);
 }
 

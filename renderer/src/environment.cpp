@@ -127,7 +127,7 @@ TriangleMesh Heightfield::mesh() const {
 Environment::Environment(const SceneSettings& settings, double scale)
     : water_(settings.underwater),
       seed_(settings.seed),
-      underwater_(settings.environment != "studio"),
+      underwater_(settings.environment == EnvironmentType::Underwater),
       scale_(scale) {
     if (!underwater_) {
         const double extent = kStudioExtentInRadii * 13.0 * scale_;

@@ -1,5 +1,7 @@
 #include "flypath/report/report.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -47,9 +49,7 @@ std::string htmlEscape(const std::string& text) {
 
 std::string formatNumber(double value, int decimals) {
     if (!std::isfinite(value)) return value > 0 ? "inf" : (value < 0 ? "-inf" : "n/a");
-    char text[64];
-    std::snprintf(text, sizeof text, "%.*f", decimals, value);
-    return text;
+    return fmt::format("{:.{}f}", value, decimals);
 }
 
 namespace {
@@ -155,7 +155,7 @@ std::string planCommandLine(const PathFile& path, const std::string& output) {
     std::string command = "flypath plan";
     if (path.scene.isModel()) {
         command += " --model " + shellQuote(path.scene.model.string()) + " --environment " +
-                   path.scene.environment;
+                   enumName(path.scene.environment);
     } else {
         command += " " + shellQuote(path.scene.sceneFile.string());
     }
@@ -185,12 +185,10 @@ std::string qualityColour(double t) {
     t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * 4.0;
     const int i = std::min(3, int(t));
     const double f = t - i;
-    char colour[16];
-    std::snprintf(colour, sizeof colour, "#%02x%02x%02x",
-                  int(std::lround(kStops[i][0] + f * (kStops[i + 1][0] - kStops[i][0]))),
-                  int(std::lround(kStops[i][1] + f * (kStops[i + 1][1] - kStops[i][1]))),
-                  int(std::lround(kStops[i][2] + f * (kStops[i + 1][2] - kStops[i][2]))));
-    return colour;
+    return fmt::format("#{:02x}{:02x}{:02x}",
+                       int(std::lround(kStops[i][0] + f * (kStops[i + 1][0] - kStops[i][0]))),
+                       int(std::lround(kStops[i][1] + f * (kStops[i + 1][1] - kStops[i][1]))),
+                       int(std::lround(kStops[i][2] + f * (kStops[i + 1][2] - kStops[i][2]))));
 }
 
 // Maps qualities onto the colour scale over the range the roadmap actually reached.
@@ -643,7 +641,7 @@ std::string row(const std::string& name, const std::string& value) {
 std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const PathFile& path,
                          const std::string& tag) {
     const ViewScores& s = view.evaluation.scores;
-    const double thirdsGood = 1.0 - path.planner.highWeight.thirds;
+    const double thirdsGood = path.planner.highWeightThirdsError;
     std::ostringstream html;
     html << "<div class=\"card"
          << (tag == "best"      ? " best"
@@ -674,11 +672,11 @@ std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const 
          << "\">thirds " << (s.thirdsError <= thirdsGood + 1e-12 ? "on the line" : "off")
          << "</span>";
     html << "<span class=\"chip "
-         << (s.normalsFraction >= path.planner.highWeight.normals ? "good\">normals high"
-                                                                  : "weak\">normals low")
+         << (s.normalsFraction >= path.planner.highWeightNormals ? "good\">normals high"
+                                                                 : "weak\">normals low")
          << "</span>";
     html << "<span class=\"chip "
-         << (s.weight >= path.planner.highWeight.combo ? "good\">weight high" : "weak\">weight low")
+         << (s.weight >= path.planner.highWeightCombo ? "good\">weight high" : "weak\">weight low")
          << "</span></p>";
     html << "<div class=\"scores\">";
     const std::pair<const char*, std::string> cells[] = {
@@ -720,12 +718,12 @@ std::string settingsTable(const PathFile& path) {
     html << row("planner", std::to_string(path.keyframes.size()) + " keyframes, " +
                                std::to_string(p.rootCandidates) + " root candidates, batch " +
                                std::to_string(p.batch) + ", high-weight list: thirds error &le; " +
-                               formatNumber(1 - p.highWeight.thirds, 3) + ", normals &ge; " +
-                               formatNumber(p.highWeight.normals, 3) + ", combo &ge; " +
-                               formatNumber(p.highWeight.combo, 3) + ", expansion decay " +
+                               formatNumber(p.highWeightThirdsError, 3) + ", normals &ge; " +
+                               formatNumber(p.highWeightNormals, 3) + ", combo &ge; " +
+                               formatNumber(p.highWeightCombo, 3) + ", expansion decay " +
                                formatNumber(p.expansionDecay, 4));
     html << row("evaluation", std::to_string(e.width) + "&times;" + std::to_string(e.height) +
-                                  ", detector " + htmlEscape(e.subjectDetector) +
+                                  ", detector " + htmlEscape(enumName(e.subjectDetector)) +
                                   ", facing when eye-space normal z &gt; " +
                                   formatNumber(e.normalThreshold, 2));
     html << row("render", std::to_string(r.width) + "&times;" + std::to_string(r.height) + ", " +
@@ -736,9 +734,9 @@ std::string settingsTable(const PathFile& path) {
 }
 
 std::string sceneName(const PathFile& path) {
-    return path.scene.isModel()
-               ? path.scene.model.filename().string() + " (" + path.scene.environment + ")"
-               : path.scene.sceneFile.string();
+    return path.scene.isModel() ? path.scene.model.filename().string() + " (" +
+                                      enumName(path.scene.environment) + ")"
+                                : path.scene.sceneFile.string();
 }
 
 }  // namespace
@@ -872,9 +870,9 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
             "the normals fraction is the tinted share of the whole frame. Weight = (1 &minus; "
             "thirds error) + normals fraction. Green chips mark scores good enough for the "
             "planner's high-weight list (thirds error &le; "
-         << formatNumber(1 - path.planner.highWeight.thirds, 3) << ", normals &ge; "
-         << formatNumber(path.planner.highWeight.normals, 3) << ", weight &ge; "
-         << formatNumber(path.planner.highWeight.combo, 3)
+         << formatNumber(path.planner.highWeightThirdsError, 3) << ", normals &ge; "
+         << formatNumber(path.planner.highWeightNormals, 3) << ", weight &ge; "
+         << formatNumber(path.planner.highWeightCombo, 3)
          << "). Clearance is the distance from the camera to the nearest surface.</p>\n"
          << "<div class=\"sheet\">";
     for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
@@ -901,21 +899,21 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
     if (path.criterion == Criterion::Thirds || path.criterion == Criterion::Normals ||
         path.criterion == Criterion::Combo) {
         qualityChart.haveThreshold = true;
-        qualityChart.threshold = criterionValue(path.planner.highWeight, path.criterion);
+        qualityChart.threshold = highWeightQuality(path.planner, path.criterion);
         qualityChart.thresholdLabel = "high-weight list";
     }
     LineChart thirdsChart{"Thirds error (lower is better)", "keyframe", "thirds error", indices,
                           series([](const PathKeyframe& k) { return k.thirdsError; })};
     thirdsChart.colour = "#d6246e";
     thirdsChart.haveThreshold = true;
-    thirdsChart.threshold = 1 - path.planner.highWeight.thirds;
+    thirdsChart.threshold = path.planner.highWeightThirdsError;
     thirdsChart.thresholdLabel = "on the thirds line";
     LineChart normalsChart{"Normals fraction (higher is better)", "keyframe", "normals fraction",
                            indices,
                            series([](const PathKeyframe& k) { return k.normalsFraction; })};
     normalsChart.colour = "#1d5fa8";
     normalsChart.haveThreshold = true;
-    normalsChart.threshold = path.planner.highWeight.normals;
+    normalsChart.threshold = path.planner.highWeightNormals;
     normalsChart.thresholdLabel = "high";
     std::string frameChart;
     if (options.frameThirds) {

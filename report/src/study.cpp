@@ -34,7 +34,7 @@ OrderedJson planJson(const StudyPlan& plan) {
 
 OrderedJson sceneJson(const SceneReference& scene) {
     if (scene.isModel())
-        return {{"model", scene.model.string()}, {"environment", scene.environment}};
+        return {{"model", scene.model.string()}, {"environment", enumName(scene.environment)}};
     return scene.sceneFile.string();
 }
 
@@ -265,7 +265,11 @@ Expected<StudyRecord> studyRecordFromJson(const std::string& text, const std::st
             record.scene.sceneFile = scene.get<std::string>();
         } else {
             record.scene.model = value<std::string>(scene, "model", "scene");
-            record.scene.environment = value<std::string>(scene, "environment", "scene");
+            const auto environment =
+                parseEnum<EnvironmentType>(value<std::string>(scene, "environment", "scene"));
+            if (!environment)
+                throw FieldError{"scene.environment", "expected " + enumChoices<EnvironmentType>()};
+            record.scene.environment = *environment;
         }
         record.kind = value<std::string>(root, "study", "");
         if (record.kind != "criteria" && record.kind != "variations")

@@ -21,7 +21,7 @@ namespace flypath {
 ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
     ScoringSettings settings;
     // The scene loader rejects unknown detector names; anything else here keeps the default.
-    settings.detector = parseDetector(evaluation.subjectDetector).value_or(Detector::Mask);
+    settings.detector = evaluation.subjectDetector;
     settings.threshold = evaluation.threshold;
     settings.normalThreshold = evaluation.normalThreshold;
     return settings;

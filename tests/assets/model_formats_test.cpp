@@ -337,7 +337,7 @@ fs::path writeObj(const Source& s, const fs::path& file) {
 
 // The subject pixels of `model` seen from one camera of the studio scene planned for `plain`.
 long subjectPixels(Model model, const fs::path& plain) {
-    SceneSettings settings = sceneForModel(plain, "studio");
+    SceneSettings settings = sceneForModel(plain, EnvironmentType::Studio);
     Expected<RenderScene> scene = RenderScene::fromModel(std::move(model), std::move(settings));
     EXPECT_TRUE(scene) << scene.error().message;
     if (!scene) return -1;

@@ -101,14 +101,14 @@ TEST(PathFile, ModelScenesRoundTrip) {
     PathFile file = samplePathFile();
     file.scene = SceneReference{};
     file.scene.model = "/abs/models/duck.glb";
-    file.scene.environment = "studio";
+    file.scene.environment = EnvironmentType::Studio;
     const nlohmann::json json = nlohmann::json::parse(pathFileToJson(file));
     EXPECT_EQ(json["scene"]["model"], "/abs/models/duck.glb");
     EXPECT_EQ(json["scene"]["environment"], "studio");
     Expected<PathFile> read = pathFileFromJson(pathFileToJson(file), "path.json");
     ASSERT_TRUE(read) << read.error().message;
     EXPECT_TRUE(read->scene.isModel());
-    EXPECT_EQ(read->scene.environment, "studio");
+    EXPECT_EQ(read->scene.environment, EnvironmentType::Studio);
 }
 
 // Applies `edit` to a valid file and returns the reader's error message.
@@ -152,7 +152,7 @@ TEST(PathFile, ErrorsNameTheField) {
     EXPECT_EQ(errorAfter([](auto& j) { j["roadmap"].erase("evaluations"); }),
               "path.json: roadmap.evaluations: missing");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["orbit"]["radius_min"] = true; }),
-              "path.json: settings.orbit.radius_min: expected a number");
+              "path.json: settings.orbit.radius_min: expected a number >= 0, got true");
     EXPECT_EQ(errorAfter([](auto& j) { j["playback"].erase("min_clearance"); }),
               "path.json: playback.min_clearance: missing");
 }
@@ -160,11 +160,39 @@ TEST(PathFile, ErrorsNameTheField) {
 // Enum values are checked where they are read, never left for a silent fallback later.
 TEST(PathFile, UnknownCriterionOrDetectorInTheSettingsIsAnError) {
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["planner"]["criterion"] = "prettiest"; }),
-              "path.json: settings.planner.criterion: expected thirds, normals, combo, flat or "
-              "random, got \"prettiest\"");
+              "path.json: settings.planner.criterion: expected \"thirds\", \"normals\", \"combo\", "
+              "\"flat\" or \"random\", got \"prettiest\"");
     EXPECT_EQ(
         errorAfter([](auto& j) { j["settings"]["evaluation"]["subject_detector"] = "yolo"; }),
-        "path.json: settings.evaluation.subject_detector: expected mask or contour, got \"yolo\"");
+        "path.json: settings.evaluation.subject_detector: expected \"mask\" or \"contour\", got "
+        "\"yolo\"");
+}
+
+// One schema serves scene files and path.json (assets/src/settings_schema.h): the settings
+// block has the scene file's key names, meanings, ranges and checks.
+TEST(PathFile, SettingsFollowTheSceneSchema) {
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    const nlohmann::json& settings = json["settings"];
+    EXPECT_EQ(settings["planner"]["high_weight"]["thirds"], 0.04);  // the error, as in scenes
+    EXPECT_EQ(settings["planner"]["criterion"], "combo");
+    EXPECT_EQ(settings["evaluation"]["width"], 320);
+    EXPECT_EQ(settings["render"]["height"], 720);
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["orbit"]["radius_min"] = -1.0; }),
+              "path.json: settings.orbit.radius_min: expected a number >= 0, got -1.0");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["camera"]["height_min"] = 50.0; }),
+              "path.json: settings.camera.height_max: 12 is less than height_min 50");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["planner"]["nodes"] = 1; }),
+              "path.json: settings.planner.nodes: expected an integer in [2, 100000], got 1");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["colour"] = true; }),
+              "path.json: settings.render.colour: unknown key (expected one of: size, width, "
+              "height, fps, seconds, spp)");
+    EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["camera"]["height_max"] = 25.0; }),
+              "path.json: settings.camera.height_max: 25 is above orbit.max_height 20");
+    // A scene's sections read as path.json settings give the same values.
+    EXPECT_EQ(errorAfter([](auto& j) {
+                  j["settings"]["evaluation"] = {{"size", {160, 90}}, {"spp", 2}};
+              }),
+              "(no error)");
 }
 
 // Fuzz findings (tests/data/fuzz/path_file): huge numbers made the spline NaN or the frame
@@ -179,11 +207,12 @@ TEST(PathFile, RejectsHugeNumbersAndRenderSettingsOutOfRange) {
               }),
               "path.json: keyframes[0].position: expected a number of magnitude at most 1e10");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = 1e9; }),
-              "path.json: settings.render.seconds: fps x seconds is more than 1000000 frames");
+              "path.json: settings.render.seconds: 1000000000 s at 30 fps is more than 1000000 "
+              "frames");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["fps"] = 0.0; }),
-              "path.json: settings.render.fps: expected a number in [0.001, 1000]");
+              "path.json: settings.render.fps: expected a number in [0.001, 1000], got 0.0");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["seconds"] = -1.0; }),
-              "path.json: settings.render.seconds: expected a number > 0");
+              "path.json: settings.render.seconds: expected a number > 0, got -1.0");
     EXPECT_EQ(playbackFrameCount(30.0, 1e300), 1'000'000'000'000'000L);
 }
 

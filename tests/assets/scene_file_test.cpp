@@ -62,7 +62,7 @@ TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     const SceneSettings defaults;
     EXPECT_EQ(scene->file, fs::absolute(scenePath()).lexically_normal());
     EXPECT_EQ(scene->seed, defaults.seed);
-    EXPECT_EQ(scene->environment, "underwater");
+    EXPECT_EQ(scene->environment, EnvironmentType::Underwater);
     EXPECT_EQ(scene->subject.translation, defaults.subject.translation);
     EXPECT_EQ(scene->subject.scale, 1.0);
     EXPECT_FALSE(scene->subject.placeOnGround);
@@ -77,11 +77,11 @@ TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     EXPECT_EQ(scene->camera.pitchDeltaDeg, 7.5);
     EXPECT_EQ(scene->planner.nodes, 12);
     EXPECT_EQ(scene->planner.rootCandidates, 200);
-    EXPECT_EQ(scene->planner.criterion, "combo");
-    EXPECT_NEAR(scene->planner.highWeight.thirds, 0.96, 1e-12);
+    EXPECT_EQ(scene->planner.criterion, Criterion::Combo);
+    EXPECT_EQ(scene->planner.highWeightThirdsError, 0.04);
     EXPECT_EQ(scene->evaluation.width, 320);
     EXPECT_EQ(scene->evaluation.height, 240);
-    EXPECT_EQ(scene->evaluation.subjectDetector, "mask");
+    EXPECT_EQ(scene->evaluation.subjectDetector, Detector::Mask);
     EXPECT_EQ(scene->render.width, defaults.render.width);
     EXPECT_EQ(scene->underwater.fogDensity, defaults.underwater.fogDensity);
     EXPECT_EQ(scene->studio.ambient, defaults.studio.ambient);
@@ -171,6 +171,10 @@ TEST_F(SceneFileTest, OutOfRangeValuesAreRejected) {
                          "render.size[1]: expected an integer in [1, 16384], got 20000"));
     EXPECT_TRUE(contains(errorOf(R"("evaluation": {"size": [0, 240]})"),
                          "evaluation.size[0]: expected an integer in [1, 16384], got 0"));
+    EXPECT_TRUE(contains(errorOf(R"("render": {"width": 640, "size": [640, 360]})"),
+                         "render.size: give either size or width and height, not both"));
+    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"height": 0})"),
+                         "evaluation.height: expected an integer in [1, 16384], got 0"));
     EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "scale": 0})"),
                          "subject.scale: expected a number > 0, got 0"));
     EXPECT_TRUE(contains(errorOf(R"("planner": {"high_weight": {"thirds": 1.5}})"),
@@ -197,22 +201,33 @@ TEST_F(SceneFileTest, CrossFieldChecksNameTheField) {
                          "render.seconds: 100000 s at 1000 fps is more than"));
 }
 
+// The image size as path.json's settings write it: two keys.
+TEST_F(SceneFileTest, SizeAsWidthAndHeight) {
+    const auto scene = loadWith(R"("render": {"width": 640, "height": 360},
+                                   "evaluation": {"width": 160})");
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->render.width, 640);
+    EXPECT_EQ(scene->render.height, 360);
+    EXPECT_EQ(scene->evaluation.width, 160);
+    EXPECT_EQ(scene->evaluation.height, 240);
+}
+
 TEST_F(SceneFileTest, EnvironmentAsAString) {
     const auto scene = loadWith(R"("environment": "studio")");
     ASSERT_TRUE(scene.ok()) << scene.error().message;
-    EXPECT_EQ(scene->environment, "studio");
+    EXPECT_EQ(scene->environment, EnvironmentType::Studio);
 }
 
 TEST_F(SceneFileTest, EnvironmentObjectKeepsBothSettingsBlocks) {
     const auto scene = loadWith(
         R"("environment": {"type": "studio", "underwater": {"rocks": 3}, "studio": {"ambient": 0.2}})");
     ASSERT_TRUE(scene.ok()) << scene.error().message;
-    EXPECT_EQ(scene->environment, "studio");
+    EXPECT_EQ(scene->environment, EnvironmentType::Studio);
     EXPECT_EQ(scene->underwater.rocks, 3);
     EXPECT_EQ(scene->studio.ambient, 0.2);
     const auto untyped = loadWith(R"("environment": {"underwater": {"rocks": 4}})");
     ASSERT_TRUE(untyped.ok()) << untyped.error().message;
-    EXPECT_EQ(untyped->environment, "underwater");
+    EXPECT_EQ(untyped->environment, EnvironmentType::Underwater);
 }
 
 TEST_F(SceneFileTest, EveryKeyIsReadBack) {
@@ -317,12 +332,12 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
     EXPECT_EQ(p.nodes, 24);
     EXPECT_EQ(p.rootCandidates, 100);
     EXPECT_EQ(p.batch, 4);
-    EXPECT_EQ(p.criterion, "thirds");
+    EXPECT_EQ(p.criterion, Criterion::Thirds);
     EXPECT_EQ(p.seed, 99u);
     EXPECT_EQ(p.maxEvaluations, 1000);
-    EXPECT_NEAR(p.highWeight.thirds, 0.95, 1e-12);  // given as the thirds error 0.05
-    EXPECT_EQ(p.highWeight.normals, 0.3);
-    EXPECT_EQ(p.highWeight.combo, 1.3);
+    EXPECT_EQ(p.highWeightThirdsError, 0.05);
+    EXPECT_EQ(p.highWeightNormals, 0.3);
+    EXPECT_EQ(p.highWeightCombo, 1.3);
     EXPECT_EQ(p.expansionStart.thirds, 0.7);
     EXPECT_EQ(p.expansionStart.normals, 0.05);
     EXPECT_EQ(p.expansionStart.combo, 0.8);
@@ -332,7 +347,7 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
 
     EXPECT_EQ(s.evaluation.width, 160);
     EXPECT_EQ(s.evaluation.height, 120);
-    EXPECT_EQ(s.evaluation.subjectDetector, "contour");
+    EXPECT_EQ(s.evaluation.subjectDetector, Detector::Contour);
     EXPECT_EQ(s.evaluation.threshold, 80);
     EXPECT_EQ(s.evaluation.normalThreshold, 0.6);
     EXPECT_EQ(s.evaluation.spp, 2);
@@ -345,16 +360,15 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
 }
 
 TEST(SceneForModel, UsesTheModelOnTheGroundWithDefaults) {
-    const SceneSettings scene = sceneForModel("relative/model.glb", "studio");
+    const SceneSettings scene = sceneForModel("relative/model.glb", EnvironmentType::Studio);
     EXPECT_TRUE(scene.subject.model.is_absolute());
     EXPECT_EQ(scene.subject.model.filename(), "model.glb");
     EXPECT_TRUE(scene.subject.placeOnGround);
-    EXPECT_EQ(scene.environment, "studio");
+    EXPECT_EQ(scene.environment, EnvironmentType::Studio);
     EXPECT_TRUE(scene.file.empty());
     EXPECT_EQ(scene.planner.nodes, 12);
-    EXPECT_THROW(sceneForModel("m.glb", "moon"), std::invalid_argument);
-    EXPECT_TRUE(isEnvironmentName("underwater"));
-    EXPECT_FALSE(isEnvironmentName("Underwater"));
+    EXPECT_EQ(parseEnum<EnvironmentType>("underwater"), EnvironmentType::Underwater);
+    EXPECT_FALSE(parseEnum<EnvironmentType>("Underwater"));
 }
 
 TEST(BuiltInScene, IsFoundAndParsesWithThePapersValues) {
@@ -363,7 +377,7 @@ TEST(BuiltInScene, IsFoundAndParsesWithThePapersValues) {
     EXPECT_TRUE(fs::exists(*path));
     const auto scene = loadSceneFile(*path);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
-    EXPECT_EQ(scene->environment, "underwater");
+    EXPECT_EQ(scene->environment, EnvironmentType::Underwater);
     EXPECT_EQ(scene->subject.model.filename(), "wreck.glb");
     EXPECT_EQ(scene->orbit.radiusMin, 25.0);
     EXPECT_EQ(scene->orbit.radiusMax, 30.0);
@@ -376,9 +390,9 @@ TEST(BuiltInScene, IsFoundAndParsesWithThePapersValues) {
     EXPECT_EQ(scene->camera.pitchDeltaDeg, 7.5);
     EXPECT_EQ(scene->planner.nodes, 12);
     EXPECT_EQ(scene->planner.rootCandidates, 200);
-    EXPECT_NEAR(scene->planner.highWeight.thirds, 0.96, 1e-12);
-    EXPECT_EQ(scene->planner.highWeight.normals, 0.25);
-    EXPECT_EQ(scene->planner.highWeight.combo, 1.21);
+    EXPECT_EQ(scene->planner.highWeightThirdsError, 0.04);
+    EXPECT_EQ(scene->planner.highWeightNormals, 0.25);
+    EXPECT_EQ(scene->planner.highWeightCombo, 1.21);
 }
 
 TEST(BuiltInScene, ScenesDirEnvironmentVariableComesFirst) {

@@ -11,13 +11,13 @@
 namespace flypath {
 namespace {
 
-SceneSettings studioSettings(const std::string& detector = "mask") {
+SceneSettings studioSettings(Detector detector = Detector::Mask) {
     SceneSettings settings = testing::studioBoxSettings();
     settings.evaluation.subjectDetector = detector;
     return settings;
 }
 
-RenderScene studioScene(const std::string& detector = "mask") {
+RenderScene studioScene(Detector detector = Detector::Mask) {
     Expected<RenderScene> scene =
         RenderScene::fromModel(testing::boxModel(), studioSettings(detector));
     if (!scene.ok()) {
@@ -60,7 +60,7 @@ void expectSameEvaluation(const Evaluation& a, const Evaluation& b) {
 }
 
 TEST(Evaluate, RenderOptionsAskForWhatTheDetectorNeeds) {
-    const RenderScene maskScene = studioScene("mask");
+    const RenderScene maskScene = studioScene(Detector::Mask);
     const RenderOptions mask = ViewEvaluator(maskScene, Criterion::Combo).renderOptions();
     EXPECT_EQ(mask.width, 160);
     EXPECT_EQ(mask.height, 120);
@@ -68,7 +68,7 @@ TEST(Evaluate, RenderOptionsAskForWhatTheDetectorNeeds) {
     EXPECT_FALSE(mask.shade);
     EXPECT_FALSE(mask.parallel);
 
-    const RenderScene contourScene = studioScene("contour");
+    const RenderScene contourScene = studioScene(Detector::Contour);
     const ViewEvaluator contour(contourScene, Criterion::Thirds);
     EXPECT_TRUE(contour.renderOptions().shade);
     EXPECT_FALSE(contour.renderOptions().parallel);
@@ -128,8 +128,8 @@ TEST(Evaluate, BatchIsInInputOrderAndEqualsEvaluateOne) {
 }
 
 TEST(Evaluate, SameResultsWithOneAndTwoThreads) {
-    for (const char* detector : {"mask", "contour"}) {
-        SCOPED_TRACE(detector);
+    for (Detector detector : {Detector::Mask, Detector::Contour}) {
+        SCOPED_TRACE(detectorName(detector));
         const RenderScene scene = studioScene(detector);
         const ViewEvaluator evaluator(scene, Criterion::Combo);
         const std::vector<CameraConfig> configs = sampleConfigs();
@@ -145,8 +145,8 @@ TEST(Evaluate, SameResultsWithOneAndTwoThreads) {
 }
 
 TEST(Evaluate, ScoresAreRecomputableFromTheBuffers) {
-    for (const char* detector : {"mask", "contour"}) {
-        SCOPED_TRACE(detector);
+    for (Detector detector : {Detector::Mask, Detector::Contour}) {
+        SCOPED_TRACE(detectorName(detector));
         const RenderScene scene = studioScene(detector);
         for (Criterion criterion : {Criterion::Thirds, Criterion::Normals, Criterion::Combo}) {
             const ViewEvaluator evaluator(scene, criterion);

@@ -232,7 +232,7 @@ TEST(Prm, ThresholdDecaysEveryIteration) {
 TEST(Prm, UnreachableThresholdKeepsDecayingAndNeverStalls) {
     PlanningProblem problem = analyticProblem(1);
     problem.planner.expansionStart.combo = 100.0;
-    problem.planner.highWeight.combo = 100.0;  // empty high-weight list: frontier every even
+    problem.planner.highWeightCombo = 100.0;  // empty high-weight list: frontier every even
     PrmPlanner planner(problem);
     std::vector<SelectionTrace> traces;
     planner.setSelectionObserver([&](const SelectionTrace& t) { traces.push_back(t); });
@@ -269,7 +269,7 @@ TEST(Prm, HighWeightListHoldsExactlyTheNodesAboveItsThreshold) {
         problem.criterion = criterion;
         PrmPlanner planner(problem);
         ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
-        const double threshold = criterionValue(problem.planner.highWeight, criterion);
+        const double threshold = highWeightQuality(problem.planner, criterion);
         std::vector<int> expected;
         for (std::size_t i = 0; i < planner.roadmap().size(); ++i) {
             const RoadmapNode& node = planner.roadmap()[i];

@@ -20,8 +20,8 @@ namespace {
 
 // 200 x 160 quads subdivided twice: 1,024,000 triangles.
 RenderScene buildScene() {
-    auto scene = RenderScene::fromModel(closedModel(2, 200, 160),
-                                        sceneForModel("closed_torus.glb", "underwater"));
+    auto scene = RenderScene::fromModel(
+        closedModel(2, 200, 160), sceneForModel("closed_torus.glb", EnvironmentType::Underwater));
     EXPECT_TRUE(scene.ok()) << scene.error().message;
     return std::move(scene).value();
 }

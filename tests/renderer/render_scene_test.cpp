@@ -51,7 +51,7 @@ RenderScene studioScene(TriangleMesh mesh) {
     Model model;
     model.meshes.push_back(std::move(mesh));
     SceneSettings settings;
-    settings.environment = "studio";
+    settings.environment = EnvironmentType::Studio;
     auto scene = RenderScene::fromModel(std::move(model), settings);
     EXPECT_TRUE(scene.ok()) << (scene.ok() ? "" : scene.error().message);
     return std::move(scene).value();

@@ -104,7 +104,7 @@ SmallPlan planSmall() {
     if (!plan.ok()) throw std::runtime_error(plan.error().message);
     SceneReference reference;
     reference.model = "/models/box.glb";
-    reference.environment = "studio";
+    reference.environment = EnvironmentType::Studio;
     PathFile path = makePathFile(plan.value(), scene.value(), reference, request);
     return {std::move(scene).value(), std::move(path)};
 }

@@ -310,7 +310,7 @@ TEST(Scores, SettingsFromEvaluationSettings) {
     EXPECT_EQ(defaults.threshold, 60);
     EXPECT_DOUBLE_EQ(defaults.normalThreshold, 0.7);
 
-    evaluation.subjectDetector = "contour";
+    evaluation.subjectDetector = Detector::Contour;
     evaluation.threshold = 90;
     evaluation.normalThreshold = 0.5;
     const ScoringSettings custom = ScoringSettings::from(evaluation);

@@ -122,7 +122,7 @@ Model boxModel() {
 
 SceneSettings studioBoxSettings() {
     SceneSettings settings;
-    settings.environment = "studio";
+    settings.environment = EnvironmentType::Studio;
     settings.orbit.centre = {0.0, 1.5, 0.0};
     settings.orbit.centreGiven = true;
     settings.orbit.radiusMin = 8.0;

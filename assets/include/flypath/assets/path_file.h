@@ -17,7 +17,7 @@ namespace flypath {
 struct SceneReference {
     std::filesystem::path sceneFile;
     std::filesystem::path model;
-    std::string environment = "underwater";
+    EnvironmentType environment = EnvironmentType::Underwater;
     bool isModel() const { return !model.empty(); }
 };
 

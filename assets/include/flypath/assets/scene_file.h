@@ -13,14 +13,9 @@ namespace flypath {
 // "scene.json: orbit.radius_min: expected a number >= 0, got \"far\"".
 Expected<SceneSettings> loadSceneFile(const std::filesystem::path& file);
 
-// Whether `name` is an environment a scene may name ("underwater" or "studio").
-bool isEnvironmentName(const std::string& name);
-
 // A scene for `--model FILE`: the model in the chosen environment. Orbit, heights and deltas
 // are scaled to the model's bounding sphere once it is loaded (see RenderScene::build).
-// `environment` must pass isEnvironmentName (validate user input first); otherwise this throws
-// std::invalid_argument.
-SceneSettings sceneForModel(const std::filesystem::path& model, const std::string& environment);
+SceneSettings sceneForModel(const std::filesystem::path& model, EnvironmentType environment);
 
 // The built-in shipwreck scene file, found from the build tree or an installed tree.
 Expected<std::filesystem::path> builtInScenePath();

@@ -7,21 +7,66 @@
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 
 #include "flypath/core/camera.h"
 #include "flypath/core/expected.h"
 
 namespace flypath {
 
-// How the subject is found in a view, and what the planner maximizes (README "Commands", score).
+// How the subject is found in a view, what the planner maximizes (README "Commands", score) and
+// the world around the subject.
 enum class Detector { Mask, Contour };
 enum class Criterion { Thirds, Normals, Combo, Flat, Random };
+enum class EnvironmentType { Underwater, Studio };
 
-std::optional<Detector> parseDetector(const std::string& name);
-std::optional<Criterion> parseCriterion(const std::string& name);
-const char* detectorName(Detector detector);
-const char* criterionName(Criterion criterion);
+// Each enum's names as scene files, path.json and the command line spell them, in the order
+// messages list them. One table an enum (settings.cpp), read both ways.
+template <class Enum>
+struct EnumName {
+    Enum value;
+    const char* name;
+};
+std::span<const EnumName<Detector>> enumNames(Detector);
+std::span<const EnumName<Criterion>> enumNames(Criterion);
+std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType);
+
+template <class Enum>
+std::optional<Enum> parseEnum(std::string_view name) {
+    for (const auto& entry : enumNames(Enum{}))
+        if (name == entry.name) return entry.value;
+    return std::nullopt;
+}
+
+template <class Enum>
+const char* enumName(Enum value) {
+    for (const auto& entry : enumNames(Enum{}))
+        if (entry.value == value) return entry.name;
+    return enumNames(Enum{}).front().name;
+}
+
+// "a", "b" or "c": the names for a message.
+template <class Enum>
+std::string enumChoices() {
+    std::string text;
+    const auto names = enumNames(Enum{});
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (i > 0) text += (i + 1 == names.size()) ? " or " : ", ";
+        text += '"' + std::string(names[i].name) + '"';
+    }
+    return text;
+}
+
+inline std::optional<Detector> parseDetector(std::string_view name) {
+    return parseEnum<Detector>(name);
+}
+inline std::optional<Criterion> parseCriterion(std::string_view name) {
+    return parseEnum<Criterion>(name);
+}
+inline const char* detectorName(Detector detector) { return enumName(detector); }
+inline const char* criterionName(Criterion criterion) { return enumName(criterion); }
 
 struct SubjectSettings {
     std::filesystem::path model;  // absolute after loading
@@ -51,11 +96,14 @@ struct PlannerSettings {
     int nodes = 12;
     int rootCandidates = 200;
     int batch = 8;
-    std::string criterion = "combo";
+    Criterion criterion = Criterion::Combo;
     std::uint64_t seed = 7;
     long maxEvaluations = 50'000;
-    // High-weight list membership, as qualities (thirds: 1 - 0.04).
-    CriterionValues highWeight{0.96, 0.25, 1.21};
+    // High-weight list membership: a thirds error at most highWeightThirdsError (the paper's 0.04),
+    // a normals fraction or combo weight at least these (highWeightQuality gives the quality).
+    double highWeightThirdsError = 0.04;
+    double highWeightNormals = 0.25;
+    double highWeightCombo = 1.21;
     // The random-node expansion threshold starts here and is multiplied by expansionDecay after
     // every iteration, so expansion never stalls.
     CriterionValues expansionStart{0.80, 0.10, 0.90};
@@ -64,11 +112,23 @@ struct PlannerSettings {
     double pitchLimitMaxDeg = 60.0;
 };
 
+// The quality a node needs to join the high-weight list under `criterion` (thirds: 1 - error).
+inline double highWeightQuality(const PlannerSettings& planner, Criterion criterion) {
+    switch (criterion) {
+        case Criterion::Thirds:
+            return 1.0 - planner.highWeightThirdsError;
+        case Criterion::Normals:
+            return planner.highWeightNormals;
+        default:
+            return planner.highWeightCombo;
+    }
+}
+
 struct EvaluationSettings {
     int width = 320;
     int height = 240;
-    std::string subjectDetector = "mask";  // or "contour"
-    int threshold = 60;                    // contour detector: binary threshold on 0-255 gray
+    Detector subjectDetector = Detector::Mask;
+    int threshold = 60;  // contour detector: binary threshold on 0-255 gray
     double normalThreshold = 0.7;
     int spp = 1;
 };
@@ -126,7 +186,7 @@ struct SceneSettings {
     std::string description;     // free text for people reading the scene file
     std::uint64_t seed = 1;      // environment seed
     SubjectSettings subject;
-    std::string environment = "underwater";  // or "studio"
+    EnvironmentType environment = EnvironmentType::Underwater;
     UnderwaterSettings underwater;
     StudioSettings studio;
     OrbitSettings orbit;

@@ -21,7 +21,7 @@ struct PlanRequest {
     PrmOptions options;
     PlaybackSettings playback;  // fps/seconds/min_clearance/max_height from the scene by from()
 
-    // Planner, criterion (planner.criterion, combo if unknown) and playback from the scene.
+    // Planner, criterion (planner.criterion) and playback from the scene.
     static PlanRequest from(const SceneSettings& settings);
 };
 
