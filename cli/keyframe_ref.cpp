@@ -6,8 +6,14 @@
 namespace flypath::cli {
 
 SceneSettings settingsForPath(const PathFile& path) {
-    if (path.scene.isModel()) return sceneForModel(path.scene.model, path.scene.environment);
-    return orFail(loadSceneFile(path.scene.sceneFile));
+    SceneSettings settings = path.scene.isModel()
+                                 ? sceneForModel(path.scene.model, path.scene.environment)
+                                 : orFail(loadSceneFile(path.scene.sceneFile));
+    // Views are scored as the path was planned: its evaluation size and framing, and the render
+    // aspect the --model orbit was fitted to.
+    settings.evaluation = path.evaluation;
+    settings.render = path.render;
+    return settings;
 }
 
 KeyframeView loadKeyframe(const std::string& reference) {

@@ -43,6 +43,7 @@ int runScore(const ScoreOptions& options) {
     out["thirds_error"] = scores.thirdsError;
     out["normals_fraction"] = scores.normalsFraction;
     out["weight"] = scores.weight;
+    out["framing_penalty"] = scores.framingPenalty;
     out["quality"] = evaluation.quality;
     out["detector"] = detectorName(evaluator.scoring().detector);
     out["bbox"] = {scores.bbox.x, scores.bbox.y, scores.bbox.width, scores.bbox.height};

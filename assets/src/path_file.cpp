@@ -59,7 +59,9 @@ OrderedJson settingsJson(const PathFile& file) {
                               {"subject_detector", evaluation.subjectDetector},
                               {"threshold", evaluation.threshold},
                               {"normal_threshold", evaluation.normalThreshold},
-                              {"spp", evaluation.spp}};
+                              {"spp", evaluation.spp},
+                              {"framing", evaluation.framing},
+                              {"framing_margin", evaluation.framingMargin}};
     settings["render"] = {{"width", render.width},
                           {"height", render.height},
                           {"fps", render.fps},
@@ -230,6 +232,10 @@ void readSettings(const Json& root, PathFile& file) {
         optional(evaluation, "threshold", at, out.threshold, smallInteger);
         optional(evaluation, "normal_threshold", at, out.normalThreshold, number);
         optional(evaluation, "spp", at, out.spp, smallInteger);
+        // Files from before the framing term have no "framing": they were planned without it.
+        out.framing = false;
+        optional(evaluation, "framing", at, out.framing, boolean);
+        optional(evaluation, "framing_margin", at, out.framingMargin, number);
     }
     if (auto renderIt = settings.find("render"); renderIt != settings.end()) {
         const std::string at = "settings.render";
@@ -286,6 +292,7 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     key.normalsFraction =
         number(require(value, "normals_fraction", at), join(at, "normals_fraction"));
     key.weight = number(require(value, "weight", at), join(at, "weight"));
+    optional(value, "framing_penalty", at, key.framingPenalty, number);
     key.quality = number(require(value, "quality", at), join(at, "quality"));
     optional(value, "valid", at, key.valid, boolean);
     optional(value, "clearance", at, key.clearance, number);
@@ -409,6 +416,7 @@ std::string pathFileToJson(const PathFile& file) {
                              {"thirds_error", key.thirdsError},
                              {"normals_fraction", key.normalsFraction},
                              {"weight", key.weight},
+                             {"framing_penalty", key.framingPenalty},
                              {"quality", key.quality},
                              {"valid", key.valid},
                              {"clearance", key.clearance}});

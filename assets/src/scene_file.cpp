@@ -487,6 +487,8 @@ void readEvaluation(Section section, EvaluationSettings& evaluation) {
     section.integer("threshold", evaluation.threshold, 0, 255);
     section.number("normal_threshold", evaluation.normalThreshold, Range::between(-1.0, 1.0));
     section.integer("spp", evaluation.spp, 1, kMaxSamplesPerPixel);
+    section.boolean("framing", evaluation.framing);
+    section.number("framing_margin", evaluation.framingMargin, Range::between(0.0, 0.25));
     section.finish();
 }
 

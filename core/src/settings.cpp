@@ -2,6 +2,8 @@
 // table an enum, read both ways.
 #include "flypath/core/settings.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <utility>
 
@@ -44,5 +46,15 @@ std::optional<Criterion> parseCriterion(const std::string& name) {
 }
 const char* detectorName(Detector detector) { return nameOf(kDetectorNames, detector); }
 const char* criterionName(Criterion criterion) { return nameOf(kCriterionNames, criterion); }
+
+int heightForRenderAspect(int width, const RenderSettings& render) {
+    if (render.width <= 0 || render.height <= 0) return std::max(1, width * 3 / 4);
+    const double height = double(width) * double(render.height) / double(render.width);
+    return std::max(1, int(std::lround(height)));
+}
+
+void resolveEvaluationSize(EvaluationSettings& evaluation, const RenderSettings& render) {
+    if (evaluation.height <= 0) evaluation.height = heightForRenderAspect(evaluation.width, render);
+}
 
 }  // namespace flypath

@@ -56,8 +56,14 @@ Evaluation ViewEvaluator::evaluateOne(const CameraConfig& config, ImageBuffers& 
                        heightAboveGround >= settings.orbit.minClearance;
     if (!evaluation.valid) return evaluation;  // a hard fail: quality 0, nothing to render
 
-    scene_.render(pose, renderOptions(), scratch);
+    const RenderOptions options = renderOptions();
+    scene_.render(pose, options, scratch);
     evaluation.scores = scoreView(scratch, scoring_);
+    if (scoring_.framing) {
+        applyFraming(evaluation.scores,
+                     scene_.subjectScreenRect(pose, options.width, options.height), options.width,
+                     options.height, scoring_);
+    }
     evaluation.quality = quality(evaluation.scores, criterion_);
     return evaluation;
 }

@@ -18,6 +18,9 @@ PlanRequest PlanRequest::from(const SceneSettings& settings) {
     request.playback.seconds = settings.render.seconds;
     request.playback.minClearance = settings.orbit.minClearance;
     request.playback.maxHeight = settings.orbit.maxHeight;
+    // The repair's extra height is in proportion to the clearance (0.25 for the built-in
+    // scene's 1.5), so a model's scale does not change the repaired path.
+    request.playback.repairMargin = settings.orbit.minClearance / 6.0;
     return request;
 }
 
@@ -45,8 +48,11 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     FrameThirdsScorer thirds;
     if (request.checkFraming) {
         thirds = [&scene, &request](const std::vector<CameraPose>& poses) {
-            return frameThirdsErrors(scene, request.criterion, poses, request.framingWidth,
-                                     request.framingHeight);
+            const int height =
+                request.framingHeight > 0
+                    ? request.framingHeight
+                    : heightForRenderAspect(request.framingWidth, scene.settings().render);
+            return frameThirdsErrors(scene, request.criterion, poses, request.framingWidth, height);
         };
     }
     std::vector<CameraConfig> configs;
@@ -124,6 +130,7 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
         key.thirdsError = node.evaluation.scores.thirdsError;
         key.normalsFraction = node.evaluation.scores.normalsFraction;
         key.weight = node.evaluation.scores.weight;
+        key.framingPenalty = node.evaluation.scores.framingPenalty;
         key.quality = node.evaluation.quality;
         key.valid = node.evaluation.valid;
         key.clearance = node.evaluation.clearance;

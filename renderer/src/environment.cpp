@@ -532,7 +532,7 @@ glm::dvec3 Environment::rippleNormal(double x, double z, const glm::dvec3& norma
     const double phase = k * (x * rippleCos_ + z * rippleSin_) + bend;
     // Asymmetric ripples (steep lee side) read as sand rather than a sine wave.
     const double c = std::cos(phase);
-    const double slope = water_.rippleAmplitude * k * c * (1.0 + 0.5 * c);
+    const double slope = water_.rippleAmplitude * scale_ * k * c * (1.0 + 0.5 * c);
     return glm::normalize(normal + glm::dvec3(-slope * rippleCos_, 0.0, -slope * rippleSin_));
 }
 

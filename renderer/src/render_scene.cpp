@@ -35,9 +35,10 @@ constexpr double kReferenceRadius = 13.0;
 // models"); smaller scenes, the built-in one among them, keep the high-quality build.
 constexpr std::size_t kLargeModelTriangles = 1'000'000;
 constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
-// Rays that estimate clearance: a Fibonacci sphere, a whole number of packets.
+// Rays that estimate clearance: a Fibonacci sphere, a whole number of packets, reaching
+// kClearanceRange times the environment's scale.
 constexpr int kClearanceRays = 32;
-constexpr float kClearanceRange = 1000.0f;
+constexpr double kClearanceRange = 1000.0;
 
 struct GeometryInfo {
     ObjectId id = kIdNothing;
@@ -97,6 +98,29 @@ glm::dvec2 sampleOffset(int sample) {
     return {x - std::floor(x), y - std::floor(y)};
 }
 
+// How much the --model orbit (radius 1.9-2.3 bounding radii) must widen for the subject to fit
+// whole in the frame: seen from the nearest point of the orbit's ellipse at its largest radius
+// (z_scale x radius_max), its top on the upper thirds line and its bottom and sides inside the
+// framing margin, at the final render's aspect. The subject's near side is taken half its
+// footprint's diagonal closer than its centre; 1 when it already fits.
+double orbitFitFactor(const Bounds& bounds, const SceneSettings& settings) {
+    const glm::dvec3 extent = glm::dvec3(bounds.max) - glm::dvec3(bounds.min);
+    const double radius = std::max(1e-30, double(bounds.radius()));
+    const double near = 0.5 * std::sqrt(extent.x * extent.x + extent.z * extent.z);
+    const double tanHalf =
+        std::tan(glm::radians(std::clamp(settings.camera.fovDeg, 1.0, 179.0)) * 0.5);
+    const double aspect = settings.render.height > 0
+                              ? double(settings.render.width) / double(settings.render.height)
+                              : 16.0 / 9.0;
+    const double margin = std::clamp(settings.evaluation.framingMargin, 0.0, 0.2);
+    const double below = 2.0 / 3.0 - margin;  // the thirds line to the bottom margin
+    const double across = 1.0 - 2.0 * margin;
+    const double vertical = near + extent.y / (2.0 * tanHalf * below);
+    const double horizontal = near + 2.0 * near / (2.0 * tanHalf * aspect * across);
+    const double nearest = std::max(1e-6, settings.orbit.zScale) * 2.3 * radius;
+    return std::max(1.0, std::max(vertical, horizontal) / nearest);
+}
+
 void translateModel(Model& model, const glm::vec3& offset) {
     for (auto& mesh : model.meshes) {
         for (auto& p : mesh.positions) p += offset;
@@ -111,6 +135,8 @@ struct RenderScene::Impl {
     Bounds subjectBounds;
     // The subject's boxes, for the packets a subject-only render traces.
     SubjectHierarchy subjectTree;
+    // The same without the triangles buried in the ground: what the framing term can see.
+    SubjectHierarchy framingTree;
     Environment environment;
     TriangleMesh groundMesh;
     std::vector<std::string> warnings;
@@ -423,10 +449,12 @@ glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec
         return glm::dvec3(studio.sunIntensity * ndl * visibility);
     }
     const UnderwaterSettings& water = settings.underwater;
-    const double depth = std::max(0.0, water.surfaceHeight - hit.position.y);
+    // Depth below the surface in reference units (the environment's lengths are the built-in
+    // scene's times its scale, README "Bring your own model").
+    const double depth = std::max(0.0, water.surfaceHeight - hit.position.y / environment.scale());
     // Light loses red first on its way down; shadows soften with depth as light scatters.
-    const glm::dvec3 throughWater = glm::exp(-water.absorption * depth / environment.scale());
-    const double shadowStrength = std::exp(-depth / (water.shadowFadeDepth * environment.scale()));
+    const glm::dvec3 throughWater = glm::exp(-water.absorption * depth);
+    const double shadowStrength = std::exp(-depth / water.shadowFadeDepth);
     const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
     const double caustic = environment.caustics(hit.position.x, hit.position.z, time);
     return water.sunIntensity * ndl * shadow * caustic * throughWater * glm::dvec3(1.0, 0.97, 0.90);
@@ -616,6 +644,7 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
     if (bounds.empty()) {
         return Error::badInput(settings.subject.model.string() + ": the model has no triangles");
     }
+    resolveEvaluationSize(settings.evaluation, settings.render);
     double scale = 1.0;
     if (settings.subject.placeOnGround) {
         scale = std::max(1e-6, double(bounds.radius())) / kReferenceRadius;
@@ -631,17 +660,19 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
         translateModel(impl->subject, offset);
         bounds = impl->subject.bounds();
         // Orbit and camera ranges in proportion to the model, as the built-in scene is to its
-        // wreck (radius 25-30 around a wreck of radius 13).
+        // wreck (radius 25-30 around a wreck of radius 13), widened by `fit` when the subject
+        // could not be seen whole from there.
         const double r = bounds.radius();
         const double cy = bounds.centre().y;
-        s.orbit.radiusMin = 1.9 * r;
-        s.orbit.radiusMax = 2.3 * r;
-        s.orbit.radiusDelta = 0.077 * r;
+        const double fit = orbitFitFactor(bounds, s);
+        s.orbit.radiusMin = 1.9 * r * fit;
+        s.orbit.radiusMax = 2.3 * r * fit;
+        s.orbit.radiusDelta = 0.077 * r * fit;
         s.orbit.minClearance = 0.11 * r;
-        s.orbit.maxHeight = cy + 1.5 * r;
-        s.camera.heightMin = std::max(groundY + 2.0 * s.orbit.minClearance, cy + 0.2 * r);
-        s.camera.heightMax = cy + 0.8 * r;
-        s.camera.heightDelta = 0.19 * r;
+        s.orbit.maxHeight = cy + 1.5 * r * fit;
+        s.camera.heightMin = std::max(groundY + 2.0 * s.orbit.minClearance, cy + 0.2 * r * fit);
+        s.camera.heightMax = cy + 0.8 * r * fit;
+        s.camera.heightDelta = 0.19 * r * fit;
     }
     impl->subjectBounds = bounds;
     if (!s.orbit.centreGiven) s.orbit.centre = glm::dvec3(bounds.centre());
@@ -660,6 +691,22 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
                                         radius * std::sin(golden * i)};
     }
     impl->subjectTree = SubjectHierarchy(impl->subject.meshes);
+    {
+        // Buried parts (the built-in wreck's keel, a scan's base sunk into the sand) do not
+        // frame the subject: triangles wholly more than 2% of the subject's radius below the
+        // ground are left out of the framing boxes.
+        const Heightfield& ground = impl->environment.ground();
+        const float margin = 0.02f * bounds.radius();
+        const auto buried = [&ground, margin](const glm::vec3& p) {
+            return p.y < float(ground.heightAt(p.x, p.z)) - margin;
+        };
+        impl->framingTree =
+            SubjectHierarchy(impl->subject.meshes,
+                             [&buried](const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
+                                 return !(buried(a) && buried(b) && buried(c));
+                             });
+        if (impl->framingTree.empty()) impl->framingTree = impl->subjectTree;
+    }
     if (Status status = impl->buildEmbree(isa.value_or(widestRayIsa())); !status) {
         return status.error();
     }
@@ -690,6 +737,12 @@ Status RenderScene::setTime(double seconds) {
 
 double RenderScene::time() const { return impl_->time; }
 
+ScreenRect RenderScene::subjectScreenRect(const CameraPose& pose, int width, int height) const {
+    return impl_->framingTree.screenRect(pose, width, height);
+}
+
+double RenderScene::environmentScale() const { return impl_->environment.scale(); }
+
 double RenderScene::groundHeight(double x, double z) const {
     return impl_->environment.ground().heightAt(x, z);
 }
@@ -699,7 +752,8 @@ double RenderScene::clearance(const glm::dvec3& p) const {
     if (aboveGround < 0.0) return aboveGround;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    double nearest = kClearanceRange;
+    const double range = kClearanceRange * impl_->environment.scale();
+    double nearest = range;
     int backFaces = 0, hits = 0;
     for (int first = 0; first < kClearanceRays; first += kPacket) {
         alignas(32) int valid[kPacket];
@@ -707,7 +761,7 @@ double RenderScene::clearance(const glm::dvec3& p) const {
         for (int lane = 0; lane < kPacket; ++lane) {
             valid[lane] = -1;
             const glm::dvec3& d = impl_->clearanceDirections[first + lane];
-            setRay(packet, lane, p, d, kClearanceRange);
+            setRay(packet, lane, p, d, float(range));
         }
         // Only solid things count: seaweed sways aside and bubbles burst around a camera.
         rtcIntersect8(valid, impl_->staticScene.get(), &context, &packet.rh);

@@ -38,7 +38,8 @@ struct Cell {
 
 }  // namespace
 
-SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes) {
+SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
+                                   const TriangleFilter& keep) {
     Box bounds;
     // The exact bounds of the triangles' vertices, in parallel (min and max do not depend on
     // the order).
@@ -80,6 +81,7 @@ SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes) {
                                   const glm::uvec3 t = mesh.triangles[i];
                                   const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y],
                                                   c = mesh.positions[t.z];
+                                  if (keep && !keep(a, b, c)) continue;
                                   const glm::vec3 centroid = (a + b + c) * (1.0f / 3.0f);
                                   std::size_t cell = 0;
                                   for (int axis = 2; axis >= 0; --axis) {
@@ -265,6 +267,85 @@ bool SubjectHierarchy::markPackets(const CameraPose& pose, int width, int height
         stack[top++] = index + 1;
     }
     return true;
+}
+
+ScreenRect SubjectHierarchy::screenRect(const CameraPose& pose, int width, int height) const {
+    ScreenRect rect;
+    rect.x0 = rect.y0 = INFINITY;
+    rect.x1 = rect.y1 = -INFINITY;
+    const auto finish = [&rect] {
+        if (!(rect.x1 >= rect.x0 && rect.y1 >= rect.y0)) rect.x0 = rect.y0 = rect.x1 = rect.y1 = 0;
+        return rect;
+    };
+    if (nodes_.empty() || width <= 0 || height <= 0) return finish();
+
+    const glm::dmat3 eye = eyeFromWorld(pose);
+    const glm::dvec3 origin = pose.position;
+    const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
+    const double aspect = double(width) / double(height);
+    const double fx = 0.5 * width / (tanHalf * aspect), fy = 0.5 * height / tanHalf;
+    const double cx = 0.5 * width, cy = 0.5 * height;
+    const double nearZ = nearDistance_;
+
+    std::array<std::uint32_t, 128> stack{};
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const std::uint32_t index = stack[--top];
+        const Node& node = nodes_[index];
+        const bool leaf = node.right == 0;
+        const glm::dvec3 lo(node.min[0], node.min[1], node.min[2]);
+        const glm::dvec3 hi(node.max[0], node.max[1], node.max[2]);
+        const glm::dvec3 base = eye * (lo - origin);
+        const glm::dvec3 step[3] = {eye[0] * (hi.x - lo.x), eye[1] * (hi.y - lo.y),
+                                    eye[2] * (hi.z - lo.z)};
+        std::array<glm::dvec3, 8> corner;
+        bool allFront = true, anyFront = false;
+        for (int k = 0; k < 8; ++k) {
+            corner[k] = base + ((k & 1) ? step[0] : glm::dvec3(0.0)) +
+                        ((k & 2) ? step[1] : glm::dvec3(0.0)) +
+                        ((k & 4) ? step[2] : glm::dvec3(0.0));
+            const bool front = corner[k].z <= -nearZ;
+            allFront = allFront && front;
+            anyFront = anyFront || front;
+        }
+        if (!anyFront) continue;  // wholly behind the near plane: not in view
+        const bool descend = !leaf && top + 2 <= int(stack.size());
+        if (!allFront && descend) {
+            // Crosses the camera plane: its children may not.
+            stack[top++] = node.right;
+            stack[top++] = index + 1;
+            continue;
+        }
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        const auto project = [&](const glm::dvec3& e) {
+            const double inv = -1.0 / e.z;
+            const double x = cx + fx * e.x * inv, y = cy - fy * e.y * inv;
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+        };
+        if (allFront) {
+            for (const glm::dvec3& e : corner) project(e);
+        } else {
+            // A leaf across the camera plane: the subject reaches beside the camera.
+            rect.bounded = false;
+            return rect;
+        }
+        // Inside what is already covered: nothing below this node can widen the rectangle.
+        if (x0 >= rect.x0 && x1 <= rect.x1 && y0 >= rect.y0 && y1 <= rect.y1) continue;
+        if (leaf || !descend) {
+            rect.x0 = std::min(rect.x0, x0);
+            rect.x1 = std::max(rect.x1, x1);
+            rect.y0 = std::min(rect.y0, y0);
+            rect.y1 = std::max(rect.y1, y1);
+            continue;
+        }
+        stack[top++] = node.right;
+        stack[top++] = index + 1;
+    }
+    return finish();
 }
 
 }  // namespace flypath

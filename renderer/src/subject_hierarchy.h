@@ -5,6 +5,7 @@
 // scene. A view walks the tree and marks the packets under the projected boxes
 // (RenderOptions::subjectOnly, README "Architecture").
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "flypath/core/camera.h"
@@ -29,14 +30,28 @@ public:
     static constexpr int kGridCells = 64;
 
     SubjectHierarchy() = default;
-    // Deterministic: the same tree for any thread count (TBB).
-    explicit SubjectHierarchy(const std::vector<TriangleMesh>& meshes);
+    // Keeps a triangle (its three corners) or leaves it out of the boxes.
+    using TriangleFilter =
+        std::function<bool(const glm::vec3&, const glm::vec3&, const glm::vec3&)>;
+
+    // Deterministic: the same tree for any thread count (TBB). With a filter, only the
+    // triangles it keeps are boxed (thread-safe filters only).
+    explicit SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
+                              const TriangleFilter& keep = {});
 
     // Marks every packet whose pixels' primary rays can hit the subject: those under the
     // screen rectangle (a pixel wider) of a box, clipped to the part in front of the camera.
     // Returns false (trace everything) when the camera is inside or next to a leaf box, where
     // the projection is unbounded.
     bool markPackets(const CameraPose& pose, int width, int height, PacketMask& mask) const;
+
+    // The bounding rectangle of the projections of the leaf boxes in a width x height image
+    // (not clipped to it): the subject's screen extent, for the framing term. Empty when the
+    // whole subject is behind the camera; unbounded when a leaf box reaches within a hair of
+    // the camera plane (the parts of a box behind the plane are clipped off first). Nodes whose
+    // projection lies inside the rectangle found so far are skipped, so a view visits few
+    // leaves.
+    ScreenRect screenRect(const CameraPose& pose, int width, int height) const;
 
     std::size_t nodeCount() const { return nodes_.size(); }
     std::size_t leafCount() const;

@@ -668,6 +668,11 @@ std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const 
              << (offset >= 0 ? "below" : "above") << " the upper thirds line. ";
         html << formatNumber(100 * s.normalsFraction, 1)
              << "% of the frame is subject surface facing the camera.";
+        if (s.framingPenalty > 0.0) {
+            html << " " << formatNumber(100 * s.framingPenalty, 1)
+                 << "% of the subject's box is outside the framing margin (the quality loses "
+                    "that share).";
+        }
     }
     html << "</p><p>";
     html << "<span class=\"chip " << (s.thirdsError <= thirdsGood + 1e-12 ? "good" : "weak")
@@ -679,7 +684,13 @@ std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const 
          << "</span>";
     html << "<span class=\"chip "
          << (s.weight >= path.planner.highWeight.combo ? "good\">weight high" : "weak\">weight low")
-         << "</span></p>";
+         << "</span>";
+    if (path.evaluation.framing) {
+        html << "<span class=\"chip "
+             << (s.framingPenalty <= 0.0 ? "good\">whole in frame" : "weak\">cut by the frame")
+             << "</span>";
+    }
+    html << "</p>";
     html << "<div class=\"scores\">";
     const std::pair<const char*, std::string> cells[] = {
         {"thirds error", formatNumber(key.thirdsError, 4)},
@@ -923,8 +934,10 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
         std::vector<CameraPose> poses =
             playbackPoses(spline, path.playback.fps, path.playback.seconds);
         for (CameraPose& pose : poses) pose.fovDeg = path.fovDeg;
+        // As `plan` checks: 160 pixels wide at the video's aspect.
+        const int frameWidth = 160, frameHeight = heightForRenderAspect(frameWidth, path.render);
         const std::vector<double> errors =
-            frameThirdsErrors(scene, path.criterion, poses, 160, 120);  // as `plan` checks
+            frameThirdsErrors(scene, path.criterion, poses, frameWidth, frameHeight);
         LineChart chart{"Thirds error of every video frame", "time (s)", "thirds error"};
         chart.colour = "#d6246e";
         chart.markers = false;
@@ -937,8 +950,9 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
             chart.verticalMarks.push_back(spline.keyframeParameter(k) * path.playback.seconds);
         frameChart = lineChart(chart);
         page << " The last chart scores every frame of the "
-             << formatNumber(path.playback.seconds, 1)
-             << " s playback (at 160&times;120); pink lines mark the moments the camera passes a "
+             << formatNumber(path.playback.seconds, 1) << " s playback (at " << frameWidth
+             << "&times;" << frameHeight
+             << "); pink lines mark the moments the camera passes a "
                 "keyframe. Between keyframes the framing is whatever the spline gives.";
     }
     page << "</p>\n<div class=\"charts\">" << lineChart(qualityChart) << lineChart(thirdsChart)

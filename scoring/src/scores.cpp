@@ -24,6 +24,8 @@ ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
     settings.detector = parseDetector(evaluation.subjectDetector).value_or(Detector::Mask);
     settings.threshold = evaluation.threshold;
     settings.normalThreshold = evaluation.normalThreshold;
+    settings.framing = evaluation.framing;
+    settings.framingMargin = evaluation.framingMargin;
     return settings;
 }
 
@@ -206,16 +208,35 @@ ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings) 
     return scores;
 }
 
+double framingShare(const ScreenRect& rect, int width, int height, double margin) {
+    if (!rect.bounded) return 1.0;
+    if (rect.empty() || width <= 0 || height <= 0) return 0.0;
+    const double m = std::clamp(margin, 0.0, 0.49);
+    const double fx0 = m * width, fx1 = (1.0 - m) * width;
+    const double fy0 = m * height, fy1 = (1.0 - m) * height;
+    const double area = (rect.x1 - rect.x0) * (rect.y1 - rect.y0);
+    if (!(area > 0.0) || !std::isfinite(area)) return 1.0;
+    const double ix = std::max(0.0, std::min(rect.x1, fx1) - std::max(rect.x0, fx0));
+    const double iy = std::max(0.0, std::min(rect.y1, fy1) - std::max(rect.y0, fy0));
+    return std::clamp(1.0 - ix * iy / area, 0.0, 1.0);
+}
+
+void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int height,
+                  const ScoringSettings& settings) {
+    scores.framingPenalty =
+        settings.framing ? framingShare(subject, width, height, settings.framingMargin) : 0.0;
+}
+
 double quality(const ViewScores& scores, Criterion criterion) {
     switch (criterion) {
         case Criterion::Thirds:
-            return 1.0 - scores.thirdsError;
+            return std::max(0.0, 1.0 - scores.thirdsError - scores.framingPenalty);
         case Criterion::Normals:
             return scores.normalsFraction;
         case Criterion::Combo:
         case Criterion::Flat:
         case Criterion::Random:
-            return scores.weight;
+            return std::max(0.0, scores.weight - scores.framingPenalty);
     }
     return scores.weight;
 }

@@ -79,8 +79,14 @@ TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     EXPECT_EQ(scene->planner.rootCandidates, 200);
     EXPECT_EQ(scene->planner.criterion, "combo");
     EXPECT_NEAR(scene->planner.highWeight.thirds, 0.96, 1e-12);
+    // No evaluation.size: 320 wide, the height from the render's aspect when the scene is built.
     EXPECT_EQ(scene->evaluation.width, 320);
-    EXPECT_EQ(scene->evaluation.height, 240);
+    EXPECT_EQ(scene->evaluation.height, 0);
+    EvaluationSettings resolved = scene->evaluation;
+    resolveEvaluationSize(resolved, scene->render);
+    EXPECT_EQ(resolved.height, 180);
+    EXPECT_TRUE(scene->evaluation.framing);
+    EXPECT_EQ(scene->evaluation.framingMargin, 0.03);
     EXPECT_EQ(scene->evaluation.subjectDetector, "mask");
     EXPECT_EQ(scene->render.width, defaults.render.width);
     EXPECT_EQ(scene->underwater.fogDensity, defaults.underwater.fogDensity);
@@ -171,6 +177,9 @@ TEST_F(SceneFileTest, OutOfRangeValuesAreRejected) {
                          "render.size[1]: expected an integer in [1, 16384], got 20000"));
     EXPECT_TRUE(contains(errorOf(R"("evaluation": {"size": [0, 240]})"),
                          "evaluation.size[0]: expected an integer in [1, 16384], got 0"));
+    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"framing_margin": 0.3})"),
+                         "evaluation.framing_margin: expected a number in [0, 0.25], got 0.3"));
+    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"framing": 1})"), "evaluation.framing"));
     EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "scale": 0})"),
                          "subject.scale: expected a number > 0, got 0"));
     EXPECT_TRUE(contains(errorOf(R"("planner": {"high_weight": {"thirds": 1.5}})"),
@@ -246,7 +255,7 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
                   "expansion_start": {"thirds": 0.7, "normals": 0.05, "combo": 0.8},
                   "expansion_decay": 0.99, "pitch_limit_min_deg": -5, "pitch_limit_max_deg": 70},
       "evaluation": {"size": [160, 120], "subject_detector": "contour", "threshold": 80,
-                     "normal_threshold": 0.6, "spp": 2},
+                     "normal_threshold": 0.6, "spp": 2, "framing": false, "framing_margin": 0.1},
       "render": {"size": [640, 360], "fps": 24, "seconds": 10, "spp": 8}
     })");
     ASSERT_TRUE(scene.ok()) << scene.error().message;
@@ -336,6 +345,8 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
     EXPECT_EQ(s.evaluation.threshold, 80);
     EXPECT_EQ(s.evaluation.normalThreshold, 0.6);
     EXPECT_EQ(s.evaluation.spp, 2);
+    EXPECT_FALSE(s.evaluation.framing);
+    EXPECT_EQ(s.evaluation.framingMargin, 0.1);
 
     EXPECT_EQ(s.render.width, 640);
     EXPECT_EQ(s.render.height, 360);

@@ -3,6 +3,7 @@
 // detector.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -65,7 +66,8 @@ ExpectedScores scoresFromAovs(const ImageBuffers& image) {
 
 TEST(ScoreCommand, PrintsEveryContractField) {
     const nlohmann::json scores = score({"--camera", "30,auto,auto,15"});
-    for (const char* field : {"thirds_error", "normals_fraction", "weight", "quality"}) {
+    for (const char* field :
+         {"thirds_error", "normals_fraction", "weight", "framing_penalty", "quality"}) {
         ASSERT_TRUE(scores.contains(field)) << field;
         EXPECT_TRUE(scores[field].is_number()) << field;
     }
@@ -88,7 +90,7 @@ TEST(ScoreCommand, ValuesFollowFromTheStillAovs) {
         SCOPED_TRACE(camera);
         const auto exr = work / "view.exr";
         const CommandResult still = runFlypath(
-            {"still", "--camera", camera, "--size", "320x240", "--spp", "1", "-o", exr, "--quiet"});
+            {"still", "--camera", camera, "--size", "320x180", "--spp", "1", "-o", exr, "--quiet"});
         ASSERT_EQ(still.exitCode, 0) << describe(still);
         const auto image = readExr(exr);
         ASSERT_TRUE(image) << image.error().message;
@@ -102,13 +104,40 @@ TEST(ScoreCommand, ValuesFollowFromTheStillAovs) {
         EXPECT_NEAR(scores["normals_fraction"].get<double>(), expected.normalsFraction, 1e-12);
         const double weight = 1.0 - expected.thirdsError + expected.normalsFraction;
         EXPECT_NEAR(scores["weight"].get<double>(), weight, 1e-12);
-        EXPECT_NEAR(scores["quality"].get<double>(), weight, 1e-12) << "combo: quality = weight";
+        const double penalty = scores["framing_penalty"].get<double>();
+        EXPECT_GE(penalty, 0.0);
+        EXPECT_LE(penalty, 1.0);
+        EXPECT_NEAR(scores["quality"].get<double>(), std::max(0.0, weight - penalty), 1e-12)
+            << "combo: quality = weight - framing penalty";
     }
+}
+
+// The evaluation is framed as the video (320 wide at render.size's aspect) unless the scene
+// gives evaluation.size; the paper's scene scores at 4:3 without the framing term.
+TEST(ScoreCommand, TheEvaluationSizeFollowsTheRenderAspect) {
+    EXPECT_EQ(score({"--camera", "30,auto,auto,15"})["size"], nlohmann::json({320, 180}));
+    const std::string paper = std::string(FLYPATH_SOURCE_SCENES_DIR) + "/shipwreck/paper.json";
+    // Close in, where the frame cuts the wreck.
+    const nlohmann::json scores = score({paper, "--camera", "30,20,6,10"});
+    EXPECT_EQ(scores["size"], nlohmann::json({320, 240}));
+    EXPECT_EQ(scores["framing_penalty"].get<double>(), 0.0);
+    EXPECT_EQ(scores["quality"].get<double>(), scores["weight"].get<double>());
+    const nlohmann::json framed = score({"--camera", "30,20,6,10"});
+    EXPECT_GT(framed["framing_penalty"].get<double>(), 0.0);
+    TempDir dir;
+    writeText(dir / "square.json",
+              "{\"subject\": {\"model\": \"" + std::string(FLYPATH_SOURCE_SCENES_DIR) +
+                  "/shipwreck/wreck.glb\"}, \"render\": {\"size\": [720, 720]}}");
+    EXPECT_EQ(score({(dir / "square.json").string(), "--camera", "30,auto,auto,15"})["size"],
+              nlohmann::json({320, 320}));
 }
 
 TEST(ScoreCommand, QualityFollowsTheCriterion) {
     const nlohmann::json thirds = score({"--camera", "30,auto,auto,15", "--criterion", "thirds"});
-    EXPECT_NEAR(thirds["quality"].get<double>(), 1.0 - thirds["thirds_error"].get<double>(), 1e-12);
+    EXPECT_NEAR(thirds["quality"].get<double>(),
+                std::max(0.0, 1.0 - thirds["thirds_error"].get<double>() -
+                                  thirds["framing_penalty"].get<double>()),
+                1e-12);
     const nlohmann::json normals = score({"--camera", "30,auto,auto,15", "--criterion", "normals"});
     EXPECT_NEAR(normals["quality"].get<double>(), normals["normals_fraction"].get<double>(), 1e-12);
 }
@@ -121,7 +150,7 @@ TEST(ScoreCommand, OverlayIsAPngOfTheEvaluationSize) {
     const auto overlay = readPngAsColor(out / "overlay.png");
     ASSERT_TRUE(overlay) << overlay.error().message;
     EXPECT_EQ(overlay->width, 320);
-    EXPECT_EQ(overlay->height, 240);
+    EXPECT_EQ(overlay->height, 180);  // the evaluation size: 320 wide at the video's 16:9
     EXPECT_EQ(folderEntries(out.path()), std::vector<std::string>{"overlay.png"});
 }
 
@@ -133,9 +162,9 @@ TEST(ScoreCommand, ContourDetector) {
     EXPECT_GE(bbox[0], 0);
     EXPECT_GE(bbox[1], 0);
     EXPECT_LE(bbox[0] + bbox[2], 320);
-    EXPECT_LE(bbox[1] + bbox[3], 240);
+    EXPECT_LE(bbox[1] + bbox[3], 180);
     if (bbox[2] > 0) {
-        EXPECT_NEAR(scores["thirds_error"].get<double>(), std::abs(bbox[1] / 240.0 - 1.0 / 3.0),
+        EXPECT_NEAR(scores["thirds_error"].get<double>(), std::abs(bbox[1] / 180.0 - 1.0 / 3.0),
                     1e-12);
     }
     EXPECT_NEAR(

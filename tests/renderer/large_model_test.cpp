@@ -84,7 +84,9 @@ TEST_F(LargeModel, SubjectPixelsMatchAFullRenderAllAroundTheOrbit) {
                         (k % 3) * 0.5 * (settings.orbit.radiusMax - settings.orbit.radiusMin);
         config.height = settings.camera.heightMin +
                         (k % 4) / 3.0 * (settings.camera.heightMax - settings.camera.heightMin);
-        config.pitchDeg = settings.camera.pitchMinDeg + (k % 5) * 10.0;
+        // Up to 24 degrees down: from the lowest heights of the orbit, which is fitted to
+        // leave room for the whole torus, a steeper view passes in front of it.
+        config.pitchDeg = settings.camera.pitchMinDeg + (k % 5) * 6.0;
         const Counts counts =
             compare(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), 320, 240);
         EXPECT_GT(counts.subject, 0u) << "view " << k;

@@ -2,6 +2,7 @@
 // subject's pixels (ids and normals) must be exactly those of a full render.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 
 #include "flypath/assets/scene_file.h"
@@ -85,6 +86,54 @@ TEST_F(SubjectOnly, SubjectPixelsMatchAFullRenderAllAroundTheOrbit) {
     // The point of it: far fewer rays than the whole image.
     EXPECT_LT(traced, total * 3 / 4);
     EXPECT_GE(traced, subject);
+}
+
+// The framing term's rectangle: the subject's box hierarchy projected, unclipped. It holds
+// every subject pixel of a full render (and the wreck's debris the sand and rocks hide, so it
+// is not compared with the pixels' box here; tests/pipeline/framing_test.cpp does that on a
+// model with nothing hidden).
+TEST_F(SubjectOnly, TheScreenRectHoldsTheSubjectAndFitsItClosely) {
+    const SceneSettings& settings = scene_->settings();
+    for (int k = 0; k < 12; ++k) {
+        CameraConfig config;
+        config.angleDeg = 30.0 * k;
+        config.radius = settings.orbit.radiusMin + (k % 2) * 8.0;
+        config.height = settings.camera.heightMin + (k % 4) * 2.5;
+        config.pitchDeg = settings.camera.pitchMinDeg + (k % 5) * 10.0;
+        const CameraPose pose = poseFromConfig(config, settings.orbit, settings.camera.fovDeg);
+        RenderOptions options;
+        options.width = 320;
+        options.height = 180;
+        options.shade = false;
+        ImageBuffers view;
+        scene_->render(pose, options, view);
+        int x0 = options.width, y0 = options.height, x1 = -1, y1 = -1;
+        for (int y = 0; y < view.height; ++y) {
+            for (int x = 0; x < view.width; ++x) {
+                if (view.id[std::size_t(y) * view.width + x] != kIdSubject) continue;
+                x0 = std::min(x0, x);
+                y0 = std::min(y0, y);
+                x1 = std::max(x1, x);
+                y1 = std::max(y1, y);
+            }
+        }
+        ASSERT_GE(x1, 0) << "view " << k;
+        const ScreenRect rect = scene_->subjectScreenRect(pose, options.width, options.height);
+        ASSERT_TRUE(rect.bounded);
+        EXPECT_LE(rect.x0, x0 + 0.5) << "view " << k;
+        EXPECT_LE(rect.y0, y0 + 0.5) << "view " << k;
+        EXPECT_GE(rect.x1, x1 + 0.5) << "view " << k;
+        EXPECT_GE(rect.y1, y1 + 0.5) << "view " << k;
+    }
+    // Behind the camera: nothing; the camera inside the wreck's boxes: unbounded.
+    CameraPose away = poseFromConfig({0.0, settings.orbit.radiusMin, 6.0, 0.0}, settings.orbit,
+                                     settings.camera.fovDeg);
+    away.direction = -away.direction;
+    EXPECT_TRUE(scene_->subjectScreenRect(away, 320, 180).empty());
+    CameraPose inside;
+    inside.position = settings.orbit.centre;
+    inside.direction = {1.0, 0.0, 0.0};
+    EXPECT_FALSE(scene_->subjectScreenRect(inside, 320, 180).bounded);
 }
 
 TEST_F(SubjectOnly, OddImageSizesAndACameraInsideTheWreckStayExact) {

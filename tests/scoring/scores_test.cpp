@@ -319,5 +319,46 @@ TEST(Scores, SettingsFromEvaluationSettings) {
     EXPECT_DOUBLE_EQ(custom.normalThreshold, 0.5);
 }
 
+TEST(Framing, ShareOfTheSubjectsBoxOutsideTheMarginOfTheFrame) {
+    // A 100 x 50 frame with a 10% margin: the inner frame is [10, 90] x [5, 45].
+    EXPECT_DOUBLE_EQ(framingShare({20, 10, 80, 40}, 100, 50, 0.1), 0.0);
+    EXPECT_DOUBLE_EQ(framingShare({10, 5, 90, 45}, 100, 50, 0.1), 0.0);
+    // Half of it below the inner frame's bottom.
+    EXPECT_DOUBLE_EQ(framingShare({20, 35, 40, 55}, 100, 50, 0.1), 0.5);
+    // Half past the right margin and half above the top one: a quarter inside.
+    EXPECT_DOUBLE_EQ(framingShare({70, 0, 110, 10}, 100, 50, 0.1), 0.75);
+    EXPECT_DOUBLE_EQ(framingShare({200, 10, 300, 40}, 100, 50, 0.1), 1.0);
+    ScreenRect unbounded;
+    unbounded.bounded = false;
+    EXPECT_DOUBLE_EQ(framingShare(unbounded, 100, 50, 0.1), 1.0);
+    EXPECT_DOUBLE_EQ(framingShare({}, 100, 50, 0.1), 0.0);  // nothing in view
+}
+
+TEST(Framing, ThePenaltyComesOffTheThirdsAndComboQualities) {
+    ViewScores scores;
+    scores.thirdsError = 0.1;
+    scores.normalsFraction = 0.2;
+    scores.weight = 1.1;
+    ScoringSettings settings;
+    applyFraming(scores, {20, 35, 40, 55}, 100, 50, [] {
+        ScoringSettings s;
+        s.framingMargin = 0.1;
+        return s;
+    }());
+    EXPECT_DOUBLE_EQ(scores.framingPenalty, 0.5);
+    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Thirds), 0.4);
+    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Combo), 0.6);
+    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Flat), 0.6);
+    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Normals), 0.2);  // no framing term
+    EXPECT_DOUBLE_EQ(scores.weight, 1.1);                        // the paper's Eq. 2 as it was
+    settings.framing = false;
+    applyFraming(scores, {20, 35, 40, 55}, 100, 50, settings);
+    EXPECT_EQ(scores.framingPenalty, 0.0);
+    EXPECT_EQ(quality(scores, Criterion::Combo), 1.1);
+    // Never below the hard fail's 0.
+    scores.framingPenalty = 1.0;
+    EXPECT_EQ(quality(scores, Criterion::Thirds), 0.0);
+}
+
 }  // namespace
 }  // namespace flypath

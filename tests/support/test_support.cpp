@@ -7,9 +7,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <fstream>
+#include <glm/gtc/constants.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include "flypath/assets/scene_file.h"
 
 extern char** environ;
 
@@ -133,6 +137,82 @@ SceneSettings studioBoxSettings() {
     settings.evaluation.width = 160;
     settings.evaluation.height = 120;
     return settings;
+}
+
+namespace {
+
+struct Ellipsoid {
+    glm::dvec3 centre;
+    glm::dvec3 radii;
+    glm::dvec3 colour;   // linear
+    double lumps = 0.0;  // relative bumpiness of the surface
+};
+
+// A UV sphere stretched to each ellipsoid, bumped by a few sines (a scan is never smooth),
+// coloured with soft bands; positions times `scale`.
+Model ellipsoidsModel(const std::vector<Ellipsoid>& parts, double scale) {
+    constexpr int kRings = 20, kSegments = 32;
+    Model model;
+    for (const Ellipsoid& part : parts) {
+        TriangleMesh mesh;
+        for (int i = 0; i <= kRings; ++i) {
+            const double theta = glm::pi<double>() * i / kRings;
+            for (int j = 0; j <= kSegments; ++j) {
+                const double phi = glm::two_pi<double>() * j / kSegments;
+                const glm::dvec3 unit{std::sin(theta) * std::cos(phi), std::cos(theta),
+                                      std::sin(theta) * std::sin(phi)};
+                const double bump =
+                    1.0 + part.lumps * (std::sin(5.0 * phi + 2.0 * theta) * std::sin(3.0 * theta));
+                const glm::dvec3 p = part.centre + part.radii * unit * bump;
+                mesh.positions.push_back(glm::vec3(p * scale));
+                mesh.normals.push_back(glm::vec3(glm::normalize(unit / part.radii)));
+                const double band = 0.8 + 0.2 * std::sin(9.0 * theta + 4.0 * phi);
+                mesh.colors.push_back(glm::vec4(glm::vec3(part.colour * band), 1.0f));
+            }
+        }
+        for (int i = 0; i < kRings; ++i) {
+            for (int j = 0; j < kSegments; ++j) {
+                const auto a = unsigned(i * (kSegments + 1) + j), b = a + 1,
+                           c = a + unsigned(kSegments + 1), d = c + 1;
+                // Counter-clockwise seen from outside.
+                mesh.triangles.push_back({a, b, c});
+                mesh.triangles.push_back({b, d, c});
+            }
+        }
+        model.meshes.push_back(std::move(mesh));
+    }
+    return model;
+}
+
+}  // namespace
+
+Model bunnyLikeModel(double scale) {
+    const glm::dvec3 fur{0.42, 0.36, 0.30};
+    return ellipsoidsModel({{{0.0, 0.55, 0.0}, {0.75, 0.55, 0.55}, fur, 0.06},
+                            {{0.62, 1.05, 0.0}, {0.36, 0.33, 0.32}, fur * 1.1, 0.04},
+                            {{0.55, 1.55, 0.13}, {0.09, 0.36, 0.12}, fur * 0.9, 0.02},
+                            {{0.5, 1.52, -0.14}, {0.09, 0.34, 0.12}, fur * 0.9, 0.02},
+                            {{-0.78, 0.55, 0.0}, {0.16, 0.16, 0.16}, {0.6, 0.58, 0.55}, 0.0}},
+                           scale);
+}
+
+Model duckLikeModel(double scale) {
+    const glm::dvec3 yellow{0.80, 0.62, 0.05};
+    return ellipsoidsModel({{{0.0, 0.62, 0.0}, {0.52, 0.62, 0.40}, yellow, 0.03},
+                            {{0.15, 1.58, 0.0}, {0.36, 0.40, 0.34}, yellow, 0.02},
+                            {{0.55, 1.52, 0.0}, {0.25, 0.07, 0.13}, {0.75, 0.25, 0.04}, 0.0}},
+                           scale);
+}
+
+Model wideHullModel(double scale) {
+    const glm::dvec3 rust{0.45, 0.25, 0.15};
+    return ellipsoidsModel({{{0.0, 0.35, 0.0}, {2.5, 0.35, 0.5}, rust, 0.02},
+                            {{-1.0, 0.75, 0.0}, {0.5, 0.2, 0.35}, {0.5, 0.5, 0.45}, 0.0}},
+                           scale);
+}
+
+SceneSettings modelSceneSettings(const std::string& environment) {
+    return sceneForModel("generated.glb", environment);
 }
 
 }  // namespace flypath::testing

@@ -44,4 +44,15 @@ Model boxModel();
 // A studio scene for boxModel(): orbit radius 8-12 around its centre, 160x120 evaluations.
 SceneSettings studioBoxSettings();
 
+// Models generated for the framing and scale tests, each a few closed ellipsoids with vertex
+// colours, in the model's own units times `scale` (resting on y = 0):
+// a bunny-like scan (a lumpy body, head, ears; about 1.7 wide, 1.9 tall, 1.1 deep),
+// a duck-like figure taller than wide (about 1.2 wide, 2.0 tall, 0.8 deep),
+// and a long, low hull (about 5 long, 0.9 tall, 1 wide).
+Model bunnyLikeModel(double scale = 1.0);
+Model duckLikeModel(double scale = 1.0);
+Model wideHullModel(double scale = 1.0);
+// The scene `flypath --model` makes for a model (placed on the ground, orbit fitted to it).
+SceneSettings modelSceneSettings(const std::string& environment = "underwater");
+
 }  // namespace flypath::testing

@@ -28,6 +28,7 @@ struct PathKeyframe {
     double thirdsError = 1.0;
     double normalsFraction = 0.0;
     double weight = 0.0;
+    double framingPenalty = 0.0;  // ViewScores::framingPenalty
     double quality = 0.0;
     bool valid = true;
     double clearance = 0.0;  // at the keyframe, as the evaluator measured it

@@ -33,6 +33,15 @@ struct CameraPose {
     double fovDeg = 50.0;  // vertical field of view
 };
 
+// A rectangle in pixel coordinates (x right, y down, the image spans [0, width] x [0, height]),
+// not clipped to the image: where the subject's bounding boxes project. Unbounded when part of
+// the subject lies beside or behind the camera, where the projection has no finite extent.
+struct ScreenRect {
+    double x0 = 0.0, y0 = 0.0, x1 = 0.0, y1 = 0.0;
+    bool bounded = true;
+    bool empty() const { return bounded && !(x1 > x0 && y1 > y0); }
+};
+
 // x = cx + r cos(angle), z = cz + zScale r sin(angle), y = height; yaw looks at the orbit
 // centre, pitch tilts down from the horizon.
 glm::dvec3 orbitPosition(const CameraConfig& config, const OrbitSettings& orbit);

@@ -65,12 +65,21 @@ struct PlannerSettings {
 };
 
 struct EvaluationSettings {
+    // The evaluation render's size. Height 0 (the default, when a scene file gives no
+    // evaluation.size) means "the final render's aspect": resolveEvaluationSize sets it to
+    // width x render height / render width, so what is scored is framed as the video.
     int width = 320;
-    int height = 240;
+    int height = 0;
     std::string subjectDetector = "mask";  // or "contour"
     int threshold = 60;                    // contour detector: binary threshold on 0-255 gray
     double normalThreshold = 0.7;
     int spp = 1;
+    // Framing term (README "Commands", score): the thirds and combo qualities lose the share of
+    // the subject's projected bounding box that lies outside the frame shrunk by framingMargin
+    // (a fraction of the width and of the height on every side). Off reproduces the paper's
+    // scores.
+    bool framing = true;
+    double framingMargin = 0.03;
 };
 
 struct RenderSettings {
@@ -80,6 +89,11 @@ struct RenderSettings {
     double seconds = 15.0;
     int spp = 4;
 };
+
+// The height of an image `width` pixels wide with the render's aspect (at least 1).
+int heightForRenderAspect(int width, const RenderSettings& render);
+// Gives evaluation.height its value when it is 0 (the render's aspect at evaluation.width).
+void resolveEvaluationSize(EvaluationSettings& evaluation, const RenderSettings& render);
 
 struct UnderwaterSettings {
     glm::dvec3 waterColor{0.05, 0.28, 0.32};     // linear, what far things fade into

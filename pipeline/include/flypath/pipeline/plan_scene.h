@@ -14,10 +14,11 @@ struct PlanRequest {
     Criterion criterion = Criterion::Combo;
     int bestOf = 1;
     // Per-frame thirds error over every playback frame, rendered at this (small) size: it is a
-    // report, and at 160x120 the 450 frames of a 15 s playback cost about 110 evaluations.
+    // report, and at 160x90 the 450 frames of a 15 s playback cost about 80 evaluations.
+    // Height 0: the render's aspect at framingWidth (heightForRenderAspect).
     bool checkFraming = true;
     int framingWidth = 160;
-    int framingHeight = 120;
+    int framingHeight = 0;
     PrmOptions options;
     PlaybackSettings playback;  // fps/seconds/min_clearance/max_height from the scene by from()
 

@@ -84,6 +84,16 @@ public:
     // object or below the ground. Thread-safe.
     double clearance(const glm::dvec3& p) const;
 
+    // Where the subject's box hierarchy (as RenderOptions::subjectOnly's, without the triangles
+    // buried in the ground) projects in a width x height view from `pose`: its bounding
+    // rectangle in pixels, not clipped to the image (the framing term, README "Commands").
+    // Thread-safe.
+    ScreenRect subjectScreenRect(const CameraPose& pose, int width, int height) const;
+    // How much every length of the environment is stretched: 1 for scene files, the subject's
+    // bounding radius over the built-in wreck's (13 units) for models placed on the ground
+    // (README "Bring your own model").
+    double environmentScale() const;
+
     // Renders the view into `out` (resized as needed; buffers are reused). Deterministic: the
     // result never depends on the thread count. Thread-safe for concurrent calls.
     void render(const CameraPose& pose, const RenderOptions& options, ImageBuffers& out) const;
