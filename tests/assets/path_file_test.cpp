@@ -122,6 +122,35 @@ std::string errorAfter(Edit edit) {
     return read.error().message;
 }
 
+TEST(PathFile, RecordsTheEvaluationSizeAndFraming) {
+    PathFile file = samplePathFile();
+    file.evaluation.width = 320;
+    file.evaluation.height = 180;
+    file.evaluation.framingMargin = 0.05;
+    file.keyframes[1].framingPenalty = 0.25;
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(file));
+    EXPECT_EQ(json["settings"]["evaluation"]["width"], 320);
+    EXPECT_EQ(json["settings"]["evaluation"]["height"], 180);
+    EXPECT_EQ(json["settings"]["evaluation"]["framing"], true);
+    EXPECT_EQ(json["settings"]["evaluation"]["framing_margin"], 0.05);
+    EXPECT_EQ(json["keyframes"][1]["framing_penalty"], 0.25);
+    Expected<PathFile> read = pathFileFromJson(json.dump(), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(read->evaluation.height, 180);
+    EXPECT_TRUE(read->evaluation.framing);
+    EXPECT_EQ(read->evaluation.framingMargin, 0.05);
+    EXPECT_EQ(read->keyframes[1].framingPenalty, 0.25);
+    // A file from before the framing term was planned without it.
+    nlohmann::json old = json;
+    old["settings"]["evaluation"].erase("framing");
+    old["settings"]["evaluation"].erase("framing_margin");
+    old["keyframes"][1].erase("framing_penalty");
+    read = pathFileFromJson(old.dump(), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_FALSE(read->evaluation.framing);
+    EXPECT_EQ(read->keyframes[1].framingPenalty, 0.0);
+}
+
 TEST(PathFile, ErrorsNameTheField) {
     EXPECT_EQ(pathFileFromJson("{not json", "path.json")
                   .error()

@@ -2,6 +2,7 @@
 // the criteria and baselines, --best-of, --nodes, --batch, --model, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "cli/cli_fixtures.h"
@@ -67,10 +68,18 @@ TEST_F(PlanCommand, PathFileHasEverySpecField) {
         EXPECT_NEAR(key["weight"].get<double>(),
                     1.0 - key["thirds_error"].get<double>() + key["normals_fraction"].get<double>(),
                     1e-12);
-        EXPECT_DOUBLE_EQ(key["quality"].get<double>(), key["weight"].get<double>());
+        // combo: the weight less the framing term.
+        ASSERT_TRUE(key.contains("framing_penalty"));
+        EXPECT_DOUBLE_EQ(
+            key["quality"].get<double>(),
+            std::max(0.0, key["weight"].get<double>() - key["framing_penalty"].get<double>()));
         qualitySum += key["quality"].get<double>();
     }
     EXPECT_NEAR(path["average_quality"].get<double>(), qualitySum / 4.0, 1e-12);
+    // The evaluation size used is recorded (the fixture's scene gives it: 80x60).
+    EXPECT_EQ(path["settings"]["evaluation"]["width"], 80);
+    EXPECT_EQ(path["settings"]["evaluation"]["height"], 60);
+    EXPECT_EQ(path["settings"]["evaluation"]["framing"], true);
     EXPECT_GE(path["roadmap"]["nodes"].get<long>(), 4);
     EXPECT_GE(path["roadmap"]["evaluations"].get<long>(), 20) << "the root candidates at least";
     EXPECT_TRUE(path["timing"]["seconds"].is_number());
@@ -138,8 +147,11 @@ TEST_F(PlanCommand, OtherCriteria) {
         EXPECT_EQ(path["criterion"], criterion);
         ASSERT_EQ(path["keyframes"].size(), 4u);
         const auto& key = path["keyframes"][1];
-        const double expected = criterion == "thirds" ? 1.0 - key["thirds_error"].get<double>()
-                                                      : key["normals_fraction"].get<double>();
+        // thirds loses the framing term; normals has none.
+        const double expected = criterion == "thirds"
+                                    ? std::max(0.0, 1.0 - key["thirds_error"].get<double>() -
+                                                        key["framing_penalty"].get<double>())
+                                    : key["normals_fraction"].get<double>();
         EXPECT_NEAR(key["quality"].get<double>(), expected, 1e-12) << criterion;
     }
 }

@@ -47,8 +47,8 @@ Touches edgeTouches(const RenderScene& scene, const PathFile& path) {
         }
         for (int y = 0; y < view.height; ++y) {
             const std::size_t row = std::size_t(y) * view.width;
-            sides = sides || view.id[row] == kIdSubject ||
-                    view.id[row + view.width - 1] == kIdSubject;
+            sides =
+                sides || view.id[row] == kIdSubject || view.id[row + view.width - 1] == kIdSubject;
         }
         touches.bottom += bottom;
         touches.top += top;
@@ -105,8 +105,7 @@ TEST(Framing, TheModelOrbitLeavesRoomForTheWholeSubject) {
     const RenderScene tall = modelScene(testing::duckLikeModel());
     const double r = tall.subjectBounds().radius();
     EXPECT_GT(tall.settings().orbit.radiusMax, 2.3 * r * 1.05);
-    EXPECT_NEAR(tall.settings().orbit.radiusMin / tall.settings().orbit.radiusMax, 1.9 / 2.3,
-                1e-9);
+    EXPECT_NEAR(tall.settings().orbit.radiusMin / tall.settings().orbit.radiusMax, 1.9 / 2.3, 1e-9);
     // From the nearest point of the orbit at its largest radius, looking level at the subject's
     // centre, the subject's projection fits inside the frame.
     const SceneSettings& s = tall.settings();
@@ -183,15 +182,16 @@ TEST(Framing, OffTheQualityIsThePapersWeight) {
 TEST(EvaluationSize, FollowsTheRenderAspect) {
     const struct {
         int renderWidth, renderHeight, width, height;
-    } cases[] = {{1280, 720, 320, 180}, {1000, 1000, 320, 320}, {640, 480, 320, 240},
-                 {720, 1280, 320, 569}};
+    } cases[] = {
+        {1280, 720, 320, 180}, {1000, 1000, 320, 320}, {640, 480, 320, 240}, {720, 1280, 320, 569}};
     for (const auto& c : cases) {
         SceneSettings settings = testing::modelSceneSettings("studio");
         settings.render.width = c.renderWidth;
         settings.render.height = c.renderHeight;
         Expected<RenderScene> scene = RenderScene::fromModel(testing::boxModel(), settings);
         ASSERT_TRUE(scene);
-        const RenderOptions options = ViewEvaluator(scene.value(), Criterion::Combo).renderOptions();
+        const RenderOptions options =
+            ViewEvaluator(scene.value(), Criterion::Combo).renderOptions();
         EXPECT_EQ(options.width, c.width) << c.renderWidth << "x" << c.renderHeight;
         EXPECT_EQ(options.height, c.height) << c.renderWidth << "x" << c.renderHeight;
     }
