@@ -122,6 +122,10 @@ void optional(const Json& parent, const std::string& key, const std::string& whe
 void readSettings(const Json& root, PathFile& file) {
     auto it = root.find("settings");
     if (it == root.end()) return;
+    // Files from before the framing term have no evaluation.framing: they were planned without.
+    if (const auto evaluation = it->find("evaluation");
+        evaluation != it->end() && evaluation->is_object() && !evaluation->contains("framing"))
+        file.evaluation.framing = false;
     schema::Reader settings(*it, "settings");
     schema::describePlanSettings(
         settings, file.orbit, file.camera, file.planner, file.evaluation, file.render,
@@ -167,6 +171,7 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     key.normalsFraction =
         number(require(value, "normals_fraction", at), join(at, "normals_fraction"));
     key.weight = number(require(value, "weight", at), join(at, "weight"));
+    optional(value, "framing_penalty", at, key.framingPenalty, number);
     key.quality = number(require(value, "quality", at), join(at, "quality"));
     optional(value, "valid", at, key.valid, boolean);
     optional(value, "clearance", at, key.clearance, number);
@@ -290,6 +295,7 @@ std::string pathFileToJson(const PathFile& file) {
                              {"thirds_error", key.thirdsError},
                              {"normals_fraction", key.normalsFraction},
                              {"weight", key.weight},
+                             {"framing_penalty", key.framingPenalty},
                              {"quality", key.quality},
                              {"valid", key.valid},
                              {"clearance", key.clearance}});

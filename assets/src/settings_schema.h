@@ -153,9 +153,7 @@ public:
         Writer child(object_[key] = OrderedJson::object());
         describe(child);
     }
-    void number(const char* key, double value, const Range& = kAnyNumber) {
-        object_[key] = value;
-    }
+    void number(const char* key, double value, const Range& = kAnyNumber) { object_[key] = value; }
     template <class Int>
     void integer(const char* key, Int value, long long, long long) {
         object_[key] = value;
@@ -250,6 +248,8 @@ void describeEvaluation(V& v, S& evaluation) {
     v.integer("threshold", evaluation.threshold, 0, 255);
     v.number("normal_threshold", evaluation.normalThreshold, Range::between(-1.0, 1.0));
     v.integer("spp", evaluation.spp, 1, kMaxSamplesPerPixel);
+    v.boolean("framing", evaluation.framing);
+    v.number("framing_margin", evaluation.framingMargin, Range::between(0.0, 0.25));
 }
 
 template <class V, class S>

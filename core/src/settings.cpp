@@ -2,6 +2,9 @@
 // table an enum, read both ways (parseEnum, enumName in settings.h).
 #include "flypath/core/settings.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace flypath {
 
 namespace {
@@ -26,5 +29,15 @@ constexpr EnumName<EnvironmentType> kEnvironmentNames[] = {
 std::span<const EnumName<Detector>> enumNames(Detector) { return kDetectorNames; }
 std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNames; }
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
+
+int heightForRenderAspect(int width, const RenderSettings& render) {
+    if (render.width <= 0 || render.height <= 0) return std::max(1, width * 3 / 4);
+    const double height = double(width) * double(render.height) / double(render.width);
+    return std::max(1, int(std::lround(height)));
+}
+
+void resolveEvaluationSize(EvaluationSettings& evaluation, const RenderSettings& render) {
+    if (evaluation.height <= 0) evaluation.height = heightForRenderAspect(evaluation.width, render);
+}
 
 }  // namespace flypath
