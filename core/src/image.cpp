@@ -1,6 +1,10 @@
 #include "flypath/core/image.h"
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <limits>
 
 namespace flypath {
 
@@ -12,13 +16,73 @@ std::uint8_t linearToSrgb8(float linear) {
     return std::uint8_t(std::lround(srgb * 255.0f));
 }
 
-std::vector<std::uint8_t> toRgb8(const ImageBuffers& image) {
-    std::vector<std::uint8_t> rgb(image.pixelCount() * 3, 0);
-    if (image.color.size() != image.pixelCount() * 4) return rgb;
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = linearToSrgb8(image.color[4 * i + c]);
+namespace {
+
+// thresholds[k - 1] is the smallest float whose linearToSrgb8 is k (k = 1..255), found by
+// bisection over the float values of (0, 1), whose bit patterns are ordered as they are: an
+// 8-bit value is then the number of thresholds at or below the float, the exact result of
+// linearToSrgb8 without a pow a channel.
+struct SrgbThresholds {
+    std::array<float, 255> thresholds{};
+    SrgbThresholds() {
+        for (int k = 1; k <= 255; ++k) {
+            std::uint32_t low = 0,
+                          high = std::bit_cast<std::uint32_t>(1.0f);  // f(low) < k <= f(high)
+            while (high - low > 1) {
+                const std::uint32_t middle = low + (high - low) / 2;
+                if (linearToSrgb8(std::bit_cast<float>(middle)) >= k) {
+                    high = middle;
+                } else {
+                    low = middle;
+                }
+            }
+            thresholds[std::size_t(k - 1)] = std::bit_cast<float>(high);
+        }
     }
+    std::uint8_t operator()(float linear) const {
+        if (!(linear > 0.0f)) return 0;  // also NaN
+        if (linear >= 1.0f) return 255;
+        return std::uint8_t(std::upper_bound(thresholds.begin(), thresholds.end(), linear) -
+                            thresholds.begin());
+    }
+};
+
+const SrgbThresholds& srgbThresholds() {
+    static const SrgbThresholds table;
+    return table;
+}
+
+}  // namespace
+
+std::uint8_t linearToSrgb8Fast(float linear) { return srgbThresholds()(linear); }
+
+std::vector<std::uint8_t> toRgb8(const ImageBuffers& image) {
+    std::vector<std::uint8_t> rgb;
+    toRgb8(image, rgb);
     return rgb;
+}
+
+void toRgb8(const ImageBuffers& image, std::vector<std::uint8_t>& rgb) {
+    rgb.assign(image.pixelCount() * 3, 0);
+    if (image.color.size() != image.pixelCount() * 4) return;
+    const SrgbThresholds& srgb = srgbThresholds();
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = srgb(image.color[4 * i + c]);
+    }
+}
+
+double psnr8(const ImageBuffers& a, const ImageBuffers& b) {
+    std::vector<std::uint8_t> x, y;
+    toRgb8(a, x);
+    toRgb8(b, y);
+    if (x.size() != y.size() || x.empty()) return 0.0;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double d = double(x[i]) - double(y[i]);
+        sum += d * d;
+    }
+    if (sum == 0.0) return std::numeric_limits<double>::infinity();
+    return 10.0 * std::log10(255.0 * 255.0 / (sum / double(x.size())));
 }
 
 }  // namespace flypath

@@ -27,7 +27,16 @@ struct ImageBuffers {
 
 // sRGB transfer, exact and shared by every 8-bit writer.
 std::uint8_t linearToSrgb8(float linear);
+// The same value from a table of the 255 thresholds between 8-bit steps, without a pow: what
+// every image conversion below uses (tests/core compare the two).
+std::uint8_t linearToSrgb8Fast(float linear);
 // 8-bit sRGB RGB pixels of a colour buffer (width * height * 3 bytes).
 std::vector<std::uint8_t> toRgb8(const ImageBuffers& image);
+// The same into `rgb`, whose memory is reused.
+void toRgb8(const ImageBuffers& image, std::vector<std::uint8_t>& rgb);
+
+// Peak signal-to-noise ratio in dB of two colour buffers of one size as 8-bit sRGB images
+// (R, G and B): 10 log10(255^2 / mean squared difference); +inf when they are the same.
+double psnr8(const ImageBuffers& a, const ImageBuffers& b);
 
 }  // namespace flypath
