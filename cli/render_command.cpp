@@ -24,6 +24,7 @@ struct RenderCommandOptions {
     std::optional<double> fps;
     std::optional<double> seconds;
     std::optional<int> spp;
+    std::string sampling;
     std::string frames;
     std::string shard;
     std::string format = "png";
@@ -66,6 +67,7 @@ int runRender(const RenderCommandOptions& options) {
     settings.fps = options.fps.value_or(path.render.fps);
     settings.seconds = options.seconds.value_or(path.render.seconds);
     settings.spp = options.spp.value_or(path.render.spp);
+    if (!options.sampling.empty()) settings.sampling = *parseEnum<Sampling>(options.sampling);
     if (!options.size.empty()) {
         std::tie(settings.width, settings.height) = parseSize(options.size, "--size");
     }
@@ -100,7 +102,7 @@ int runRender(const RenderCommandOptions& options) {
     wanted.width = settings.width;
     wanted.height = settings.height;
     wanted.spp = settings.spp;
-    wanted.sampling = kSamplePattern;
+    wanted.sampling = samplePattern(settings);
     wanted.format = options.format;
     wanted.fps = settings.fps;
     wanted.seconds = settings.seconds;
@@ -155,8 +157,14 @@ Command addRenderCommand(CLI::App& root) {
         ->check(CLI::Range(1.0, 240.0));
     app->add_option("--seconds", options->seconds, "Duration in seconds (default 15)")
         ->check(CLI::Range(0.05, 36000.0));
-    app->add_option("--spp", options->spp, "Samples per pixel (default 4)")
+    app->add_option("--spp", options->spp,
+                    "Samples per pixel: the most a pixel gets with adaptive sampling, every "
+                    "pixel's with fixed (default: the path's, 16)")
         ->check(CLI::Range(1, 1024));
+    app->add_option("--sampling", options->sampling,
+                    "adaptive (one sample a pixel, more at edges and detail) or fixed "
+                    "(default: the path's, adaptive)")
+        ->check(CLI::IsMember({"adaptive", "fixed"}));
     app->add_option("--frames", options->frames,
                     "Render only frames A..B-1 (numbering as in the full render)")
         ->type_name("A:B");

@@ -1,4 +1,6 @@
 // flypath still: one view of the scene, as a PNG or a multi-channel EXR.
+#include <optional>
+
 #include "commands.h"
 #include "common.h"
 #include "flypath/assets/image_io.h"
@@ -15,7 +17,8 @@ struct StillOptions {
     std::string keyframe;
     std::string output;
     std::string size = "1280x720";
-    int spp = 4;
+    std::optional<int> spp;
+    std::string sampling;
     double time = 0.0;
 };
 
@@ -49,11 +52,13 @@ int runStill(const StillOptions& options) {
                               scene.settings().orbit, scene.settings().camera.fovDeg);
     }
     orFail(scene.setTime(options.time));
-    RenderOptions render;
-    render.width = width;
-    render.height = height;
-    render.spp = options.spp;
+    RenderSettings frame = scene.settings().render;
+    frame.width = width;
+    frame.height = height;
+    frame.spp = options.spp.value_or(frame.spp);
+    if (!options.sampling.empty()) frame.sampling = *parseEnum<Sampling>(options.sampling);
     ImageBuffers image;
+    const RenderOptions render = frameRenderOptions(frame);
     scene.render(pose, render, image);
     orFail(writeImage(options.output, image));
     return kExitSuccess;
@@ -66,9 +71,13 @@ void addStillOptions(CLI::App& app, StillOptions& options) {
     app.add_option("--keyframe", options.keyframe, "PATH.json:K, keyframe K of a planned path");
     app.add_option("-o,--output", options.output, "Output FILE.png or FILE.exr")->required();
     app.add_option("--size", options.size, "Image size WxH")->capture_default_str();
-    app.add_option("--spp", options.spp, "Samples per pixel")
-        ->check(CLI::Range(1, 1024))
-        ->capture_default_str();
+    app.add_option("--spp", options.spp,
+                   "Samples per pixel: the most a pixel gets with adaptive sampling, every "
+                   "pixel's with fixed (default: the scene's render.spp, 16)")
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--sampling", options.sampling,
+                   "adaptive or fixed (default: the scene's render.sampling, adaptive)")
+        ->check(CLI::IsMember({"adaptive", "fixed"}));
     app.add_option("--time", options.time, "Scene time in seconds (seaweed, bubbles, caustics)")
         ->check(CLI::Range(0.0, 1e6));
 }

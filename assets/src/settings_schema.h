@@ -153,9 +153,7 @@ public:
         Writer child(object_[key] = OrderedJson::object());
         describe(child);
     }
-    void number(const char* key, double value, const Range& = kAnyNumber) {
-        object_[key] = value;
-    }
+    void number(const char* key, double value, const Range& = kAnyNumber) { object_[key] = value; }
     template <class Int>
     void integer(const char* key, Int value, long long, long long) {
         object_[key] = value;
@@ -257,6 +255,7 @@ void describeRender(V& v, S& render) {
     v.size(render.width, render.height);
     v.number("fps", render.fps, Range::between(kMinFps, kMaxFps));
     v.number("seconds", render.seconds, kPositive);
+    v.choice("sampling", render.sampling);
     v.integer("spp", render.spp, 1, kMaxSamplesPerPixel);
     v.require(render.fps * render.seconds <= kMaxFrames, "seconds",
               formatNumber(render.seconds) + " s at " + formatNumber(render.fps) +

@@ -21,10 +21,16 @@ constexpr EnumName<EnvironmentType> kEnvironmentNames[] = {
     {EnvironmentType::Studio, "studio"},
 };
 
+constexpr EnumName<Sampling> kSamplingNames[] = {
+    {Sampling::Adaptive, "adaptive"},
+    {Sampling::Fixed, "fixed"},
+};
+
 }  // namespace
 
 std::span<const EnumName<Detector>> enumNames(Detector) { return kDetectorNames; }
 std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNames; }
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
+std::span<const EnumName<Sampling>> enumNames(Sampling) { return kSamplingNames; }
 
 }  // namespace flypath

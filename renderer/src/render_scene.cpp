@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <glm/gtc/constants.hpp>
@@ -15,6 +16,7 @@
 #include "embree_handles.h"
 #include "environment.h"
 #include "subject_hierarchy.h"
+#include "texture_filter.h"
 
 namespace flypath {
 
@@ -89,12 +91,26 @@ glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
 }
 
 // Stratified sample offsets inside a pixel: an R2 low-discrepancy sequence that starts at the
-// pixel centre, so sample 0 (which also fills the AOVs) is the centre ray.
-glm::dvec2 sampleOffset(int sample) {
+// pixel centre, so sample 0 (which also fills the AOVs) is the centre ray. Single precision, as
+// the primary directions are computed; a table for the first kOffsetTable samples.
+glm::vec2 computeSampleOffset(int sample) {
     constexpr double g = 1.32471795724474602596;
     const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
     double x = 0.5 + a1 * sample, y = 0.5 + a2 * sample;
-    return {x - std::floor(x), y - std::floor(y)};
+    return {float(x - std::floor(x)), float(y - std::floor(y))};
+}
+constexpr int kOffsetTable = 1024;
+const std::array<glm::vec2, kOffsetTable>& sampleOffsets() {
+    static const std::array<glm::vec2, kOffsetTable> table = [] {
+        std::array<glm::vec2, kOffsetTable> offsets{};
+        for (int i = 0; i < kOffsetTable; ++i) offsets[std::size_t(i)] = computeSampleOffset(i);
+        return offsets;
+    }();
+    return table;
+}
+glm::vec2 sampleOffset(int sample) {
+    return sample < kOffsetTable ? sampleOffsets()[std::size_t(sample)]
+                                 : computeSampleOffset(sample);
 }
 
 void translateModel(Model& model, const glm::vec3& offset) {
@@ -152,15 +168,53 @@ struct RenderScene::Impl {
     }
     Status poseAnimated();
 
-    // The surface seen by a lane; the material (albedo, shading normal) only when asked for.
-    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial) const;
+    // The camera set-up every packet of one render shares.
+    struct View {
+        glm::dvec3 origin{0.0};
+        glm::dmat3 eyeFromWorld{1.0};
+        // Primary directions in single precision, as Embree takes them: image point (px, py)
+        // (pixels from the top left corner) looks along right * (px * sx - ax) +
+        // up * (ay - py * sy) - back, normalized.
+        glm::vec3 right{1, 0, 0}, up{0, 1, 0}, back{0, 0, 1};
+        float sx = 0, sy = 0, ax = 0, ay = 0;
+        // The angle one pixel spans at the image centre: a ray's footprint at distance t is
+        // about t * pixelAngle wide (before the surface's slant).
+        double pixelAngle = 0.0;
+        float shadowBias = 0.0f;
+    };
+    View view(const CameraPose& pose, const RenderOptions& options) const;
+
+    // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
+    // with textures filtered over the footprint of a ray spreading `spread` radians.
+    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
                            double visibility) const;
-    // The pixels [x0, x1) x [y0, y1) of one tile; with a mask, only its marked packets.
-    void renderTile(const CameraPose& pose, const RenderOptions& options, int x0, int y0, int x1,
-                    int y1, const PacketMask* mask, ImageBuffers& out) const;
+    // Primary rays through the image points (px[l], py[l]) of the valid lanes.
+    void castPrimary(const View& v, const float* px, const float* py, const int* valid,
+                     RTCIntersectContext& context, RayHitPacket& packet,
+                     std::array<glm::dvec3, kPacket>& directions) const;
+    // Shadow rays and shading of the valid lanes' hits.
+    void shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
+                    const std::array<glm::dvec3, kPacket>& directions, const int* valid,
+                    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const;
+    // The pixels [x0, x1) x [y0, y1) of one tile, options.spp samples each; with a mask, only
+    // its marked packets. Returns the primary rays traced.
+    std::uint64_t renderTile(const View& v, const RenderOptions& options, int x0, int y0, int x1,
+                             int y1, const PacketMask* mask, ImageBuffers& out) const;
+    // Adaptive sampling, after one sample a pixel: marks the pixels of rows [y0, y1) that
+    // differ from a neighbour (object id, depth, colour).
+    void markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
+                        const std::vector<std::uint8_t>& srgb, std::vector<std::uint8_t>& marks,
+                        int y0, int y1) const;
+    // More samples in the marked pixels of one tile: a second stage for all of them, the rest
+    // up to options.spp where the second stage's samples disagree. Returns the rays traced.
+    std::uint64_t refineTile(const View& v, const RenderOptions& options,
+                             const AdaptiveSampling& rules, int x0, int y0, int x1, int y1,
+                             const std::vector<std::uint8_t>& marks, ImageBuffers& out) const;
+    // The mip pyramids of the subject's textures (indexed as Model::textures).
+    std::vector<MipTexture> mips;
 };
 
 unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
@@ -343,7 +397,8 @@ Status RenderScene::Impl::poseAnimated() {
     return Status::success();
 }
 
-SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial) const {
+SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial,
+                                      double spread) const {
     SurfaceHit s;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = geometryOf(rh.hit.instID[0][lane], geomId);
@@ -389,11 +444,27 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
         if (info.material >= 0 && info.material < int(subject.materials.size())) {
             const Material& material = subject.materials[info.material];
             color *= glm::dvec4(material.baseColorFactor);
-            if (material.baseColorTexture >= 0 &&
-                material.baseColorTexture < int(subject.textures.size()) && !mesh.uvs.empty()) {
-                const glm::vec2 uv =
-                    w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
-                color *= glm::dvec4(subject.textures[material.baseColorTexture].sample(uv));
+            if (material.baseColorTexture >= 0 && material.baseColorTexture < int(mips.size()) &&
+                !mesh.uvs.empty()) {
+                const MipTexture& texture = mips[std::size_t(material.baseColorTexture)];
+                const glm::vec2 t0 = mesh.uvs[tri.x], t1 = mesh.uvs[tri.y], t2 = mesh.uvs[tri.z];
+                const glm::vec2 uv = w * t0 + u * t1 + v * t2;
+                // The ray's footprint in texels: its width on the surface (wider where the
+                // surface is seen at a slant; the geometric mean of the footprint ellipse's
+                // axes) times the triangle's texels per unit length.
+                const glm::dvec3 edgeCross = glm::cross(glm::dvec3(p1 - p0), glm::dvec3(p2 - p0));
+                const double area = glm::length(edgeCross);
+                const glm::vec2 d1 = t1 - t0, d2 = t2 - t0;
+                const double uvArea = std::abs(double(d1.x) * d2.y - double(d1.y) * d2.x) *
+                                      double(texture.width()) * double(texture.height());
+                float texels = 0.0f;
+                if (area > 0.0) {
+                    const double slant =
+                        std::max(std::abs(glm::dot(edgeCross, direction)) / area, 1e-3);
+                    texels = float(double(s.distance) * spread / std::sqrt(slant) *
+                                   std::sqrt(uvArea / area));
+                }
+                color *= glm::dvec4(texture.sample(uv, texels));
             }
         }
         albedo = glm::dvec3(color);
@@ -460,62 +531,129 @@ glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& dir
     return color;
 }
 
-void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& options, int x0,
-                                   int y0, int x1, int y1, const PacketMask* mask,
-                                   ImageBuffers& out) const {
-    const glm::dmat3 eyeFromWorldM = eyeFromWorld(pose);
-    const glm::dmat3 worldFromEye = glm::transpose(eyeFromWorldM);
-    const glm::dvec3 right = worldFromEye[0], up = worldFromEye[1], back = worldFromEye[2];
+RenderScene::Impl::View RenderScene::Impl::view(const CameraPose& pose,
+                                                const RenderOptions& options) const {
+    View v;
+    v.origin = pose.position;
+    v.eyeFromWorld = eyeFromWorld(pose);
+    const glm::dmat3 worldFromEye = glm::transpose(v.eyeFromWorld);
+    v.right = glm::vec3(worldFromEye[0]);
+    v.up = glm::vec3(worldFromEye[1]);
+    v.back = glm::vec3(worldFromEye[2]);
     const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
     const double aspect = double(options.width) / double(options.height);
+    v.sx = float(2.0 * tanHalf * aspect / options.width);
+    v.sy = float(2.0 * tanHalf / options.height);
+    v.ax = float(tanHalf * aspect);
+    v.ay = float(tanHalf);
+    v.pixelAngle = 2.0 * tanHalf / options.height;
+    v.shadowBias = float(1e-3 * environment.scale());
+    return v;
+}
+
+void RenderScene::Impl::castPrimary(const View& v, const float* px, const float* py,
+                                    const int* valid, RTCIntersectContext& context,
+                                    RayHitPacket& packet,
+                                    std::array<glm::dvec3, kPacket>& directions) const {
+    for (int lane = 0; lane < kPacket; ++lane) {
+        const float ex = px[lane] * v.sx - v.ax;
+        const float ey = v.ay - py[lane] * v.sy;
+        glm::vec3 d = v.right * ex + v.up * ey - v.back;
+        d *= 1.0f / std::sqrt(glm::dot(d, d));
+        directions[lane] = glm::dvec3(d);
+        setRay(packet, lane, v.origin, directions[lane], kInfinity);
+    }
+    // valid is not const in Embree's signature but is only read.
+    rtcIntersect8(const_cast<int*>(valid), scene.get(), &context, &packet.rh);
+}
+
+void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
+                                   const std::array<glm::dvec3, kPacket>& directions,
+                                   const int* valid, RTCIntersectContext& context,
+                                   std::array<glm::dvec3, kPacket>& colours) const {
+    // Shadow rays toward the sun from every lit surface.
+    alignas(32) int shadowValid[kPacket];
+    RayPacket shadow;
+    for (int lane = 0; lane < kPacket; ++lane) {
+        // Unused lanes hold a finite, empty ray (tnear > tfar): without 8-wide kernels (SSE)
+        // Embree traces the packet as a stream, which ignores the valid mask and skips only
+        // such rays.
+        shadowValid[lane] = 0;
+        shadow.r.org_x[lane] = shadow.r.org_y[lane] = shadow.r.org_z[lane] = 0.0f;
+        shadow.r.dir_x[lane] = shadow.r.dir_y[lane] = 0.0f;
+        shadow.r.dir_z[lane] = 1.0f;
+        shadow.r.tnear[lane] = 1.0f;
+        shadow.r.tfar[lane] = 0.0f;
+        shadow.r.time[lane] = 0.0f;
+        shadow.r.mask[lane] = 0xFFFFFFFFu;
+        shadow.r.id[lane] = unsigned(lane);
+        shadow.r.flags[lane] = 0;
+        if (!valid[lane] || !hits[lane].hit) continue;
+        const glm::dvec3& sn = hits[lane].shadingNormal;
+        const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
+        if (glm::dot(n, sun) <= 0.0) continue;
+        shadowValid[lane] = -1;
+        const glm::dvec3 origin = hits[lane].position + double(v.shadowBias) * n;
+        shadow.r.org_x[lane] = float(origin.x);
+        shadow.r.org_y[lane] = float(origin.y);
+        shadow.r.org_z[lane] = float(origin.z);
+        shadow.r.dir_x[lane] = float(sun.x);
+        shadow.r.dir_y[lane] = float(sun.y);
+        shadow.r.dir_z[lane] = float(sun.z);
+        shadow.r.tnear[lane] = v.shadowBias;
+        shadow.r.tfar[lane] = kInfinity;
+    }
+    rtcOccluded8(shadowValid, scene.get(), &context, &shadow.r);
+    for (int lane = 0; lane < kPacket; ++lane) {
+        if (!valid[lane]) continue;
+        const double visibility = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
+        colours[lane] = shade(hits[lane], directions[lane], visibility);
+    }
+}
+
+std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& options, int x0,
+                                            int y0, int x1, int y1, const PacketMask* mask,
+                                            ImageBuffers& out) const {
     const bool shadeColor = options.shade && !options.castOnly;
     const int spp = shadeColor ? std::max(1, options.spp) : 1;
-    const float shadowBias = float(1e-3 * environment.scale());
-    // Primary directions in single precision, as Embree takes them: pixel (px, py) looks along
-    // right * (px * sx - ax) + up * (ay - py * sy) - back, normalized.
-    const glm::vec3 rightF(right), upF(up), backF(back);
-    const float sx = float(2.0 * tanHalf * aspect / options.width);
-    const float sy = float(2.0 * tanHalf / options.height);
-    const float ax = float(tanHalf * aspect), ay = float(tanHalf);
-
     RTCIntersectContext primaryContext;
     rtcInitIntersectContext(&primaryContext);
     primaryContext.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCIntersectContext shadowContext;
     rtcInitIntersectContext(&shadowContext);
+    std::uint64_t samples = 0;
+    // Each of the spp samples filters textures over its share of the pixel, so that their
+    // average is the pixel's box filter, as one sample's lookup over the whole pixel is.
+    const double spread = v.pixelAngle / std::sqrt(double(spp));
 
     for (int ys = y0; ys < y1; ys += kPacketHeight) {
         for (int xs = x0; xs < x1; xs += kPacketWidth) {
             if (mask && !mask->traced(xs, ys)) continue;
             // Lane l is pixel (xs + l % 4, ys + l / 4); lanes outside the image stay invalid.
             std::array<std::size_t, kPacket> pixels{};
-            std::array<bool, kPacket> inside{};
+            alignas(32) int valid[kPacket];
             for (int lane = 0; lane < kPacket; ++lane) {
                 const int x = xs + lane % kPacketWidth, y = ys + lane / kPacketWidth;
-                inside[lane] = x < x1 && y < y1;
-                pixels[lane] = inside[lane] ? std::size_t(y) * options.width + x : 0;
+                const bool inside = x < x1 && y < y1;
+                valid[lane] = inside ? -1 : 0;
+                pixels[lane] = inside ? std::size_t(y) * options.width + x : 0;
+                samples += inside ? std::uint64_t(spp) : 0;
             }
             std::array<glm::dvec3, kPacket> accumulated{};
             for (int sample = 0; sample < spp; ++sample) {
-                const glm::dvec2 offset = sampleOffset(sample);
-                alignas(32) int valid[kPacket];
+                const glm::vec2 offset = sampleOffset(sample);
+                float px[kPacket], py[kPacket];
+                for (int lane = 0; lane < kPacket; ++lane) {
+                    px[lane] = float(xs + lane % kPacketWidth) + offset.x;
+                    py[lane] = float(ys + lane / kPacketWidth) + offset.y;
+                }
                 RayHitPacket packet;
                 std::array<glm::dvec3, kPacket> directions{};
-                const float ox = float(xs) + float(offset.x), oy = float(ys) + float(offset.y);
-                for (int lane = 0; lane < kPacket; ++lane) {
-                    valid[lane] = inside[lane] ? -1 : 0;
-                    const float ex = (ox + float(lane % kPacketWidth)) * sx - ax;
-                    const float ey = ay - (oy + float(lane / kPacketWidth)) * sy;
-                    glm::vec3 d = rightF * ex + upF * ey - backF;
-                    d *= 1.0f / std::sqrt(glm::dot(d, d));
-                    directions[lane] = glm::dvec3(d);
-                    setRay(packet, lane, pose.position, directions[lane], kInfinity);
-                }
-                rtcIntersect8(valid, scene.get(), &primaryContext, &packet.rh);
+                castPrimary(v, px, py, valid, primaryContext, packet, directions);
 
                 if (options.castOnly) {
                     for (int lane = 0; lane < kPacket; ++lane) {
-                        if (!inside[lane]) continue;
+                        if (!valid[lane]) continue;
                         const std::size_t pixel = pixels[lane];
                         const unsigned geomId = packet.rh.hit.geomID[lane];
                         const GeometryInfo* info =
@@ -529,71 +667,33 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
                 }
                 std::array<SurfaceHit, kPacket> hits;
                 for (int lane = 0; lane < kPacket; ++lane) {
-                    if (inside[lane]) hits[lane] = surface(packet.rh, lane, shadeColor);
+                    if (valid[lane]) {
+                        hits[lane] = surface(packet.rh, lane, shadeColor, spread);
+                    }
                 }
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
-                        if (!inside[lane]) continue;
+                        if (!valid[lane]) continue;
                         const std::size_t pixel = pixels[lane];
                         const SurfaceHit& hit = hits[lane];
                         out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
                         out.id[pixel] = hit.id;
-                        const glm::dvec3 n = hit.hit ? eyeFromWorldM * hit.normal : glm::dvec3(0.0);
+                        const glm::dvec3 n =
+                            hit.hit ? v.eyeFromWorld * hit.normal : glm::dvec3(0.0);
                         out.normal[3 * pixel + 0] = float(n.x);
                         out.normal[3 * pixel + 1] = float(n.y);
                         out.normal[3 * pixel + 2] = float(n.z);
                     }
                 }
                 if (!shadeColor) continue;
-
-                // Shadow rays toward the sun from every lit surface.
-                alignas(32) int shadowValid[kPacket];
-                RayPacket shadow;
-                for (int lane = 0; lane < kPacket; ++lane) {
-                    // Unused lanes hold a finite, empty ray (tnear > tfar): without 8-wide
-                    // kernels (SSE) Embree traces the packet as a stream, which ignores the
-                    // valid mask and skips only such rays.
-                    shadowValid[lane] = 0;
-                    shadow.r.org_x[lane] = shadow.r.org_y[lane] = shadow.r.org_z[lane] = 0.0f;
-                    shadow.r.dir_x[lane] = shadow.r.dir_y[lane] = 0.0f;
-                    shadow.r.dir_z[lane] = 1.0f;
-                    shadow.r.tnear[lane] = 1.0f;
-                    shadow.r.tfar[lane] = 0.0f;
-                    shadow.r.time[lane] = 0.0f;
-                    shadow.r.mask[lane] = 0xFFFFFFFFu;
-                    shadow.r.id[lane] = unsigned(lane);
-                    shadow.r.flags[lane] = 0;
-                    if (!inside[lane] || !hits[lane].hit) continue;
-                    const glm::dvec3& sn = hits[lane].shadingNormal;
-                    const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
-                    if (glm::dot(n, sun) <= 0.0) continue;
-                    shadowValid[lane] = -1;
-                    const glm::dvec3 origin = hits[lane].position + double(shadowBias) * n;
-                    shadow.r.org_x[lane] = float(origin.x);
-                    shadow.r.org_y[lane] = float(origin.y);
-                    shadow.r.org_z[lane] = float(origin.z);
-                    shadow.r.dir_x[lane] = float(sun.x);
-                    shadow.r.dir_y[lane] = float(sun.y);
-                    shadow.r.dir_z[lane] = float(sun.z);
-                    shadow.r.tnear[lane] = shadowBias;
-                    shadow.r.tfar[lane] = kInfinity;
-                    shadow.r.time[lane] = 0.0f;
-                    shadow.r.mask[lane] = 0xFFFFFFFFu;
-                    shadow.r.id[lane] = unsigned(lane);
-                    shadow.r.flags[lane] = 0;
-                }
-                rtcOccluded8(shadowValid, scene.get(), &shadowContext, &shadow.r);
-                for (int lane = 0; lane < kPacket; ++lane) {
-                    if (!inside[lane]) continue;
-                    const double visibility =
-                        shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
-                    accumulated[lane] += shade(hits[lane], directions[lane], visibility);
-                }
+                std::array<glm::dvec3, kPacket> colours{};
+                shadeLanes(v, hits, directions, valid, shadowContext, colours);
+                for (int lane = 0; lane < kPacket; ++lane) accumulated[lane] += colours[lane];
             }
             if (!shadeColor) continue;
             for (int lane = 0; lane < kPacket; ++lane) {
-                if (!inside[lane]) continue;
+                if (!valid[lane]) continue;
                 const std::size_t pixel = pixels[lane];
                 const glm::dvec3 c = accumulated[lane] / double(spp);
                 out.color[4 * pixel + 0] = float(c.r);
@@ -603,6 +703,186 @@ void RenderScene::Impl::renderTile(const CameraPose& pose, const RenderOptions& 
             }
         }
     }
+    return samples;
+}
+
+namespace {
+
+// Pixels are compared as the 8-bit sRGB values they are written as.
+struct Srgb8 {
+    std::uint8_t c[3];
+};
+Srgb8 toSrgb8(float r, float g, float b) {
+    return {{linearToSrgb8Fast(r), linearToSrgb8Fast(g), linearToSrgb8Fast(b)}};
+}
+int difference(const Srgb8& a, const Srgb8& b) {
+    return std::max({std::abs(int(a.c[0]) - int(b.c[0])), std::abs(int(a.c[1]) - int(b.c[1])),
+                     std::abs(int(a.c[2]) - int(b.c[2]))});
+}
+
+}  // namespace
+
+void RenderScene::Impl::markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
+                                       const std::vector<std::uint8_t>& srgb,
+                                       std::vector<std::uint8_t>& marks, int y0, int y1) const {
+    const int w = image.width, h = image.height;
+    const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
+    // The neighbours in opposite pairs: left/right, up/down and the two diagonals.
+    constexpr int kPairs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+    for (int y = y0; y < y1; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const std::size_t p = std::size_t(y) * w + x;
+            const Srgb8& cp = colours[p];
+            const float dp = image.depth[p];
+            const std::uint8_t idp = image.id[p];
+            bool refine = false;
+            for (const auto& pair : kPairs) {
+                const int ax = std::clamp(x - pair[0], 0, w - 1),
+                          ay = std::clamp(y - pair[1], 0, h - 1);
+                const int bx = std::clamp(x + pair[0], 0, w - 1),
+                          by = std::clamp(y + pair[1], 0, h - 1);
+                const std::size_t a = std::size_t(ay) * w + ax, b = std::size_t(by) * w + bx;
+                // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
+                if (image.id[a] != idp || image.id[b] != idp) {
+                    refine = true;
+                    break;
+                }
+                // Depth edges: one part of an object in front of another.
+                const float da = image.depth[a], db = image.depth[b];
+                if (std::isfinite(dp) &&
+                    ((std::isfinite(da) &&
+                      std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
+                     (std::isfinite(db) &&
+                      std::abs(dp - db) > rules.depthRatio * std::min(dp, db)))) {
+                    refine = true;
+                    break;
+                }
+                // Colour that does not change linearly through the pixel (an edge, a thin line,
+                // detail): a smooth gradient, however steep, is sampled well by its centre.
+                const Srgb8 &ca = colours[a], &cb = colours[b];
+                for (int c = 0; c < 3 && !refine; ++c) {
+                    const int curvature = 2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c]);
+                    refine = std::abs(curvature) > 2 * rules.neighbourContrast;
+                }
+                if (refine) break;
+            }
+            marks[p] = refine ? 1 : 0;
+        }
+    }
+}
+
+std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& options,
+                                            const AdaptiveSampling& rules, int x0, int y0, int x1,
+                                            int y1, const std::vector<std::uint8_t>& marks,
+                                            ImageBuffers& out) const {
+    constexpr int kTilePixels = kTileWidth * kTileHeight;
+    struct PixelSamples {
+        std::size_t pixel = 0;
+        int x = 0, y = 0;
+        glm::dvec3 sum{0.0};
+        Srgb8 low{}, high{};  // the range of the samples so far, as 8-bit sRGB
+        unsigned ids = 0;     // bit i: a sample saw object id i
+        int count = 1;
+    };
+    std::array<PixelSamples, kTilePixels> pixels;
+    int marked = 0;
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            const std::size_t p = std::size_t(y) * options.width + x;
+            if (!marks[p]) continue;
+            PixelSamples& s = pixels[std::size_t(marked++)];
+            s.pixel = p;
+            s.x = x;
+            s.y = y;
+            const float* c = &out.color[4 * p];
+            s.sum = glm::dvec3(c[0], c[1], c[2]);
+            s.low = s.high = toSrgb8(c[0], c[1], c[2]);
+            s.ids = 1u << (out.id[p] & 31u);
+        }
+    }
+    if (marked == 0) return 0;
+
+    RTCIntersectContext primaryContext;
+    rtcInitIntersectContext(&primaryContext);
+    primaryContext.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext shadowContext;
+    rtcInitIntersectContext(&shadowContext);
+    std::uint64_t traced = 0;
+
+    // Samples [first, last) of the listed pixels, eight (pixel, sample) pairs a packet, in
+    // pixel order then sample order, so every pixel's sum adds its samples in the same order.
+    std::array<int, kTilePixels> list{};
+    auto trace = [&](int listed, int first, int last) {
+        const int perPixel = last - first;
+        const long items = long(listed) * perPixel;
+        // Texture footprints as in renderTile, for a pixel of `last` samples.
+        const double spread = v.pixelAngle / std::sqrt(double(last));
+        for (long begin = 0; begin < items; begin += kPacket) {
+            float px[kPacket], py[kPacket];
+            alignas(32) int valid[kPacket];
+            int owner[kPacket];
+            for (int lane = 0; lane < kPacket; ++lane) {
+                const long item = begin + lane;
+                valid[lane] = item < items ? -1 : 0;
+                // Unused lanes repeat the last item's ray, so the packet stays coherent.
+                const long used = std::min(item, items - 1);
+                owner[lane] = list[std::size_t(used / perPixel)];
+                const PixelSamples& s = pixels[std::size_t(owner[lane])];
+                const glm::vec2 offset = sampleOffset(first + int(used % perPixel));
+                px[lane] = float(s.x) + offset.x;
+                py[lane] = float(s.y) + offset.y;
+            }
+            RayHitPacket packet;
+            std::array<glm::dvec3, kPacket> directions{};
+            castPrimary(v, px, py, valid, primaryContext, packet, directions);
+            std::array<SurfaceHit, kPacket> hits;
+            for (int lane = 0; lane < kPacket; ++lane) {
+                if (valid[lane]) hits[lane] = surface(packet.rh, lane, true, spread);
+            }
+            std::array<glm::dvec3, kPacket> colours{};
+            shadeLanes(v, hits, directions, valid, shadowContext, colours);
+            for (int lane = 0; lane < kPacket; ++lane) {
+                if (!valid[lane]) continue;
+                PixelSamples& s = pixels[std::size_t(owner[lane])];
+                s.sum += colours[lane];
+                const Srgb8 c =
+                    toSrgb8(float(colours[lane].r), float(colours[lane].g), float(colours[lane].b));
+                for (int k = 0; k < 3; ++k) {
+                    s.low.c[k] = std::min(s.low.c[k], c.c[k]);
+                    s.high.c[k] = std::max(s.high.c[k], c.c[k]);
+                }
+                s.ids |= 1u << (hits[lane].id & 31u);
+                ++s.count;
+                ++traced;
+            }
+        }
+    };
+
+    const int spp = std::max(1, options.spp);
+    // Second stage: a few samples in every marked pixel.
+    const int second = std::min(spp, rules.secondStageSamples);
+    for (int i = 0; i < marked; ++i) list[std::size_t(i)] = i;
+    if (second > 1) trace(marked, 1, second);
+    // Third stage: the rest, where those samples disagree (an edge or detail inside the pixel).
+    if (spp > second) {
+        int listed = 0;
+        for (int i = 0; i < marked; ++i) {
+            const PixelSamples& s = pixels[std::size_t(i)];
+            const bool mixed = (s.ids & (s.ids - 1)) != 0;
+            if (mixed || difference(s.high, s.low) > rules.sampleSpread) {
+                list[std::size_t(listed++)] = i;
+            }
+        }
+        if (listed > 0) trace(listed, second, spp);
+    }
+    for (int i = 0; i < marked; ++i) {
+        const PixelSamples& s = pixels[std::size_t(i)];
+        const glm::dvec3 c = s.sum / double(s.count);
+        out.color[4 * s.pixel + 0] = float(c.r);
+        out.color[4 * s.pixel + 1] = float(c.g);
+        out.color[4 * s.pixel + 2] = float(c.b);
+    }
+    return traced;
 }
 
 RenderScene::RenderScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -660,6 +940,11 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
                                         radius * std::sin(golden * i)};
     }
     impl->subjectTree = SubjectHierarchy(impl->subject.meshes);
+    // Each pyramid on its own: the same levels for any thread count.
+    const std::vector<Texture>& textures = impl->subject.textures;
+    impl->mips.resize(textures.size());
+    tbb::parallel_for(std::size_t{0}, textures.size(),
+                      [&](std::size_t i) { impl->mips[i] = MipTexture(textures[i]); });
     if (Status status = impl->buildEmbree(isa.value_or(widestRayIsa())); !status) {
         return status.error();
     }
@@ -734,8 +1019,21 @@ double RenderScene::clearance(const glm::dvec3& p) const {
     return std::min(nearest, aboveGround);
 }
 
-void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
-                         ImageBuffers& out) const {
+RenderOptions frameRenderOptions(const RenderSettings& settings) {
+    RenderOptions options;
+    options.width = settings.width;
+    options.height = settings.height;
+    options.spp = settings.spp;
+    options.adaptive.enabled = settings.sampling == Sampling::Adaptive;
+    return options;
+}
+
+const char* samplePattern(const RenderSettings& settings) {
+    return settings.sampling == Sampling::Adaptive ? kAdaptiveSamplePattern : kSamplePattern;
+}
+
+RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& options,
+                                ImageBuffers& out) const {
     out.width = options.width;
     out.height = options.height;
     const std::size_t pixels = out.pixelCount();
@@ -764,23 +1062,66 @@ void RenderScene::render(const CameraPose& pose, const RenderOptions& options,
         std::fill(out.id.begin(), out.id.end(), std::uint8_t(kIdNothing));
         std::fill(out.color.begin(), out.color.end(), 0.0f);
     }
+    // Adaptive: one sample a pixel first, then more where the image needs them. Every
+    // decision reads only the first pass's finished image or a pixel's own samples, so the
+    // result does not depend on the order in which tiles run.
+    const bool adaptive = options.adaptive.enabled && shade && !masked && options.spp > 1;
+    RenderOptions first = options;
+    if (adaptive) first.spp = 1;
+    const Impl::View v = impl_->view(pose, options);
     const int tilesX = (options.width + kTileWidth - 1) / kTileWidth;
     const int tilesY = (options.height + kTileHeight - 1) / kTileHeight;
-    auto renderTiles = [&](int begin, int end) {
-        for (int tile = begin; tile < end; ++tile) {
-            const int x = (tile % tilesX) * kTileWidth, y = (tile / tilesX) * kTileHeight;
-            impl_->renderTile(pose, options, x, y, std::min(x + kTileWidth, options.width),
-                              std::min(y + kTileHeight, options.height), masked ? &mask : nullptr,
-                              out);
+    std::atomic<std::uint64_t> samples{0};
+    auto forTiles = [&](auto&& work) {
+        auto run = [&](int begin, int end) {
+            std::uint64_t traced = 0;
+            for (int tile = begin; tile < end; ++tile) {
+                const int x = (tile % tilesX) * kTileWidth, y = (tile / tilesX) * kTileHeight;
+                traced += work(x, y, std::min(x + kTileWidth, options.width),
+                               std::min(y + kTileHeight, options.height));
+            }
+            samples += traced;
+        };
+        if (options.parallel) {
+            tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY),
+                              [&](const tbb::blocked_range<int>& r) { run(r.begin(), r.end()); });
+        } else {
+            run(0, tilesX * tilesY);
         }
     };
-    if (options.parallel) {
-        tbb::parallel_for(
-            tbb::blocked_range<int>(0, tilesX * tilesY),
-            [&](const tbb::blocked_range<int>& r) { renderTiles(r.begin(), r.end()); });
-    } else {
-        renderTiles(0, tilesX * tilesY);
+    forTiles([&](int x0, int y0, int x1, int y1) {
+        return impl_->renderTile(v, first, x0, y0, x1, y1, masked ? &mask : nullptr, out);
+    });
+    RenderStats stats;
+    if (adaptive) {
+        std::vector<std::uint8_t> marks(pixels, 0), srgb(pixels * 3);
+        const AdaptiveSampling& rules = options.adaptive;
+        auto convert = [&](int y0, int y1) {
+            for (std::size_t p = std::size_t(y0) * options.width;
+                 p < std::size_t(y1) * options.width; ++p) {
+                for (int c = 0; c < 3; ++c)
+                    srgb[3 * p + c] = linearToSrgb8Fast(out.color[4 * p + c]);
+            }
+        };
+        if (options.parallel) {
+            tbb::parallel_for(
+                tbb::blocked_range<int>(0, options.height),
+                [&](const tbb::blocked_range<int>& r) { convert(r.begin(), r.end()); });
+            tbb::parallel_for(
+                tbb::blocked_range<int>(0, options.height), [&](const tbb::blocked_range<int>& r) {
+                    impl_->markRefinement(out, rules, srgb, marks, r.begin(), r.end());
+                });
+        } else {
+            convert(0, options.height);
+            impl_->markRefinement(out, rules, srgb, marks, 0, options.height);
+        }
+        for (std::uint8_t m : marks) stats.refinedPixels += m;
+        forTiles([&](int x0, int y0, int x1, int y1) {
+            return impl_->refineTile(v, options, rules, x0, y0, x1, y1, marks, out);
+        });
     }
+    stats.samples = samples.load();
+    return stats;
 }
 
 }  // namespace flypath

@@ -152,7 +152,7 @@ TEST_F(RenderCommand, TheManifestRecordsThePixelSettings) {
     EXPECT_EQ(manifest["frames"], 6);
     EXPECT_EQ(manifest["size"], nlohmann::json({64, 36}));
     EXPECT_EQ(manifest["spp"], 1);
-    EXPECT_EQ(manifest["sampling"], "r2");
+    EXPECT_EQ(manifest["sampling"], "r2-adaptive");  // the default sampling
     EXPECT_EQ(manifest["frame_format"], "png");
     EXPECT_EQ(manifest["fps"], 6.0);
     EXPECT_EQ(manifest["seconds"], 1.0);
@@ -175,11 +175,13 @@ TEST_F(RenderCommand, OtherSettingsIntoTheSameFolderAreRefusedNamingTheDifferenc
         std::vector<std::string> options;
         std::string named;
     };
-    const std::vector<Case> cases = {{{"--size", "32x18"}, "size 64x36 (this render: 32x18)"},
-                                     {{"--spp", "2"}, "spp 1 (this render: 2)"},
-                                     {{"--fps", "12"}, "fps 6 (this render: 12)"},
-                                     {{"--seconds", "2"}, "seconds 1 (this render: 2)"},
-                                     {{"--format", "exr"}, "format png (this render: exr)"}};
+    const std::vector<Case> cases = {
+        {{"--size", "32x18"}, "size 64x36 (this render: 32x18)"},
+        {{"--spp", "2"}, "spp 1 (this render: 2)"},
+        {{"--sampling", "fixed"}, "sampling r2-adaptive (this render: r2)"},
+        {{"--fps", "12"}, "fps 6 (this render: 12)"},
+        {{"--seconds", "2"}, "seconds 1 (this render: 2)"},
+        {{"--format", "exr"}, "format png (this render: exr)"}};
     for (const Case& c : cases) {
         SCOPED_TRACE(c.named);
         const CommandResult result = render(out / "frames", args({"--shard", "1/2"}, c.options));
@@ -282,6 +284,23 @@ TEST_F(RenderCommand, OneAndTwoThreadsGiveIdenticalPngFrames) {
     ASSERT_EQ(render(out / "one", {"--threads", "1"}).exitCode, 0);
     ASSERT_EQ(render(out / "two", {"--threads", "2"}).exitCode, 0);
     expectSameFiles(out / "one", out / "two");
+}
+
+TEST_F(RenderCommand, AdaptiveFramesAreTheSameBytesOnAnyThreadCountAndShard) {
+    // Up to 8 samples a pixel, where the first pass sees edges or detail.
+    const std::vector<std::string> adaptive = {"--spp", "8", "--size", "160x90"};
+    ASSERT_EQ(render(out / "one", args(adaptive, {"--threads", "1"})).exitCode, 0);
+    ASSERT_EQ(render(out / "two", args(adaptive, {"--threads", "2"})).exitCode, 0);
+    expectSameFiles(out / "one", out / "two");
+    ASSERT_EQ(render(out / "shards", args(adaptive, {"--shard", "0/2", "--threads", "2"})).exitCode,
+              0);
+    ASSERT_EQ(render(out / "shards", args(adaptive, {"--shard", "1/2", "--threads", "1"})).exitCode,
+              0);
+    expectSameFiles(out / "one", out / "shards");
+    // More samples than one where they are needed: not the 1-sample frames.
+    ASSERT_EQ(render(out / "single", {"--size", "160x90"}).exitCode, 0);
+    EXPECT_NE(readFile(out / "one" / "frame_00003.png"),
+              readFile(out / "single" / "frame_00003.png"));
 }
 
 TEST_F(RenderCommand, OneAndTwoThreadsGiveIdenticalExrFrames) {

@@ -21,6 +21,8 @@ namespace flypath {
 enum class Detector { Mask, Contour };
 enum class Criterion { Thirds, Normals, Combo, Flat, Random };
 enum class EnvironmentType { Underwater, Studio };
+// How final frames are sampled (README "Sampling").
+enum class Sampling { Adaptive, Fixed };
 
 // Each enum's names as scene files, path.json and the command line spell them, in the order
 // messages list them. One table an enum (settings.cpp), read both ways.
@@ -32,6 +34,7 @@ struct EnumName {
 std::span<const EnumName<Detector>> enumNames(Detector);
 std::span<const EnumName<Criterion>> enumNames(Criterion);
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType);
+std::span<const EnumName<Sampling>> enumNames(Sampling);
 
 template <class Enum>
 std::optional<Enum> parseEnum(std::string_view name) {
@@ -138,7 +141,10 @@ struct RenderSettings {
     int height = 720;
     double fps = 30.0;
     double seconds = 15.0;
-    int spp = 4;
+    // "adaptive": one sample a pixel, more (up to spp) only where the image needs them;
+    // "fixed": spp samples in every pixel (README "Sampling").
+    Sampling sampling = Sampling::Adaptive;
+    int spp = 16;
 };
 
 struct UnderwaterSettings {

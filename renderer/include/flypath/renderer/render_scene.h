@@ -1,6 +1,7 @@
 #pragma once
 // A scene ready to ray-cast: the subject model plus the generated environment, on Embree.
 // Embree itself stays private to the renderer module.
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,14 +22,35 @@ std::optional<RayIsa> parseRayIsa(const std::string& name);
 bool cpuSupports(RayIsa isa);
 RayIsa widestRayIsa();  // the widest this CPU runs, at most avx2
 
-// The sub-pixel sample pattern RenderOptions::spp draws from (the R2 sequence); frame manifests
-// record it.
+// The sub-pixel sample pattern RenderOptions::spp draws from (the R2 sequence), and the
+// same with adaptive sampling; frame manifests record it.
 inline constexpr const char* kSamplePattern = "r2";
+inline constexpr const char* kAdaptiveSamplePattern = "r2-adaptive";
+
+// Adaptive anti-aliasing (README "Sampling"): every pixel gets one sample, at its centre;
+// a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
+// seaweed, bubbles), in depth or in colour gets `secondStageSamples` in all, and where those
+// samples disagree (their colours spread, or they see different objects) the rest up to
+// RenderOptions::spp. Samples are the first ones of the same R2 sequence a fixed render uses,
+// averaged with equal weights. Only the first pass's finished image and a pixel's own samples
+// decide, so the result is the same for any thread count.
+struct AdaptiveSampling {
+    bool enabled = false;
+    // Colours are compared as the 8-bit sRGB values they are written as, by their largest
+    // channel difference.
+    int neighbourContrast = 6;
+    float depthRatio = 0.1f;  // |d1 - d2| > depthRatio * min(d1, d2) is a depth edge
+    int secondStageSamples = 4;
+    int sampleSpread = 10;  // the spread of a pixel's samples that asks for more
+};
 
 struct RenderOptions {
     int width = 320;
     int height = 240;
-    int spp = 1;           // a fixed stratified pattern of spp samples per pixel
+    // Samples per pixel of a fixed stratified pattern; with adaptive sampling, the most a
+    // pixel gets.
+    int spp = 1;
+    AdaptiveSampling adaptive;
     bool shade = true;     // colour with shadows, caustics and water; false: id/normal/depth only
     bool parallel = true;  // tiles on the TBB pool; false for callers that parallelize over views
     // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
@@ -41,6 +63,17 @@ struct RenderOptions {
     // model's size, projected conservatively (clipped where a box crosses the camera plane),
     // so finding them costs the same for a 30k- or an 8M-triangle model.
     bool subjectOnly = false;
+};
+
+// The options of a final frame or still with the render settings (size, sampling, spp).
+RenderOptions frameRenderOptions(const RenderSettings& settings);
+// kSamplePattern or kAdaptiveSamplePattern, as the settings sample.
+const char* samplePattern(const RenderSettings& settings);
+
+// What one render did.
+struct RenderStats {
+    std::uint64_t samples = 0;        // primary rays traced (a fixed render: pixels x spp)
+    std::uint64_t refinedPixels = 0;  // adaptive: pixels that got more than the first sample
 };
 
 struct SceneStats {
@@ -86,7 +119,8 @@ public:
 
     // Renders the view into `out` (resized as needed; buffers are reused). Deterministic: the
     // result never depends on the thread count. Thread-safe for concurrent calls.
-    void render(const CameraPose& pose, const RenderOptions& options, ImageBuffers& out) const;
+    RenderStats render(const CameraPose& pose, const RenderOptions& options,
+                       ImageBuffers& out) const;
 
     struct Impl;
 

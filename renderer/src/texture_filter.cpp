@@ -1,0 +1,120 @@
+#include "texture_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flypath {
+
+namespace {
+
+double wrapUnit(float coordinate) {
+    if (!std::isfinite(coordinate)) return 0.0;
+    const double c = coordinate;
+    const double wrapped = c - std::floor(c);
+    return wrapped < 1.0 ? wrapped : 0.0;
+}
+
+int wrapIndex(long long index, int size) {
+    const long long wrapped = index % size;
+    return int(wrapped < 0 ? wrapped + size : wrapped);
+}
+
+// One axis of a box downsampling from `from` to `to` texels: destination texel i averages the
+// source interval [i * from / to, (i + 1) * from / to), partial texels weighted by coverage.
+struct Tap {
+    int index;
+    float weight;
+};
+std::vector<std::vector<Tap>> boxTaps(int from, int to) {
+    std::vector<std::vector<Tap>> taps(static_cast<std::size_t>(to));
+    const double ratio = double(from) / double(to);
+    for (int i = 0; i < to; ++i) {
+        const double a = i * ratio, b = (i + 1) * ratio;
+        for (int s = int(std::floor(a)); s < int(std::ceil(b)) && s < from; ++s) {
+            const double overlap = std::min(b, s + 1.0) - std::max(a, double(s));
+            if (overlap > 0.0) taps[std::size_t(i)].push_back({s, float(overlap / ratio)});
+        }
+    }
+    return taps;
+}
+
+}  // namespace
+
+MipTexture::MipTexture(const Texture& texture) {
+    if (texture.width <= 0 || texture.height <= 0 ||
+        texture.rgba.size() < std::size_t(texture.width) * std::size_t(texture.height) * 4) {
+        return;
+    }
+    base_ = &texture;
+    int width = texture.width, height = texture.height;
+    auto source = [&](int x, int y) -> glm::vec4 {
+        if (levels_.empty()) {
+            const std::size_t i = (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4;
+            return {texture.rgba[i], texture.rgba[i + 1], texture.rgba[i + 2], texture.rgba[i + 3]};
+        }
+        return levels_.back().texels[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+    };
+    while (width > 1 || height > 1) {
+        const int w = std::max(1, width / 2), h = std::max(1, height / 2);
+        const auto tapsX = boxTaps(width, w), tapsY = boxTaps(height, h);
+        // Separable: rows first, then columns.
+        std::vector<glm::vec4> rows(std::size_t(w) * std::size_t(height));
+        for (int y = 0; y < height; ++y) {
+            for (int x = 0; x < w; ++x) {
+                glm::vec4 sum(0.0f);
+                for (const Tap& t : tapsX[std::size_t(x)]) sum += t.weight * source(t.index, y);
+                rows[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum;
+            }
+        }
+        Level level;
+        level.width = w;
+        level.height = h;
+        level.texels.resize(std::size_t(w) * std::size_t(h));
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                glm::vec4 sum(0.0f);
+                for (const Tap& t : tapsY[std::size_t(y)]) {
+                    sum += t.weight * rows[std::size_t(t.index) * std::size_t(w) + std::size_t(x)];
+                }
+                level.texels[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum;
+            }
+        }
+        levels_.push_back(std::move(level));
+        width = w;
+        height = h;
+    }
+}
+
+glm::vec4 MipTexture::bilinear(int level, glm::vec2 uv) const {
+    if (level == 0) return base_->sample(uv);
+    const Level& l = levels_[std::size_t(level - 1)];
+    // Texel centres at (i + 0.5) / size, as Texture::sample.
+    const double x = wrapUnit(uv.x) * l.width - 0.5;
+    const double y = wrapUnit(uv.y) * l.height - 0.5;
+    const double x0 = std::floor(x), y0 = std::floor(y);
+    const float fx = float(x - x0), fy = float(y - y0);
+    const int left = wrapIndex((long long)x0, l.width),
+              right = wrapIndex((long long)x0 + 1, l.width);
+    const int top = wrapIndex((long long)y0, l.height);
+    const int bottom = wrapIndex((long long)y0 + 1, l.height);
+    auto texel = [&](int column, int row) {
+        return l.texels[std::size_t(row) * std::size_t(l.width) + std::size_t(column)];
+    };
+    const glm::vec4 upper = glm::mix(texel(left, top), texel(right, top), fx);
+    const glm::vec4 lower = glm::mix(texel(left, bottom), texel(right, bottom), fx);
+    return glm::mix(upper, lower, fy);
+}
+
+glm::vec4 MipTexture::sample(glm::vec2 uv, float texels) const {
+    if (!base_) return glm::vec4(1.0f);
+    if (!(texels > 1.0f)) return base_->sample(uv);  // also NaN
+    const int top = levels() - 1;
+    const float lod = std::min(std::log2(texels), float(top));
+    const int lower = std::min(int(lod), top);
+    const float t = lod - float(lower);
+    const glm::vec4 a = bilinear(lower, uv);
+    if (lower == top || t <= 0.0f) return a;
+    return glm::mix(a, bilinear(lower + 1, uv), t);
+}
+
+}  // namespace flypath

@@ -1,0 +1,43 @@
+#pragma once
+// Filtered texture lookups: a mip pyramid of a model's base colour texture, sampled
+// trilinearly at the level that matches a ray's footprint, so that a texture seen from afar
+// (many texels under a pixel) reads as its average instead of shimmering from frame to frame.
+// Everything here is plain arithmetic on fixed data: the same lookup gives the same bits on
+// any thread.
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "flypath/core/mesh.h"
+
+namespace flypath {
+
+class MipTexture {
+public:
+    MipTexture() = default;
+    // Level 0 is `texture` itself, which must outlive this; levels 1.. halve each side (to at
+    // least 1) with an exact box filter (any size, not only powers of two).
+    explicit MipTexture(const Texture& texture);
+
+    bool empty() const { return base_ == nullptr; }
+    int width() const { return base_ ? base_->width : 0; }
+    int height() const { return base_ ? base_->height : 0; }
+    int levels() const { return int(levels_.size()) + (base_ ? 1 : 0); }
+
+    // The colour at uv (repeat wrapping) over a footprint `texels` level-0 texels wide:
+    // bilinear on level 0 up to one texel, trilinear between the two levels around
+    // log2(texels) above it. texels <= 1 is exactly Texture::sample.
+    glm::vec4 sample(glm::vec2 uv, float texels) const;
+
+private:
+    struct Level {
+        int width = 0;
+        int height = 0;
+        std::vector<glm::vec4> texels;
+    };
+    glm::vec4 bilinear(int level, glm::vec2 uv) const;
+
+    const Texture* base_ = nullptr;
+    std::vector<Level> levels_;  // levels 1..
+};
+
+}  // namespace flypath
