@@ -1,5 +1,7 @@
 #include "bench_support.h"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -8,6 +10,13 @@
 #include "flypath/pipeline/scene_loader.h"
 
 namespace flypath {
+
+double processCpuSeconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+           1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 // The built-in scene, built once for every benchmark that needs it; null (with the reason in
 // `error`) when it cannot be loaded.

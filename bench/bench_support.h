@@ -17,4 +17,8 @@ const RenderScene* builtInScene(std::string& error);
 // same work.
 std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int count);
 
+// CPU seconds of every thread of the process so far: on a shared machine, a steadier measure
+// of the work than the wall time.
+double processCpuSeconds();
+
 }  // namespace flypath

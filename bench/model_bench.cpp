@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "bench_support.h"
 #include "closed_model.h"
 #include "flypath/assets/scene_file.h"
 #include "flypath/pipeline/plan_scene.h"
@@ -77,15 +78,6 @@ std::size_t statusBytes(const char* key) {
     }
     return 0;
 }
-// CPU seconds of every thread of the process so far: on a shared machine, a steadier measure
-// of the work than the wall time.
-double processCpuSeconds() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-           1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 // Restarts the peak (VmHWM) at the current resident size.
 void resetPeak() {
     std::ofstream clear("/proc/self/clear_refs");

@@ -32,6 +32,7 @@ void BM_BareRayCast(benchmark::State& state) {
     options.castOnly = true;
     options.parallel = false;
     tbb::enumerable_thread_specific<ImageBuffers> buffers;
+    const double cpuStart = processCpuSeconds();
     for (auto _ : state) {
         tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t i) {
             ImageBuffers& view = buffers.local();
@@ -39,39 +40,84 @@ void BM_BareRayCast(benchmark::State& state) {
             benchmark::DoNotOptimize(view.depth.data());
         });
     }
+    const double cpu = processCpuSeconds() - cpuStart;
     const double views = double(state.iterations()) * double(poses.size());
+    // Per CPU-second of all threads: steadier than the wall-time rate on a shared machine.
+    state.counters["rays_per_cpu_second"] = views * options.width * options.height / cpu;
     state.counters["views_per_second"] = benchmark::Counter(views, benchmark::Counter::kIsRate);
     state.counters["rays_per_second"] =
         benchmark::Counter(views * options.width * options.height, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BareRayCast)->Arg(64)->UseRealTime()->Unit(benchmark::kMillisecond);
 
-// BENCHMARKS.md: 1280x720 final frames (4 samples a pixel, shaded, shadows), tiles on the pool.
-void BM_RenderFrame(benchmark::State& state) {
+// BENCHMARKS.md "Final frames": 1280x720 frames of one view, shaded, with shadows, tiles on
+// the pool. BM_RenderFrame/default is what `render` does by default (adaptive sampling, up to
+// RenderSettings::spp); /1, /4 and /16 are fixed samples a pixel, for comparison. Counters:
+// frames and pixels a second, primary rays a pixel, and the PSNR (8-bit sRGB, dB) against a
+// 64-spp fixed render of the same view (rendered once, outside the timing).
+const CameraPose& frameView(const RenderScene& scene) {
+    static const CameraPose pose = [&] {
+        const SceneSettings& settings = scene.settings();
+        return poseFromConfig(sampleViewpoints(settings, 8)[3], settings.orbit,
+                              settings.camera.fovDeg);
+    }();
+    return pose;
+}
+
+const ImageBuffers& referenceFrame(const RenderScene& scene, const RenderOptions& options) {
+    static const ImageBuffers reference = [&] {
+        RenderOptions fixed = options;
+        fixed.adaptive.enabled = false;
+        fixed.spp = 64;
+        ImageBuffers image;
+        scene.render(frameView(scene), fixed, image);
+        return image;
+    }();
+    return reference;
+}
+
+void renderFrames(benchmark::State& state, const RenderOptions& options) {
     std::string error;
     const RenderScene* scene = builtInScene(error);
     if (!scene) {
         state.SkipWithError(("built-in scene: " + error).c_str());
         return;
     }
-    const SceneSettings& settings = scene->settings();
-    const CameraPose pose =
-        poseFromConfig(sampleViewpoints(settings, 8)[3], settings.orbit, settings.camera.fovDeg);
-    RenderOptions options;
-    options.width = 1280;
-    options.height = 720;
-    options.spp = int(state.range(0));
+    const CameraPose& pose = frameView(*scene);
     ImageBuffers frame;
+    RenderStats stats;
+    const double cpuStart = processCpuSeconds();
     for (auto _ : state) {
-        scene->render(pose, options, frame);
+        stats = scene->render(pose, options, frame);
         benchmark::DoNotOptimize(frame.color.data());
     }
+    const double cpu = processCpuSeconds() - cpuStart;
     const double frames = double(state.iterations());
+    const double pixels = double(options.width) * double(options.height);
     state.counters["frames_per_second"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
-    state.counters["rays_per_second"] = benchmark::Counter(
-        frames * options.width * options.height * options.spp, benchmark::Counter::kIsRate);
+    state.counters["pixels_per_second"] =
+        benchmark::Counter(frames * pixels, benchmark::Counter::kIsRate);
+    state.counters["pixels_per_cpu_second"] = frames * pixels / cpu;
+    state.counters["samples_per_pixel"] = double(stats.samples) / pixels;
+    state.counters["refined_pixels"] = double(stats.refinedPixels) / pixels;
+    state.counters["psnr_db"] = psnr8(frame, referenceFrame(*scene, options));
 }
-BENCHMARK(BM_RenderFrame)->Arg(4)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_RenderFrame(benchmark::State& state) {
+    RenderOptions options = frameRenderOptions(RenderSettings{});
+    options.adaptive.enabled = false;
+    options.spp = int(state.range(0));
+    renderFrames(state, options);
+}
+BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(4)->Arg(16)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_RenderFrameDefault(benchmark::State& state) {
+    renderFrames(state, frameRenderOptions(RenderSettings{}));
+}
+// Named BM_RenderFrame/default, beside the fixed ones.
+const auto* registeredDefault =
+    benchmark::RegisterBenchmark("BM_RenderFrame/default", BM_RenderFrameDefault) -> UseRealTime()
+        -> Unit(benchmark::kMillisecond);
 
 // Preparing the scene for a new time t: seaweed and bubbles re-posed, the scene recommitted.
 void BM_SetTime(benchmark::State& state) {
