@@ -175,7 +175,7 @@ Model texturedModel() {
 
 TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     SceneSettings settings;
-    settings.environment = "studio";
+    settings.environment = EnvironmentType::Studio;
     auto built = RenderScene::fromModel(texturedModel(), settings);
     ASSERT_TRUE(built.ok()) << built.error().message;
     const RenderScene& scene = *built;
