@@ -185,7 +185,7 @@ TEST(PathFile, SettingsFollowTheSceneSchema) {
               "path.json: settings.planner.nodes: expected an integer in [2, 100000], got 1");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["colour"] = true; }),
               "path.json: settings.render.colour: unknown key (expected one of: size, width, "
-              "height, fps, seconds, spp)");
+              "height, fps, seconds, sampling, spp)");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["camera"]["height_max"] = 25.0; }),
               "path.json: settings.camera.height_max: 25 is above orbit.max_height 20");
     // A scene's sections read as path.json settings give the same values.
