@@ -257,6 +257,7 @@ void describeRender(V& v, S& render) {
     v.size(render.width, render.height);
     v.number("fps", render.fps, Range::between(kMinFps, kMaxFps));
     v.number("seconds", render.seconds, kPositive);
+    v.choice("sampling", render.sampling);
     v.integer("spp", render.spp, 1, kMaxSamplesPerPixel);
     v.require(render.fps * render.seconds <= kMaxFrames, "seconds",
               formatNumber(render.seconds) + " s at " + formatNumber(render.fps) +
