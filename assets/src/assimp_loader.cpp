@@ -237,7 +237,7 @@ private:
         }
         mesh::Geometry geometry;
         const unsigned vertices = source.mNumVertices;
-        geometry.positions.reserve(vertices);
+        geometry.positions.reserve(std::size_t(vertices) + 1);  // mesh::place keeps a spare
         for (unsigned v = 0; v < vertices; ++v) {
             const aiVector3D& p = source.mVertices[v];
             geometry.positions.emplace_back(p.x, p.y, p.z);
@@ -287,8 +287,8 @@ private:
         }
         geometry.material =
             source.mMaterialIndex < materialOf_.size() ? materialOf_[source.mMaterialIndex] : -1;
-        Expected<TriangleMesh> placed =
-            mesh::place(geometry, worldFromMesh, fileLabel_, "the placement moves " + where);
+        Expected<TriangleMesh> placed = mesh::place(std::move(geometry), worldFromMesh, fileLabel_,
+                                                    "the placement moves " + where);
         if (!placed) return placed.error();
         model_.meshes.push_back(std::move(placed).value());
         return {};

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "flypath/core/large_array.h"
+
 namespace flypath::files {
 
 namespace fs = std::filesystem;
@@ -22,7 +24,7 @@ std::optional<std::string> readWholeFile(const fs::path& file, std::uint64_t max
     }
     std::ifstream in(file, std::ios::binary);
     if (!in) return "cannot be opened";
-    bytes.resize(static_cast<std::size_t>(size));
+    allocateLarge(bytes, static_cast<std::size_t>(size));
     if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size))) {
         return "cannot be read";
     }

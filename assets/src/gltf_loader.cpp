@@ -19,9 +19,9 @@
 #include <optional>
 #include <set>
 #include <system_error>
-#include <unordered_map>
 
 #include "file_sandbox.h"
+#include "flypath/core/large_array.h"
 #include "gltf_compression.h"
 #include "gltf_materials.h"
 #include "gltf_schema.h"
@@ -234,13 +234,12 @@ struct ParsedDocument {
     std::vector<std::string> warnings;
 };
 
-// The .glb bytes with the JSON chunk replaced by `text` (the BIN chunk, when any, kept).
-std::vector<unsigned char> replaceGlbJson(const std::vector<unsigned char>& bytes,
-                                          std::size_t jsonEnd, std::string text) {
+// A .glb of the JSON `text` and, when `bin` is given, a BIN chunk of its `binLength` bytes.
+std::vector<unsigned char> makeGlb(std::string text, const unsigned char* bin,
+                                   std::size_t binLength) {
     while (text.size() % 4 != 0) text += ' ';
-    const std::uint32_t length = readLittleEndian32(&bytes[8]);
-    const std::size_t rest = length > jsonEnd ? length - jsonEnd : 0;  // the BIN chunk
-    std::vector<unsigned char> out(20 + text.size() + rest);
+    const std::size_t binChunk = bin != nullptr ? 8 + (binLength + 3) / 4 * 4 : 0;
+    std::vector<unsigned char> out(20 + text.size() + binChunk, 0);
     auto put32 = [&](std::size_t at, std::uint64_t v) {
         for (int k = 0; k < 4; ++k) out[at + k] = static_cast<unsigned char>(v >> (8 * k));
     };
@@ -250,8 +249,54 @@ std::vector<unsigned char> replaceGlbJson(const std::vector<unsigned char>& byte
     put32(12, text.size());
     put32(16, 0x4E4F534Au);
     std::memcpy(out.data() + 20, text.data(), text.size());
-    if (rest > 0) std::memcpy(out.data() + 20 + text.size(), bytes.data() + jsonEnd, rest);
+    if (bin != nullptr) {
+        const std::size_t at = 20 + text.size();
+        put32(at, binChunk - 8);
+        put32(at + 4, 0x004E4942u);
+        if (binLength > 0) std::memcpy(out.data() + at + 8, bin, binLength);
+    }
     return out;
+}
+
+// From this size on, the .glb's BIN chunk does not go through tinygltf, which would copy it
+// (a copy of a 200 MB chunk costs more than the parse on a virtual machine: BENCHMARKS.md
+// "Large models").
+constexpr std::uint64_t kHandOverBytes = 4u << 20;
+
+// How much of buffer 0 (the BIN chunk) tinygltf must see when the rest is handed over: the
+// bytes up to the end of the last image stored in it, which tinygltf points its image callback
+// at while parsing (at least 1, since tinygltf copies at least a byte), or all of it when the
+// images cannot be read as the schema expects.
+std::uint64_t tinygltfPrefixOfBuffer0(const nlohmann::json& json, std::uint64_t byteLength) {
+    std::uint64_t prefix = 1;
+    const auto images = json.find("images");
+    if (images == json.end()) return prefix;
+    const auto views = json.find("bufferViews");
+    if (!images->is_array()) return byteLength;
+    for (const nlohmann::json& image : *images) {
+        if (!image.is_object() || !image.contains("bufferView")) continue;
+        const nlohmann::json& index = image["bufferView"];
+        if (!index.is_number_unsigned() || views == json.end() || !views->is_array() ||
+            index.get<std::uint64_t>() >= views->size()) {
+            return byteLength;
+        }
+        const nlohmann::json& view = (*views)[index.get<std::size_t>()];
+        if (!view.is_object()) return byteLength;
+        const auto unsignedAt = [&](const char* key, std::uint64_t fallback) {
+            const auto it = view.find(key);
+            if (it == view.end()) return std::optional<std::uint64_t>(fallback);
+            if (!it->is_number_unsigned()) return std::optional<std::uint64_t>();
+            return std::optional<std::uint64_t>(it->get<std::uint64_t>());
+        };
+        const std::optional<std::uint64_t> buffer = unsignedAt("buffer", 0);
+        const std::optional<std::uint64_t> offset = unsignedAt("byteOffset", 0);
+        const std::optional<std::uint64_t> length = unsignedAt("byteLength", 0);
+        if (!buffer || !offset || !length || *offset > byteLength || *length > byteLength) {
+            return byteLength;
+        }
+        if (*buffer == 0) prefix = std::max(prefix, *offset + *length);
+    }
+    return std::min(prefix, byteLength);
 }
 
 // Parses the document with tinygltf. The returned model holds every buffer; images that came
@@ -319,16 +364,52 @@ Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& 
     Expected<gltf::CompressionPlan> plan =
         gltf::prepareCompressed(json, binary, fileLabel, modified);
     if (!plan) return plan.error();
+
+    // The BIN chunk (checked by checkGlbFraming), when the file has one.
+    const std::size_t jsonEnd = jsonBegin + jsonLength;
+    const std::uint32_t glbLength = binary ? readLittleEndian32(&bytes[8]) : 0;
+    const bool hasBin = binary && jsonEnd < glbLength;
+    const std::size_t binBegin = hasBin ? jsonEnd + 8 : 0;
+    const std::uint64_t binLength = hasBin ? readLittleEndian32(&bytes[jsonEnd]) : 0;
+    // A large buffer 0 in the BIN chunk is handed over to the parsed document instead of
+    // copied: tinygltf is told it is `prefix` bytes long and gets only those.
+    std::optional<std::uint64_t> handedOver;  // buffer 0's byteLength
+    std::uint64_t prefix = binLength;
+    if (hasBin && json.contains("buffers") && json["buffers"].is_array() &&
+        !json["buffers"].empty() && json["buffers"][0].is_object()) {
+        nlohmann::json& buffer = json["buffers"][0];
+        const auto byteLength = buffer.find("byteLength");
+        if (!buffer.contains("uri") && byteLength != buffer.end() &&
+            byteLength->is_number_unsigned() && byteLength->get<std::uint64_t>() <= binLength &&
+            byteLength->get<std::uint64_t>() >= kHandOverBytes) {
+            handedOver = byteLength->get<std::uint64_t>();
+            prefix = tinygltfPrefixOfBuffer0(json, *handedOver);
+            if (prefix < *handedOver) {
+                *byteLength = prefix;
+                modified = true;
+            } else {
+                handedOver.reset();
+            }
+        }
+    }
+    std::vector<unsigned char> rewritten;  // what tinygltf parses, when not `bytes`
     if (modified) {
         // tinygltf reads what the checks left: the JSON written again.
         std::string text = json.dump();
         if (binary) {
-            bytes = replaceGlbJson(bytes, jsonBegin + jsonLength, std::move(text));
+            rewritten = makeGlb(std::move(text), hasBin ? &bytes[binBegin] : nullptr,
+                                static_cast<std::size_t>(prefix));
         } else {
-            bytes.assign(text.begin(), text.end());
+            rewritten.assign(text.begin(), text.end());
         }
     }
     json = nlohmann::json();
+    if (handedOver) {
+        // Buffer 0's bytes to the front, the rest dropped: the buffer's data, in place.
+        std::memmove(bytes.data(), &bytes[binBegin], static_cast<std::size_t>(*handedOver));
+        bytes.resize(static_cast<std::size_t>(*handedOver));
+    }
+    const std::vector<unsigned char>& input = modified ? rewritten : bytes;
 
     tinygltf::Model& document = parsedDocument.model;
     std::string errors;
@@ -336,13 +417,13 @@ Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& 
     bool parsed = false;
     try {
         if (binary) {
-            const std::uint32_t length = readLittleEndian32(&bytes[8]);
-            parsed = parser.LoadBinaryFromMemory(&document, &errors, &warnings, bytes.data(),
+            const std::uint32_t length = readLittleEndian32(&input[8]);
+            parsed = parser.LoadBinaryFromMemory(&document, &errors, &warnings, input.data(),
                                                  length, folder.string());
         } else {
             parsed = parser.LoadASCIIFromString(
-                &document, &errors, &warnings, reinterpret_cast<const char*>(bytes.data()),
-                static_cast<unsigned int>(bytes.size()), folder.string());
+                &document, &errors, &warnings, reinterpret_cast<const char*>(input.data()),
+                static_cast<unsigned int>(input.size()), folder.string());
         }
     } catch (const std::exception& exception) {
         errors += exception.what();
@@ -359,6 +440,15 @@ Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& 
         }
         return fail(fileLabel, "invalid glTF: " + oneLine(errors));
     }
+
+    rewritten = {};
+    if (handedOver) {
+        if (document.buffers.empty() || document.buffers[0].data.size() != prefix) {
+            return fail(fileLabel, "invalid glTF: buffer 0 was not read from the BIN chunk");
+        }
+        document.buffers[0].data.swap(bytes);
+    }
+    bytes = {};
 
     // A URI image tinygltf could not open only warned; one that escapes the folder is an error.
     for (std::size_t i = 0; i < document.images.size(); ++i) {
@@ -470,17 +560,12 @@ std::uint64_t triangleCountOf(const tinygltf::Model& document,
     return corners >= 3 ? corners - 2 : 0;
 }
 
-// A primitive's corner sequence as a triangle list, by its mode (glTF 2.0, "Primitive
-// Topologies"). Strip and fan triangles that repeat a vertex (how strips are joined) are
-// dropped: they have no area.
-std::vector<std::uint32_t> triangleList(std::vector<std::uint32_t> corners, int mode) {
-    if (mode == TINYGLTF_MODE_TRIANGLES) {
-        corners.resize(corners.size() / 3 * 3);
-        return corners;
-    }
-    std::vector<std::uint32_t> list;
+// A strip's or fan's corner sequence as a triangle list (glTF 2.0, "Primitive Topologies").
+// Triangles that repeat a vertex (how strips are joined) are dropped: they have no area.
+std::vector<glm::uvec3> stripOrFanTriangles(const std::vector<std::uint32_t>& corners, int mode) {
+    std::vector<glm::uvec3> list;
     if (corners.size() < 3) return list;
-    list.reserve(3 * (corners.size() - 2));
+    reserveLarge(list, corners.size() - 2);
     for (std::size_t i = 0; i + 2 < corners.size(); ++i) {
         std::uint32_t a, b, c;
         if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
@@ -494,7 +579,7 @@ std::vector<std::uint32_t> triangleList(std::vector<std::uint32_t> corners, int 
             c = corners[0];
         }
         if (a == b || b == c || a == c) continue;
-        list.insert(list.end(), {a, b, c});
+        list.emplace_back(a, b, c);
     }
     return list;
 }
@@ -505,70 +590,135 @@ struct UvChoice {
     std::optional<glm::dmat3> transform;
 };
 
+// Vertices (or triangles) a parallel loop of the decoder gives each task at least.
+constexpr std::size_t kGrain = 1 << 14;
+
+// A primitive's triangles, as indices into its vertex attributes, by its mode.
+std::vector<glm::uvec3> primitiveTriangles(const tinygltf::Model& document,
+                                           const tinygltf::Primitive& primitive,
+                                           std::size_t vertexCount) {
+    const std::optional<gltf::AccessorReader> indices =
+        primitive.indices >= 0 ? std::optional(gltf::AccessorReader(document, primitive.indices))
+                               : std::nullopt;
+    const std::size_t cornerCount = indices ? indices->count() : vertexCount;
+    auto corner = [&](std::size_t i) {
+        return indices ? indices->index(i) : static_cast<std::uint32_t>(i);
+    };
+    if (primitive.mode == TINYGLTF_MODE_TRIANGLES) {
+        std::vector<glm::uvec3> triangles;
+        allocateLarge(triangles, cornerCount / 3);
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, triangles.size(), kGrain),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+                for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                    triangles[t] = {corner(3 * t), corner(3 * t + 1), corner(3 * t + 2)};
+                }
+            });
+        return triangles;
+    }
+    std::vector<std::uint32_t> corners;
+    allocateLarge(corners, cornerCount);
+    for (std::size_t i = 0; i < cornerCount; ++i) corners[i] = corner(i);
+    return stripOrFanTriangles(corners, primitive.mode);
+}
+
+// Renumbers the vertices the triangles use as 0, 1, ... in their order in the file, so an
+// instance never copies vertices no triangle touches. The used vertices' old numbers, or
+// nothing when the triangles use every vertex (and keep their numbers).
+std::optional<std::vector<std::uint32_t>> renumberUsedVertices(std::vector<glm::uvec3>& triangles,
+                                                               std::size_t vertexCount) {
+    std::vector<std::uint32_t> used;
+    if (vertexCount <= 12 * triangles.size() + 1024) {
+        // A table indexed by vertex: marked in parallel, numbered by a running count.
+        std::vector<std::uint32_t> newIndex;
+        allocateLarge(newIndex, vertexCount);
+        std::fill(newIndex.begin(), newIndex.end(), 0u);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                                  for (int k = 0; k < 3; ++k) {
+                                      std::atomic_ref<std::uint32_t>(newIndex[triangles[t][k]])
+                                          .store(1u, std::memory_order_relaxed);
+                                  }
+                              }
+                          });
+        std::uint32_t next = 0;
+        for (std::uint32_t& entry : newIndex) {
+            const bool isUsed = entry != 0;
+            entry = next;
+            next += isUsed ? 1 : 0;
+        }
+        if (next == vertexCount) return std::nullopt;
+        used.reserve(next);
+        for (std::size_t v = 0; v < vertexCount; ++v) {
+            const std::uint32_t after = v + 1 < vertexCount ? newIndex[v + 1] : next;
+            if (after != newIndex[v]) used.push_back(static_cast<std::uint32_t>(v));
+        }
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, triangles.size(), kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                                  for (int k = 0; k < 3; ++k)
+                                      triangles[t][k] = newIndex[triangles[t][k]];
+                              }
+                          });
+        return used;
+    }
+    // A few triangles over a huge vertex array (possible without a bufferView): the sorted
+    // list of the used vertices instead of a table.
+    used.reserve(3 * triangles.size());
+    for (const glm::uvec3& t : triangles) used.insert(used.end(), {t.x, t.y, t.z});
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    if (used.size() == vertexCount) return std::nullopt;
+    for (glm::uvec3& t : triangles) {
+        for (int k = 0; k < 3; ++k) {
+            t[k] = static_cast<std::uint32_t>(std::lower_bound(used.begin(), used.end(), t[k]) -
+                                              used.begin());
+        }
+    }
+    return used;
+}
+
 // One primitive's vertices in mesh space, reduced to the vertices its triangles use.
 mesh::Geometry decodePrimitive(const tinygltf::Model& document,
                                const tinygltf::Primitive& primitive, const UvChoice& uv) {
     mesh::Geometry geometry;
     const int positionAccessor = attributeAccessor(primitive, "POSITION");
     const std::size_t vertexCount = document.accessors[positionAccessor].count;
-    std::vector<std::uint32_t> corners;
-    if (primitive.indices >= 0) {
-        corners = gltf::readIndices(document, primitive.indices);
-    } else {
-        corners.resize(vertexCount);
-        for (std::size_t i = 0; i < vertexCount; ++i) corners[i] = static_cast<std::uint32_t>(i);
-    }
-    corners = triangleList(std::move(corners), primitive.mode);
-
-    // Renumber the used vertices so an instance never copies vertices no triangle touches.
-    // A table indexed by vertex is fastest, but a few triangles over a huge vertex array
-    // (possible without a bufferView) get a hash map instead.
-    std::vector<std::uint32_t> usedVertices;
-    if (vertexCount <= 4 * corners.size() + 1024) {
-        constexpr std::uint32_t kUnused = std::numeric_limits<std::uint32_t>::max();
-        std::vector<std::uint32_t> newIndex(vertexCount, kUnused);
-        for (std::uint32_t& corner : corners) {
-            if (newIndex[corner] == kUnused) {
-                newIndex[corner] = static_cast<std::uint32_t>(usedVertices.size());
-                usedVertices.push_back(corner);
-            }
-            corner = newIndex[corner];
-        }
-    } else {
-        std::unordered_map<std::uint32_t, std::uint32_t> newIndex;
-        for (std::uint32_t& corner : corners) {
-            auto [it, added] =
-                newIndex.emplace(corner, static_cast<std::uint32_t>(usedVertices.size()));
-            if (added) usedVertices.push_back(corner);
-            corner = it->second;
-        }
-    }
-    geometry.triangles.reserve(corners.size() / 3);
-    for (std::size_t i = 0; i < corners.size(); i += 3) {
-        geometry.triangles.emplace_back(corners[i], corners[i + 1], corners[i + 2]);
-    }
+    geometry.triangles = primitiveTriangles(document, primitive, vertexCount);
+    const std::optional<std::vector<std::uint32_t>> used =
+        renumberUsedVertices(geometry.triangles, vertexCount);
+    const std::size_t kept = used ? used->size() : vertexCount;
 
     // Only the used vertices are read: primitives that share one large vertex array (strips
-    // and fans often do) each convert just their own.
-    auto gather = [&](int accessor, auto& out, auto makeValue) {
+    // and fans often do) each convert just their own. Each vertex on its own, in parallel.
+    auto gather = [&](int accessor, auto& out, std::size_t spare, auto makeValue) {
         if (accessor < 0) return;
-        const int components = gltf::componentCount(document.accessors[accessor].type);
-        const std::vector<float> values = gltf::readFloats(document, accessor, usedVertices);
-        out.reserve(usedVertices.size());
-        for (std::size_t v = 0; v < usedVertices.size(); ++v)
-            out.push_back(makeValue(&values[v * components], components));
+        const gltf::AccessorReader reader(document, accessor);
+        reserveLarge(out, kept + spare);
+        out.resize(kept);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept, kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              float values[4];
+                              for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                                  reader.floats(used ? (*used)[v] : v, values);
+                                  out[v] = makeValue(values, reader.components());
+                              }
+                          });
     };
-    gather(positionAccessor, geometry.positions,
+    // One spare position: the renderer lets Embree read the array in place, with a 16-byte
+    // load of the last vertex.
+    gather(positionAccessor, geometry.positions, 1,
            [](const float* p, int) { return glm::vec3(p[0], p[1], p[2]); });
-    gather(attributeAccessor(primitive, "NORMAL"), geometry.normals,
+    gather(attributeAccessor(primitive, "NORMAL"), geometry.normals, 0,
            [](const float* n, int) { return glm::vec3(n[0], n[1], n[2]); });
     gather(attributeAccessor(primitive, ("TEXCOORD_" + std::to_string(uv.set)).c_str()),
-           geometry.uvs, [&](const float* t, int) {
+           geometry.uvs, 0, [&](const float* t, int) {
                if (!uv.transform) return glm::vec2(t[0], t[1]);
                const glm::dvec3 moved = *uv.transform * glm::dvec3(t[0], t[1], 1.0);
                return glm::vec2(moved.x, moved.y);
            });
-    gather(attributeAccessor(primitive, "COLOR_0"), geometry.colors,
+    gather(attributeAccessor(primitive, "COLOR_0"), geometry.colors, 0,
            [](const float* c, int components) {
                return glm::vec4(c[0], c[1], c[2], components == 4 ? c[3] : 1.0f);
            });
@@ -663,8 +813,12 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
         }
     }
 
+    // The last instance of a primitive takes its decoded arrays; the others copy them.
+    std::map<int, int> instancesLeft;  // mesh -> instances not yet placed
+    for (const MeshInstance& instance : instances) ++instancesLeft[instance.mesh];
     for (const MeshInstance& instance : instances) {
         const auto& primitives = document.meshes[instance.mesh].primitives;
+        const bool last = --instancesLeft[instance.mesh] == 0;
         for (std::size_t p = 0; p < primitives.size(); ++p) {
             auto it = decoded.find({instance.mesh, static_cast<int>(p)});
             if (it == decoded.end() || it->second.triangles.empty()) continue;
@@ -672,7 +826,8 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
                                       std::to_string(instance.mesh) + " primitive " +
                                       std::to_string(p);
             Expected<TriangleMesh> mesh =
-                mesh::place(it->second, instance.worldFromMesh, fileLabel, mover);
+                last ? mesh::place(std::move(it->second), instance.worldFromMesh, fileLabel, mover)
+                     : mesh::place(it->second, instance.worldFromMesh, fileLabel, mover);
             if (!mesh) return mesh.error();
             model.meshes.push_back(std::move(mesh).value());
         }

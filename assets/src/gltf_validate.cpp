@@ -1,5 +1,8 @@
 #include "gltf_validate.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -18,6 +21,8 @@ constexpr int kShort = TINYGLTF_COMPONENT_TYPE_SHORT;
 constexpr int kUnsignedShort = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
 constexpr int kUnsignedInt = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
 constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+// Elements a parallel scan of an accessor gives each task at least.
+constexpr std::size_t kParallelGrain = 1 << 14;
 
 std::string componentTypeName(int componentType) {
     switch (componentType) {
@@ -305,16 +310,31 @@ private:
             !finiteChecked_.insert(accessorIndex).second) {
             return {};
         }
-        const std::vector<float> values = readFloats(model_, accessorIndex);
-        const int components = componentCount(accessor.type);
-        for (std::size_t i = 0; i < values.size(); ++i) {
-            if (!std::isfinite(values[i])) {
-                return fail(accessorLabel(accessorIndex) + " element " +
-                            std::to_string(i / components) + " is " +
-                            (std::isnan(values[i]) ? "NaN" : "infinite"));
-            }
-        }
-        return {};
+        // The first value that is not finite, in parallel: the smallest index, however the
+        // elements were split.
+        const AccessorReader reader(model_, accessorIndex);
+        const std::size_t components = std::size_t(reader.components());
+        constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+        const std::size_t first = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, reader.count(), kParallelGrain), kNone,
+            [&](const tbb::blocked_range<std::size_t>& range, std::size_t found) {
+                if (found < range.begin() * components) return found;
+                float values[16];
+                for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                    reader.floats(i, values);
+                    for (std::size_t c = 0; c < components; ++c) {
+                        if (!std::isfinite(values[c])) return std::min(found, i * components + c);
+                    }
+                }
+                return found;
+            },
+            [](std::size_t a, std::size_t b) { return std::min(a, b); });
+        if (first == kNone) return {};
+        float values[16];
+        reader.floats(first / components, values);
+        return fail(accessorLabel(accessorIndex) + " element " +
+                    std::to_string(first / components) + " is " +
+                    (std::isnan(values[first % components]) ? "NaN" : "infinite"));
     }
 
     Status checkPrimitives() {
@@ -419,17 +439,37 @@ private:
             cached = maxIndex_.emplace(accessorIndex, 0).first;  // all zeros
         }
         if (cached == maxIndex_.end()) {
-            const std::vector<std::uint32_t> indices = readIndices(model_, accessorIndex);
+            const AccessorReader reader(model_, accessorIndex);
             const std::uint64_t restart = (std::uint64_t{1} << (8 * componentByteSize(type))) - 1;
-            std::uint32_t largest = 0;
-            for (std::size_t i = 0; i < indices.size(); ++i) {
-                if (indices[i] == restart) {
-                    return fail(label + " element " + std::to_string(i) +
-                                " is the primitive restart value " + std::to_string(restart));
-                }
-                largest = std::max(largest, indices[i]);
+            // The largest index and the first restart value, in parallel (the same whatever
+            // the split: a maximum and a minimum).
+            struct Scan {
+                std::uint32_t largest = 0;
+                std::size_t firstRestart = std::numeric_limits<std::size_t>::max();
+            };
+            const Scan scan = tbb::parallel_reduce(
+                tbb::blocked_range<std::size_t>(0, reader.count(), kParallelGrain), Scan{},
+                [&](const tbb::blocked_range<std::size_t>& range, Scan found) {
+                    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                        const std::uint32_t index = reader.index(i);
+                        if (index == restart) {
+                            found.firstRestart = std::min(found.firstRestart, i);
+                            break;
+                        }
+                        found.largest = std::max(found.largest, index);
+                    }
+                    return found;
+                },
+                [](Scan a, const Scan& b) {
+                    a.largest = std::max(a.largest, b.largest);
+                    a.firstRestart = std::min(a.firstRestart, b.firstRestart);
+                    return a;
+                });
+            if (scan.firstRestart != std::numeric_limits<std::size_t>::max()) {
+                return fail(label + " element " + std::to_string(scan.firstRestart) +
+                            " is the primitive restart value " + std::to_string(restart));
             }
-            cached = maxIndex_.emplace(accessorIndex, largest).first;
+            cached = maxIndex_.emplace(accessorIndex, scan.largest).first;
         }
         if (cached->second >= vertexCount) {
             return fail(label + " holds index " + std::to_string(cached->second) + ", but " +
@@ -695,64 +735,18 @@ std::vector<int> rootNodes(const tinygltf::Model& model) {
     return roots;
 }
 
-std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex) {
+AccessorReader::AccessorReader(const tinygltf::Model& model, int accessorIndex) {
     const tinygltf::Accessor& accessor = model.accessors[accessorIndex];
-    const int components = componentCount(accessor.type);
-    const std::uint64_t componentSize = componentByteSize(accessor.componentType);
-    std::vector<float> values(accessor.count * components, 0.0f);
-    std::uint64_t stride = 0;
-    const unsigned char* start = accessorStart(model, accessor, stride);
-    if (start == nullptr) return values;
-    for (std::size_t i = 0; i < accessor.count; ++i) {
-        const unsigned char* element = start + i * stride;
-        for (int c = 0; c < components; ++c) {
-            values[i * components + c] = componentAsFloat(
-                element + c * componentSize, accessor.componentType, accessor.normalized);
-        }
-    }
-    return values;
+    count_ = accessor.count;
+    components_ = componentCount(accessor.type);
+    componentType_ = accessor.componentType;
+    componentSize_ = componentByteSize(accessor.componentType);
+    normalized_ = accessor.normalized;
+    start_ = accessorStart(model, accessor, stride_);
 }
 
-std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex,
-                              const std::vector<std::uint32_t>& which) {
-    const tinygltf::Accessor& accessor = model.accessors[accessorIndex];
-    const int components = componentCount(accessor.type);
-    const std::uint64_t componentSize = componentByteSize(accessor.componentType);
-    std::vector<float> values(which.size() * components, 0.0f);
-    std::uint64_t stride = 0;
-    const unsigned char* start = accessorStart(model, accessor, stride);
-    if (start == nullptr) return values;
-    for (std::size_t i = 0; i < which.size(); ++i) {
-        const unsigned char* element = start + std::uint64_t{which[i]} * stride;
-        for (int c = 0; c < components; ++c) {
-            values[i * components + c] = componentAsFloat(
-                element + c * componentSize, accessor.componentType, accessor.normalized);
-        }
-    }
-    return values;
-}
-
-std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, int accessorIndex) {
-    const tinygltf::Accessor& accessor = model.accessors[accessorIndex];
-    std::vector<std::uint32_t> indices(accessor.count, 0);
-    std::uint64_t stride = 0;
-    const unsigned char* start = accessorStart(model, accessor, stride);
-    if (start == nullptr) return indices;
-    for (std::size_t i = 0; i < accessor.count; ++i) {
-        const unsigned char* element = start + i * stride;
-        switch (accessor.componentType) {
-            case kUnsignedByte:
-                indices[i] = loadUnaligned<std::uint8_t>(element);
-                break;
-            case kUnsignedShort:
-                indices[i] = loadUnaligned<std::uint16_t>(element);
-                break;
-            default:
-                indices[i] = loadUnaligned<std::uint32_t>(element);
-                break;
-        }
-    }
-    return indices;
+float AccessorReader::convert(const unsigned char* component) const {
+    return componentAsFloat(component, componentType_, normalized_);
 }
 
 }  // namespace flypath::gltf

@@ -4,7 +4,9 @@
 // Private to the renderer: tinygltf types never appear in a public header.
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -33,14 +35,56 @@ Status validateModel(const tinygltf::Model& model, const std::string& fileLabel,
 // node when the file names no default scene. Valid only after validateModel succeeded.
 std::vector<int> rootNodes(const tinygltf::Model& model);
 
-// Reads a validated accessor as floats, `count * componentCount` of them, applying the glTF
-// normalization rules for normalized integer components. An accessor without a bufferView
-// reads as zeros.
-std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex);
-// The same for the elements `which` only (each < count), in that order.
-std::vector<float> readFloats(const tinygltf::Model& model, int accessorIndex,
-                              const std::vector<std::uint32_t>& which);
-// Reads a validated scalar integer accessor (indices).
-std::vector<std::uint32_t> readIndices(const tinygltf::Model& model, int accessorIndex);
+// Reads the elements of a validated accessor: as floats, with the glTF normalization rules for
+// normalized integer components, or as unsigned integer indices. An accessor without a
+// bufferView reads as zeros. Reads do not allocate and may run on many threads at once.
+class AccessorReader {
+public:
+    AccessorReader(const tinygltf::Model& model, int accessorIndex);
+
+    std::size_t count() const { return count_; }
+    int components() const { return components_; }
+    // Element `element`'s components (< count) into out[0 .. components()).
+    void floats(std::size_t element, float* out) const {
+        const unsigned char* at = start_ + element * stride_;
+        if (start_ == nullptr) {
+            std::fill(out, out + components_, 0.0f);
+        } else if (componentType_ == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+            std::memcpy(out, at, sizeof(float) * std::size_t(components_));
+        } else {
+            for (int c = 0; c < components_; ++c) out[c] = convert(at + c * componentSize_);
+        }
+    }
+    // Element `element` (< count) of a scalar unsigned integer accessor.
+    std::uint32_t index(std::size_t element) const {
+        if (start_ == nullptr) return 0;
+        const unsigned char* at = start_ + element * stride_;
+        switch (componentSize_) {
+            case 1:
+                return *at;
+            case 2: {
+                std::uint16_t value;
+                std::memcpy(&value, at, sizeof value);
+                return value;
+            }
+            default: {
+                std::uint32_t value;
+                std::memcpy(&value, at, sizeof value);
+                return value;
+            }
+        }
+    }
+
+private:
+    float convert(const unsigned char* component) const;
+
+    const unsigned char* start_ = nullptr;
+    std::uint64_t stride_ = 0;
+    std::uint64_t componentSize_ = 0;
+    std::size_t count_ = 0;
+    int components_ = 0;
+    int componentType_ = 0;
+    bool normalized_ = false;
+};
 
 }  // namespace flypath::gltf

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "flypath/core/large_array.h"
+
 namespace flypath::mesh {
 namespace {
 
@@ -16,6 +18,8 @@ namespace {
 // scene must stay well below the cube root of FLT_MAX (7e12): the model, its studio ground of
 // 60 radii and the camera orbit all fit, and geo-referenced millimetre scans (5e9) still load.
 constexpr double kMaxCoordinate = 1e10;
+// Vertices (or triangles) a parallel loop gives each task at least.
+constexpr std::size_t kGrain = 1 << 14;
 
 // Area-weighted vertex normals: the cross product of two edges is twice the area times the
 // face normal, so summing them weights each face by its area.
@@ -50,74 +54,98 @@ glm::dmat3 normalFromMesh(const glm::dmat3& m) {
 
 Expected<TriangleMesh> place(const Geometry& geometry, const glm::dmat4& worldFromMesh,
                              const std::string& fileLabel, const std::string& mover) {
-    TriangleMesh mesh;
+    Geometry copy;
     // One spare vertex of capacity: the renderer lets Embree read the array in place, with a
-    // 16-byte load of the last vertex. Each vertex on its own, in parallel (deterministic).
-    mesh.positions.reserve(geometry.positions.size() + 1);
-    mesh.positions.resize(geometry.positions.size());
+    // 16-byte load of the last vertex.
+    reserveLarge(copy.positions, geometry.positions.size() + 1);
+    copy.positions.assign(geometry.positions.begin(), geometry.positions.end());
+    copy.normals = geometry.normals;
+    copy.uvs = geometry.uvs;
+    copy.colors = geometry.colors;
+    copy.triangles = geometry.triangles;
+    copy.material = geometry.material;
+    return place(std::move(copy), worldFromMesh, fileLabel, mover);
+}
+
+Expected<TriangleMesh> place(Geometry&& geometry, const glm::dmat4& worldFromMesh,
+                             const std::string& fileLabel, const std::string& mover) {
+    TriangleMesh mesh;
+    mesh.positions = std::move(geometry.positions);
+    if (mesh.positions.capacity() == mesh.positions.size()) {
+        // The spare vertex of capacity the renderer's Embree geometry needs (mesh.h).
+        std::vector<glm::vec3> spare;
+        reserveLarge(spare, mesh.positions.size() + 1);
+        spare.assign(mesh.positions.begin(), mesh.positions.end());
+        mesh.positions.swap(spare);
+    }
+    // Each vertex on its own, in place and in parallel (deterministic).
     std::atomic<bool> tooFar{false};
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, geometry.positions.size(), 1 << 14),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                const glm::dvec3 world(worldFromMesh *
-                                       glm::dvec4(glm::dvec3(geometry.positions[i]), 1.0));
-                // NaN fails the comparison too. Past the bound, sizes computed in float (the
-                // bounding sphere, Embree's intersection tests) overflow and the scene
-                // becomes NaN.
-                if (!(std::fabs(world.x) <= kMaxCoordinate &&
-                      std::fabs(world.y) <= kMaxCoordinate &&
-                      std::fabs(world.z) <= kMaxCoordinate)) {
-                    tooFar = true;
-                }
-                mesh.positions[i] = glm::vec3(world);
-            }
-        });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                              const glm::dvec3 world(
+                                  worldFromMesh * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+                              // NaN fails the comparison too. Past the bound, sizes computed in
+                              // float (the bounding sphere, Embree's intersection tests) overflow
+                              // and the scene becomes NaN.
+                              if (!(std::fabs(world.x) <= kMaxCoordinate &&
+                                    std::fabs(world.y) <= kMaxCoordinate &&
+                                    std::fabs(world.z) <= kMaxCoordinate)) {
+                                  tooFar = true;
+                              }
+                              mesh.positions[i] = glm::vec3(world);
+                          }
+                      });
     if (tooFar) {
         return Error::badInput(fileLabel + ": " + mover +
                                " to a position beyond +-1e10, the largest coordinate "
                                "flypath renders (its transform or coordinates are too "
                                "large)");
     }
-    mesh.triangles = geometry.triangles;
+    mesh.triangles = std::move(geometry.triangles);
     // A mirroring transform turns counter-clockwise triangles clockwise; swap two corners so
     // the front faces stay front faces.
     const glm::dmat3 linear(worldFromMesh);
     if (glm::determinant(linear) < 0.0) {
-        for (glm::uvec3& t : mesh.triangles) std::swap(t.y, t.z);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                                  std::swap(mesh.triangles[i].y, mesh.triangles[i].z);
+                              }
+                          });
     }
 
-    std::vector<std::uint8_t> degenerate;  // bytes: written in parallel
-    if (!geometry.normals.empty()) {
+    mesh.normals = std::move(geometry.normals);
+    std::atomic<bool> anyDegenerate{false};
+    if (!mesh.normals.empty()) {
         const glm::dmat3 normalMatrix = normalFromMesh(linear);
-        mesh.normals.resize(geometry.normals.size());
-        degenerate.assign(geometry.normals.size(), 0);
-        tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, geometry.normals.size(), 1 << 14),
-            [&](const tbb::blocked_range<std::size_t>& range) {
-                for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                    const glm::dvec3 n = normalMatrix * glm::dvec3(geometry.normals[i]);
-                    const double length = glm::length(n);
-                    const bool usable = length > 1e-30 && std::isfinite(length);
-                    degenerate[i] = usable ? 0 : 1;
-                    mesh.normals[i] = usable ? glm::vec3(n / length) : glm::vec3(0.0f);
-                }
-            });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.normals.size(), kGrain),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                                  const glm::dvec3 n = normalMatrix * glm::dvec3(mesh.normals[i]);
+                                  const double length = glm::length(n);
+                                  if (length > 1e-30 && std::isfinite(length)) {
+                                      mesh.normals[i] = glm::vec3(n / length);
+                                  } else {
+                                      // Marked for the computed normal below.
+                                      mesh.normals[i] = glm::vec3(0.0f);
+                                      anyDegenerate = true;
+                                  }
+                              }
+                          });
     }
-    const bool anyDegenerate =
-        std::find(degenerate.begin(), degenerate.end(), 1) != degenerate.end();
     if (mesh.normals.empty() || anyDegenerate) {
         const std::vector<glm::vec3> computed = areaWeightedNormals(mesh.positions, mesh.triangles);
         if (mesh.normals.empty()) {
             mesh.normals = computed;
         } else {
-            for (std::size_t i = 0; i < degenerate.size(); ++i) {
-                if (degenerate[i]) mesh.normals[i] = computed[i];
+            for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
+                if (mesh.normals[i] == glm::vec3(0.0f)) mesh.normals[i] = computed[i];
             }
         }
     }
-    mesh.uvs = geometry.uvs;
-    mesh.colors = geometry.colors;
+    mesh.uvs = std::move(geometry.uvs);
+    mesh.colors = std::move(geometry.colors);
     mesh.material = geometry.material;
     return mesh;
 }

@@ -22,7 +22,10 @@ struct Geometry {
 
 // The geometry in world space. A position past +-1e10 is an error: "FILE: <mover> to a position
 // beyond +-1e10 ...", with `mover` naming what moved it ("node 3 moves mesh 0 primitive 1").
+// The first copies the geometry; the second takes its arrays and works in them in place.
 Expected<TriangleMesh> place(const Geometry& geometry, const glm::dmat4& worldFromMesh,
+                             const std::string& fileLabel, const std::string& mover);
+Expected<TriangleMesh> place(Geometry&& geometry, const glm::dmat4& worldFromMesh,
                              const std::string& fileLabel, const std::string& mover);
 
 }  // namespace flypath::mesh

@@ -259,6 +259,63 @@ TEST(GltfLoader, DecodesTexturesFromABufferViewAndFromAFile) {
     expectTwoByTwoTexture(*fromFile);
 }
 
+// A .glb BIN chunk of 4 MiB or more goes to the document without tinygltf's copy; tinygltf
+// still sees the part up to the last embedded image. Geometry before, between and after the
+// image, and with no image, loads as from a small file.
+TEST(GltfLoader, LargeGlbBuffersLoadLikeSmallOnes) {
+    TempDir dir;
+    const std::vector<unsigned char> png = pngBytes(2, 2, kTexels);
+    const std::vector<std::uint32_t> padding((5u << 20) / 4, 0xdeadbeefu);
+    struct Layout {
+        const char* name;
+        bool imageFirst;  // the image's view before the geometry's
+        bool withImage;
+    };
+    for (const Layout layout :
+         {Layout{"image_first", true, true}, Layout{"image_last", false, true},
+          Layout{"no_image", false, false}}) {
+        SCOPED_TRACE(layout.name);
+        GltfBuilder builder;
+        int image = -1;
+        if (layout.withImage && layout.imageFirst) image = builder.addView(png);
+        builder.addView(padding);
+        const int positions = builder.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+        const int indices = builder.addIndices<std::uint16_t>({0, 1, 2}, kUnsignedShort);
+        const int uvs = builder.addVec2({{0, 0}, {1, 0}, {0, 1}});
+        if (layout.withImage && !layout.imageFirst) image = builder.addView(png);
+        json primitive = {{"attributes", {{"POSITION", positions}, {"TEXCOORD_0", uvs}}},
+                          {"indices", indices}};
+        if (layout.withImage) {
+            primitive["material"] = 0;
+            builder.document["materials"] = json::array(
+                {{{"pbrMetallicRoughness",
+                   {{"baseColorFactor", {1, 0.5, 1, 1}}, {"baseColorTexture", {{"index", 0}}}}}}});
+            builder.document["textures"] = json::array({{{"source", 0}}});
+            builder.document["images"] =
+                json::array({{{"bufferView", image}, {"mimeType", "image/png"}}});
+        }
+        builder.addMesh(primitive);
+        builder.setScene({builder.addNode({{"mesh", 0}})});
+        ASSERT_GE(builder.bin.size(), 5u << 20);
+        Expected<Model> model = loadGltf(builder.writeGlb(dir / "large.glb"));
+        ASSERT_TRUE(model) << model.error().message;
+        EXPECT_TRUE(model->warnings.empty());
+        ASSERT_EQ(model->triangleCount(), 1u);
+        const std::vector<glm::vec3> corners = firstTriangle(*model);
+        EXPECT_EQ(corners, (std::vector<glm::vec3>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+        EXPECT_EQ(model->meshes[0].uvs[model->meshes[0].triangles[0].y], glm::vec2(1, 0));
+        if (layout.withImage) expectTwoByTwoTexture(*model);
+
+        // Errors about the buffer name its real length, not the part tinygltf saw.
+        const int positionView = builder.document["accessors"][positions]["bufferView"];
+        builder.document["bufferViews"][positionView]["byteLength"] = builder.bin.size();
+        const auto broken = builder.writeGlb(dir / "broken.glb");
+        expectErrorMentions(
+            loadError(broken), broken,
+            {"past the end of buffer 0", ("length " + std::to_string(builder.bin.size())).c_str()});
+    }
+}
+
 TEST(GltfLoader, GlbGltfAndExternalBinLoadTheSameGeometry) {
     TempDir dir;
     GltfBuilder builder = GltfBuilder::triangle();
