@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "flypath/assets/scene_file.h"
@@ -133,6 +136,36 @@ std::string withRaiseHint(std::string message) {
     return message;
 }
 
+// A line of /proc/self/status in bytes ("VmRSS": resident now, "VmHWM": the peak so far);
+// nothing where there is no such file.
+std::optional<std::uint64_t> processMemoryBytes(const char* key) {
+    std::ifstream status("/proc/self/status");
+    const std::string prefix = std::string(key) + ":";
+    std::string line;
+    while (std::getline(status, line)) {
+        if (line.rfind(prefix, 0) != 0) continue;
+        try {
+            return std::uint64_t(std::stoull(line.substr(prefix.size()))) * 1024;  // kB
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+    }
+    return std::nullopt;
+}
+
+// "7680000 subject triangles, peak memory 1.07 GB (130 bytes a triangle)": the bytes a
+// triangle are what the peak rose by during the load (BM_LoadModel's bytes_per_triangle).
+std::string loadSummary(std::size_t triangles, std::optional<std::uint64_t> residentBefore,
+                        std::optional<std::uint64_t> peak) {
+    std::string summary = std::to_string(triangles) + " subject triangles";
+    if (!residentBefore || !peak) return summary;
+    char text[128];
+    const double rise = *peak > *residentBefore ? double(*peak - *residentBefore) : 0.0;
+    std::snprintf(text, sizeof text, ", peak memory %.2f GB (%.0f bytes a triangle)",
+                  double(*peak) / 1e9, triangles > 0 ? rise / double(triangles) : 0.0);
+    return summary + text;
+}
+
 }  // namespace
 
 GltfLoadOptions modelLimits() {
@@ -145,12 +178,14 @@ GltfLoadOptions modelLimits() {
     return limits;
 }
 
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
                        bool printModelWarnings, std::optional<RayIsa> isa) {
     BuildOptions build;
     build.isa = isa;
     build.allowExternalFiles = allowExternalFiles;
     build.limits = modelLimits();
+    Progress progress("load", 1, quiet);
+    const std::optional<std::uint64_t> residentBefore = processMemoryBytes("VmRSS");
     Expected<RenderScene> built = loadRenderScene(settings, build);
     if (!built) {
         Error error = built.error();
@@ -158,6 +193,8 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
         fail(std::move(error));
     }
     RenderScene scene = std::move(built).value();
+    progress.finish(
+        loadSummary(scene.stats().subjectTriangles, residentBefore, processMemoryBytes("VmHWM")));
     if (printModelWarnings) printWarnings(scene.warnings());
     return scene;
 }

@@ -84,10 +84,13 @@ SceneSettings resolveSceneSettings(const SceneOptions& options);
 // FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
 GltfLoadOptions modelLimits();
 // Errors that hit one of those limits say which variable raises it.
-// The model's warnings go to stderr, even with --quiet (which silences progress only);
-// printModelWarnings is false for a scene built again from a model already warned about.
-// `isa`: the Embree kernels (default the widest this CPU runs, README "Mixed CPUs").
-RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles,
+// Unless `quiet`, a progress line says how long the load took, how many subject triangles the
+// scene holds and the peak memory of the load, also per triangle ("load: done in 3.9s, ...",
+// README "Bring your own model"). The model's warnings go to stderr, even with --quiet (which
+// silences progress only); printModelWarnings is false for a scene built again from a model
+// already warned about. `isa`: the Embree kernels (default the widest this CPU runs, README
+// "Mixed CPUs").
+RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
                        bool printModelWarnings = true, std::optional<RayIsa> isa = std::nullopt);
 
 // "I/K" with 0 <= I < K (--shard of render and study); fails (exit 2) otherwise.

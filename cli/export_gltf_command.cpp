@@ -43,7 +43,8 @@ int runExport(const ExportOptions& options) {
                              " (a fixed limit)"));
     }
     if (options.withModel) {
-        const RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles);
+        const RenderScene scene =
+            buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
         orFail(writeCameraGltf(options.output, path, frames, &scene.subject()));
     } else {
         orFail(writeCameraGltf(options.output, path, frames, nullptr));

@@ -106,7 +106,8 @@ int runPlan(const PlanCommandOptions& options) {
     ThreadLimit threads(options.global.threads);
     checkOutputFile(options.output, {});
     const SceneSettings settings = resolveSceneSettings(options.scene);
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const PathFile planned = planToFile(scene, referenceFor(settings), options.plan,
                                         threads.threads(), options.global.quiet);
     orFail(writePathFile(options.output, planned));

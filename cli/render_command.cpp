@@ -134,8 +134,8 @@ int runRender(const RenderCommandOptions& options) {
                      shardCount, frames.size(), count, threads.threads());
     }
 
-    RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles, true,
-                                   parseRayIsa(manifest.isa));
+    RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles,
+                                   options.global.quiet, true, parseRayIsa(manifest.isa));
     renderFrameFiles(scene, path, settings, frames, folder, options.format, frameText(manifest),
                      options.global.quiet);
 

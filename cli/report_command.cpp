@@ -21,7 +21,8 @@ int runReport(const ReportCommandOptions& options) {
     ThreadLimit threads(options.global.threads);
     const PathFile path = orFail(readPathFile(options.path));
     orFail(checkWritableFolder(options.output));
-    const RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles);
+    const RenderScene scene =
+        buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
     ReportOptions report;
     report.quiet = options.global.quiet;
     report.topViewImage = !options.noTopImage;

@@ -43,7 +43,8 @@ int runRun(const RunOptions& options) {
     orFail(checkWritableFolder(out / "path.json"));
 
     const SceneSettings settings = resolveSceneSettings(options.scene);
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const PathFile path = planToFile(scene, referenceFor(settings), options.plan, threads.threads(),
                                      options.global.quiet);
     orFail(writePathFile(out / "path.json", path));

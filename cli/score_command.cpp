@@ -29,7 +29,8 @@ int runScore(const ScoreOptions& options) {
     parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     if (!options.detector.empty())
         settings.evaluation.subjectDetector = *parseEnum<Detector>(options.detector);
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     const SceneSettings& resolved = scene.settings();
     const Criterion criterion = options.criterion.empty()
                                     ? resolved.planner.criterion

@@ -43,7 +43,8 @@ int runStill(const StillOptions& options) {
         settings = resolveSceneSettings(options.scene);
         parseCameraSpec(options.camera, settings);  // a mistyped --camera fails before the build
     }
-    RenderScene scene = buildScene(settings, options.scene.allowExternalFiles);
+    RenderScene scene =
+        buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
     if (options.keyframe.empty()) {
         pose = poseFromConfig(parseCameraSpec(options.camera, scene.settings()),
                               scene.settings().orbit, scene.settings().camera.fovDeg);

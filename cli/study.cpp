@@ -160,7 +160,8 @@ StudyPlan planSeed(const RenderScene& scene, const ViewEvaluator& evaluator, Cri
 
 RenderScene buildGroupScene(const SceneSettings& base, const StudyGroup& group,
                             bool allowExternalFiles, bool printModelWarnings) {
-    return buildScene(groupSettings(base, group), allowExternalFiles, printModelWarnings);
+    // Quiet: the scenes are built inside the study's progress bars.
+    return buildScene(groupSettings(base, group), allowExternalFiles, true, printModelWarnings);
 }
 
 void planSeeds(StudyRecord& record, const SceneSettings& base, const StudyOptions& options) {
@@ -177,7 +178,7 @@ void planSeeds(StudyRecord& record, const SceneSettings& base, const StudyOption
         if (findPathType(group.name)) {
             own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, false));
         } else if (!shared) {
-            shared.emplace(buildScene(base, options.scene.allowExternalFiles));
+            shared.emplace(buildScene(base, options.scene.allowExternalFiles, true));
         }
         const RenderScene& scene = own ? *own : *shared;
         const ViewEvaluator evaluator(scene, group.criterion);
@@ -218,7 +219,7 @@ void finishStudy(const StudyRecord& record, const SceneSettings& base,
         if (findPathType(group.name)) {
             own.emplace(buildGroupScene(base, group, options.scene.allowExternalFiles, false));
         } else if (!shared) {
-            shared.emplace(buildScene(base, options.scene.allowExternalFiles, false));
+            shared.emplace(buildScene(base, options.scene.allowExternalFiles, true, false));
         }
         const RenderScene& scene = own ? *own : *shared;
         // The best seed planned again, as `plan --seed` would: the playback check and repair,

@@ -80,6 +80,17 @@ TEST(Usage, QuietSilencesProgress) {
     EXPECT_TRUE(quiet.out.empty()) << quiet.out;
 }
 
+// Without --quiet, the load reports the subject's triangles and the memory it took.
+TEST(Usage, LoadReportsTrianglesAndMemory) {
+    TempDir out;
+    const CommandResult still = runFlypath({"still", "--camera", "0,auto,auto,10", "-o",
+                                            out / "view.png", "--size", "64x36", "--spp", "1"});
+    ASSERT_EQ(still.exitCode, 0) << describe(still);
+    EXPECT_NE(still.err.find("load: done in "), std::string::npos) << still.err;
+    EXPECT_NE(still.err.find(" subject triangles"), std::string::npos) << still.err;
+    EXPECT_NE(still.err.find("bytes a triangle)"), std::string::npos) << still.err;
+}
+
 TEST(Usage, ProgressIsPlainLinesWhenNotATerminal) {
     TempDir work;
     const auto scene = writeSmallScene(work.path());
