@@ -159,11 +159,10 @@ std::string loadSummary(std::size_t triangles, std::optional<std::uint64_t> resi
                         std::optional<std::uint64_t> peak) {
     std::string summary = std::to_string(triangles) + " subject triangles";
     if (!residentBefore || !peak) return summary;
-    char text[128];
     const double rise = *peak > *residentBefore ? double(*peak - *residentBefore) : 0.0;
-    std::snprintf(text, sizeof text, ", peak memory %.2f GB (%.0f bytes a triangle)",
-                  double(*peak) / 1e9, triangles > 0 ? rise / double(triangles) : 0.0);
-    return summary + text;
+    return summary + fmt::format(", peak memory {:.2f} GB ({:.0f} bytes a triangle)",
+                                 double(*peak) / 1e9,
+                                 triangles > 0 ? rise / double(triangles) : 0.0);
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 #include "settings_schema.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <climits>
-#include <fmt/format.h>
 
 namespace flypath::schema {
 
@@ -168,8 +169,8 @@ long long Reader::readInteger(const Json& value, const std::string& path, long l
                               long long max) {
     const Range range = Range::between(static_cast<double>(min), static_cast<double>(max));
     const std::string expected =
-        "expected " +
-        (max == LLONG_MAX ? Range::atLeast(static_cast<double>(min)) : range).describe("an integer");
+        "expected " + (max == LLONG_MAX ? Range::atLeast(static_cast<double>(min)) : range)
+                          .describe("an integer");
     long long number = 0;
     if (value.is_number_unsigned()) {
         if (value.get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX)) {

@@ -153,9 +153,7 @@ public:
         Writer child(object_[key] = OrderedJson::object());
         describe(child);
     }
-    void number(const char* key, double value, const Range& = kAnyNumber) {
-        object_[key] = value;
-    }
+    void number(const char* key, double value, const Range& = kAnyNumber) { object_[key] = value; }
     template <class Int>
     void integer(const char* key, Int value, long long, long long) {
         object_[key] = value;
