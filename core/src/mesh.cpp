@@ -2,24 +2,9 @@
 
 #include <cmath>
 
+#include "flypath/core/texture_wrap.h"
+
 namespace flypath {
-namespace {
-
-// Wraps a texture coordinate into [0, 1) in double precision, so huge or negative
-// coordinates repeat exactly and never overflow the integer texel index.
-double wrapUnit(float coordinate) {
-    if (!std::isfinite(coordinate)) return 0.0;
-    const double c = coordinate;
-    const double wrapped = c - std::floor(c);
-    return wrapped < 1.0 ? wrapped : 0.0;
-}
-
-int wrapIndex(long long index, int size) {
-    const long long wrapped = index % size;
-    return static_cast<int>(wrapped < 0 ? wrapped + size : wrapped);
-}
-
-}  // namespace
 
 glm::vec4 Texture::sample(glm::vec2 uv) const {
     if (width <= 0 || height <= 0 ||

@@ -3,21 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "flypath/core/texture_wrap.h"
+
 namespace flypath {
 
 namespace {
-
-double wrapUnit(float coordinate) {
-    if (!std::isfinite(coordinate)) return 0.0;
-    const double c = coordinate;
-    const double wrapped = c - std::floor(c);
-    return wrapped < 1.0 ? wrapped : 0.0;
-}
-
-int wrapIndex(long long index, int size) {
-    const long long wrapped = index % size;
-    return int(wrapped < 0 ? wrapped + size : wrapped);
-}
 
 // One axis of a box downsampling from `from` to `to` texels: destination texel i averages the
 // source interval [i * from / to, (i + 1) * from / to), partial texels weighted by coverage.
