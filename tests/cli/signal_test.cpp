@@ -227,9 +227,11 @@ TEST_F(SignalTest, SigintDuringPlanStopsPromptlyAndWritesNothing) {
 TEST_F(SignalTest, SecondSignalExitsWithoutWaitingForTheFrame) {
     TempDir work;
     const auto out = work / "frames";
-    // Frames this large take seconds each, so only the second signal can end the process soon.
-    Child child({"render", pathFile(), "-o", out.string(), "--size", "3840x2160", "--spp", "64",
-                 "--seconds", "1", "--fps", "2"},
+    // Frames this large take seconds each (64 samples in every pixel: adaptive sampling would
+    // finish the frame within the test's 100 ms between the signals), so only the second signal
+    // can end the process soon.
+    Child child({"render", pathFile(), "-o", out.string(), "--size", "3840x2160", "--sampling",
+                 "fixed", "--spp", "64", "--seconds", "1", "--fps", "2"},
                 work / "stderr");
     ASSERT_TRUE(child.started());
     ASSERT_TRUE(waitUntil(child, [&] { return std::filesystem::exists(out); })) << child.err();
