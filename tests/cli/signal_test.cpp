@@ -234,8 +234,12 @@ TEST_F(SignalTest, SecondSignalExitsWithoutWaitingForTheFrame) {
                  "fixed", "--spp", "64", "--seconds", "1", "--fps", "2"},
                 work / "stderr");
     ASSERT_TRUE(child.started());
-    ASSERT_TRUE(waitUntil(child, [&] { return std::filesystem::exists(out); })) << child.err();
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    // The folder exists before the model loads, and a signal during the load stops the render
+    // before its first frame, so the signals wait for the load's line: then a frame is rendering.
+    ASSERT_TRUE(waitUntil(child, [&] {
+        return child.err().find("load: done") != std::string::npos;
+    })) << child.err();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     child.signal(SIGTERM);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     child.signal(SIGTERM);
