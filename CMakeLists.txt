@@ -88,4 +88,4 @@ if(FLYPATH_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-install(DIRECTORY scenes/shipwreck DESTINATION ${FLYPATH_INSTALL_SCENES_DIR})
+install(DIRECTORY scenes/shipwreck scenes/site DESTINATION ${FLYPATH_INSTALL_SCENES_DIR})

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 #include <string_view>
 
@@ -79,13 +80,27 @@ PathFile planToFile(const RenderScene& scene, const SceneReference& reference,
     file.threads = threads;
     progress.finish(fmt::format("{} keyframes, average quality {:.4f}, roadmap {} nodes",
                                 file.keyframes.size(), file.averageQuality, file.roadmapNodes));
+    // Points the scene did not let the planner frame often enough: a warning, even with
+    // --quiet, as model warnings are.
+    for (std::size_t p = 0; p < file.points.size(); ++p) {
+        long framed = 0;
+        for (const PathKeyframe& key : file.keyframes)
+            framed += p < key.points.size() && key.points[p].framed ? 1 : 0;
+        if (framed < file.points[p].minKeyframes) {
+            std::fprintf(stderr,
+                         "flypath plan: warning: point of interest \"%s\" is framed in %ld of "
+                         "the %d keyframes it asks for (hidden or out of reach from the rest "
+                         "of the orbit)\n",
+                         file.points[p].name.c_str(), framed, file.points[p].minKeyframes);
+        }
+    }
     return file;
 }
 
 SceneReference referenceFor(const SceneSettings& settings) {
     SceneReference reference;
     if (settings.file.empty()) {
-        reference.model = settings.subject.model;
+        reference.model = settings.subjects.front().model;
         reference.environment = settings.environment;
     } else {
         reference.sceneFile = settings.file;

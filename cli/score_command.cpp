@@ -1,4 +1,5 @@
 // flypath score: one view's scores as JSON, and an overlay that shows why.
+#include <algorithm>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -55,6 +56,29 @@ int runScore(const ScoreOptions& options) {
     out["clearance"] = evaluation.clearance;
     out["size"] = {resolved.evaluation.width, resolved.evaluation.height};
     out["camera"] = {config.angleDeg, config.radius, config.height, config.pitchDeg};
+    // Per subject (README "Several subjects"): one entry each; one subject is the whole.
+    nlohmann::ordered_json subjects = nlohmann::ordered_json::array();
+    const double pixels = double(std::max<std::size_t>(1, view.pixelCount()));
+    for (std::size_t i = 0; i < resolved.subjects.size(); ++i) {
+        const bool several = i < scores.subjects.size();
+        subjects.push_back(
+            {{"name", resolved.subjects[i].name},
+             {"pixels", several ? scores.subjects[i].pixels : scores.subjectPixels},
+             {"pixels_fraction",
+              several ? scores.subjects[i].pixelsFraction : double(scores.subjectPixels) / pixels},
+             {"thirds_error", several ? scores.subjects[i].thirdsError : scores.thirdsError},
+             {"seen", several ? scores.subjects[i].seen : scores.subjectSeen}});
+    }
+    out["subjects"] = std::move(subjects);
+    out["coverage"] = scores.coverage;
+    nlohmann::ordered_json points = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < scores.points.size() && i < resolved.pointsOfInterest.size(); ++i) {
+        points.push_back({{"name", resolved.pointsOfInterest[i].name},
+                          {"visible", scores.points[i].visible},
+                          {"thirds_distance", scores.points[i].thirdsDistance},
+                          {"framed", scores.points[i].framed}});
+    }
+    out["points_of_interest"] = std::move(points);
 
     if (!options.overlay.empty()) {
         // The overlay shows the view in colour, whatever the detector needed.

@@ -88,7 +88,7 @@ void addStillOptions(CLI::App& app, StillOptions& options) {
 Command addStillCommand(CLI::App& root) {
     return makeCommand(root, "still",
                        "Render one view as PNG (8-bit sRGB) or EXR "
-                       "(R,G,B,A,N.X,N.Y,N.Z,Z,id)",
+                       "(R,G,B,A,N.X,N.Y,N.Z,Z,id,subject)",
                        addStillOptions, runStill);
 }
 

@@ -491,7 +491,8 @@ glm::dmat4 parentFromNode(const tinygltf::Node& node) {
 }
 
 std::vector<MeshInstance> collectInstances(const tinygltf::Model& document,
-                                           const glm::dmat4& worldFromScene) {
+                                           const glm::dmat4& worldFromScene,
+                                           std::vector<NamedNode>* named = nullptr) {
     std::vector<MeshInstance> instances;
     std::vector<std::pair<int, glm::dmat4>> stack;  // node, sceneFromParent
     const std::vector<int> roots = gltf::rootNodes(document);
@@ -503,6 +504,7 @@ std::vector<MeshInstance> collectInstances(const tinygltf::Model& document,
         const tinygltf::Node& node = document.nodes[nodeIndex];
         const glm::dmat4 worldFromNode = worldFromParent * parentFromNode(node);
         if (node.mesh >= 0) instances.push_back({nodeIndex, node.mesh, worldFromNode});
+        if (named && !node.name.empty()) named->push_back({node.name, glm::vec3(worldFromNode[3])});
         for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) {
             stack.emplace_back(*child, worldFromNode);
         }
@@ -732,7 +734,8 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
     model.warnings = std::move(warnings);
     auto warn = [&](const std::string& what) { model.warnings.push_back(fileLabel + ": " + what); };
 
-    const std::vector<MeshInstance> instances = collectInstances(document, glm::dmat4(placement));
+    const std::vector<MeshInstance> instances =
+        collectInstances(document, glm::dmat4(placement), &model.nodes);
     std::uint64_t triangles = 0;
     bool pointsOrLines = false;
     for (const MeshInstance& instance : instances) {

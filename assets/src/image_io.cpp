@@ -16,8 +16,8 @@ namespace flypath {
 
 namespace {
 
-const char* kExrChannels[] = {"R", "G", "B", "A", "N.X", "N.Y", "N.Z", "Z", "id"};
-constexpr int kExrChannelCount = 9;
+const char* kExrChannels[] = {"R", "G", "B", "A", "N.X", "N.Y", "N.Z", "Z", "id", "subject"};
+constexpr int kExrChannelCount = 10;
 
 // Encodes into memory, for formats whose writer takes an IOProxy; nullopt for the others.
 std::optional<Expected<std::string>> encodeWithOiio(const std::string& name,
@@ -122,6 +122,7 @@ Status writeExr(const std::filesystem::path& file, const ImageBuffers& image,
             px[4 + c] = image.normal.empty() ? 0.0f : image.normal[3 * i + c];
         px[7] = image.depth.empty() ? std::numeric_limits<float>::infinity() : image.depth[i];
         px[8] = image.id.empty() ? 0.0f : float(image.id[i]);
+        px[9] = image.subject.size() == pixels ? float(image.subject[i]) : 0.0f;
     }
     OIIO::ImageSpec spec(image.width, image.height, kExrChannelCount, OIIO::TypeDesc::FLOAT);
     spec.channelnames.assign(std::begin(kExrChannels), std::end(kExrChannels));
@@ -169,7 +170,7 @@ Expected<ImageBuffers> readExr(const std::filesystem::path& file) {
     auto channel = [&](const char* name) { return spec.channelindex(name); };
     const int r = channel("R"), g = channel("G"), b = channel("B"), a = channel("A"),
               nx = channel("N.X"), ny = channel("N.Y"), nz = channel("N.Z"), z = channel("Z"),
-              id = channel("id");
+              id = channel("id"), subject = channel("subject");
     if (std::min({r, g, b, a, nx, ny, nz, z, id}) < 0) {
         return Error::badInput(file.string() +
                                ": not a flypath EXR (channels R,G,B,A,N.X,N.Y,"
@@ -183,6 +184,8 @@ Expected<ImageBuffers> readExr(const std::filesystem::path& file) {
     image.normal.resize(pixels * 3);
     image.depth.resize(pixels);
     image.id.resize(pixels);
+    // Files from before several subjects have no `subject` channel: subject pixels are subject 1.
+    image.subject.resize(pixels);
     for (std::size_t i = 0; i < pixels; ++i) {
         const float* px = &data[i * spec.nchannels];
         image.color[4 * i + 0] = px[r];
@@ -194,6 +197,8 @@ Expected<ImageBuffers> readExr(const std::filesystem::path& file) {
         image.normal[3 * i + 2] = px[nz];
         image.depth[i] = px[z];
         image.id[i] = std::uint8_t(std::lround(px[id]));
+        image.subject[i] = subject >= 0 ? std::uint8_t(std::lround(px[subject]))
+                                        : std::uint8_t(image.id[i] == kIdSubject ? 1 : 0);
     }
     return image;
 }

@@ -17,7 +17,9 @@ using OrderedJson = nlohmann::ordered_json;
 using Json = nlohmann::json;
 
 constexpr const char* kFormat = "flypath-path";
-constexpr int kVersion = 1;
+// Version 2 added yaw_deg, each keyframe's subjects and points_of_interest, the playback's
+// measured rates and eased keyframes; version 1 files read with their defaults.
+constexpr int kVersion = 2;
 
 OrderedJson vec3(const glm::dvec3& v) { return OrderedJson::array({v.x, v.y, v.z}); }
 
@@ -175,7 +177,48 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     key.quality = number(require(value, "quality", at), join(at, "quality"));
     optional(value, "valid", at, key.valid, boolean);
     optional(value, "clearance", at, key.clearance, number);
+    optional(value, "yaw_deg", at, key.config.yawDeg, number);
+    if (auto subjects = value.find("subjects"); subjects != value.end()) {
+        if (!subjects->is_array()) throw FieldError{join(at, "subjects"), "expected an array"};
+        for (std::size_t s = 0; s < subjects->size(); ++s) {
+            const std::string where = join(at, "subjects[" + std::to_string(s) + "]");
+            const Json& entry = object((*subjects)[s], where);
+            PathSubjectScore subject;
+            subject.name = string(require(entry, "name", where), join(where, "name"));
+            subject.pixelsFraction =
+                number(require(entry, "pixels_fraction", where), join(where, "pixels_fraction"));
+            subject.thirdsError =
+                number(require(entry, "thirds_error", where), join(where, "thirds_error"));
+            key.subjects.push_back(std::move(subject));
+        }
+    }
+    if (auto points = value.find("points_of_interest"); points != value.end()) {
+        if (!points->is_array())
+            throw FieldError{join(at, "points_of_interest"), "expected an array"};
+        for (std::size_t p = 0; p < points->size(); ++p) {
+            const std::string where = join(at, "points_of_interest[" + std::to_string(p) + "]");
+            const Json& entry = object((*points)[p], where);
+            PathPointScore point;
+            point.name = string(require(entry, "name", where), join(where, "name"));
+            point.framed = boolean(require(entry, "framed", where), join(where, "framed"));
+            optional(entry, "visible", where, point.visible, boolean);
+            point.thirdsDistance =
+                number(require(entry, "thirds_distance", where), join(where, "thirds_distance"));
+            key.points.push_back(std::move(point));
+        }
+    }
     return key;
+}
+
+std::vector<int> integers(const Json& parent, const char* key, const std::string& where) {
+    std::vector<int> out;
+    auto list = parent.find(key);
+    if (list == parent.end()) return out;
+    const std::string field = join(where, key);
+    if (!list->is_array()) throw FieldError{field, "expected an array of integers"};
+    for (std::size_t i = 0; i < list->size(); ++i)
+        out.push_back(smallInteger((*list)[i], field + "[" + std::to_string(i) + "]"));
+    return out;
 }
 
 PathFile readPathJson(const Json& root) {
@@ -184,10 +227,10 @@ PathFile readPathJson(const Json& root) {
     if (string(require(root, "format", ""), "format") != kFormat)
         throw FieldError{"format", std::string("expected \"") + kFormat + "\""};
     const long version = integer(require(root, "version", ""), "version");
-    if (version != kVersion)
+    if (version < 1 || version > kVersion)
         throw FieldError{"version", "unsupported version " + std::to_string(version) +
-                                        " (this flypath reads version " + std::to_string(kVersion) +
-                                        ")"};
+                                        " (this flypath reads versions 1 to " +
+                                        std::to_string(kVersion) + ")"};
     file.scene = readScene(require(root, "scene", ""));
     const std::string criterion = string(require(root, "criterion", ""), "criterion");
     const std::optional<Criterion> parsed = parseCriterion(criterion);
@@ -228,6 +271,7 @@ PathFile readPathJson(const Json& root) {
             node.config.radius = number(require(entry, "radius", at), join(at, "radius"));
             node.config.height = number(require(entry, "height", at), join(at, "height"));
             node.config.pitchDeg = number(require(entry, "pitch_deg", at), join(at, "pitch_deg"));
+            optional(entry, "yaw_deg", at, node.config.yawDeg, number);
             node.quality = number(require(entry, "quality", at), join(at, "quality"));
             node.valid = boolean(require(entry, "valid", at), join(at, "valid"));
             file.roadmap.push_back(node);
@@ -256,12 +300,28 @@ PathFile readPathJson(const Json& root) {
         out.thirdsErrorMax =
             number(require(playback, "thirds_error_max", "playback"), "playback.thirds_error_max");
     }
-    if (auto raised = playback.find("raised_keyframes"); raised != playback.end()) {
-        if (!raised->is_array())
-            throw FieldError{"playback.raised_keyframes", "expected an array of integers"};
-        for (std::size_t i = 0; i < raised->size(); ++i)
-            out.raisedKeyframes.push_back(
-                smallInteger((*raised)[i], "playback.raised_keyframes[" + std::to_string(i) + "]"));
+    out.raisedKeyframes = integers(playback, "raised_keyframes", "playback");
+    out.easedKeyframes = integers(playback, "eased_keyframes", "playback");
+    optional(playback, "max_pitch_rate_deg_s", "playback", out.maxPitchRateDegS, number);
+    optional(playback, "max_yaw_rate_deg_s", "playback", out.maxYawRateDegS, number);
+    optional(playback, "max_height_rate", "playback", out.maxHeightRate, number);
+    if (auto subjects = root.find("subjects"); subjects != root.end()) {
+        if (!subjects->is_array()) throw FieldError{"subjects", "expected an array of names"};
+        for (std::size_t i = 0; i < subjects->size(); ++i)
+            file.subjectNames.push_back(
+                string((*subjects)[i], "subjects[" + std::to_string(i) + "]"));
+    }
+    if (auto points = root.find("points_of_interest"); points != root.end()) {
+        if (!points->is_array()) throw FieldError{"points_of_interest", "expected an array"};
+        for (std::size_t i = 0; i < points->size(); ++i) {
+            const std::string at = "points_of_interest[" + std::to_string(i) + "]";
+            const Json& entry = object((*points)[i], at);
+            PathPoint point;
+            point.name = string(require(entry, "name", at), join(at, "name"));
+            point.position = vector3(require(entry, "position", at), join(at, "position"));
+            optional(entry, "min_keyframes", at, point.minKeyframes, smallInteger);
+            file.points.push_back(std::move(point));
+        }
     }
     readSettings(root, file);
     return file;
@@ -289,6 +349,7 @@ std::string pathFileToJson(const PathFile& file) {
                              {"radius", key.config.radius},
                              {"height", key.config.height},
                              {"pitch_deg", key.config.pitchDeg},
+                             {"yaw_deg", key.config.yawDeg},
                              {"position", vec3(key.pose.position)},
                              {"direction", vec3(key.pose.direction)},
                              {"up", vec3(key.pose.up)},
@@ -299,6 +360,21 @@ std::string pathFileToJson(const PathFile& file) {
                              {"quality", key.quality},
                              {"valid", key.valid},
                              {"clearance", key.clearance}});
+        OrderedJson subjects = OrderedJson::array();
+        for (const PathSubjectScore& subject : key.subjects) {
+            subjects.push_back({{"name", subject.name},
+                                {"pixels_fraction", subject.pixelsFraction},
+                                {"thirds_error", subject.thirdsError}});
+        }
+        keyframes.back()["subjects"] = std::move(subjects);
+        OrderedJson points = OrderedJson::array();
+        for (const PathPointScore& point : key.points) {
+            points.push_back({{"name", point.name},
+                              {"framed", point.framed},
+                              {"visible", point.visible},
+                              {"thirds_distance", point.thirdsDistance}});
+        }
+        keyframes.back()["points_of_interest"] = std::move(points);
     }
     root["keyframes"] = std::move(keyframes);
     root["average_quality"] = file.averageQuality;
@@ -312,6 +388,7 @@ std::string pathFileToJson(const PathFile& file) {
                             {"radius", node.config.radius},
                             {"height", node.config.height},
                             {"pitch_deg", node.config.pitchDeg},
+                            {"yaw_deg", node.config.yawDeg},
                             {"quality", node.quality},
                             {"valid", node.valid}});
         }
@@ -330,7 +407,19 @@ std::string pathFileToJson(const PathFile& file) {
         playbackJson["thirds_error_max"] = playback.thirdsErrorMax;
     }
     playbackJson["raised_keyframes"] = playback.raisedKeyframes;
+    playbackJson["eased_keyframes"] = playback.easedKeyframes;
+    playbackJson["max_pitch_rate_deg_s"] = playback.maxPitchRateDegS;
+    playbackJson["max_yaw_rate_deg_s"] = playback.maxYawRateDegS;
+    playbackJson["max_height_rate"] = playback.maxHeightRate;
     root["playback"] = std::move(playbackJson);
+    root["subjects"] = file.subjectNames;
+    OrderedJson points = OrderedJson::array();
+    for (const PathPoint& point : file.points) {
+        points.push_back({{"name", point.name},
+                          {"position", vec3(point.position)},
+                          {"min_keyframes", point.minKeyframes}});
+    }
+    root["points_of_interest"] = std::move(points);
     root["settings"] = settingsJson(file);
     return root.dump(2) + "\n";
 }

@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 using namespace schema;
 
 void readSubject(Reader section, SubjectSettings& subject, const fs::path& sceneDir) {
+    section.text("name", subject.name);
     const Json* model = section.find("model");
     if (!model)
         fail(section.pathOf("model"),
@@ -37,7 +38,88 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     section.vec3("rotation_deg", subject.rotationDeg);
     section.number("scale", subject.scale, kPositive);
     section.boolean("place_on_ground", subject.placeOnGround);
+    section.number("weight", subject.weight, kPositive);
     section.finish();
+}
+
+// "subject": {...} (one) or "subjects": [{...}, ...] (one or more, each named uniquely).
+void readSubjects(Reader& root, SceneSettings& scene, const fs::path& sceneDir) {
+    const Json* one = root.find("subject");
+    const Json* many = root.find("subjects");
+    if (one && many) fail("subjects", "give \"subject\" or \"subjects\", not both");
+    if (!one && !many) {
+        fail("subject", "required (an object naming the model, or \"subjects\": a list of them)");
+    }
+    scene.subjects.clear();
+    if (one) {
+        scene.subjects.emplace_back();
+        readSubject(Reader(*one, "subject"), scene.subjects.back(), sceneDir);
+        if (scene.subjects.back().name.empty()) scene.subjects.back().name = "subject";
+        return;
+    }
+    if (!many->is_array() || many->empty()) {
+        fail("subjects", "expected a non-empty array of subject objects, got " + shown(*many));
+    }
+    if (many->size() > kMaxSubjects) {
+        fail("subjects", "at most " + std::to_string(kMaxSubjects) + " subjects, got " +
+                             std::to_string(many->size()));
+    }
+    for (std::size_t i = 0; i < many->size(); ++i) {
+        const std::string path = "subjects[" + std::to_string(i) + "]";
+        scene.subjects.emplace_back();
+        SubjectSettings& subject = scene.subjects.back();
+        readSubject(Reader((*many)[i], path), subject, sceneDir);
+        if (subject.name.empty()) subject.name = "subject " + std::to_string(i + 1);
+        if (subject.placeOnGround && many->size() > 1) {
+            fail(path + ".place_on_ground",
+                 "works with one subject (several subjects keep the positions they are given)");
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+            if (scene.subjects[j].name == subject.name) {
+                fail(path + ".name", "\"" + subject.name + "\" is already the name of subjects[" +
+                                         std::to_string(j) + "]");
+            }
+        }
+    }
+}
+
+// "points_of_interest": [{"name", "position": [x, y, z]} or {"name", "subject", "node"},
+// optional "min_keyframes"].
+void readPointsOfInterest(const Json& list, SceneSettings& scene) {
+    if (!list.is_array()) fail("points_of_interest", "expected an array, got " + shown(list));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string path = "points_of_interest[" + std::to_string(i) + "]";
+        Reader section(list[i], path);
+        PointOfInterest point;
+        section.text("name", point.name);
+        if (point.name.empty()) point.name = "point " + std::to_string(i + 1);
+        bool positionGiven = false;
+        section.vec3("position", point.position, Range{-kMaxMagnitude, kMaxMagnitude},
+                     &positionGiven);
+        section.text("subject", point.subject);
+        section.text("node", point.node);
+        section.integer("min_keyframes", point.minKeyframes, 0, kMaxNodes);
+        section.finish();
+        if (positionGiven == !point.node.empty()) {
+            fail(path, "give either \"position\": [x, y, z] or \"subject\" and \"node\"");
+        }
+        if (!point.node.empty()) {
+            if (point.subject.empty() && scene.subjects.size() == 1)
+                point.subject = scene.subjects[0].name;
+            bool known = false;
+            for (const SubjectSettings& subject : scene.subjects)
+                known |= subject.name == point.subject;
+            if (!known) {
+                fail(path + ".subject",
+                     point.subject.empty()
+                         ? std::string("required with \"node\" (the subject's name)")
+                         : "no subject is named \"" + point.subject + "\"");
+            }
+        } else if (!point.subject.empty()) {
+            fail(path + ".subject", "only with \"node\" (a position is already in world space)");
+        }
+        scene.pointsOfInterest.push_back(std::move(point));
+    }
 }
 
 // "environment": "studio", or {"type": "studio", "underwater": {...}, "studio": {...}}. Both
@@ -64,9 +146,9 @@ SceneSettings readScene(const Json& root, const fs::path& sceneFile) {
     Reader section(root, "");
     section.text("description", scene.description);
     section.seed("seed", scene.seed);
-    const Json* subject = section.find("subject");
-    if (!subject) fail("subject", "required (an object naming the model)");
-    readSubject(Reader(*subject, "subject"), scene.subject, sceneFile.parent_path());
+    readSubjects(section, scene, sceneFile.parent_path());
+    if (const Json* points = section.find("points_of_interest"))
+        readPointsOfInterest(*points, scene);
     if (const Json* environment = section.find("environment")) readEnvironment(*environment, scene);
     describePlanSettings(section, scene.orbit, scene.camera, scene.planner, scene.evaluation,
                          scene.render, [](Reader&) {});
@@ -119,8 +201,10 @@ Expected<SceneSettings> loadSceneFile(const fs::path& file) {
 
 SceneSettings sceneForModel(const fs::path& model, EnvironmentType environment) {
     SceneSettings scene;
-    scene.subject.model = absoluteNormal(model);
-    scene.subject.placeOnGround = true;
+    scene.subjects = {SubjectSettings{}};
+    scene.subjects[0].name = "subject";
+    scene.subjects[0].model = absoluteNormal(model);
+    scene.subjects[0].placeOnGround = true;
     scene.environment = environment;
     return scene;
 }

@@ -28,6 +28,7 @@ constexpr double kMaxFps = 1000.0;
 constexpr double kMinFps = 0.001;           // 1,000,000 frames then last under 32 years
 constexpr double kMaxFrames = 1'000'000.0;  // fps * seconds
 constexpr int kMaxNodes = 100'000;
+constexpr std::size_t kMaxSubjects = 255;  // the `subject` AOV holds 1-based indices in a byte
 constexpr int kMaxRootCandidates = 1'000'000;
 constexpr int kMaxBatch = 4096;
 constexpr long kMaxEvaluations = 1'000'000'000;
@@ -207,6 +208,11 @@ void describeCamera(V& v, S& camera) {
     v.number("pitch_max_deg", camera.pitchMaxDeg, kPitchDeg);
     v.number("height_delta", camera.heightDelta, kNonNegative);
     v.number("pitch_delta_deg", camera.pitchDeltaDeg, Range::between(0.0, 180.0));
+    v.number("yaw_range_deg", camera.yawRangeDeg, Range::between(0.0, 180.0));
+    v.number("yaw_delta_deg", camera.yawDeltaDeg, Range::between(0.0, 360.0));
+    v.number("max_pitch_rate_deg_s", camera.maxPitchRateDegS, kNonNegative);
+    v.number("max_yaw_rate_deg_s", camera.maxYawRateDegS, kNonNegative);
+    v.number("max_height_rate", camera.maxHeightRate, kNonNegative);
     v.order("height_min", camera.heightMin, "height_max", camera.heightMax);
     v.order("pitch_min_deg", camera.pitchMinDeg, "pitch_max_deg", camera.pitchMaxDeg);
 }
@@ -250,6 +256,10 @@ void describeEvaluation(V& v, S& evaluation) {
     v.integer("spp", evaluation.spp, 1, kMaxSamplesPerPixel);
     v.boolean("framing", evaluation.framing);
     v.number("framing_margin", evaluation.framingMargin, Range::between(0.0, 0.25));
+    v.number("subject_seen_fraction", evaluation.subjectSeenFraction, Range{0.0, 1.0, true, false});
+    v.number("coverage_weight", evaluation.coverageWeight, kUnitInterval);
+    v.number("point_framed_distance", evaluation.pointFramedDistance, Range{0.0, 1.0, true, false});
+    v.number("point_weight", evaluation.pointWeight, Range::between(0.0, 2.0));
 }
 
 template <class V, class S>

@@ -25,9 +25,7 @@ tbb::enumerable_thread_specific<ImageBuffers>& threadScratch() {
 }  // namespace
 
 ViewEvaluator::ViewEvaluator(const RenderScene& scene, Criterion criterion)
-    : scene_(scene),
-      criterion_(criterion),
-      scoring_(ScoringSettings::from(scene.settings().evaluation)) {}
+    : scene_(scene), criterion_(criterion), scoring_(ScoringSettings::from(scene.settings())) {}
 
 RenderOptions ViewEvaluator::renderOptions() const {
     const EvaluationSettings& evaluation = scene_.settings().evaluation;
@@ -64,7 +62,13 @@ Evaluation ViewEvaluator::evaluateOne(const CameraConfig& config, ImageBuffers& 
                      scene_.subjectScreenRect(pose, options.width, options.height), options.width,
                      options.height, scoring_);
     }
-    evaluation.quality = quality(evaluation.scores, criterion_);
+    if (!settings.pointsOfInterest.empty()) {
+        scorePoints(evaluation.scores, pose, settings.pointsOfInterest, options.width,
+                    options.height, scoring_.pointFramedDistance, [&](std::size_t i) {
+                        return scene_.pointVisible(pose.position, settings.pointsOfInterest[i]);
+                    });
+    }
+    evaluation.quality = quality(evaluation.scores, criterion_, scoring_.coverageWeight);
     return evaluation;
 }
 

@@ -21,6 +21,9 @@ PlanRequest PlanRequest::from(const SceneSettings& settings) {
     // The repair's extra height is in proportion to the clearance (0.25 for the built-in
     // scene's 1.5), so a model's scale does not change the repaired path.
     request.playback.repairMargin = settings.orbit.minClearance / 6.0;
+    request.playback.maxPitchRateDegS = settings.camera.maxPitchRateDegS;
+    request.playback.maxYawRateDegS = settings.camera.maxYawRateDegS;
+    request.playback.maxHeightRate = settings.camera.maxHeightRate;
     return request;
 }
 
@@ -37,6 +40,12 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
         return evaluator.evaluate(configs);
     };
     problem.groundHeight = [&scene](double x, double z) { return scene.groundHeight(x, z); };
+    for (const PointOfInterest& point : settings.pointsOfInterest)
+        problem.points.push_back({point.position, point.minKeyframes});
+    problem.aspect = double(settings.evaluation.width) / double(settings.evaluation.height);
+    problem.pointWeight = settings.evaluation.pointWeight;
+    problem.pointFramedDistance = settings.evaluation.pointFramedDistance;
+    problem.seconds = request.playback.seconds;
 
     Expected<PlannedPath> planned = planBestOf(problem, request.bestOf, callbacks, request.options);
     if (!planned) return planned.error();
@@ -57,25 +66,44 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     }
     std::vector<CameraConfig> configs;
     for (const RoadmapNode& node : path.keyframes) configs.push_back(node.config);
-    Expected<RepairedPath> repaired =
-        repairForPlayback(std::move(configs), settings.orbit, settings.camera.fovDeg,
-                          request.playback, clearance, thirds);
+    PlaybackSettings playback = request.playback;
+    playback.centre = settings.orbit.centre;
+    Expected<RepairedPath> repaired = repairForPlayback(
+        std::move(configs), settings.orbit, settings.camera.fovDeg, playback, clearance, thirds);
     if (!repaired) return repaired.error();
 
-    // Raised keyframes are new cameras: evaluate them so path.json reports what is flown.
-    if (!repaired->raisedKeyframes.empty()) {
-        std::vector<CameraConfig> raised;
-        for (int k : repaired->raisedKeyframes)
-            raised.push_back(repaired->keyframes[static_cast<std::size_t>(k)]);
-        const std::vector<Evaluation> evaluations = evaluator.evaluate(raised);
-        path.evaluations += static_cast<long>(raised.size());
-        for (std::size_t i = 0; i < raised.size(); ++i) {
-            const auto k = static_cast<std::size_t>(repaired->raisedKeyframes[i]);
-            path.keyframes[k].config = raised[i];
+    // Raised and eased keyframes are new cameras: evaluate them so path.json reports what is
+    // flown, with the points bonus their place on the path gives them.
+    std::vector<int> changed = repaired->raisedKeyframes;
+    changed.insert(changed.end(), repaired->easedKeyframes.begin(), repaired->easedKeyframes.end());
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    if (!changed.empty()) {
+        std::vector<CameraConfig> moved;
+        for (int k : changed) moved.push_back(repaired->keyframes[static_cast<std::size_t>(k)]);
+        const std::vector<Evaluation> evaluations = evaluator.evaluate(moved);
+        path.evaluations += static_cast<long>(moved.size());
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+            const auto k = static_cast<std::size_t>(changed[i]);
+            path.keyframes[k].config = moved[i];
             path.keyframes[k].evaluation = evaluations[i];
+        }
+        if (!problem.points.empty()) {
+            std::vector<int> framed(problem.points.size(), 0);
+            for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
+                Evaluation& evaluation = path.keyframes[k].evaluation;
+                if (std::binary_search(changed.begin(), changed.end(), int(k)) && evaluation.valid)
+                    evaluation.quality += pointDemandBonus(evaluation.scores, framed, problem,
+                                                           problem.pointFramedDistance);
+                for (std::size_t p = 0; p < framed.size() && p < evaluation.scores.points.size();
+                     ++p)
+                    framed[p] += evaluation.scores.points[p].framed ? 1 : 0;
+            }
+        }
+        for (int k : changed) {
             RoadmapNode& node = path.roadmap[static_cast<std::size_t>(path.pathNodes[k])];
-            node.config = raised[i];
-            node.evaluation = evaluations[i];
+            node.config = path.keyframes[static_cast<std::size_t>(k)].config;
+            node.evaluation = path.keyframes[static_cast<std::size_t>(k)].evaluation;
         }
     }
 
@@ -91,6 +119,10 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     result.playback.fps = request.playback.fps;
     result.playback.seconds = request.playback.seconds;
     result.playback.raisedKeyframes = repaired->raisedKeyframes;
+    result.playback.easedKeyframes = repaired->easedKeyframes;
+    result.playback.maxPitchRateDegS = report.rates.pitchDegS;
+    result.playback.maxYawRateDegS = report.rates.yawDegS;
+    result.playback.maxHeightRate = report.rates.height;
     return result;
 }
 
@@ -134,6 +166,23 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
         key.quality = node.evaluation.quality;
         key.valid = node.evaluation.valid;
         key.clearance = node.evaluation.clearance;
+        const ViewScores& scores = node.evaluation.scores;
+        for (std::size_t i = 0; i < scores.subjects.size() && i < settings.subjects.size(); ++i) {
+            key.subjects.push_back({settings.subjects[i].name, scores.subjects[i].pixelsFraction,
+                                    scores.subjects[i].thirdsError});
+        }
+        if (scores.subjects.empty() && settings.subjects.size() == 1) {
+            // One subject: its own share is the subject's.
+            const double pixels = double(std::max(1, settings.evaluation.width)) *
+                                  double(std::max(1, settings.evaluation.height));
+            key.subjects.push_back({settings.subjects[0].name,
+                                    double(scores.subjectPixels) / pixels, scores.thirdsError});
+        }
+        for (std::size_t i = 0; i < scores.points.size() && i < settings.pointsOfInterest.size();
+             ++i) {
+            key.points.push_back({settings.pointsOfInterest[i].name, scores.points[i].framed,
+                                  scores.points[i].visible, scores.points[i].thirdsDistance});
+        }
         file.keyframes.push_back(key);
     }
     file.averageQuality = plan.averageQuality();
@@ -143,6 +192,10 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
         file.roadmap.push_back(
             {node.parent, node.depth, node.config, node.quality(), node.evaluation.valid});
     file.playback = playback;
+    for (const SubjectSettings& subject : settings.subjects)
+        file.subjectNames.push_back(subject.name);
+    for (const PointOfInterest& point : settings.pointsOfInterest)
+        file.points.push_back({point.name, point.position, point.minKeyframes});
     file.orbit = settings.orbit;
     file.camera = settings.camera;
     file.planner = settings.planner;

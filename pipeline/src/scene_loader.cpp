@@ -1,5 +1,6 @@
 #include "flypath/pipeline/scene_loader.h"
 
+#include <algorithm>
 #include <glm/gtc/matrix_transform.hpp>
 #include <utility>
 
@@ -13,13 +14,77 @@ glm::dmat4 placementMatrix(const SubjectSettings& subject) {
     return glm::scale(m, glm::dvec3(subject.scale));
 }
 
+namespace {
+
+// Appends `part` (subject `index`) to `into`: meshes, materials and textures, indices shifted.
+void appendSubject(Model& into, Model part, int index) {
+    const int materialBase = int(into.materials.size());
+    const int textureBase = int(into.textures.size());
+    for (Material& material : part.materials) {
+        if (material.baseColorTexture >= 0) material.baseColorTexture += textureBase;
+        into.materials.push_back(material);
+    }
+    for (Texture& texture : part.textures) into.textures.push_back(std::move(texture));
+    for (TriangleMesh& mesh : part.meshes) {
+        if (mesh.material >= 0) mesh.material += materialBase;
+        mesh.subject = index;
+        into.meshes.push_back(std::move(mesh));
+    }
+    for (std::string& warning : part.warnings) into.warnings.push_back(std::move(warning));
+}
+
+// Gives each point of interest that names a node its world position.
+Status resolvePoints(SceneSettings& settings, const std::vector<std::vector<NamedNode>>& nodes) {
+    for (PointOfInterest& point : settings.pointsOfInterest) {
+        if (point.node.empty()) continue;
+        for (std::size_t s = 0; s < settings.subjects.size(); ++s) {
+            if (settings.subjects[s].name != point.subject) continue;
+            const auto& named = nodes[s];
+            const auto found = std::find_if(named.begin(), named.end(), [&](const NamedNode& n) {
+                return n.name == point.node;
+            });
+            if (found == named.end()) {
+                const std::string where =
+                    settings.file.empty() ? std::string("the scene") : settings.file.string();
+                return Error::badInput(where + ": point of interest \"" + point.name +
+                                       "\": " + settings.subjects[s].model.string() +
+                                       " has no node named \"" + point.node + "\"");
+            }
+            point.position = glm::dvec3(found->origin);
+        }
+    }
+    return Status::success();
+}
+
+}  // namespace
+
 Expected<RenderScene> loadRenderScene(SceneSettings settings, const BuildOptions& options) {
     GltfLoadOptions loadOptions = options.limits;
     loadOptions.allowExternalFiles = options.allowExternalFiles;
-    Expected<Model> model = loadModel(settings.subject.model, loadOptions,
-                                      glm::mat4(placementMatrix(settings.subject)));
-    if (!model) return model.error();
-    return RenderScene::fromModel(std::move(model).value(), std::move(settings), options.isa);
+    Model merged;
+    std::vector<std::vector<NamedNode>> nodes;
+    std::uint64_t triangles = 0;
+    for (std::size_t s = 0; s < settings.subjects.size(); ++s) {
+        const SubjectSettings& subject = settings.subjects[s];
+        Expected<Model> model =
+            loadModel(subject.model, loadOptions, glm::mat4(placementMatrix(subject)));
+        if (!model) return model.error();
+        triangles += model->triangleCount();
+        if (triangles > loadOptions.maxTriangles) {
+            return Error::badInput(subject.model.string() +
+                                   ": the subjects together have more triangles than the limit "
+                                   "maxTriangles (" +
+                                   std::to_string(loadOptions.maxTriangles) + ")");
+        }
+        nodes.push_back(std::move(model->nodes));
+        if (settings.subjects.size() == 1) {
+            merged = std::move(model).value();
+            break;
+        }
+        appendSubject(merged, std::move(model).value(), int(s));
+    }
+    if (auto status = resolvePoints(settings, nodes); !status) return status.error();
+    return RenderScene::fromModel(std::move(merged), std::move(settings), options.isa);
 }
 
 }  // namespace flypath

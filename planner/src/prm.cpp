@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <glm/gtc/constants.hpp>
 #include <utility>
 
 #include "flypath/scoring/evaluation.h"
@@ -64,8 +65,112 @@ std::vector<CameraConfig> PrmPlanner::rootCandidates(const PlanningProblem& prob
         candidate.radius = rng.uniform(orbit.radiusMin, orbit.radiusMax);
         candidate.height = rng.uniform(camera.heightMin, camera.heightMax);
         candidate.pitchDeg = rng.uniform(camera.pitchMinDeg, camera.pitchMaxDeg);
+        // Only with free yaw: scenes without it keep the paper's random stream.
+        if (camera.yawRangeDeg > 0.0)
+            candidate.yawDeg = rng.uniform(-camera.yawRangeDeg, camera.yawRangeDeg);
     }
     return candidates;
+}
+
+StepLimits stepLimits(const PlanningProblem& problem) {
+    const CameraSettings& camera = problem.camera;
+    StepLimits limits{camera.pitchDeltaDeg, camera.yawDeltaDeg, camera.heightDelta};
+    const double step = problem.seconds / std::max(1, problem.planner.nodes - 1);
+    if (camera.maxPitchRateDegS > 0.0)
+        limits.pitchDeg = std::min(limits.pitchDeg, kRateShare * camera.maxPitchRateDegS * step);
+    if (camera.maxYawRateDegS > 0.0)
+        limits.yawDeg = std::min(limits.yawDeg, kRateShare * camera.maxYawRateDegS * step);
+    if (camera.maxHeightRate > 0.0)
+        limits.height = std::min(limits.height, kRateShare * camera.maxHeightRate * step);
+    return limits;
+}
+
+double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framedBefore,
+                        const PlanningProblem& problem, double framedDistance) {
+    if (problem.points.empty() || scores.points.size() != problem.points.size()) return 0.0;
+    double sum = 0.0;
+    int needed = 0;
+    for (std::size_t i = 0; i < problem.points.size(); ++i) {
+        const int before = i < framedBefore.size() ? framedBefore[i] : 0;
+        if (before >= problem.points[i].minKeyframes) continue;
+        ++needed;
+        const PointScores& point = scores.points[i];
+        if (point.framed) {
+            sum += 1.0;
+        } else if (point.visible) {
+            const double reach = 4.0 * framedDistance;
+            sum += 0.25 * std::max(0.0, 1.0 - point.thirdsDistance / reach);
+        }
+    }
+    return needed == 0 ? 0.0 : problem.pointWeight * sum / needed;
+}
+
+namespace {
+
+// The eye-space tangents (x right, y up) at which `point` is seen from `config`'s pose, and
+// whether it is in front of the camera.
+bool eyeTangents(const CameraConfig& config, const glm::dvec3& point,
+                 const PlanningProblem& problem, double& tx, double& ty) {
+    const CameraPose pose = poseFromConfig(config, problem.orbit, problem.camera.fovDeg);
+    const glm::dvec3 eye = eyeFromWorld(pose) * (point - pose.position);
+    if (eye.z >= -1e-9) return false;
+    tx = eye.x / -eye.z;
+    ty = eye.y / -eye.z;
+    return true;
+}
+
+}  // namespace
+
+CameraConfig aimAt(CameraConfig config, const glm::dvec3& point, const PlanningProblem& problem,
+                   const CameraConfig& reference, double radiusWindow) {
+    const CameraSettings& camera = problem.camera;
+    const StepLimits limits = stepLimits(problem);
+    const double tanHalf = std::tan(0.5 * glm::radians(camera.fovDeg));
+    const double tanHalfX = tanHalf * problem.aspect;
+    const bool yaw = camera.yawRangeDeg > 0.0;
+    // The thirds lines in eye tangents: x = -+tanHalfX / 3, y = +-tanHalf / 3.
+    const auto nearestLine = [](double t, double third) { return t < 0.0 ? -third : third; };
+    if (!yaw && radiusWindow > 0.0) {
+        // The radius that brings the point nearest a vertical thirds line.
+        const OrbitSettings& orbit = problem.orbit;
+        const double low = std::max(orbit.radiusMin, config.radius - radiusWindow);
+        const double high = std::min(orbit.radiusMax, config.radius + radiusWindow);
+        double bestRadius = config.radius, bestMiss = INFINITY;
+        constexpr int kSteps = 16;
+        for (int k = 0; k <= kSteps && high >= low; ++k) {
+            CameraConfig trial = config;
+            trial.radius = low + (high - low) * k / kSteps;
+            double tx = 0.0, ty = 0.0;
+            if (!eyeTangents(trial, point, problem, tx, ty)) continue;
+            const double miss = std::abs(tx - nearestLine(tx, tanHalfX / 3.0));
+            if (miss < bestMiss) {
+                bestMiss = miss;
+                bestRadius = trial.radius;
+            }
+        }
+        config.radius = bestRadius;
+    }
+    // A few fixed-point steps: turning by the angle between where the point is seen and the
+    // line moves it there exactly on the optical axis, nearly so elsewhere.
+    for (int step = 0; step < 6; ++step) {
+        double tx = 0.0, ty = 0.0;
+        if (!eyeTangents(config, point, problem, tx, ty)) return config;
+        // Looking further down (+pitch) moves what is seen up.
+        config.pitchDeg += glm::degrees(std::atan(nearestLine(ty, tanHalf / 3.0)) - std::atan(ty));
+        config.pitchDeg = std::clamp(config.pitchDeg, reference.pitchDeg - limits.pitchDeg,
+                                     reference.pitchDeg + limits.pitchDeg);
+        config.pitchDeg = std::clamp(config.pitchDeg, problem.planner.pitchLimitMinDeg,
+                                     problem.planner.pitchLimitMaxDeg);
+        if (yaw) {
+            // Turning left (+yaw) moves what is seen to the right.
+            config.yawDeg +=
+                glm::degrees(std::atan(nearestLine(tx, tanHalfX / 3.0)) - std::atan(tx));
+            config.yawDeg = std::clamp(config.yawDeg, reference.yawDeg - limits.yawDeg,
+                                       reference.yawDeg + limits.yawDeg);
+            config.yawDeg = std::clamp(config.yawDeg, -camera.yawRangeDeg, camera.yawRangeDeg);
+        }
+    }
+    return config;
 }
 
 CameraConfig PrmPlanner::makeChild(const CameraConfig& parent, int childDepth,
@@ -81,15 +186,20 @@ CameraConfig PrmPlanner::makeChild(const CameraConfig& parent, int childDepth,
         orbit.radiusMin, orbit.radiusMax);
     const glm::dvec3 position = orbitPosition(child, orbit);
     const double lowest = problem.groundHeight(position.x, position.z) + orbit.minClearance;
-    double height =
-        rng.uniform(parent.height - camera.heightDelta, parent.height + camera.heightDelta);
+    const StepLimits limits = stepLimits(problem);
+    double height = rng.uniform(parent.height - limits.height, parent.height + limits.height);
     // Clearance wins over max_height when the ground rises above it: a camera under the ceiling
     // but inside the seafloor is worse than one a little too high.
     height = std::max(std::min(height, orbit.maxHeight), lowest);
     child.height = height;
     child.pitchDeg = std::clamp(
-        rng.uniform(parent.pitchDeg - camera.pitchDeltaDeg, parent.pitchDeg + camera.pitchDeltaDeg),
+        rng.uniform(parent.pitchDeg - limits.pitchDeg, parent.pitchDeg + limits.pitchDeg),
         planner.pitchLimitMinDeg, planner.pitchLimitMaxDeg);
+    if (camera.yawRangeDeg > 0.0) {
+        child.yawDeg =
+            std::clamp(rng.uniform(parent.yawDeg - limits.yawDeg, parent.yawDeg + limits.yawDeg),
+                       -camera.yawRangeDeg, camera.yawRangeDeg);
+    }
     return child;
 }
 
@@ -99,7 +209,22 @@ bool PrmPlanner::expandable(const RoadmapNode& node) const {
     return node.evaluation.valid && node.depth < problem_.planner.nodes - 1;
 }
 
-void PrmPlanner::insert(const CameraConfig& config, int parent, const Evaluation& evaluation) {
+std::vector<int> PrmPlanner::framedOnChain(int node) const {
+    std::vector<int> counts(problem_.points.size(), 0);
+    for (; node >= 0; node = roadmap_[static_cast<std::size_t>(node)].parent) {
+        const auto& points = roadmap_[static_cast<std::size_t>(node)].evaluation.scores.points;
+        for (std::size_t i = 0; i < points.size() && i < counts.size(); ++i)
+            counts[i] += points[i].framed ? 1 : 0;
+    }
+    return counts;
+}
+
+void PrmPlanner::insert(const CameraConfig& config, int parent, const Evaluation& scored) {
+    Evaluation evaluation = scored;
+    if (!problem_.points.empty() && evaluation.valid) {
+        evaluation.quality += pointDemandBonus(evaluation.scores, framedOnChain(parent), problem_,
+                                               problem_.pointFramedDistance);
+    }
     RoadmapNode node;
     node.config = config;
     node.parent = parent;
@@ -128,6 +253,13 @@ PlanStatus PrmPlanner::chooseRoot() {
     std::vector<Evaluation> evaluations = problem_.scorer(candidates);
     evaluations_ += static_cast<long>(candidates.size());
     if (evaluations.size() != candidates.size()) return PlanStatus::ScorerFailed;
+    if (!problem_.points.empty()) {
+        for (Evaluation& evaluation : evaluations) {
+            if (evaluation.valid)
+                evaluation.quality +=
+                    pointDemandBonus(evaluation.scores, {}, problem_, problem_.pointFramedDistance);
+        }
+    }
     int best = -1;
     for (std::size_t i = 0; i < evaluations.size(); ++i) {
         if (!evaluations[i].valid) continue;
@@ -142,8 +274,12 @@ PlanStatus PrmPlanner::chooseRoot() {
         rootPoints_.push_back({candidates[i].pitchDeg, candidates[i].height, candidates[i].radius});
         rootOffsets_.push_back(evaluations[i].scores.thirdsOffset);
     }
+    // The root's quality already holds its points bonus (no keyframes before it).
+    const std::vector<AimPoint> points = std::move(problem_.points);
+    problem_.points.clear();
     insert(candidates[static_cast<std::size_t>(best)], -1,
            evaluations[static_cast<std::size_t>(best)]);
+    problem_.points = points;
     reportProgress();
     return PlanStatus::Solved;
 }
@@ -237,13 +373,11 @@ int PrmPlanner::refineLevel(int level, std::optional<CameraConfig>& refined) {
     const RoadmapNode& view = roadmap_[static_cast<std::size_t>(members[rank])];
     if (view.parent < 0) return -1;
     const RoadmapNode& parent = roadmap_[static_cast<std::size_t>(view.parent)];
-    const CameraSettings& camera = problem_.camera;
     const PlannerSettings& planner = problem_.planner;
     const double target = view.config.pitchDeg - view.evaluation.scores.thirdsOffset / pitchSlope;
-    const double lo =
-        std::max(parent.config.pitchDeg - camera.pitchDeltaDeg, planner.pitchLimitMinDeg);
-    const double hi =
-        std::min(parent.config.pitchDeg + camera.pitchDeltaDeg, planner.pitchLimitMaxDeg);
+    const double pitchStep = stepLimits(problem_).pitchDeg;
+    const double lo = std::max(parent.config.pitchDeg - pitchStep, planner.pitchLimitMinDeg);
+    const double hi = std::min(parent.config.pitchDeg + pitchStep, planner.pitchLimitMaxDeg);
     if (lo > hi) return -1;
     const double pitch = std::clamp(target, lo, hi);
     if (std::abs(pitch - view.config.pitchDeg) < 1e-6) return -1;
@@ -271,7 +405,6 @@ bool PrmPlanner::aimFinal(int from, std::optional<CameraConfig>& aimed) {
     if (!framingFit(parent.depth, pitchSlope, members)) return false;
     if (!parent.evaluation.scores.subjectSeen) return false;
     const OrbitSettings& orbit = problem_.orbit;
-    const CameraSettings& camera = problem_.camera;
     const PlannerSettings& planner = problem_.planner;
     CameraConfig child = parent.config;
     child.angleDeg = orbit.arcDeg;
@@ -293,9 +426,10 @@ bool PrmPlanner::aimFinal(int from, std::optional<CameraConfig>& aimed) {
                                k[3] * (child.radius - root.config.radius);
         target = root.config.pitchDeg - atChild / k[1];
     }
-    child.pitchDeg = std::clamp(std::clamp(target, parent.config.pitchDeg - camera.pitchDeltaDeg,
-                                           parent.config.pitchDeg + camera.pitchDeltaDeg),
-                                planner.pitchLimitMinDeg, planner.pitchLimitMaxDeg);
+    const double pitchStep = stepLimits(problem_).pitchDeg;
+    child.pitchDeg = std::clamp(
+        std::clamp(target, parent.config.pitchDeg - pitchStep, parent.config.pitchDeg + pitchStep),
+        planner.pitchLimitMinDeg, planner.pitchLimitMaxDeg);
     finalAimed_ = true;
     aimed = child;
     return true;
@@ -461,8 +595,22 @@ PlanStatus PrmPlanner::solve(const Termination& termination) {
             std::optional<CameraConfig> refined;
             const int parent = select(rng, refined);
             const RoadmapNode& node = roadmap_[static_cast<std::size_t>(parent)];
-            children.push_back(refined ? *refined
-                                       : makeChild(node.config, node.depth + 1, problem_, rng));
+            CameraConfig child =
+                refined ? *refined : makeChild(node.config, node.depth + 1, problem_, rng);
+            // Points of interest: half the random children are aimed at a point their path still
+            // needs (draws only with points, so other scenes keep their streams).
+            if (!refined && !problem_.points.empty() && rng.uniform(0.0, 1.0) < 0.5) {
+                const std::vector<int> framed = framedOnChain(parent);
+                std::vector<std::size_t> needed;
+                for (std::size_t i = 0; i < problem_.points.size(); ++i)
+                    if (framed[i] < problem_.points[i].minKeyframes) needed.push_back(i);
+                if (!needed.empty()) {
+                    const AimPoint& point = problem_.points[needed[rng.index(needed.size())]];
+                    child = aimAt(child, point.position, problem_, node.config,
+                                  problem_.orbit.radiusDelta);
+                }
+            }
+            children.push_back(child);
             parents.push_back(parent);
             threshold_ *= planner.expansionDecay;
             ++iteration_;

@@ -174,10 +174,82 @@ std::vector<CameraPose> keyPoses(const std::vector<CameraConfig>& keyframes,
 
 }  // namespace
 
+MotionRates measureRates(const std::vector<CameraPose>& poses, const glm::dvec3& centre, double fps,
+                         std::vector<std::array<double, 3>>* each) {
+    MotionRates rates;
+    if (each) each->assign(poses.size(), {0.0, 0.0, 0.0});
+    for (std::size_t f = 1; f < poses.size(); ++f) {
+        const double pitch = std::abs(posePitchDeg(poses[f]) - posePitchDeg(poses[f - 1])) * fps;
+        double turn =
+            poseYawFromCentreDeg(poses[f], centre) - poseYawFromCentreDeg(poses[f - 1], centre);
+        turn = std::remainder(turn, 360.0);
+        const double yaw = std::abs(turn) * fps;
+        const double height = std::abs(poses[f].position.y - poses[f - 1].position.y) * fps;
+        if (each) (*each)[f] = {pitch, yaw, height};
+        const long frame = static_cast<long>(f);
+        if (pitch > rates.pitchDegS) rates.pitchDegS = pitch, rates.pitchFrame = frame;
+        if (yaw > rates.yawDegS) rates.yawDegS = yaw, rates.yawFrame = frame;
+        if (height > rates.height) rates.height = height, rates.heightFrame = frame;
+    }
+    return rates;
+}
+
+namespace {
+
+// One motion limit: which config value it eases and how its rate is read.
+struct MotionLimit {
+    const char* name;
+    const char* unit;
+    double limit;
+    double MotionRates::*rate;
+    long MotionRates::*frame;
+    double CameraConfig::*value;
+};
+
+// Eases the keyframes around the fastest frame step of each exceeded limit; false when no
+// limit is exceeded.
+bool easeMotion(std::vector<CameraConfig>& keyframes, const MotionRates& rates,
+                const std::vector<std::size_t>& segments, const PlaybackSettings& settings,
+                std::set<int>& eased, std::string& exceeded) {
+    const MotionLimit limits[] = {
+        {"max_pitch_rate_deg_s", "deg/s", settings.maxPitchRateDegS, &MotionRates::pitchDegS,
+         &MotionRates::pitchFrame, &CameraConfig::pitchDeg},
+        {"max_yaw_rate_deg_s", "deg/s", settings.maxYawRateDegS, &MotionRates::yawDegS,
+         &MotionRates::yawFrame, &CameraConfig::yawDeg},
+        {"max_height_rate", "units/s", settings.maxHeightRate, &MotionRates::height,
+         &MotionRates::heightFrame, &CameraConfig::height},
+    };
+    bool any = false;
+    for (const MotionLimit& limit : limits) {
+        const double rate = rates.*limit.rate;
+        if (!(limit.limit > 0.0) || rate <= limit.limit) continue;
+        any = true;
+        const long frame = rates.*limit.frame;
+        exceeded = "frame " + std::to_string(frame) + " changes " + limit.name + " at " +
+                   std::to_string(rate) + " " + limit.unit + " (limit " +
+                   std::to_string(limit.limit) + ")";
+        // The step from frame - 1 to frame lies in this segment (or at its start).
+        const std::size_t k =
+            std::min(segments[static_cast<std::size_t>(frame)], keyframes.size() - 2);
+        double& a = keyframes[k].*limit.value;
+        double& b = keyframes[k + 1].*limit.value;
+        const double mean = 0.5 * (a + b);
+        const double factor = 0.9 * limit.limit / rate;
+        a = mean + (a - mean) * factor;
+        b = mean + (b - mean) * factor;
+        eased.insert(static_cast<int>(k));
+        eased.insert(static_cast<int>(k + 1));
+    }
+    return any;
+}
+
+}  // namespace
+
 PlaybackReport checkPlayback(const CameraSpline& spline, const PlaybackSettings& settings,
                              const ClearanceQuery& clearance, const FrameThirdsScorer& thirds) {
     const std::vector<CameraPose> poses = playbackPoses(spline, settings.fps, settings.seconds);
     PlaybackReport report = summarize(frameClearances(poses, clearance));
+    report.rates = measureRates(poses, settings.centre, settings.fps);
     addFraming(report, poses, thirds);
     return report;
 }
@@ -189,7 +261,8 @@ Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
                                          const FrameThirdsScorer& thirds) {
     if (keyframes.size() < 2) return Error::runtime("playback: a path needs at least 2 keyframes");
     RepairedPath repaired;
-    std::set<int> raised;
+    std::set<int> raised, eased;
+    int easings = 0;
     for (int attempt = 0;; ++attempt) {
         const CameraSpline spline(keyPoses(keyframes, orbit, fovDeg), settings.samplesPerSegment);
         const long count = playbackFrameCount(settings.fps, settings.seconds);
@@ -203,9 +276,21 @@ Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
         const std::vector<double> clearances = frameClearances(poses, clearance);
         PlaybackReport report = summarize(clearances);
         if (report.minClearance >= settings.minClearance) {
+            report.rates = measureRates(poses, settings.centre, settings.fps);
+            std::string exceeded;
+            if (easeMotion(keyframes, report.rates, segments, settings, eased, exceeded)) {
+                if (++easings > settings.easeAttempts) {
+                    return Error::runtime("playback: " + exceeded + " and easing the keyframes (" +
+                                          std::to_string(settings.easeAttempts) +
+                                          " rounds) did not slow it");
+                }
+                --attempt;  // easing rounds do not use up the clearance repair's attempts
+                continue;
+            }
             addFraming(report, poses, thirds);
             repaired.keyframes = std::move(keyframes);
             repaired.raisedKeyframes.assign(raised.begin(), raised.end());
+            repaired.easedKeyframes.assign(eased.begin(), eased.end());
             repaired.attempts = attempt;
             repaired.report = report;
             return repaired;

@@ -80,6 +80,7 @@ struct SurfaceHit {
     bool hit = false;
     float distance = kInfinity;
     ObjectId id = kIdNothing;
+    std::uint8_t subject = 0;  // 1-based subject index on subject hits (the `subject` AOV)
     glm::dvec3 position{0.0};
     glm::dvec3 normal{0.0, 1.0, 0.0};         // surface normal (the AOV), world, not flipped
     glm::dvec3 shadingNormal{0.0, 1.0, 0.0};  // with ripples and other shading detail
@@ -149,6 +150,7 @@ struct RenderScene::Impl {
     SceneSettings settings;
     Model subject;
     Bounds subjectBounds;
+    std::vector<Bounds> subjectBoundsEach;  // by subject, in the scene's order
     // The subject's boxes, for the packets a subject-only render traces.
     SubjectHierarchy subjectTree;
     // The same without the triangles buried in the ground: what the framing term can see.
@@ -433,6 +435,7 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     s.hit = true;
     s.distance = rh.ray.tfar[lane];
     s.id = info.id;
+    if (info.id == kIdSubject) s.subject = std::uint8_t(info.mesh->subject + 1);
     const glm::dvec3 origin{rh.ray.org_x[lane], rh.ray.org_y[lane], rh.ray.org_z[lane]};
     const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
     s.position = origin + double(s.distance) * direction;
@@ -690,6 +693,9 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                                 : geometryOf(packet.rh.hit.instID[0][lane], geomId);
                         out.depth[pixel] = info ? packet.rh.ray.tfar[lane] : kInfinity;
                         out.id[pixel] = info ? info->id : kIdNothing;
+                        out.subject[pixel] = info && info->id == kIdSubject
+                                                 ? std::uint8_t(info->mesh->subject + 1)
+                                                 : std::uint8_t(0);
                     }
                     continue;
                 }
@@ -707,6 +713,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                         const SurfaceHit& hit = hits[lane];
                         out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
                         out.id[pixel] = hit.id;
+                        out.subject[pixel] = hit.subject;
                         const glm::dvec3 n =
                             hit.hit ? v.eyeFromWorld * hit.normal : glm::dvec3(0.0);
                         out.normal[3 * pixel + 0] = float(n.x);
@@ -922,22 +929,26 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
                                              std::optional<RayIsa> isa) {
     Bounds bounds = model.bounds();
     if (bounds.empty()) {
-        return Error::badInput(settings.subject.model.string() + ": the model has no triangles");
+        return Error::badInput(settings.subjects.front().model.string() +
+                               ": the model has no triangles");
     }
     resolveEvaluationSize(settings.evaluation, settings.render);
     double scale = 1.0;
-    if (settings.subject.placeOnGround) {
+    const bool placeOnGround = settings.subjects.size() == 1 && settings.subjects[0].placeOnGround;
+    if (placeOnGround) {
         scale = std::max(1e-6, double(bounds.radius())) / kReferenceRadius;
     }
     auto impl = std::make_unique<Impl>(std::move(settings), std::move(model), scale);
     SceneSettings& s = impl->settings;
-    if (s.subject.placeOnGround) {
+    if (placeOnGround) {
         // Centred on the origin, resting on the ground (a little sunk into sand).
         const double groundY = impl->environment.ground().heightAt(0.0, 0.0);
         const double sink = impl->environment.underwater() ? 0.03 * bounds.radius() : 0.0;
         const glm::vec3 offset{-bounds.centre().x, float(groundY - sink) - bounds.min.y,
                                -bounds.centre().z};
         translateModel(impl->subject, offset);
+        for (PointOfInterest& point : s.pointsOfInterest)
+            if (!point.node.empty()) point.position += glm::dvec3(offset);
         bounds = impl->subject.bounds();
         // Orbit and camera ranges in proportion to the model, as the built-in scene is to its
         // wreck (radius 25-30 around a wreck of radius 13), widened by `fit` when the subject
@@ -955,6 +966,24 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
         s.camera.heightDelta = 0.19 * r * fit;
     }
     impl->subjectBounds = bounds;
+    impl->subjectBoundsEach.assign(std::max<std::size_t>(1, s.subjects.size()), Bounds{});
+    for (const TriangleMesh& mesh : impl->subject.meshes) {
+        Bounds& each = impl->subjectBoundsEach[std::size_t(
+            std::clamp(mesh.subject, 0, int(impl->subjectBoundsEach.size()) - 1))];
+        for (const glm::vec3& p : mesh.positions) each.extend(p);
+    }
+    for (PointOfInterest& point : s.pointsOfInterest) {
+        point.subjectIndex = -1;
+        for (std::size_t i = 0; i < s.subjects.size(); ++i) {
+            const Bounds& each = impl->subjectBoundsEach[i];
+            const bool named = !point.node.empty() && s.subjects[i].name == point.subject;
+            const glm::vec3 p(point.position);
+            const bool inside = point.node.empty() && !each.empty() &&
+                                glm::all(glm::greaterThanEqual(p, each.min)) &&
+                                glm::all(glm::lessThanEqual(p, each.max));
+            if (named || (inside && point.subjectIndex < 0)) point.subjectIndex = int(i);
+        }
+    }
     if (!s.orbit.centreGiven) s.orbit.centre = glm::dvec3(bounds.centre());
     impl->environment.populate(bounds);
     impl->warnings = impl->subject.warnings;
@@ -1000,6 +1029,37 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
 
 const SceneSettings& RenderScene::settings() const { return impl_->settings; }
 const Bounds& RenderScene::subjectBounds() const { return impl_->subjectBounds; }
+const std::vector<Bounds>& RenderScene::subjectBoundsEach() const {
+    return impl_->subjectBoundsEach;
+}
+
+bool RenderScene::pointVisible(const glm::dvec3& eye, const PointOfInterest& point) const {
+    const glm::dvec3 toPoint = point.position - eye;
+    const double distance = glm::length(toPoint);
+    if (!(distance > 0.0)) return true;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh{};
+    const glm::dvec3 d = toPoint / distance;
+    rh.ray.org_x = float(eye.x);
+    rh.ray.org_y = float(eye.y);
+    rh.ray.org_z = float(eye.z);
+    rh.ray.dir_x = float(d.x);
+    rh.ray.dir_y = float(d.y);
+    rh.ray.dir_z = float(d.z);
+    rh.ray.tnear = 0.0f;
+    // Short of the point by a thousandth, so a point on a surface does not hide itself.
+    rh.ray.tfar = float(distance * (1.0 - 1e-3));
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->scene.get(), &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
+    // Its own subject in front of it is the point's own surface (a node inside a crate).
+    const GeometryInfo* info = impl_->geometryOf(rh.hit.instID[0], rh.hit.geomID);
+    return info && info->id == kIdSubject && point.subjectIndex >= 0 &&
+           info->mesh->subject == point.subjectIndex;
+}
 const Model& RenderScene::subject() const { return impl_->subject; }
 const std::vector<std::string>& RenderScene::warnings() const { return impl_->warnings; }
 
@@ -1104,6 +1164,7 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
     }
     out.depth.resize(pixels);
     out.id.resize(pixels);
+    out.subject.resize(pixels);
     PacketMask mask;
     bool masked = false;
     if (options.subjectOnly && !options.castOnly) {
@@ -1114,6 +1175,7 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         std::fill(out.normal.begin(), out.normal.end(), 0.0f);
         std::fill(out.depth.begin(), out.depth.end(), kInfinity);
         std::fill(out.id.begin(), out.id.end(), std::uint8_t(kIdNothing));
+        std::fill(out.subject.begin(), out.subject.end(), std::uint8_t(0));
         std::fill(out.color.begin(), out.color.end(), 0.0f);
     }
     // Adaptive: one sample a pixel first, then more where the image needs them. Every

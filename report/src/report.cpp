@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -415,6 +416,29 @@ std::string topViewSvg(const RenderScene& scene, const PathFile& path, const Qua
             << num(frame.sy(subject.max.z) - frame.sy(subject.min.z))
             << "\" fill=\"none\" stroke=\"#7CFC8A\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>";
     }
+    // Several subjects: each one's footprint, named; points of interest as labelled diamonds.
+    const std::vector<Bounds>& each = scene.subjectBoundsEach();
+    if (each.size() > 1) {
+        for (std::size_t i = 0; i < each.size(); ++i) {
+            if (each[i].empty()) continue;
+            const std::string name = i < path.subjectNames.size() ? path.subjectNames[i] : "";
+            svg << "<rect x=\"" << num(frame.sx(each[i].min.x)) << "\" y=\""
+                << num(frame.sy(each[i].min.z)) << "\" width=\""
+                << num(frame.sx(each[i].max.x) - frame.sx(each[i].min.x)) << "\" height=\""
+                << num(frame.sy(each[i].max.z) - frame.sy(each[i].min.z))
+                << "\" fill=\"#7CFC8A\" fill-opacity=\"0.12\" stroke=\"#7CFC8A\" "
+                   "stroke-width=\"1.5\"/><text x=\""
+                << num(frame.sx(each[i].min.x)) << "\" y=\"" << num(frame.sy(each[i].min.z) - 4)
+                << "\" font-size=\"12\" fill=\"#ffffff\">" << htmlEscape(name) << "</text>";
+        }
+    }
+    for (const PathPoint& point : path.points) {
+        const double px = frame.sx(point.position.x), pz = frame.sy(point.position.z);
+        svg << "<path d=\"M" << num(px) << " " << num(pz - 7) << "l7 7l-7 7l-7 -7z\" "
+            << "fill=\"#ffd23f\" stroke=\"#1b1b1b\" stroke-width=\"1.2\"/><text x=\"" << num(px + 9)
+            << "\" y=\"" << num(pz + 4) << "\" font-size=\"12\" fill=\"#ffd23f\">"
+            << htmlEscape(point.name) << "</text>";
+    }
     const double cx = frame.sx(orbit.centre.x), cz = frame.sy(orbit.centre.z);
     svg << "<path d=\"M" << num(cx - 7) << " " << num(cz) << "h14M" << num(cx) << " " << num(cz - 7)
         << "v14\" stroke=\"#ffffff\" stroke-width=\"2\"/>";
@@ -656,7 +680,38 @@ std::string keyframeCard(const PathKeyframe& key, const ScoredView& view, const 
          << dataUri(view.width, view.height, view.overlay) << "\">";
     html << "<p>" << formatNumber(key.config.angleDeg, 0) << "&deg; along the orbit, radius "
          << formatNumber(key.config.radius, 1) << ", height " << formatNumber(key.config.height, 1)
-         << ", looking " << formatNumber(key.config.pitchDeg, 1) << "&deg; down.</p>";
+         << ", looking " << formatNumber(key.config.pitchDeg, 1) << "&deg; down";
+    if (key.config.yawDeg != 0.0) {
+        html << ", turned " << formatNumber(std::abs(key.config.yawDeg), 1) << "&deg; "
+             << (key.config.yawDeg > 0 ? "left" : "right") << " of the orbit centre";
+    }
+    html << ".</p>";
+    // What the keyframe frames: each subject's share, and the points of interest.
+    if (key.subjects.size() > 1 || !key.points.empty()) {
+        html << "<p class=\"frames\">";
+        if (key.subjects.size() > 1) {
+            html << "Subjects: ";
+            for (std::size_t i = 0; i < key.subjects.size(); ++i) {
+                const PathSubjectScore& subject = key.subjects[i];
+                html << (i ? ", " : "") << htmlEscape(subject.name) << " "
+                     << formatNumber(100 * subject.pixelsFraction, 1) << "%"
+                     << (subject.pixelsFraction >= path.evaluation.subjectSeenFraction
+                             ? ""
+                             : " (not seen)");
+            }
+            html << ". ";
+        }
+        for (const PathPointScore& point : key.points) {
+            html << "<span class=\"chip " << (point.framed ? "good" : "weak") << "\">"
+                 << htmlEscape(point.name) << ": "
+                 << (point.framed ? "framed"
+                     : point.visible
+                         ? "seen, " + formatNumber(point.thirdsDistance, 2) + " from a thirds point"
+                         : std::string("not seen"))
+                 << "</span>";
+        }
+        html << "</p>";
+    }
     html << "<p>";
     if (!s.subjectSeen) {
         html << "The subject is not in view: thirds error 1.";
@@ -953,8 +1008,47 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
              << "); pink lines mark the moments the camera passes a "
                 "keyframe. Between keyframes the framing is whatever the spline gives.";
     }
+    // Motion along the played frames against the limits (README "Motion limits").
+    std::string rateCharts;
+    {
+        const CameraSpline spline = splineFor(path);
+        std::vector<CameraPose> poses =
+            playbackPoses(spline, path.playback.fps, path.playback.seconds);
+        std::vector<std::array<double, 3>> rates;
+        measureRates(poses, path.orbit.centre, path.playback.fps, &rates);
+        const struct {
+            const char* title;
+            const char* unit;
+            double limit;
+            const char* colour;
+        } kinds[] = {
+            {"Pitch rate of every frame", "deg/s", path.camera.maxPitchRateDegS, "#1d5fa8"},
+            {"Yaw rate of every frame (turn from the orbit centre)", "deg/s",
+             path.camera.maxYawRateDegS, "#6a3d9a"},
+            {"Height rate of every frame", "units/s", path.camera.maxHeightRate, "#2a7f3f"}};
+        const long frames = long(poses.size());
+        for (int kind = 0; kind < 3; ++kind) {
+            LineChart chart{kinds[kind].title, "time (s)", kinds[kind].unit};
+            chart.colour = kinds[kind].colour;
+            chart.markers = false;
+            for (long f = 1; f < frames; ++f) {
+                chart.xs.push_back(playbackFrameParameter(f, frames) * path.playback.seconds);
+                chart.ys.push_back(rates[std::size_t(f)][std::size_t(kind)]);
+            }
+            if (kinds[kind].limit > 0.0) {
+                chart.haveThreshold = true;
+                chart.threshold = kinds[kind].limit;
+                chart.thresholdLabel = "limit";
+            }
+            for (std::size_t k = 0; k < path.keyframes.size(); ++k)
+                chart.verticalMarks.push_back(spline.keyframeParameter(k) * path.playback.seconds);
+            rateCharts += lineChart(chart);
+        }
+        page << " The rate charts show how fast the camera's pitch, yaw and height change from "
+                "frame to frame; dashed lines are the scene's motion limits, where set.";
+    }
     page << "</p>\n<div class=\"charts\">" << lineChart(qualityChart) << lineChart(thirdsChart)
-         << lineChart(normalsChart) << frameChart << "</div>\n</section>\n";
+         << lineChart(normalsChart) << frameChart << rateCharts << "</div>\n</section>\n";
 
     page << "<section id=\"video\">\n<h2>The fly-through</h2>\n";
     const std::filesystem::path folder = html.parent_path();

@@ -26,6 +26,18 @@ ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
     settings.normalThreshold = evaluation.normalThreshold;
     settings.framing = evaluation.framing;
     settings.framingMargin = evaluation.framingMargin;
+    settings.subjectSeenFraction = evaluation.subjectSeenFraction;
+    settings.coverageWeight = evaluation.coverageWeight;
+    settings.pointFramedDistance = evaluation.pointFramedDistance;
+    return settings;
+}
+
+ScoringSettings ScoringSettings::from(const SceneSettings& scene) {
+    ScoringSettings settings = from(scene.evaluation);
+    settings.subjectWeights.clear();
+    for (const SubjectSettings& subject : scene.subjects)
+        settings.subjectWeights.push_back(subject.weight);
+    if (settings.subjectWeights.empty()) settings.subjectWeights.push_back(1.0);
     return settings;
 }
 
@@ -181,6 +193,37 @@ bool detectByContour(const ImageBuffers& view, int threshold, PixelBox& box) {
     return bestArea >= 0;
 }
 
+// Each subject's pixels and top row from the `subject` buffer, and the coverage over them.
+void scoreSubjects(const ImageBuffers& view, const ScoringSettings& settings, ViewScores& scores) {
+    const std::size_t count = settings.subjectWeights.size();
+    scores.subjects.assign(count, SubjectScores{});
+    std::vector<int> top(count, view.height);
+    if (view.subject.size() == view.pixelCount()) {
+        for (int y = 0; y < view.height; ++y) {
+            const std::uint8_t* row = view.subject.data() + std::size_t(y) * view.width;
+            for (int x = 0; x < view.width; ++x) {
+                const unsigned s = row[x];
+                if (s == 0 || s > count) continue;
+                ++scores.subjects[s - 1].pixels;
+                top[s - 1] = std::min(top[s - 1], y);
+            }
+        }
+    }
+    const double pixels = double(std::max<std::size_t>(1, view.pixelCount()));
+    double covered = 0.0, total = 0.0;
+    for (std::size_t s = 0; s < count; ++s) {
+        SubjectScores& subject = scores.subjects[s];
+        subject.pixelsFraction = double(subject.pixels) / pixels;
+        subject.seen = subject.pixelsFraction >= settings.subjectSeenFraction;
+        if (subject.pixels > 0)
+            subject.thirdsError = std::abs(double(top[s]) / double(view.height) - 1.0 / 3.0);
+        const double w = settings.subjectWeights[s];
+        covered += w * std::min(1.0, subject.pixelsFraction / settings.subjectSeenFraction);
+        total += w;
+    }
+    scores.coverage = total > 0.0 ? covered / total : 1.0;
+}
+
 }  // namespace
 
 ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings) {
@@ -205,6 +248,7 @@ ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings) 
         scores.thirdsError = 1.0;
     }
     scores.weight = (1.0 - scores.thirdsError) + scores.normalsFraction;
+    if (settings.subjectWeights.size() > 1) scoreSubjects(view, settings, scores);
     return scores;
 }
 
@@ -227,18 +271,23 @@ void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int 
         settings.framing ? framingShare(subject, width, height, settings.framingMargin) : 0.0;
 }
 
-double quality(const ViewScores& scores, Criterion criterion) {
+double quality(const ViewScores& scores, Criterion criterion, double coverageWeight) {
+    double q = scores.weight;
     switch (criterion) {
         case Criterion::Thirds:
-            return std::max(0.0, 1.0 - scores.thirdsError - scores.framingPenalty);
+            q = std::max(0.0, 1.0 - scores.thirdsError - scores.framingPenalty);
+            break;
         case Criterion::Normals:
-            return scores.normalsFraction;
+            q = scores.normalsFraction;
+            break;
         case Criterion::Combo:
         case Criterion::Flat:
         case Criterion::Random:
-            return std::max(0.0, scores.weight - scores.framingPenalty);
+            q = std::max(0.0, scores.weight - scores.framingPenalty);
+            break;
     }
-    return scores.weight;
+    if (!scores.subjects.empty()) q *= 1.0 - coverageWeight * (1.0 - scores.coverage);
+    return q;
 }
 
 }  // namespace flypath

@@ -85,7 +85,7 @@ TEST(PathFile, RoundTripIsExact) {
 TEST(PathFile, HoldsTheContractFields) {
     const nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
     EXPECT_EQ(json["format"], "flypath-path");
-    EXPECT_EQ(json["version"], 1);
+    EXPECT_EQ(json["version"], 2);
     EXPECT_EQ(json["criterion"], "thirds");
     for (const char* key : {"scene", "seed", "camera", "keyframes", "average_quality", "roadmap",
                             "timing", "playback"})
@@ -158,8 +158,8 @@ TEST(PathFile, ErrorsNameTheField) {
               0u);
     EXPECT_EQ(errorAfter([](auto& j) { j["format"] = "other"; }),
               "path.json: format: expected \"flypath-path\"");
-    EXPECT_EQ(errorAfter([](auto& j) { j["version"] = 2; }),
-              "path.json: version: unsupported version 2 (this flypath reads version 1)");
+    EXPECT_EQ(errorAfter([](auto& j) { j["version"] = 3; }),
+              "path.json: version: unsupported version 3 (this flypath reads versions 1 to 2)");
     EXPECT_EQ(errorAfter([](auto& j) { j.erase("seed"); }), "path.json: seed: missing");
     EXPECT_EQ(errorAfter([](auto& j) {
                   j["keyframes"][3]["position"] = {1, 2};
@@ -272,6 +272,74 @@ TEST(PathFile, MissingFileIsBadInput) {
     ASSERT_FALSE(read);
     EXPECT_EQ(read.error().kind, Error::Kind::BadInput);
     EXPECT_NE(read.error().message.find("/nonexistent/path.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flypath
+
+namespace flypath {
+namespace {
+
+TEST(PathFileVersion2, SubjectsPointsYawAndRatesRoundTrip) {
+    PathFile file = samplePathFile();
+    file.keyframes[1].config.yawDeg = -7.25;
+    file.keyframes[1].subjects = {{"wreck", 0.31, 0.012}, {"crate", 0.007, 0.2}};
+    file.keyframes[1].points = {{"crate lid", true, true, 0.021}};
+    file.subjectNames = {"wreck", "crate"};
+    file.points = {{"crate lid", {8.6, 2.3, 12.3}, 2}};
+    file.playback.easedKeyframes = {3};
+    file.playback.maxPitchRateDegS = 3.9;
+    file.playback.maxYawRateDegS = 1.5;
+    file.playback.maxHeightRate = 0.75;
+    const std::string text = pathFileToJson(file);
+    Expected<PathFile> read = pathFileFromJson(text, "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(pathFileToJson(*read), text);
+    EXPECT_EQ(read->keyframes[1].config.yawDeg, -7.25);
+    ASSERT_EQ(read->keyframes[1].subjects.size(), 2u);
+    EXPECT_EQ(read->keyframes[1].subjects[1].name, "crate");
+    EXPECT_EQ(read->keyframes[1].subjects[1].pixelsFraction, 0.007);
+    ASSERT_EQ(read->keyframes[1].points.size(), 1u);
+    EXPECT_TRUE(read->keyframes[1].points[0].framed);
+    EXPECT_EQ(read->points[0].minKeyframes, 2);
+    EXPECT_EQ(read->playback.easedKeyframes, std::vector<int>{3});
+    EXPECT_EQ(read->playback.maxPitchRateDegS, 3.9);
+    const nlohmann::json json = nlohmann::json::parse(text);
+    for (const char* key : {"yaw_deg", "subjects", "points_of_interest"})
+        EXPECT_TRUE(json["keyframes"][0].contains(key)) << key;
+    for (const char* key : {"max_pitch_rate_deg_s", "max_yaw_rate_deg_s", "max_height_rate"})
+        EXPECT_TRUE(json["playback"].contains(key)) << key;
+}
+
+TEST(PathFileVersion2, VersionOneFilesStillLoad) {
+    // A version 1 file as flypath wrote it: no yaw, no subjects, no points, no rates.
+    nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    json["version"] = 1;
+    for (auto& key : json["keyframes"]) {
+        key.erase("yaw_deg");
+        key.erase("subjects");
+        key.erase("points_of_interest");
+    }
+    for (auto& node : json["roadmap"]["tree"]) node.erase("yaw_deg");
+    for (const char* key :
+         {"eased_keyframes", "max_pitch_rate_deg_s", "max_yaw_rate_deg_s", "max_height_rate"})
+        json["playback"].erase(key);
+    json.erase("subjects");
+    json.erase("points_of_interest");
+    for (const char* key : {"yaw_range_deg", "yaw_delta_deg", "max_pitch_rate_deg_s",
+                            "max_yaw_rate_deg_s", "max_height_rate"})
+        json["settings"]["camera"].erase(key);
+    for (const char* key :
+         {"subject_seen_fraction", "coverage_weight", "point_framed_distance", "point_weight"})
+        json["settings"]["evaluation"].erase(key);
+    Expected<PathFile> read = pathFileFromJson(json.dump(), "old.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(read->keyframes.size(), 4u);
+    EXPECT_EQ(read->keyframes[2].config.yawDeg, 0.0);
+    EXPECT_TRUE(read->keyframes[2].subjects.empty());
+    EXPECT_TRUE(read->points.empty());
+    EXPECT_EQ(read->camera.yawRangeDeg, 0.0);
+    EXPECT_EQ(read->camera.maxPitchRateDegS, 0.0);
 }
 
 }  // namespace

@@ -63,9 +63,9 @@ TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     EXPECT_EQ(scene->file, fs::absolute(scenePath()).lexically_normal());
     EXPECT_EQ(scene->seed, defaults.seed);
     EXPECT_EQ(scene->environment, EnvironmentType::Underwater);
-    EXPECT_EQ(scene->subject.translation, defaults.subject.translation);
-    EXPECT_EQ(scene->subject.scale, 1.0);
-    EXPECT_FALSE(scene->subject.placeOnGround);
+    EXPECT_EQ(scene->subjects[0].translation, defaults.subjects[0].translation);
+    EXPECT_EQ(scene->subjects[0].scale, 1.0);
+    EXPECT_FALSE(scene->subjects[0].placeOnGround);
     EXPECT_FALSE(scene->orbit.centreGiven);
     EXPECT_EQ(scene->orbit.radiusMin, 25.0);
     EXPECT_EQ(scene->orbit.radiusMax, 30.0);
@@ -99,8 +99,9 @@ TEST_F(SceneFileTest, ModelPathIsRelativeToTheSceneFile) {
               R"({"subject": {"model": "../../models/hull.glb"}})");
     const auto scene = loadSceneFile(dir_ / "scenes" / "deep" / "scene.json");
     ASSERT_TRUE(scene.ok()) << scene.error().message;
-    EXPECT_TRUE(scene->subject.model.is_absolute());
-    EXPECT_EQ(scene->subject.model, fs::absolute(dir_ / "models" / "hull.glb").lexically_normal());
+    EXPECT_TRUE(scene->subjects[0].model.is_absolute());
+    EXPECT_EQ(scene->subjects[0].model,
+              fs::absolute(dir_ / "models" / "hull.glb").lexically_normal());
 }
 
 TEST_F(SceneFileTest, MissingModelFileIsNamed) {
@@ -277,10 +278,10 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
     const SceneSettings& s = *scene;
     EXPECT_EQ(s.description, "all keys");
     EXPECT_EQ(s.seed, 18446744073709551615ull);
-    EXPECT_EQ(s.subject.translation, glm::dvec3(1, 2, 3));
-    EXPECT_EQ(s.subject.rotationDeg, glm::dvec3(4, 5, 6));
-    EXPECT_EQ(s.subject.scale, 1.5);
-    EXPECT_TRUE(s.subject.placeOnGround);
+    EXPECT_EQ(s.subjects[0].translation, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(s.subjects[0].rotationDeg, glm::dvec3(4, 5, 6));
+    EXPECT_EQ(s.subjects[0].scale, 1.5);
+    EXPECT_TRUE(s.subjects[0].placeOnGround);
 
     const UnderwaterSettings& w = s.underwater;
     EXPECT_EQ(w.waterColor, glm::dvec3(0.1, 0.2, 0.3));
@@ -372,9 +373,9 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
 
 TEST(SceneForModel, UsesTheModelOnTheGroundWithDefaults) {
     const SceneSettings scene = sceneForModel("relative/model.glb", EnvironmentType::Studio);
-    EXPECT_TRUE(scene.subject.model.is_absolute());
-    EXPECT_EQ(scene.subject.model.filename(), "model.glb");
-    EXPECT_TRUE(scene.subject.placeOnGround);
+    EXPECT_TRUE(scene.subjects[0].model.is_absolute());
+    EXPECT_EQ(scene.subjects[0].model.filename(), "model.glb");
+    EXPECT_TRUE(scene.subjects[0].placeOnGround);
     EXPECT_EQ(scene.environment, EnvironmentType::Studio);
     EXPECT_TRUE(scene.file.empty());
     EXPECT_EQ(scene.planner.nodes, 12);
@@ -389,7 +390,7 @@ TEST(BuiltInScene, IsFoundAndParsesWithThePapersValues) {
     const auto scene = loadSceneFile(*path);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
     EXPECT_EQ(scene->environment, EnvironmentType::Underwater);
-    EXPECT_EQ(scene->subject.model.filename(), "wreck.glb");
+    EXPECT_EQ(scene->subjects[0].model.filename(), "wreck.glb");
     EXPECT_EQ(scene->orbit.radiusMin, 25.0);
     EXPECT_EQ(scene->orbit.radiusMax, 30.0);
     EXPECT_EQ(scene->orbit.zScale, 0.75);
@@ -414,6 +415,87 @@ TEST(BuiltInScene, ScenesDirEnvironmentVariableComesFirst) {
     unsetenv("FLYPATH_SCENES_DIR");
     ASSERT_TRUE(path.ok()) << path.error().message;
     EXPECT_EQ(*path, fs::absolute(dir / "shipwreck" / "scene.json").lexically_normal());
+}
+
+}  // namespace
+}  // namespace flypath
+
+namespace flypath {
+namespace {
+
+TEST_F(SceneFileTest, SeveralSubjectsWithNamesAndWeights) {
+    writeText(dir_ / "crate.glb", "");
+    const auto scene = load(R"({"subjects": [
+        {"name": "wreck", "model": "model.glb"},
+        {"model": "crate.glb", "translation": [8, 0, 12], "weight": 2}]})");
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    ASSERT_EQ(scene->subjects.size(), 2u);
+    EXPECT_EQ(scene->subjects[0].name, "wreck");
+    EXPECT_EQ(scene->subjects[1].name, "subject 2");
+    EXPECT_EQ(scene->subjects[1].weight, 2.0);
+    EXPECT_EQ(scene->subjects[1].translation, glm::dvec3(8, 0, 12));
+    const auto one = loadWith("");
+    ASSERT_TRUE(one.ok());
+    ASSERT_EQ(one->subjects.size(), 1u);
+    EXPECT_EQ(one->subjects[0].name, "subject");
+}
+
+TEST_F(SceneFileTest, BadSubjectListsAreNamed) {
+    EXPECT_TRUE(contains(errorOf(R"("subjects": [])"), "subjects: give \"subject\" or"));
+    const auto empty = load(R"({"subjects": []})");
+    ASSERT_FALSE(empty.ok());
+    EXPECT_TRUE(contains(empty.error().message, "subjects: expected a non-empty array"));
+    const auto twice = load(R"({"subjects": [{"name": "a", "model": "model.glb"},
+                                              {"name": "a", "model": "model.glb"}]})");
+    ASSERT_FALSE(twice.ok());
+    EXPECT_TRUE(contains(twice.error().message, "subjects[1].name: \"a\" is already the name"));
+    const auto weight = load(R"({"subjects": [{"model": "model.glb", "weight": 0}]})");
+    ASSERT_FALSE(weight.ok());
+    EXPECT_TRUE(contains(weight.error().message, "subjects[0].weight"));
+    const auto ground = load(R"({"subjects": [{"model": "model.glb", "place_on_ground": true},
+                                              {"model": "model.glb"}]})");
+    ASSERT_FALSE(ground.ok());
+    EXPECT_TRUE(contains(ground.error().message, "subjects[0].place_on_ground: works with one"));
+}
+
+TEST_F(SceneFileTest, PointsOfInterestByPositionOrNode) {
+    const auto scene = loadWith(R"("points_of_interest": [
+        {"name": "anchor", "position": [1, 2, 3], "min_keyframes": 3},
+        {"node": "lid"}])");
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    ASSERT_EQ(scene->pointsOfInterest.size(), 2u);
+    EXPECT_EQ(scene->pointsOfInterest[0].position, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(scene->pointsOfInterest[0].minKeyframes, 3);
+    EXPECT_EQ(scene->pointsOfInterest[1].name, "point 2");
+    EXPECT_EQ(scene->pointsOfInterest[1].subject, "subject");  // the one subject
+    EXPECT_EQ(scene->pointsOfInterest[1].node, "lid");
+    EXPECT_EQ(scene->pointsOfInterest[1].minKeyframes, 1);
+    EXPECT_TRUE(contains(errorOf(R"("points_of_interest": [{"name": "x"}])"),
+                         "points_of_interest[0]: give either \"position\""));
+    EXPECT_TRUE(
+        contains(errorOf(R"("points_of_interest": [{"position": [0, 0, 0], "node": "lid"}])"),
+                 "points_of_interest[0]: give either"));
+    EXPECT_TRUE(contains(errorOf(R"("points_of_interest": [{"subject": "boat", "node": "lid"}])"),
+                         "points_of_interest[0].subject: no subject is named \"boat\""));
+    EXPECT_TRUE(
+        contains(errorOf(R"("points_of_interest": [{"position": [0, 0, 0], "min_keyframes": -1}])"),
+                 "points_of_interest[0].min_keyframes"));
+    EXPECT_TRUE(contains(errorOf(R"("points_of_interest": {"position": [0, 0, 0]})"),
+                         "points_of_interest: expected an array"));
+}
+
+TEST_F(SceneFileTest, YawAndMotionLimits) {
+    const auto scene = loadWith(R"("camera": {"yaw_range_deg": 20, "yaw_delta_deg": 3,
+        "max_pitch_rate_deg_s": 4, "max_yaw_rate_deg_s": 6, "max_height_rate": 0.5})");
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    EXPECT_EQ(scene->camera.yawRangeDeg, 20.0);
+    EXPECT_EQ(scene->camera.yawDeltaDeg, 3.0);
+    EXPECT_EQ(scene->camera.maxPitchRateDegS, 4.0);
+    EXPECT_EQ(scene->camera.maxYawRateDegS, 6.0);
+    EXPECT_EQ(scene->camera.maxHeightRate, 0.5);
+    EXPECT_TRUE(contains(errorOf(R"("camera": {"yaw_range_deg": 200})"), "camera.yaw_range_deg"));
+    EXPECT_TRUE(contains(errorOf(R"("camera": {"max_pitch_rate_deg_s": -1})"),
+                         "camera.max_pitch_rate_deg_s"));
 }
 
 }  // namespace

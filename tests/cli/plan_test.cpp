@@ -38,7 +38,7 @@ TEST_F(PlanCommand, PathFileHasEverySpecField) {
     const nlohmann::json path = plan("path");
     ASSERT_FALSE(path.is_null());
     EXPECT_EQ(path["format"], "flypath-path");
-    EXPECT_EQ(path["version"], 1);
+    EXPECT_EQ(path["version"], 2);
     EXPECT_EQ(path["scene"], std::filesystem::absolute(scene).string());
     EXPECT_EQ(path["criterion"], "combo");
     EXPECT_EQ(path["seed"], 7);
@@ -55,9 +55,15 @@ TEST_F(PlanCommand, PathFileHasEverySpecField) {
         const nlohmann::json& key = keyframes[k];
         EXPECT_EQ(key["index"], k);
         for (const char* field : {"angle_deg", "radius", "height", "pitch_deg", "thirds_error",
-                                  "normals_fraction", "weight", "quality"}) {
+                                  "normals_fraction", "weight", "quality", "yaw_deg"}) {
             ASSERT_TRUE(key.contains(field) && key[field].is_number()) << field;
         }
+        // Version 2: the one subject's share, and no points of interest; no free yaw by default.
+        EXPECT_EQ(key["yaw_deg"], 0.0);
+        ASSERT_EQ(key["subjects"].size(), 1u);
+        EXPECT_EQ(key["subjects"][0]["name"], "subject");
+        EXPECT_EQ(key["subjects"][0]["thirds_error"], key["thirds_error"]);
+        EXPECT_TRUE(key["points_of_interest"].empty());
         expectVector3(key["position"], "position");
         expectVector3(key["direction"], "direction");
         EXPECT_EQ(key["up"], nlohmann::json({0.0, 1.0, 0.0}));
@@ -87,6 +93,8 @@ TEST_F(PlanCommand, PathFileHasEverySpecField) {
     EXPECT_TRUE(path["playback"]["min_clearance"].is_number());
     EXPECT_EQ(path["playback"]["frames_checked"], 5) << "1 s at 5 fps";
     EXPECT_GE(path["playback"]["min_clearance"].get<double>(), 1.5) << "orbit.min_clearance";
+    for (const char* rate : {"max_pitch_rate_deg_s", "max_yaw_rate_deg_s", "max_height_rate"})
+        EXPECT_TRUE(path["playback"][rate].is_number()) << rate;
 }
 
 // Everything but `timing` is identical whatever --threads is; strict, value for value.

@@ -200,3 +200,28 @@ TEST(ScoreBadInput, MissingCameraBadCameraBadOverlayBadDetector) {
 
 }  // namespace
 }  // namespace flypath
+
+namespace flypath {
+namespace {
+
+// Several subjects: `score` lists each with its share and its own thirds error, the coverage,
+// and the points of interest.
+TEST(ScoreCommand, SiteListsEverySubjectAndPoint) {
+    const auto site = std::filesystem::path(FLYPATH_SOURCE_SCENES_DIR) / "site" / "scene.json";
+    const nlohmann::json out = score({site.string(), "--camera", "60,30,16,35"});
+    ASSERT_TRUE(out.contains("subjects")) << out.dump();
+    ASSERT_EQ(out["subjects"].size(), 2u);
+    EXPECT_EQ(out["subjects"][0]["name"], "wreck");
+    EXPECT_EQ(out["subjects"][1]["name"], "crate");
+    const long pixels =
+        out["subjects"][0]["pixels"].get<long>() + out["subjects"][1]["pixels"].get<long>();
+    EXPECT_EQ(pixels, out["subject_pixels"].get<long>());
+    EXPECT_GT(out["subjects"][1]["pixels"].get<long>(), 0);
+    EXPECT_GT(out["coverage"].get<double>(), 0.0);
+    EXPECT_LE(out["coverage"].get<double>(), 1.0);
+    ASSERT_EQ(out["points_of_interest"].size(), 1u);
+    EXPECT_EQ(out["points_of_interest"][0]["name"], "crate lid");
+}
+
+}  // namespace
+}  // namespace flypath

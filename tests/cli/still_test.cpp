@@ -92,7 +92,7 @@ TEST(StillCommand, ExrHoldsColourNormalDepthAndIdChannels) {
     ASSERT_EQ(result.exitCode, 0) << describe(result);
     if (std::filesystem::exists("/usr/bin/iinfo")) {
         const std::vector<std::string> expected = {"A",   "B", "G", "N.X", "N.Y",
-                                                   "N.Z", "R", "Z", "id"};
+                                                   "N.Z", "R", "Z", "id",  "subject"};
         auto sortedExpected = expected;
         std::sort(sortedExpected.begin(), sortedExpected.end());
         EXPECT_EQ(exrChannelNames(out / "view.exr"), sortedExpected);
@@ -107,7 +107,30 @@ TEST(StillCommand, ExrHoldsColourNormalDepthAndIdChannels) {
         const float* n = &image->normal[3 * i];
         EXPECT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-3) << i;
         EXPECT_TRUE(std::isfinite(image->depth[i]) && image->depth[i] > 0.0f) << i;
+        // One subject: the `subject` channel is 1 exactly on subject pixels.
+        EXPECT_EQ(image->subject[i], image->id[i] == kIdSubject ? 1 : 0) << i;
     }
+}
+
+// The built-in site has two subjects: the `subject` channel tells them apart.
+TEST(StillCommand, ExrSubjectChannelNumbersEverySubject) {
+    TempDir out;
+    const auto site = std::filesystem::path(FLYPATH_SOURCE_SCENES_DIR) / "site" / "scene.json";
+    // From above the orbit centre's side looking down at both the wreck and the crate.
+    const CommandResult result =
+        runFlypath({"still", site.string(), "--camera", "60,30,16,35", "--size", "160x90", "-o",
+                    (out / "site.exr").string(), "--quiet"});
+    ASSERT_EQ(result.exitCode, 0) << describe(result);
+    const auto image = readExr(out / "site.exr");
+    ASSERT_TRUE(image) << image.error().message;
+    long first = 0, second = 0;
+    for (std::size_t i = 0; i < image->pixelCount(); ++i) {
+        EXPECT_EQ(image->subject[i] != 0, image->id[i] == kIdSubject) << i;
+        first += image->subject[i] == 1 ? 1 : 0;
+        second += image->subject[i] == 2 ? 1 : 0;
+    }
+    EXPECT_GT(first, 0);
+    EXPECT_GT(second, 0);
 }
 
 // The product's promise: the same view whatever the thread count, byte for byte.

@@ -86,7 +86,7 @@ INSTANTIATE_TEST_SUITE_P(Environments, ScaleFree, ::testing::Values("underwater"
 TEST(ScaleFree, TheBuiltInSceneKeepsItsScale) {
     // A scene file's subject (not placed on the ground) keeps the lengths as written.
     SceneSettings settings;
-    settings.subject.model = "generated.glb";
+    settings.subjects[0].model = "generated.glb";
     Expected<RenderScene> scene = RenderScene::fromModel(bunnyLikeModel(10.0), settings);
     ASSERT_TRUE(scene);
     EXPECT_EQ(scene->environmentScale(), 1.0);

@@ -362,3 +362,68 @@ TEST(Framing, ThePenaltyComesOffTheThirdsAndComboQualities) {
 
 }  // namespace
 }  // namespace flypath
+
+namespace flypath {
+namespace {
+
+TEST(SeveralSubjects, CoverageRewardsSeeingEverySubject) {
+    ImageBuffers view = emptyView(100, 100);
+    view.subject.assign(view.pixelCount(), 0);
+    const auto paint = [&](Rect rect, std::uint8_t subject) {
+        fillIds(view, rect, kIdSubject);
+        for (int y = rect.y; y < rect.y + rect.height; ++y)
+            for (int x = rect.x; x < rect.x + rect.width; ++x)
+                view.subject[std::size_t(y) * 100 + x] = subject;
+    };
+    paint({10, 40, 50, 30}, 1);  // 15% of the frame, top at row 40
+    paint({80, 60, 2, 1}, 2);    // 0.02%: in view but not yet "seen"
+    ScoringSettings settings;
+    settings.subjectWeights = {1.0, 3.0};
+    settings.subjectSeenFraction = 0.005;
+    const ViewScores scores = scoreView(view, settings);
+    ASSERT_EQ(scores.subjects.size(), 2u);
+    EXPECT_EQ(scores.subjects[0].pixels, 1500);
+    EXPECT_TRUE(scores.subjects[0].seen);
+    EXPECT_NEAR(scores.subjects[0].thirdsError, std::abs(0.40 - 1.0 / 3.0), 1e-12);
+    EXPECT_EQ(scores.subjects[1].pixels, 2);
+    EXPECT_FALSE(scores.subjects[1].seen);
+    EXPECT_NEAR(scores.subjects[1].thirdsError, std::abs(0.60 - 1.0 / 3.0), 1e-12);
+    // (1 x 1 + 3 x 0.0002 / 0.005) / 4.
+    EXPECT_NEAR(scores.coverage, (1.0 + 3.0 * 0.04) / 4.0, 1e-12);
+    // The union's scores are the paper's: top of the union at row 40.
+    EXPECT_NEAR(scores.thirdsError, std::abs(0.40 - 1.0 / 3.0), 1e-12);
+    const double base = quality(scores, Criterion::Combo);
+    EXPECT_NEAR(quality(scores, Criterion::Combo, 0.5),
+                base * (1.0 - 0.5 * (1.0 - scores.coverage)), 1e-12);
+}
+
+TEST(SeveralSubjects, OneSubjectKeepsThePapersScores) {
+    ImageBuffers view = emptyView(100, 100);
+    fillIds(view, {10, 33, 50, 30}, kIdSubject, 0.9f);
+    const ViewScores scores = scoreView(view, ScoringSettings{});
+    EXPECT_TRUE(scores.subjects.empty());
+    EXPECT_EQ(scores.coverage, 1.0);
+    EXPECT_EQ(quality(scores, Criterion::Combo, 0.5), quality(scores, Criterion::Combo));
+}
+
+TEST(SeveralSubjects, PointsAreFramedNearAThirdsIntersectionWhenVisible) {
+    CameraPose pose;  // at the origin looking down -z
+    const double up = 10.0 * std::tan(glm::radians(25.0)) / 3.0;
+    const double right = up * 160.0 / 90.0;
+    std::vector<PointOfInterest> points(3);
+    points[0].position = {-right, up, -10.0};  // on the upper-left intersection
+    points[1].position = {-right, up, -10.0};  // the same, but occluded
+    points[2].position = {0.0, 0.0, -10.0};    // the frame's middle
+    ViewScores scores;
+    scorePoints(scores, pose, points, 160, 90, 0.04, [](std::size_t i) { return i != 1; });
+    ASSERT_EQ(scores.points.size(), 3u);
+    EXPECT_NEAR(scores.points[0].thirdsDistance, 0.0, 1e-9);
+    EXPECT_TRUE(scores.points[0].framed);
+    EXPECT_FALSE(scores.points[1].visible);
+    EXPECT_FALSE(scores.points[1].framed);
+    EXPECT_TRUE(scores.points[2].visible);
+    EXPECT_FALSE(scores.points[2].framed);
+}
+
+}  // namespace
+}  // namespace flypath

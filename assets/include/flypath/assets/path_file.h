@@ -21,6 +21,19 @@ struct SceneReference {
     bool isModel() const { return !model.empty(); }
 };
 
+// A keyframe's view of one subject, and of one point of interest (path.json version 2).
+struct PathSubjectScore {
+    std::string name;
+    double pixelsFraction = 0.0;
+    double thirdsError = 1.0;
+};
+struct PathPointScore {
+    std::string name;
+    bool framed = false;
+    bool visible = false;
+    double thirdsDistance = 1.0;
+};
+
 struct PathKeyframe {
     int index = 0;
     CameraConfig config;
@@ -31,7 +44,16 @@ struct PathKeyframe {
     double framingPenalty = 0.0;  // ViewScores::framingPenalty
     double quality = 0.0;
     bool valid = true;
-    double clearance = 0.0;  // at the keyframe, as the evaluator measured it
+    double clearance = 0.0;                  // at the keyframe, as the evaluator measured it
+    std::vector<PathSubjectScore> subjects;  // one per subject of the scene
+    std::vector<PathPointScore> points;      // one per point of interest
+};
+
+// A point of interest as the plan resolved it (the report draws it).
+struct PathPoint {
+    std::string name;
+    glm::dvec3 position{0.0};
+    int minKeyframes = 1;
 };
 
 // One roadmap node, for the report's roadmap view ("roadmap.tree").
@@ -53,6 +75,11 @@ struct PathPlayback {
     double fps = 30.0;
     double seconds = 15.0;
     std::vector<int> raisedKeyframes;  // keyframes the clearance repair lifted
+    std::vector<int> easedKeyframes;   // keyframes the motion limits eased
+    // The fastest changes over the played frames (a second), whatever the limits.
+    double maxPitchRateDegS = 0.0;
+    double maxYawRateDegS = 0.0;
+    double maxHeightRate = 0.0;
 };
 
 struct PathFile {
@@ -70,6 +97,8 @@ struct PathFile {
     int threads = 1;
     PathPlayback playback;
     int bestOf = 1;
+    std::vector<std::string> subjectNames;  // the scene's subjects, in order
+    std::vector<PathPoint> points;          // the scene's points of interest
     // Settings snapshot ("settings"): what the plan used, orbit centre resolved. Optional in
     // the file; absent values keep these defaults.
     OrbitSettings orbit;

@@ -1,6 +1,7 @@
 #pragma once
 // Camera configurations on the orbit (README "Commands", score) and the poses they give.
 #include <glm/glm.hpp>
+#include <optional>
 
 namespace flypath {
 
@@ -10,6 +11,7 @@ struct CameraConfig {
     double radius = 0.0;    // x radius of the orbit ellipse
     double height = 0.0;    // world y of the camera
     double pitchDeg = 0.0;  // degrees below the horizon
+    double yawDeg = 0.0;    // turn from the orbit centre, counter-clockwise seen from above
 };
 
 struct OrbitSettings {
@@ -42,13 +44,28 @@ struct ScreenRect {
     bool empty() const { return bounded && !(x1 > x0 && y1 > y0); }
 };
 
-// x = cx + r cos(angle), z = cz + zScale r sin(angle), y = height; yaw looks at the orbit
-// centre, pitch tilts down from the horizon.
+// x = cx + r cos(angle), z = cz + zScale r sin(angle), y = height; the view looks at the orbit
+// centre turned by yawDeg about the world up axis, pitch tilts down from the horizon.
 glm::dvec3 orbitPosition(const CameraConfig& config, const OrbitSettings& orbit);
 CameraPose poseFromConfig(const CameraConfig& config, const OrbitSettings& orbit, double fovDeg);
 
 // The camera frame: rows are right, up and back (+z points away from the view direction), so
 // eyeFromWorld * (p - position) gives eye-space coordinates with the camera looking down -z.
 glm::dmat3 eyeFromWorld(const CameraPose& pose);
+
+// A pose's pitch (degrees below the horizon) and its yaw relative to the direction towards
+// `centre` (degrees, as CameraConfig::yawDeg): what the motion limits measure on played frames.
+double posePitchDeg(const CameraPose& pose);
+double poseYawFromCentreDeg(const CameraPose& pose, const glm::dvec3& centre);
+
+// Where `point` projects in a width x height view (pixels, y down); nullopt behind the camera.
+struct ScreenPoint {
+    double x = 0.0, y = 0.0;
+};
+std::optional<ScreenPoint> projectPoint(const CameraPose& pose, const glm::dvec3& point, int width,
+                                        int height);
+// The distance from (x/width, y/height) to the nearest of the four thirds intersections, in
+// those normalized units.
+double thirdsIntersectionDistance(const ScreenPoint& point, int width, int height);
 
 }  // namespace flypath

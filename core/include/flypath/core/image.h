@@ -21,6 +21,8 @@ struct ImageBuffers {
     std::vector<float> normal;     // eye-space xyz, 3 per pixel; camera looks down -z
     std::vector<float> depth;      // distance along the ray; +inf where nothing was hit
     std::vector<std::uint8_t> id;  // ObjectId per pixel
+    // The 1-based index of the subject a kIdSubject pixel shows (scene "subjects"), 0 elsewhere.
+    std::vector<std::uint8_t> subject;
 
     std::size_t pixelCount() const { return std::size_t(width) * std::size_t(height); }
 };

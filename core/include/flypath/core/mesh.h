@@ -49,6 +49,14 @@ struct TriangleMesh {
     std::vector<glm::vec4> colors;     // COLOR_0 (linear RGBA), empty when absent
     std::vector<glm::uvec3> triangles;
     int material = -1;  // index into Model::materials, -1 for the default material
+    int subject = 0;    // which of the scene's subjects (0-based) the mesh belongs to
+};
+
+// A named glTF node's origin in world space (placement applied): where a point of interest
+// that names the node sits.
+struct NamedNode {
+    std::string name;
+    glm::vec3 origin{0.0f};
 };
 
 struct Model {
@@ -56,6 +64,7 @@ struct Model {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<std::string> warnings;  // non-fatal problems (material mistakes), for stderr
+    std::vector<NamedNode> nodes;       // glTF nodes with a name, in traversal order
 
     Bounds bounds() const;
     std::size_t triangleCount() const;

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "flypath/core/camera.h"
 #include "flypath/core/expected.h"
@@ -72,11 +73,28 @@ inline const char* detectorName(Detector detector) { return enumName(detector); 
 inline const char* criterionName(Criterion criterion) { return enumName(criterion); }
 
 struct SubjectSettings {
+    std::string name;             // for messages, scores and the report ("subject" when unnamed)
     std::filesystem::path model;  // absolute after loading
     glm::dvec3 translation{0.0};
     glm::dvec3 rotationDeg{0.0};  // applied X, then Y, then Z
     double scale = 1.0;
     bool placeOnGround = false;  // --model: drop the model onto the ground, centred at x=z=0
+    // How much seeing this subject counts in the coverage term (README "Several subjects").
+    double weight = 1.0;
+};
+
+// A thing the planner should frame (README "Points of interest"): a world position, or the
+// origin of a named glTF node of one subject (placed with it).
+struct PointOfInterest {
+    std::string name;
+    glm::dvec3 position{0.0};  // world space; resolved from `node` when one is named
+    std::string subject;       // with `node`: the subject's name
+    std::string node;          // a glTF node name, empty when the position is given
+    int minKeyframes = 1;      // keyframes that should frame it
+    // Resolved with the scene: the subject (0-based) the point belongs to, the named one or the
+    // one whose bounding box holds the position; -1 for none. A point is visible when the ray
+    // from the camera meets nothing before it but its own subject.
+    int subjectIndex = -1;
 };
 
 struct CameraSettings {
@@ -87,6 +105,14 @@ struct CameraSettings {
     double pitchMaxDeg = 45.0;
     double heightDelta = 2.5;
     double pitchDeltaDeg = 7.5;
+    // Free yaw (README "Free yaw"): the view may turn up to yawRangeDeg either side of the
+    // orbit centre, a planner dimension with its own delta. 0 is the paper's look-at-centre.
+    double yawRangeDeg = 0.0;
+    double yawDeltaDeg = 5.0;
+    // Motion limits over the played frames (README "Motion limits"); 0 is no limit.
+    double maxPitchRateDegS = 0.0;
+    double maxYawRateDegS = 0.0;
+    double maxHeightRate = 0.0;  // scene units a second
 };
 
 struct CriterionValues {
@@ -143,6 +169,14 @@ struct EvaluationSettings {
     // scores.
     bool framing = true;
     double framingMargin = 0.03;
+    // Several subjects: a subject counts as seen from this share of the frame's pixels, and
+    // coverageWeight is how much of the view's quality depends on seeing each (README
+    // "Several subjects"). A point of interest is framed within pointFramedDistance of a
+    // thirds intersection, and pointWeight is what framing a still-needed point adds.
+    double subjectSeenFraction = 0.005;
+    double coverageWeight = 0.5;
+    double pointFramedDistance = 0.04;
+    double pointWeight = 0.5;
 };
 
 struct RenderSettings {
@@ -205,7 +239,10 @@ struct SceneSettings {
     std::filesystem::path file;  // the scene file (absolute), empty for --model scenes
     std::string description;     // free text for people reading the scene file
     std::uint64_t seed = 1;      // environment seed
-    SubjectSettings subject;
+    // One or more; subject pixels carry the 1-based index in the `subject` AOV. The first is
+    // the one `subject` (the shorthand) names.
+    std::vector<SubjectSettings> subjects{SubjectSettings{}};
+    std::vector<PointOfInterest> pointsOfInterest;
     EnvironmentType environment = EnvironmentType::Underwater;
     UnderwaterSettings underwater;
     StudioSettings studio;

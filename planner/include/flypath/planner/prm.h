@@ -24,15 +24,58 @@ using BatchScorer = std::function<std::vector<Evaluation>(const std::vector<Came
 // Height of the ground at (x, z), for the children's clearance clamp.
 using GroundHeight = std::function<double(double x, double z)>;
 
+// A point of interest as the planner sees it: where it is and how many keyframes should frame it.
+struct AimPoint {
+    glm::dvec3 position{0.0};
+    int minKeyframes = 1;
+};
+
 // Everything a plan depends on. The output is a function of these values alone.
 struct PlanningProblem {
     OrbitSettings orbit;
     CameraSettings camera;
     PlannerSettings planner;
+    // Points of interest (README "Points of interest"): children are sometimes aimed so that a
+    // point still needed on their path lands on a thirds intersection of a view of this aspect,
+    // and framing a needed point adds pointWeight to the node's quality (pointDemandBonus).
+    std::vector<AimPoint> points;
+    double aspect = 16.0 / 9.0;
+    double pointWeight = 0.5;
+    double pointFramedDistance = 0.04;
+    // The playback's duration, for the motion limits: a child may change pitch, yaw and height
+    // by at most kRateShare of what the limit allows over one keyframe's share of it.
+    double seconds = 15.0;
     Criterion criterion = Criterion::Combo;  // picks the thresholds; quality comes from scorer
     BatchScorer scorer;
     GroundHeight groundHeight = [](double, double) { return -1e300; };
 };
+
+// The share of a motion limit a keyframe step may use: the spline through the keyframes turns
+// faster than the straight steps between them, up to about 1.5 times.
+inline constexpr double kRateShare = 0.6;
+
+// The largest pitch, yaw and height changes one keyframe step may make: the deltas, narrowed by
+// the motion limits when they are set.
+struct StepLimits {
+    double pitchDeg = 0.0;
+    double yawDeg = 0.0;
+    double height = 0.0;
+};
+StepLimits stepLimits(const PlanningProblem& problem);
+
+// What framing the view's points of interest adds to its quality: pointWeight times the mean,
+// over the points still needed (framed in fewer than min_keyframes keyframes before it on its
+// path, `framedBefore`), of 1 for a framed point and up to 0.25 for a visible one near an
+// intersection (within 4 x point_framed_distance), so random children can climb towards it.
+double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framedBefore,
+                        const PlanningProblem& problem, double framedDistance);
+
+// `config` turned so that `point` lands on the thirds intersection nearest where it projects:
+// pitch always, yaw when camera.yaw_range_deg allows, and, without yaw, the radius within
+// `radiusWindow` of config's that brings the point closest to a vertical thirds line. The
+// pitch stays within pitchWindow of `reference`, the yaw within yawWindow of it.
+CameraConfig aimAt(CameraConfig config, const glm::dvec3& point, const PlanningProblem& problem,
+                   const CameraConfig& reference, double radiusWindow);
 
 // The value of a per-criterion setting (the baselines use combo's).
 double criterionValue(const CriterionValues& values, Criterion criterion);
@@ -155,7 +198,8 @@ private:
     bool aimFinal(int from, std::optional<CameraConfig>& aimed);
     int selectOdd(Rng& rng, SelectionRule& rule);
     bool expandable(const RoadmapNode& node) const;
-    void insert(const CameraConfig& config, int parent, const Evaluation& evaluation);
+    // Adds the node; with points of interest its quality gains pointDemandBonus for its path.
+    void insert(const CameraConfig& config, int parent, const Evaluation& scored);
     void reportProgress() const;
 
     PlanningProblem problem_;
@@ -179,6 +223,8 @@ private:
     std::vector<std::array<double, 3>> rootPoints_;
     std::vector<double> rootOffsets_;
     std::vector<double> chainSums_;  // by node: sum of the qualities root..node
+    // Per point of interest, how many keyframes on the path root..node frame it.
+    std::vector<int> framedOnChain(int node) const;
     double chainMean(int node) const {
         const auto i = static_cast<std::size_t>(node);
         return chainSums_[i] / (roadmap_[i].depth + 1);

@@ -2,6 +2,7 @@
 // Playback: a centripetal Catmull-Rom spline (alpha 0.5) through the keyframe positions and view
 // directions, re-parameterized by arc length so the camera flies at constant speed, and the
 // per-frame check (clearance, framing) with repair of paths that dip into geometry.
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -61,7 +62,27 @@ struct PlaybackSettings {
     int repairAttempts = 8;      // rounds of raise-and-recheck before the path is rejected
     double repairMargin = 0.25;  // extra height (scene units) on top of each frame's shortfall
     int samplesPerSegment = 256;
+    // Motion limits (CameraSettings; 0: none), measured over the played frames. Yaw is the
+    // view's turn from the direction to `centre` (the orbit centre).
+    glm::dvec3 centre{0.0};
+    double maxPitchRateDegS = 0.0;
+    double maxYawRateDegS = 0.0;
+    double maxHeightRate = 0.0;
+    int easeAttempts = 12;  // rounds of easing the keyframes of too fast segments
 };
+
+// The fastest pitch, yaw and height changes between consecutive frames, per second, and the
+// frame (the later of the two) where each happens.
+struct MotionRates {
+    double pitchDegS = 0.0;
+    double yawDegS = 0.0;
+    double height = 0.0;
+    long pitchFrame = 0, yawFrame = 0, heightFrame = 0;
+};
+// Rates of every frame step (frame f >= 1 against f - 1), in scene units and degrees a second;
+// `each`, when given, gets one {pitch, yaw, height} rate per frame (0 for frame 0).
+MotionRates measureRates(const std::vector<CameraPose>& poses, const glm::dvec3& centre, double fps,
+                         std::vector<std::array<double, 3>>* each = nullptr);
 
 struct PlaybackReport {
     double minClearance = 0.0;
@@ -70,6 +91,7 @@ struct PlaybackReport {
     bool framingChecked = false;
     double thirdsErrorMin = 0.0;
     double thirdsErrorMax = 0.0;
+    MotionRates rates;
 };
 
 // Checks every frame of the playback (not just the keyframes).
@@ -79,6 +101,7 @@ PlaybackReport checkPlayback(const CameraSpline& spline, const PlaybackSettings&
 struct RepairedPath {
     std::vector<CameraConfig> keyframes;  // heights possibly raised
     std::vector<int> raisedKeyframes;     // indices whose height changed, ascending
+    std::vector<int> easedKeyframes;      // indices the motion limits eased, ascending
     int attempts = 0;                     // repair rounds used (0: the path was clear)
     PlaybackReport report;                // of the final spline
 };
@@ -87,7 +110,11 @@ struct RepairedPath {
 // some frame is closer than minClearance, raises the two keyframes around each offending frame
 // by its shortfall plus repairMargin (up to maxHeight) and checks again. Fails with
 // Error::runtime, naming the frame and its clearance, if repairAttempts rounds do not clear it.
-// The framing scorer runs once, on the final spline.
+// Then, while a motion limit is exceeded on some frame step, the pitch (yaw, height) of the two
+// keyframes around the fastest step move towards each other so that step slows to 90% of the
+// limit, and everything is checked again; a limit that easeAttempts rounds do not meet is an
+// Error::runtime naming the frame and the rate. The framing scorer runs once, on the final
+// spline.
 Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
                                          const OrbitSettings& orbit, double fovDeg,
                                          const PlaybackSettings& settings,

@@ -100,6 +100,11 @@ public:
 
     const SceneSettings& settings() const;
     const Bounds& subjectBounds() const;
+    // Each subject's bounds (scene "subjects"), in the scene's order.
+    const std::vector<Bounds>& subjectBoundsEach() const;
+    // Whether a camera at `eye` sees the point of interest: the ray towards it meets nothing
+    // before it but the point's own subject. Thread-safe.
+    bool pointVisible(const glm::dvec3& eye, const PointOfInterest& point) const;
     // The subject as placed in the scene (world space).
     const Model& subject() const;
     SceneStats stats() const;

@@ -3,6 +3,7 @@
 // combination. Computed from the renderer's buffers; OpenCV stays private to this module.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "flypath/core/image.h"
 #include "flypath/core/settings.h"
@@ -15,8 +16,15 @@ struct ScoringSettings {
     double normalThreshold = 0.7;  // eye-space n.z above this faces the camera
     bool framing = true;           // the framing term (EvaluationSettings::framing)
     double framingMargin = 0.03;   // of the width and height, on every side
+    // Several subjects (README "Several subjects"): each one's weight, the share of the frame
+    // from which it counts as seen, and how much of the quality rests on the coverage.
+    std::vector<double> subjectWeights{1.0};
+    double subjectSeenFraction = 0.005;
+    double coverageWeight = 0.5;
+    double pointFramedDistance = 0.04;
 
     static ScoringSettings from(const EvaluationSettings& evaluation);
+    static ScoringSettings from(const SceneSettings& scene);
 };
 
 struct PixelBox {
@@ -24,6 +32,21 @@ struct PixelBox {
     int y = 0;  // top row, rows counted from the top
     int width = 0;
     int height = 0;
+};
+
+// One subject's share of a view (scenes with several subjects).
+struct SubjectScores {
+    long pixels = 0;
+    double pixelsFraction = 0.0;  // pixels / (W x H)
+    double thirdsError = 1.0;     // its own top edge against the upper thirds line; 1 unseen
+    bool seen = false;            // pixelsFraction >= subjectSeenFraction
+};
+
+// One point of interest in a view.
+struct PointScores {
+    bool visible = false;         // in front of the camera, inside the frame, not occluded
+    double thirdsDistance = 1.0;  // to the nearest thirds intersection, in (x/W, y/H) units
+    bool framed = false;          // visible and within pointFramedDistance of an intersection
 };
 
 struct ViewScores {
@@ -38,6 +61,11 @@ struct ViewScores {
     PixelBox bbox;           // the detected subject's bounding box
     long subjectPixels = 0;  // pixels with object id 1
     bool subjectSeen = false;
+    // Several subjects: one entry each, and the coverage term sum_s w_s min(1, f_s / seen) /
+    // sum_s w_s over their pixel fractions f_s (1 with one subject, whose list stays empty).
+    std::vector<SubjectScores> subjects;
+    double coverage = 1.0;
+    std::vector<PointScores> points;  // one per point of interest, in the scene's order
 };
 
 // Scores one view. The mask detector needs `id` (and `normal`); the contour detector needs
@@ -54,7 +82,27 @@ void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int 
 
 // The planner's quality of a node by criterion: thirds 1 - thirdsError - framingPenalty, normals
 // normalsFraction, combo (and the baselines, which report it) weight - framingPenalty; never
-// below 0.
-double quality(const ViewScores& scores, Criterion criterion);
+// below 0. With several subjects it is multiplied by 1 - coverageWeight x (1 - coverage).
+double quality(const ViewScores& scores, Criterion criterion, double coverageWeight = 0.0);
+
+// Sets scores.points: each point's projection into the width x height view from `pose`, its
+// distance to the nearest thirds intersection and whether it is framed. `visible(i)` is the
+// occlusion test of point i (the renderer's ray test).
+template <class Visible>
+void scorePoints(ViewScores& scores, const CameraPose& pose,
+                 const std::vector<PointOfInterest>& points, int width, int height,
+                 double framedDistance, Visible&& visible) {
+    scores.points.assign(points.size(), PointScores{});
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const auto screen = projectPoint(pose, points[i].position, width, height);
+        if (!screen || screen->x < 0.0 || screen->x > width || screen->y < 0.0 ||
+            screen->y > height)
+            continue;
+        PointScores& point = scores.points[i];
+        point.thirdsDistance = thirdsIntersectionDistance(*screen, width, height);
+        point.visible = visible(i);
+        point.framed = point.visible && point.thirdsDistance <= framedDistance;
+    }
+}
 
 }  // namespace flypath
