@@ -51,7 +51,8 @@ TEST(ImageIo, ExrHasTheContractChannelsAndRoundTrips) {
     ASSERT_TRUE(in);
     std::vector<std::string> names = in->spec().channelnames;
     std::sort(names.begin(), names.end());
-    std::vector<std::string> expected{"A", "B", "G", "N.X", "N.Y", "N.Z", "R", "Z", "id"};
+    std::vector<std::string> expected{"A",   "B", "G", "N.X", "N.Y",
+                                      "N.Z", "R", "Z", "id",  "subject"};
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(names, expected);
     in->close();
