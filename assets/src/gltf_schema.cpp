@@ -124,14 +124,53 @@ private:
 
     // --- generic property checks (each returns whether the property is present and valid) ----
 
+    // `object[key]`, or nullptr when it is absent (an error when `required`).
+    json* property(json& object, const std::string& key, const std::string& label,
+                   bool required) const {
+        auto it = object.find(key);
+        if (it != object.end()) return &*it;
+        if (required) error(label + " has no " + key + " (a required property)");
+        return nullptr;
+    }
+
+    // `object[key]` when it is an array; nullptr when it is absent or (reported) not an array.
+    json* arrayProperty(json& object, const std::string& key, const std::string& label,
+                        Severity severity) {
+        json* value = property(object, key, label, false);
+        if (value == nullptr || value->is_array()) return value;
+        problem(object, key, label + " " + key + " is " + kindOf(*value) + ", not an array",
+                severity);
+        return nullptr;
+    }
+
+    // What is wrong with `value` as a number within [minimum, maximum]; nothing when it is one.
+    static std::optional<std::string> numberProblem(const json& value,
+                                                    std::optional<double> minimum,
+                                                    std::optional<double> maximum) {
+        if (!value.is_number()) return "is " + kindOf(value) + ", not a number";
+        const double v = value.get<double>();
+        if ((minimum && v < *minimum) || (maximum && v > *maximum)) {
+            return "is " + json(v).dump() + ", outside its range";
+        }
+        return std::nullopt;
+    }
+
+    // What is wrong with `value` as an index of an element of `target`; nothing when it is one.
+    std::optional<std::string> indexProblem(const json& value, const std::string& target) const {
+        const std::optional<std::int64_t> v = integerOf(value);
+        if (!v) return "is " + kindOf(value) + ", not an integer";
+        if (*v < 0 || static_cast<std::uint64_t>(*v) >= count(target)) {
+            return "refers to " + singular(target) + " " + std::to_string(*v) + ", but there are " +
+                   std::to_string(count(target)) + " " + target;
+        }
+        return std::nullopt;
+    }
+
     bool checkIntegerProperty(json& object, const std::string& key, const std::string& label,
                               bool required, std::int64_t minimum, Severity severity,
                               std::optional<std::int64_t> maximum = std::nullopt) {
-        auto it = object.find(key);
-        if (it == object.end()) {
-            if (required) error(label + " has no " + key + " (a required property)");
-            return false;
-        }
+        const json* it = property(object, key, label, required);
+        if (it == nullptr) return false;
         const std::optional<std::int64_t> value = integerOf(*it);
         const std::string name = label + " " + key;
         if (!value) {
@@ -153,16 +192,10 @@ private:
     bool checkNumberProperty(json& object, const std::string& key, const std::string& label,
                              Severity severity, std::optional<double> minimum = std::nullopt,
                              std::optional<double> maximum = std::nullopt) {
-        auto it = object.find(key);
-        if (it == object.end()) return false;
-        const std::string name = label + " " + key;
-        if (!it->is_number()) {
-            problem(object, key, name + " is " + kindOf(*it) + ", not a number", severity);
-            return false;
-        }
-        const double v = it->get<double>();
-        if ((minimum && v < *minimum) || (maximum && v > *maximum)) {
-            problem(object, key, name + " is " + json(v).dump() + ", outside its range", severity);
+        const json* it = property(object, key, label, false);
+        if (it == nullptr) return false;
+        if (const auto why = numberProblem(*it, minimum, maximum)) {
+            problem(object, key, label + " " + key + " " + *why, severity);
             return false;
         }
         return true;
@@ -171,11 +204,8 @@ private:
     bool checkTypedProperty(json& object, const std::string& key, const std::string& label,
                             bool required, json::value_t type, const char* typeName,
                             Severity severity) {
-        auto it = object.find(key);
-        if (it == object.end()) {
-            if (required) error(label + " has no " + key + " (a required property)");
-            return false;
-        }
+        const json* it = property(object, key, label, required);
+        if (it == nullptr) return false;
         if (it->type() != type) {
             problem(object, key, label + " " + key + " is " + kindOf(*it) + ", not " + typeName,
                     severity);
@@ -220,13 +250,9 @@ private:
                           std::size_t length, Severity severity,
                           std::optional<double> minimum = std::nullopt,
                           std::optional<double> maximum = std::nullopt) {
-        auto it = object.find(key);
-        if (it == object.end()) return false;
+        const json* it = arrayProperty(object, key, label, severity);
+        if (it == nullptr) return false;
         const std::string name = label + " " + key;
-        if (!it->is_array()) {
-            problem(object, key, name + " is " + kindOf(*it) + ", not an array", severity);
-            return false;
-        }
         if (length != 0 && it->size() != length) {
             problem(object, key,
                     name + " has " + std::to_string(it->size()) + " elements, not " +
@@ -235,20 +261,8 @@ private:
             return false;
         }
         for (std::size_t i = 0; i < it->size(); ++i) {
-            const json& v = (*it)[i];
-            if (!v.is_number()) {
-                problem(
-                    object, key,
-                    name + " element " + std::to_string(i) + " is " + kindOf(v) + ", not a number",
-                    severity);
-                return false;
-            }
-            const double d = v.get<double>();
-            if ((minimum && d < *minimum) || (maximum && d > *maximum)) {
-                problem(object, key,
-                        name + " element " + std::to_string(i) + " is " + json(d).dump() +
-                            ", outside its range",
-                        severity);
+            if (const auto why = numberProblem((*it)[i], minimum, maximum)) {
+                problem(object, key, name + " element " + std::to_string(i) + " " + *why, severity);
                 return false;
             }
         }
@@ -258,31 +272,18 @@ private:
     // An array of non-negative integers, optionally unique and each below `count`.
     bool checkIndexArray(json& object, const std::string& key, const std::string& label,
                          const std::string& target, Severity severity, bool unique) {
-        auto it = object.find(key);
-        if (it == object.end()) return false;
-        const std::string name = label + " " + key;
-        if (!it->is_array()) {
-            problem(object, key, name + " is " + kindOf(*it) + ", not an array", severity);
-            return false;
-        }
+        const json* it = arrayProperty(object, key, label, severity);
+        if (it == nullptr) return false;
         std::set<std::int64_t> seen;
         for (std::size_t i = 0; i < it->size(); ++i) {
-            const std::optional<std::int64_t> v = integerOf((*it)[i]);
-            const std::string element = name + " element " + std::to_string(i);
-            if (!v) {
-                problem(object, key, element + " is " + kindOf((*it)[i]) + ", not an integer",
-                        severity);
+            const std::string element = label + " " + key + " element " + std::to_string(i);
+            if (const auto why = indexProblem((*it)[i], target)) {
+                problem(object, key, element + " " + *why, severity);
                 return false;
             }
-            if (*v < 0 || static_cast<std::uint64_t>(*v) >= count(target)) {
-                problem(object, key,
-                        element + " refers to " + singular(target) + " " + std::to_string(*v) +
-                            ", but there are " + std::to_string(count(target)) + " " + target,
-                        severity);
-                return false;
-            }
-            if (unique && !seen.insert(*v).second) {
-                problem(object, key, element + " repeats " + std::to_string(*v), severity);
+            const std::int64_t v = *integerOf((*it)[i]);
+            if (unique && !seen.insert(v).second) {
+                problem(object, key, element + " repeats " + std::to_string(v), severity);
                 return false;
             }
         }
@@ -293,23 +294,10 @@ private:
     bool checkIndex(json& object, const std::string& key, const std::string& label,
                     const std::string& target, Severity severity, bool required = false,
                     const std::string& consequence = "ignored") {
-        auto it = object.find(key);
-        if (it == object.end()) {
-            if (required) error(label + " has no " + key + " (a required property)");
-            return false;
-        }
-        const std::optional<std::int64_t> v = integerOf(*it);
-        const std::string name = label + " " + key;
-        if (!v) {
-            problem(object, key, name + " is " + kindOf(*it) + ", not an integer", severity,
-                    consequence);
-            return false;
-        }
-        if (*v < 0 || static_cast<std::uint64_t>(*v) >= count(target)) {
-            problem(object, key,
-                    name + " refers to " + singular(target) + " " + std::to_string(*v) +
-                        ", but there are " + std::to_string(count(target)) + " " + target,
-                    severity, consequence);
+        const json* it = property(object, key, label, required);
+        if (it == nullptr) return false;
+        if (const auto why = indexProblem(*it, target)) {
+            problem(object, key, label + " " + key + " " + *why, severity, consequence);
             return false;
         }
         return true;

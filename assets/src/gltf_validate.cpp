@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <type_traits>
 
 namespace flypath::gltf {
 namespace {
@@ -24,48 +25,53 @@ constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 // Elements a parallel scan of an accessor gives each task at least.
 constexpr std::size_t kParallelGrain = 1 << 14;
 
-std::string componentTypeName(int componentType) {
-    switch (componentType) {
-        case kByte:
-            return "byte";
-        case kUnsignedByte:
-            return "unsigned byte";
-        case kShort:
-            return "short";
-        case kUnsignedShort:
-            return "unsigned short";
-        case TINYGLTF_COMPONENT_TYPE_INT:
-            return "int";
-        case kUnsignedInt:
-            return "unsigned int";
-        case kFloat:
-            return "float";
-        case TINYGLTF_COMPONENT_TYPE_DOUBLE:
-            return "double";
-        default:
-            return "unknown";
+// glTF's component types: name and size in bytes (0: not allowed in glTF 2.0 accessors).
+struct ComponentType {
+    int type;
+    const char* name;
+    std::uint64_t bytes;
+};
+constexpr ComponentType kComponentTypes[] = {
+    {kByte, "byte", 1},
+    {kUnsignedByte, "unsigned byte", 1},
+    {kShort, "short", 2},
+    {kUnsignedShort, "unsigned short", 2},
+    {TINYGLTF_COMPONENT_TYPE_INT, "int", 0},
+    {kUnsignedInt, "unsigned int", 4},
+    {kFloat, "float", 4},
+    {TINYGLTF_COMPONENT_TYPE_DOUBLE, "double", 0},
+};
+
+// glTF's accessor types: name and components per element.
+struct AccessorType {
+    int type;
+    const char* name;
+    int components;
+};
+constexpr AccessorType kAccessorTypes[] = {
+    {TINYGLTF_TYPE_SCALAR, "SCALAR", 1}, {TINYGLTF_TYPE_VEC2, "VEC2", 2},
+    {TINYGLTF_TYPE_VEC3, "VEC3", 3},     {TINYGLTF_TYPE_VEC4, "VEC4", 4},
+    {TINYGLTF_TYPE_MAT2, "MAT2", 4},     {TINYGLTF_TYPE_MAT3, "MAT3", 9},
+    {TINYGLTF_TYPE_MAT4, "MAT4", 16},
+};
+
+// The entry of `table` for `type`; nullptr when there is none.
+template <class Entry, std::size_t N>
+const Entry* entryFor(const Entry (&table)[N], int type) {
+    for (const Entry& entry : table) {
+        if (entry.type == type) return &entry;
     }
+    return nullptr;
+}
+
+std::string componentTypeName(int componentType) {
+    const ComponentType* entry = entryFor(kComponentTypes, componentType);
+    return entry ? entry->name : "unknown";
 }
 
 std::string accessorTypeName(int accessorType) {
-    switch (accessorType) {
-        case TINYGLTF_TYPE_SCALAR:
-            return "SCALAR";
-        case TINYGLTF_TYPE_VEC2:
-            return "VEC2";
-        case TINYGLTF_TYPE_VEC3:
-            return "VEC3";
-        case TINYGLTF_TYPE_VEC4:
-            return "VEC4";
-        case TINYGLTF_TYPE_MAT2:
-            return "MAT2";
-        case TINYGLTF_TYPE_MAT3:
-            return "MAT3";
-        case TINYGLTF_TYPE_MAT4:
-            return "MAT4";
-        default:
-            return "unknown";
-    }
+    const AccessorType* entry = entryFor(kAccessorTypes, accessorType);
+    return entry ? entry->name : "unknown";
 }
 
 // Overflow-safe a + b and a * b: a file can put any 64-bit value in an offset or a count.
@@ -626,27 +632,29 @@ T loadUnaligned(const unsigned char* bytes) {
     return value;
 }
 
-// One component as a float, with glTF's normalization rules (signed values clamp at -1).
+// An integer component of type T as a float; normalized, divided by T's maximum (signed values
+// clamp at -1).
+template <class T>
+float integerComponent(const unsigned char* bytes, bool normalized) {
+    const float v = loadUnaligned<T>(bytes);
+    if (!normalized) return v;
+    const float scaled = v / float(std::numeric_limits<T>::max());
+    return std::is_signed_v<T> ? std::max(scaled, -1.0f) : scaled;
+}
+
+// One component as a float, with glTF's normalization rules.
 float componentAsFloat(const unsigned char* bytes, int componentType, bool normalized) {
     switch (componentType) {
         case kFloat:
             return loadUnaligned<float>(bytes);
-        case kByte: {
-            const float v = loadUnaligned<std::int8_t>(bytes);
-            return normalized ? std::max(v / 127.0f, -1.0f) : v;
-        }
-        case kUnsignedByte: {
-            const float v = loadUnaligned<std::uint8_t>(bytes);
-            return normalized ? v / 255.0f : v;
-        }
-        case kShort: {
-            const float v = loadUnaligned<std::int16_t>(bytes);
-            return normalized ? std::max(v / 32767.0f, -1.0f) : v;
-        }
-        case kUnsignedShort: {
-            const float v = loadUnaligned<std::uint16_t>(bytes);
-            return normalized ? v / 65535.0f : v;
-        }
+        case kByte:
+            return integerComponent<std::int8_t>(bytes, normalized);
+        case kUnsignedByte:
+            return integerComponent<std::uint8_t>(bytes, normalized);
+        case kShort:
+            return integerComponent<std::int16_t>(bytes, normalized);
+        case kUnsignedShort:
+            return integerComponent<std::uint16_t>(bytes, normalized);
         case kUnsignedInt:
             return static_cast<float>(loadUnaligned<std::uint32_t>(bytes));
         default:
@@ -667,40 +675,13 @@ const unsigned char* accessorStart(const tinygltf::Model& model, const tinygltf:
 }  // namespace
 
 std::uint64_t componentByteSize(int componentType) {
-    switch (componentType) {
-        case kByte:
-        case kUnsignedByte:
-            return 1;
-        case kShort:
-        case kUnsignedShort:
-            return 2;
-        case kUnsignedInt:
-        case kFloat:
-            return 4;
-        default:
-            return 0;
-    }
+    const ComponentType* entry = entryFor(kComponentTypes, componentType);
+    return entry ? entry->bytes : 0;
 }
 
 int componentCount(int accessorType) {
-    switch (accessorType) {
-        case TINYGLTF_TYPE_SCALAR:
-            return 1;
-        case TINYGLTF_TYPE_VEC2:
-            return 2;
-        case TINYGLTF_TYPE_VEC3:
-            return 3;
-        case TINYGLTF_TYPE_VEC4:
-            return 4;
-        case TINYGLTF_TYPE_MAT2:
-            return 4;
-        case TINYGLTF_TYPE_MAT3:
-            return 9;
-        case TINYGLTF_TYPE_MAT4:
-            return 16;
-        default:
-            return 0;
-    }
+    const AccessorType* entry = entryFor(kAccessorTypes, accessorType);
+    return entry ? entry->components : 0;
 }
 
 std::uint64_t elementByteSize(int componentType, int accessorType) {
