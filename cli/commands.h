@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "common.h"
@@ -19,12 +20,46 @@ struct Command {
 // command's own options, then every command's global ones (--threads, --quiet) follow.
 template <class Options>
 Command makeCommand(CLI::App& root, const std::string& name, const std::string& description,
-                    void (*addOptions)(CLI::App&, Options&), int (*run)(const Options&)) {
+                    std::type_identity_t<std::function<void(CLI::App&, Options&)>> addOptions,
+                    int (*run)(const Options&)) {
     auto options = std::make_shared<Options>();
     CLI::App* app = root.add_subcommand(name, description);
     addOptions(*app, *options);
     addGlobalOptions(*app, options->global);
     return {app, [options, run] { return run(*options); }};
+}
+// The same for an addOptions function (one of an overload set, too).
+template <class Options>
+Command makeCommand(CLI::App& root, const std::string& name, const std::string& description,
+                    std::type_identity_t<void (*)(CLI::App&, Options&)> addOptions,
+                    int (*run)(const Options&)) {
+    return makeCommand<Options>(root, name, description,
+                                std::function<void(CLI::App&, Options&)>(addOptions), run);
+}
+
+// The options of the commands that read a planned path (render, export-gltf, report); their
+// Options derive from it.
+struct PathCommandOptions {
+    std::string path;    // the PATH.json
+    std::string output;  // what the command writes
+    bool allowExternalFiles = false;
+};
+
+// makeCommand for a command that reads a planned path: the PATH.json and -o/--output (both
+// required) come first, then the command's own options, then --allow-external-files.
+template <class Options>
+Command makePathCommand(CLI::App& root, const std::string& name, const std::string& description,
+                        const std::string& pathHelp, const std::string& outputHelp,
+                        void (*addOptions)(CLI::App&, Options&), int (*run)(const Options&)) {
+    return makeCommand<Options>(
+        root, name, description,
+        [&](CLI::App& app, Options& options) {
+            app.add_option("path", options.path, pathHelp)->required();
+            app.add_option("-o,--output", options.output, outputHelp)->required();
+            addOptions(app, options);
+            addAllowExternalFiles(app, options.allowExternalFiles);
+        },
+        run);
 }
 
 Command addStillCommand(CLI::App& root);

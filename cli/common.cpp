@@ -71,7 +71,11 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
         ->check(CLI::IsMember(enumNameList<EnvironmentType>()));
-    command.add_flag("--allow-external-files", options.allowExternalFiles,
+    addAllowExternalFiles(command, options.allowExternalFiles);
+}
+
+void addAllowExternalFiles(CLI::App& command, bool& allow) {
+    command.add_flag("--allow-external-files", allow,
                      "Let glTF URIs point outside the model's folder");
 }
 

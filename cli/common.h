@@ -78,6 +78,8 @@ struct SceneOptions {
     bool allowExternalFiles = false;
 };
 void addSceneOptions(CLI::App& command, SceneOptions& options);
+// --allow-external-files, which every command that loads the subject has.
+void addAllowExternalFiles(CLI::App& command, bool& allow);
 // The settings the options name: the scene file (built-in by default) or --model.
 SceneSettings resolveSceneSettings(const SceneOptions& options);
 // The subject's glTF limits, from FLYPATH_MAX_FILE_MB, FLYPATH_MAX_TRIANGLES,

@@ -11,15 +11,12 @@ namespace flypath::cli {
 
 namespace {
 
-struct ExportOptions {
+struct ExportOptions : PathCommandOptions {
     GlobalOptions global;
-    std::string path;
-    std::string output;
     std::optional<double> fps;
     std::optional<double> seconds;
     std::string size;
     bool withModel = false;
-    bool allowExternalFiles = false;
 };
 
 int runExport(const ExportOptions& options) {
@@ -53,8 +50,6 @@ int runExport(const ExportOptions& options) {
 }
 
 void addExportOptions(CLI::App& app, ExportOptions& options) {
-    app.add_option("path", options.path, "PATH.json from flypath plan")->required();
-    app.add_option("-o,--output", options.output, "Output FILE.gltf or FILE.glb")->required();
     app.add_option("--fps", options.fps, "Animation keys per second (default: the path's)")
         ->check(CLI::Range(1.0, 240.0));
     app.add_option("--seconds", options.seconds, "Duration (default: the path's)")
@@ -62,16 +57,14 @@ void addExportOptions(CLI::App& app, ExportOptions& options) {
     app.add_option("--size", options.size, "Frame size WxH, for the camera's aspect ratio");
     app.add_flag("--with-model", options.withModel,
                  "Embed the subject too, so the file opens as a complete scene");
-    app.add_flag("--allow-external-files", options.allowExternalFiles,
-                 "Let glTF URIs point outside the model's folder");
 }
 
 }  // namespace
 
 Command addExportGltfCommand(CLI::App& root) {
-    return makeCommand(root, "export-gltf",
-                       "Write the planned camera as a glTF 2.0 animation (Blender, three.js)",
-                       addExportOptions, runExport);
+    return makePathCommand(
+        root, "export-gltf", "Write the planned camera as a glTF 2.0 animation (Blender, three.js)",
+        "PATH.json from flypath plan", "Output FILE.gltf or FILE.glb", addExportOptions, runExport);
 }
 
 }  // namespace flypath::cli

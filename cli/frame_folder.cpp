@@ -72,40 +72,32 @@ FrameManifest manifestFromJson(const std::string& text, const std::string& name)
     } catch (const nlohmann::json::parse_error& e) {
         fail(Error::badInput(name + ": not valid JSON (" + e.what() + ")"));
     }
-    std::string field;
+    std::string field;  // the one being read, for the message
+    auto at = [&](const char* key) -> const nlohmann::json& {
+        field = key;
+        return root.at(key);
+    };
     try {
         FrameManifest m;
-        field = "format";
-        if (root.at("format").get<std::string>() != kManifestFormat)
+        if (at("format").get<std::string>() != kManifestFormat)
             throw std::invalid_argument("expected \"flypath-frames\"");
-        field = "version";
-        if (root.at("version").get<int>() != kManifestVersion)
+        if (at("version").get<int>() != kManifestVersion)
             throw std::invalid_argument("this flypath reads version 1");
-        field = "frames";
-        m.frames = root.at("frames").get<long>();
-        field = "size";
-        const auto& size = root.at("size");
+        m.frames = at("frames").get<long>();
+        const auto& size = at("size");
         if (!size.is_array() || size.size() != 2) throw std::invalid_argument("expected [W, H]");
         m.width = size[0].get<int>();
         m.height = size[1].get<int>();
-        field = "spp";
-        m.spp = root.at("spp").get<int>();
-        field = "sampling";
-        m.sampling = root.at("sampling").get<std::string>();
-        field = "frame_format";
-        m.format = root.at("frame_format").get<std::string>();
+        m.spp = at("spp").get<int>();
+        m.sampling = at("sampling").get<std::string>();
+        m.format = at("frame_format").get<std::string>();
         if (m.format != "png" && m.format != "exr")
             throw std::invalid_argument("expected \"png\" or \"exr\"");
-        field = "fps";
-        m.fps = root.at("fps").get<double>();
-        field = "seconds";
-        m.seconds = root.at("seconds").get<double>();
-        field = "path_sha256";
-        m.pathSha256 = root.at("path_sha256").get<std::string>();
-        field = "flypath_version";
-        m.flypathVersion = root.at("flypath_version").get<std::string>();
-        field = "isa";
-        m.isa = root.at("isa").get<std::string>();
+        m.fps = at("fps").get<double>();
+        m.seconds = at("seconds").get<double>();
+        m.pathSha256 = at("path_sha256").get<std::string>();
+        m.flypathVersion = at("flypath_version").get<std::string>();
+        m.isa = at("isa").get<std::string>();
         if (m.frames < 1 || m.width < 1 || m.height < 1 || m.spp < 1 || !(m.fps > 0))
             throw std::invalid_argument("out of range");
         return m;

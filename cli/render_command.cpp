@@ -16,10 +16,8 @@ namespace flypath::cli {
 
 namespace {
 
-struct RenderCommandOptions {
+struct RenderCommandOptions : PathCommandOptions {
     GlobalOptions global;
-    std::string path;
-    std::string output;
     std::string size;
     std::optional<double> fps;
     std::optional<double> seconds;
@@ -31,7 +29,6 @@ struct RenderCommandOptions {
     std::string isa;
     std::string video;
     bool clean = false;
-    bool allowExternalFiles = false;
 };
 
 constexpr long kMaxFrames = 1'000'000;
@@ -145,49 +142,47 @@ int runRender(const RenderCommandOptions& options) {
     return kExitSuccess;
 }
 
+void addRenderOptions(CLI::App& app, RenderCommandOptions& options) {
+    app.add_option("--size", options.size, "Frame size WxH (default 1280x720)");
+    app.add_option("--fps", options.fps, "Frames per second (default 30)")
+        ->check(CLI::Range(1.0, 240.0));
+    app.add_option("--seconds", options.seconds, "Duration in seconds (default 15)")
+        ->check(CLI::Range(0.05, 36000.0));
+    app.add_option("--spp", options.spp,
+                   "Samples per pixel: the most a pixel gets with adaptive sampling, every "
+                   "pixel's with fixed (default: the path's, 16)")
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--sampling", options.sampling,
+                   "adaptive (one sample a pixel, more at edges and detail) or fixed "
+                   "(default: the path's, adaptive)")
+        ->check(CLI::IsMember({"adaptive", "fixed"}));
+    app.add_option("--frames", options.frames,
+                   "Render only frames A..B-1 (numbering as in the full render)")
+        ->type_name("A:B");
+    app.add_option("--shard", options.shard,
+                   "Render only shard I of K (0 <= I < K): the frames f with f % K == I, as "
+                   "study --shard splits; with --frames, of those frames")
+        ->type_name("I/K");
+    app.add_option("--format", options.format, "Frame format")
+        ->check(CLI::IsMember({"png", "exr"}))
+        ->capture_default_str();
+    app.add_option("--isa", options.isa,
+                   "Embree kernels for a new folder: sse2, sse4.2, avx or avx2 (default: the "
+                   "folder's, else the widest this CPU runs)")
+        ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2"}));
+    app.add_flag("--clean", options.clean,
+                 "Remove every temporary file in the folder first, also of other hosts (only "
+                 "when no other render of the folder runs)");
+    app.add_option("--video", options.video,
+                   "Also encode FILE.mp4 (H.264) once every frame is there (flypath encode)");
+}
+
 }  // namespace
 
 Command addRenderCommand(CLI::App& root) {
-    auto options = std::make_shared<RenderCommandOptions>();
-    CLI::App* app = root.add_subcommand("render", "Render the fly-through of a planned path");
-    app->add_option("path", options->path, "PATH.json from flypath plan")->required();
-    app->add_option("-o,--output", options->output, "Output folder for the frames")->required();
-    app->add_option("--size", options->size, "Frame size WxH (default 1280x720)");
-    app->add_option("--fps", options->fps, "Frames per second (default 30)")
-        ->check(CLI::Range(1.0, 240.0));
-    app->add_option("--seconds", options->seconds, "Duration in seconds (default 15)")
-        ->check(CLI::Range(0.05, 36000.0));
-    app->add_option("--spp", options->spp,
-                    "Samples per pixel: the most a pixel gets with adaptive sampling, every "
-                    "pixel's with fixed (default: the path's, 16)")
-        ->check(CLI::Range(1, 1024));
-    app->add_option("--sampling", options->sampling,
-                    "adaptive (one sample a pixel, more at edges and detail) or fixed "
-                    "(default: the path's, adaptive)")
-        ->check(CLI::IsMember({"adaptive", "fixed"}));
-    app->add_option("--frames", options->frames,
-                    "Render only frames A..B-1 (numbering as in the full render)")
-        ->type_name("A:B");
-    app->add_option("--shard", options->shard,
-                    "Render only shard I of K (0 <= I < K): the frames f with f % K == I, as "
-                    "study --shard splits; with --frames, of those frames")
-        ->type_name("I/K");
-    app->add_option("--format", options->format, "Frame format")
-        ->check(CLI::IsMember({"png", "exr"}))
-        ->capture_default_str();
-    app->add_option("--isa", options->isa,
-                    "Embree kernels for a new folder: sse2, sse4.2, avx or avx2 (default: the "
-                    "folder's, else the widest this CPU runs)")
-        ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2"}));
-    app->add_flag("--clean", options->clean,
-                  "Remove every temporary file in the folder first, also of other hosts (only "
-                  "when no other render of the folder runs)");
-    app->add_option("--video", options->video,
-                    "Also encode FILE.mp4 (H.264) once every frame is there (flypath encode)");
-    app->add_flag("--allow-external-files", options->allowExternalFiles,
-                  "Let glTF URIs point outside the model's folder");
-    addGlobalOptions(*app, options->global);
-    return {app, [options] { return runRender(*options); }};
+    return makePathCommand(root, "render", "Render the fly-through of a planned path",
+                           "PATH.json from flypath plan", "Output folder for the frames",
+                           addRenderOptions, runRender);
 }
 
 }  // namespace flypath::cli

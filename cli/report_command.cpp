@@ -9,11 +9,8 @@ namespace flypath::cli {
 
 namespace {
 
-struct ReportCommandOptions {
+struct ReportCommandOptions : PathCommandOptions {
     GlobalOptions global;
-    std::string path;
-    std::string output;
-    bool allowExternalFiles = false;
     bool noTopImage = false;
 };
 
@@ -31,20 +28,16 @@ int runReport(const ReportCommandOptions& options) {
 }
 
 void addReportOptions(CLI::App& app, ReportCommandOptions& options) {
-    app.add_option("path", options.path, "PATH.json written by plan or run")->required();
-    app.add_option("-o,--output", options.output, "Output FILE.html")->required();
     app.add_flag("--no-top-image", options.noTopImage,
                  "Draw the top view without the rendered scene under it (faster)");
-    app.add_flag("--allow-external-files", options.allowExternalFiles,
-                 "Let glTF URIs point outside the model's folder");
 }
 
 }  // namespace
 
 Command addReportCommand(CLI::App& root) {
-    return makeCommand(root, "report",
-                       "Write an offline HTML page: top view, roadmap, scored keyframes, charts",
-                       addReportOptions, runReport);
+    return makePathCommand(
+        root, "report", "Write an offline HTML page: top view, roadmap, scored keyframes, charts",
+        "PATH.json written by plan or run", "Output FILE.html", addReportOptions, runReport);
 }
 
 }  // namespace flypath::cli
