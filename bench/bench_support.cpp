@@ -69,4 +69,11 @@ std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int co
     return configs;
 }
 
+const RenderScene* builtInSceneOrSkip(benchmark::State& state) {
+    std::string error;
+    const RenderScene* scene = builtInScene(error);
+    if (!scene) state.SkipWithError(("built-in scene: " + error).c_str());
+    return scene;
+}
+
 }  // namespace flypath

@@ -1,5 +1,7 @@
 #pragma once
 // What the benchmarks share: the built-in scene, loaded once, and a fixed set of viewpoints.
+#include <benchmark/benchmark.h>
+
 #include <string>
 #include <vector>
 
@@ -11,6 +13,9 @@ namespace flypath {
 // The built-in scene, built once for every benchmark that needs it; null (with the reason in
 // `error`) when it cannot be loaded.
 const RenderScene* builtInScene(std::string& error);
+// The built-in scene for `state`'s benchmark; null, with the benchmark skipped and the reason
+// given, when it cannot be loaded.
+const RenderScene* builtInSceneOrSkip(benchmark::State& state);
 
 // Viewpoints spread over the orbit and the initial height and pitch ranges, as the planner's
 // root candidates and children are: a fixed, well-mixed sequence, so every run measures the

@@ -84,6 +84,17 @@ void resetPeak() {
     clear << "5";
 }
 
+// The runs of the generated models: 0, 2 and 3 subdivisions, twice each, in milliseconds.
+void closedModelRuns(benchmark::internal::Benchmark* runs) {
+    runs->ArgName("subdivisions")
+        ->Arg(0)
+        ->Arg(2)
+        ->Arg(3)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(2);
+}
+
 void BM_LoadModel(benchmark::State& state) {
     const int arg = int(state.range(0));
     Expected<SceneSettings> settings = sceneOf(arg);
@@ -125,15 +136,7 @@ void BM_LoadModel(benchmark::State& state) {
     state.counters["bytes_per_triangle"] = peakBytes / n / double(triangles);
     state.counters["held_bytes_per_triangle"] = heldBytes / n / double(triangles);
 }
-BENCHMARK(BM_LoadModel)
-    ->ArgName("subdivisions")
-    ->Arg(-1)
-    ->Arg(0)
-    ->Arg(2)
-    ->Arg(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(2);
+BENCHMARK(BM_LoadModel)->Arg(-1)->Apply(closedModelRuns);
 
 // One scene at a time: the 7.7M-triangle one alone holds about a gigabyte.
 const RenderScene* loadedScene(int arg, std::string& error) {
@@ -184,15 +187,7 @@ void BM_PlanClosed(benchmark::State& state) {
     state.counters["cpu_seconds"] = cpuSeconds / n;
     state.counters["evaluations"] = double(evaluations) / n;
 }
-BENCHMARK(BM_PlanClosed)
-    ->Name("BM_Plan/closed")
-    ->ArgName("subdivisions")
-    ->Arg(0)
-    ->Arg(2)
-    ->Arg(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(2);
+BENCHMARK(BM_PlanClosed)->Name("BM_Plan/closed")->Apply(closedModelRuns);
 
 }  // namespace
 }  // namespace flypath

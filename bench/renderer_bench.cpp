@@ -14,12 +14,8 @@ namespace {
 // BENCHMARKS.md: the same viewpoints as BM_EvaluateViewpoints, primary rays only (closest hit,
 // nothing shaded, nothing scored), one view per task on the pool as the evaluator runs them.
 void BM_BareRayCast(benchmark::State& state) {
-    std::string error;
-    const RenderScene* scene = builtInScene(error);
-    if (!scene) {
-        state.SkipWithError(("built-in scene: " + error).c_str());
-        return;
-    }
+    const RenderScene* scene = builtInSceneOrSkip(state);
+    if (!scene) return;
     const SceneSettings& settings = scene->settings();
     const std::vector<CameraConfig> configs = sampleViewpoints(settings, int(state.range(0)));
     std::vector<CameraPose> poses;
@@ -77,12 +73,8 @@ const ImageBuffers& referenceFrame(const RenderScene& scene, const RenderOptions
 }
 
 void renderFrames(benchmark::State& state, const RenderOptions& options) {
-    std::string error;
-    const RenderScene* scene = builtInScene(error);
-    if (!scene) {
-        state.SkipWithError(("built-in scene: " + error).c_str());
-        return;
-    }
+    const RenderScene* scene = builtInSceneOrSkip(state);
+    if (!scene) return;
     const CameraPose& pose = frameView(*scene);
     ImageBuffers frame;
     RenderStats stats;
@@ -121,12 +113,8 @@ const auto* registeredDefault =
 
 // Preparing the scene for a new time t: seaweed and bubbles re-posed, the scene recommitted.
 void BM_SetTime(benchmark::State& state) {
-    std::string error;
-    const RenderScene* shared = builtInScene(error);
-    if (!shared) {
-        state.SkipWithError(("built-in scene: " + error).c_str());
-        return;
-    }
+    const RenderScene* shared = builtInSceneOrSkip(state);
+    if (!shared) return;
     // A scene of its own: setTime changes it.
     static Expected<RenderScene> scene = loadRenderScene(shared->settings());
     if (!scene) {

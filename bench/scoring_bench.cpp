@@ -13,6 +13,7 @@
 #include "flypath/renderer/render_scene.h"
 #include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/scores.h"
+#include "support/synthetic_view.h"
 
 namespace flypath {
 namespace {
@@ -20,20 +21,12 @@ namespace {
 // A 320x240 view shaped like an evaluation render: a dark background, a subject ellipse
 // (lit, two thirds of it facing the camera) and some bright seafloor clutter.
 ImageBuffers syntheticView() {
-    ImageBuffers view;
-    view.width = 320;
-    view.height = 240;
-    const std::size_t pixels = view.pixelCount();
-    view.id.assign(pixels, kIdNothing);
-    view.normal.assign(3 * pixels, 0.0f);
-    view.depth.assign(pixels, INFINITY);
-    view.color.assign(4 * pixels, 0.03f);
+    ImageBuffers view = testing::blankView(320, 240, 0.03f);
     for (int y = 0; y < view.height; ++y) {
         for (int x = 0; x < view.width; ++x) {
             const std::size_t i = std::size_t(y) * view.width + x;
             const double u = (x - 160.0) / 110.0, v = (y - 120.0) / 60.0;
             float* color = &view.color[4 * i];
-            color[3] = 1.0f;
             if (u * u + v * v <= 1.0) {
                 view.id[i] = kIdSubject;
                 view.normal[3 * i + 2] = float(0.4 + 0.6 * (1.0 - u * u));
@@ -68,12 +61,8 @@ BENCHMARK_CAPTURE(BM_Score, contour, Detector::Contour)->Unit(benchmark::kMicros
 // BENCHMARKS.md: full evaluations (render the evaluation buffers, score) of the built-in
 // scene at 320x240, combo criterion, a batch of 64 on the pool as the planner evaluates.
 void BM_EvaluateViewpoints(benchmark::State& state) {
-    std::string error;
-    const RenderScene* scene = builtInScene(error);
-    if (!scene) {
-        state.SkipWithError(("built-in scene: " + error).c_str());
-        return;
-    }
+    const RenderScene* scene = builtInSceneOrSkip(state);
+    if (!scene) return;
     const ViewEvaluator evaluator(*scene, Criterion::Combo);
     const std::vector<CameraConfig> configs =
         sampleViewpoints(scene->settings(), static_cast<int>(state.range(0)));

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "flypath/assets/image_io.h"
+#include "support/synthetic_view.h"
 #include "support/test_support.h"
 
 namespace flypath {
@@ -25,17 +26,8 @@ const Rgb kBoxTop{255, 40, 200};
 // A dark frame with a lit subject rectangle at x 120..179, y 40..139 whose left half faces the
 // camera.
 ImageBuffers sampleView(bool withColor = true) {
-    ImageBuffers view;
-    view.width = kWidth;
-    view.height = kHeight;
-    const std::size_t pixels = view.pixelCount();
-    view.id.assign(pixels, kIdNothing);
-    view.normal.assign(3 * pixels, 0.0f);
-    view.depth.assign(pixels, INFINITY);
-    if (withColor) {
-        view.color.assign(4 * pixels, kBackground);
-        for (std::size_t i = 0; i < pixels; ++i) view.color[4 * i + 3] = 1.0f;
-    }
+    ImageBuffers view = testing::blankView(kWidth, kHeight, kBackground);
+    if (!withColor) view.color.clear();
     for (int y = 40; y < 140; ++y) {
         for (int x = 120; x < 180; ++x) {
             const std::size_t i = std::size_t(y) * kWidth + x;

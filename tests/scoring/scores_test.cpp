@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "flypath/assets/image_io.h"
+#include "support/synthetic_view.h"
 
 namespace flypath {
 namespace {
@@ -18,18 +20,11 @@ struct Rect {
 
 // A view with nothing in it: ids 0, normals facing away from the threshold (z = 0.5), black.
 ImageBuffers emptyView(int width = kWidth, int height = kHeight) {
-    ImageBuffers view;
-    view.width = width;
-    view.height = height;
-    const std::size_t pixels = view.pixelCount();
-    view.id.assign(pixels, kIdNothing);
-    view.normal.assign(3 * pixels, 0.0f);
-    for (std::size_t i = 0; i < pixels; ++i) view.normal[3 * i + 2] = 0.5f;
-    view.color.assign(4 * pixels, 0.0f);
-    for (std::size_t i = 0; i < pixels; ++i) view.color[4 * i + 3] = 1.0f;
-    view.depth.assign(pixels, INFINITY);
-    return view;
+    return testing::blankView(width, height, 0.0f, 0.5f);
 }
+
+// A box as {x, y, width, height}, to compare in one expectation.
+std::array<int, 4> boxValues(const PixelBox& box) { return {box.x, box.y, box.width, box.height}; }
 
 void setPixel(ImageBuffers& view, int x, int y, std::uint8_t id, float normalZ) {
     const std::size_t i = std::size_t(y) * view.width + x;
@@ -93,10 +88,7 @@ TEST(Scores, EmptyFrameHasNoSubject) {
         EXPECT_EQ(scores.normalsFraction, 0.0);
         EXPECT_EQ(scores.weight, 0.0);
         EXPECT_EQ(scores.subjectPixels, 0);
-        EXPECT_EQ(scores.bbox.x, 0);
-        EXPECT_EQ(scores.bbox.y, 0);
-        EXPECT_EQ(scores.bbox.width, 0);
-        EXPECT_EQ(scores.bbox.height, 0);
+        EXPECT_EQ(boxValues(scores.bbox), (std::array<int, 4>{0, 0, 0, 0}));
     }
 }
 
@@ -116,10 +108,7 @@ TEST(Scores, MaskBoxIsTheExactBoundsOfSubjectPixels) {
     setPixel(view, 300, 3, kIdSubject, 0.5f);  // one stray subject pixel widens the box
     fillIds(view, {0, 0, 30, 30}, kIdRocks);   // other objects do not
     const ViewScores scores = scoreView(view, {});
-    EXPECT_EQ(scores.bbox.x, 37);
-    EXPECT_EQ(scores.bbox.y, 3);
-    EXPECT_EQ(scores.bbox.width, 300 - 37 + 1);
-    EXPECT_EQ(scores.bbox.height, 109 - 3 + 1);
+    EXPECT_EQ(boxValues(scores.bbox), (std::array<int, 4>{37, 3, 300 - 37 + 1, 109 - 3 + 1}));
     EXPECT_EQ(scores.subjectPixels, 100 * 60 + 1);
 }
 
