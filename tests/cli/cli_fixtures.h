@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -92,6 +93,48 @@ inline std::string describe(const CommandResult& result) {
     return "exit " + std::to_string(result.exitCode) + "\nstdout: " + result.out +
            "\nstderr: " + result.err;
 }
+
+// Plans `scene` into `folder`/path.json with `options`: the path.json, or (with a test
+// failure) an empty path when the plan failed.
+inline std::filesystem::path planInto(const std::filesystem::path& scene,
+                                      const std::filesystem::path& folder,
+                                      const std::vector<std::string>& options = {"--quiet"}) {
+    const auto path = folder / "path.json";
+    const CommandResult plan =
+        runFlypath(args({"plan", scene.string(), "-o", path.string()}, options));
+    if (plan.exitCode != 0) {
+        ADD_FAILURE() << "planning " << scene << ": " << describe(plan);
+        return {};
+    }
+    return path;
+}
+
+// The small scene written into `folder` (as scene.json) and planned there (planInto).
+inline std::filesystem::path planSmallScene(const std::filesystem::path& folder) {
+    return planInto(writeSmallScene(folder), folder);
+}
+
+// A suite of tests on what its SetUpTestSuite makes once, in `suiteFolder` (removed after the
+// suite). A suite's own SetUpTestSuite calls this one first.
+class SuiteFolderTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { suiteFolder = std::make_unique<TempDir>(); }
+    static void TearDownTestSuite() { suiteFolder.reset(); }
+
+    static inline std::unique_ptr<TempDir> suiteFolder;
+};
+
+// A suite of tests on one plan of the small scene: `path` is its path.json.
+class PlannedSmallScene : public SuiteFolderTest {
+protected:
+    static void SetUpTestSuite() {
+        SuiteFolderTest::SetUpTestSuite();
+        path = planSmallScene(suiteFolder->path());
+        ASSERT_FALSE(path.empty());
+    }
+
+    static inline std::filesystem::path path;
+};
 
 // Exit 2, and the first line of stderr is one message that names `culprit` (a file, flag or
 // key). CLI11 usage errors may add one "Run 'flypath --help'" line.

@@ -54,14 +54,37 @@ private:
     bool mounted_ = false;
 };
 
-#define REQUIRE_MOUNT(disk) \
-    if (!(disk).mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)"
+// Each test with a 64 KiB tmpfs at dir/disk: full (FullDisk) or read-only (ReadOnlyDisk);
+// skipped where it cannot be mounted.
+template <bool kReadOnly>
+class DiskTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        if (!disk.mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+        if (!kReadOnly) disk.fill();
+    }
 
-TEST(Disk, WriteFileAtomicallyReportsAFullDiskAndLeavesNothing) {
     TempDir dir;
-    SmallDisk disk(dir / "disk", 64, false);
-    REQUIRE_MOUNT(disk);
-    disk.fill();
+    SmallDisk disk{dir / "disk", 64, kReadOnly};
+};
+using FullDisk = DiskTest<false>;
+using ReadOnlyDisk = DiskTest<true>;
+
+// `flypath still` of the wreck in the studio, one sample a pixel, to `output`.
+CommandResult still(const std::filesystem::path& output, const std::string& size) {
+    return runFlypath({"still", "--model", wreck().string(), "--environment", "studio", "--camera",
+                       "auto,auto,auto,auto", "--size", size, "--spp", "1", "-o", output.string()});
+}
+
+// The command failed, named `output`, and left nothing on the disk.
+void expectFailureNaming(const CommandResult& result, const std::filesystem::path& output,
+                         const SmallDisk& disk) {
+    EXPECT_NE(result.exitCode, 0) << result.err;
+    EXPECT_NE(result.err.find(output.string()), std::string::npos) << result.err;
+    EXPECT_TRUE(disk.leftovers().empty());
+}
+
+TEST_F(FullDisk, WriteFileAtomicallyReportsAFullDiskAndLeavesNothing) {
     const Status status = writeFileAtomically(dir / "disk" / "a.json", std::string(10000, 'y'));
     ASSERT_FALSE(status);
     EXPECT_NE(status.error().message.find((dir / "disk" / "a.json").string()), std::string::npos)
@@ -71,47 +94,27 @@ TEST(Disk, WriteFileAtomicallyReportsAFullDiskAndLeavesNothing) {
     EXPECT_TRUE(disk.leftovers().empty());
 }
 
-TEST(Disk, StillOnAFullDiskFailsWithThePath) {
-    TempDir dir;
-    SmallDisk disk(dir / "disk", 64, false);
-    REQUIRE_MOUNT(disk);
-    disk.fill();
+TEST_F(FullDisk, StillOnAFullDiskFailsWithThePath) {
     const auto output = dir / "disk" / "view.png";
-    const CommandResult result = runFlypath({"still", "--model", wreck().string(), "--environment",
-                                             "studio", "--camera", "auto,auto,auto,auto", "--size",
-                                             "320x180", "--spp", "1", "-o", output.string()});
-    EXPECT_NE(result.exitCode, 0) << result.err;
-    EXPECT_NE(result.err.find(output.string()), std::string::npos) << result.err;
-    EXPECT_TRUE(disk.leftovers().empty());
+    expectFailureNaming(still(output, "320x180"), output, disk);
 }
 
-TEST(Disk, PlanOnAFullDiskFailsWithThePath) {
-    TempDir dir;
-    SmallDisk disk(dir / "disk", 64, false);
-    REQUIRE_MOUNT(disk);
+TEST_F(FullDisk, PlanOnAFullDiskFailsWithThePath) {
     const std::string scene = R"({"subject": {"model": ")" + wreck().string() +
                               R"("}, "environment": "studio",
         "planner": {"nodes": 3, "root_candidates": 5}, "evaluation": {"size": [40, 30]}})";
     std::ofstream(dir / "scene.json") << scene;
-    disk.fill();
     const auto output = dir / "disk" / "path.json";
-    const CommandResult result =
-        runFlypath({"plan", (dir / "scene.json").string(), "-o", output.string(), "-q"});
-    EXPECT_NE(result.exitCode, 0) << result.err;
-    EXPECT_NE(result.err.find(output.string()), std::string::npos) << result.err;
-    EXPECT_TRUE(disk.leftovers().empty());
+    expectFailureNaming(
+        runFlypath({"plan", (dir / "scene.json").string(), "-o", output.string(), "-q"}), output,
+        disk);
 }
 
-TEST(Disk, RenderIntoAReadOnlyFolderIsBadInputWithThePath) {
-    TempDir dir;
-    SmallDisk disk(dir / "disk", 64, true);
-    REQUIRE_MOUNT(disk);
-    const CommandResult result = runFlypath({"still", "--model", wreck().string(), "--environment",
-                                             "studio", "--camera", "auto,auto,auto,auto", "--size",
-                                             "64x36", "-o", (dir / "disk" / "view.png").string()});
+TEST_F(ReadOnlyDisk, RenderIntoAReadOnlyFolderIsBadInputWithThePath) {
+    const auto output = dir / "disk" / "view.png";
+    const CommandResult result = still(output, "64x36");
     EXPECT_EQ(result.exitCode, 2) << result.err;
-    EXPECT_NE(result.err.find((dir / "disk" / "view.png").string()), std::string::npos)
-        << result.err;
+    EXPECT_NE(result.err.find(output.string()), std::string::npos) << result.err;
 }
 
 }  // namespace

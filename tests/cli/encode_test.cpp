@@ -17,17 +17,8 @@ using namespace cli_testing;
 const std::vector<std::string> kSixFrames = {"--size", "64x36", "--spp", "1",      "--seconds",
                                              "1",      "--fps", "6",     "--quiet"};
 
-class EncodeCommand : public ::testing::Test {
+class EncodeCommand : public PlannedSmallScene {
 protected:
-    static void SetUpTestSuite() {
-        planFolder = std::make_unique<TempDir>();
-        const auto scene = writeSmallScene(planFolder->path());
-        path = *planFolder / "path.json";
-        const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
-        ASSERT_EQ(plan.exitCode, 0) << describe(plan);
-    }
-    static void TearDownTestSuite() { planFolder.reset(); }
-
     static CommandResult render(const std::filesystem::path& folder,
                                 const std::vector<std::string>& options = {}) {
         return runFlypath(
@@ -38,8 +29,6 @@ protected:
         return runFlypath({"encode", folder.string(), "-o", video.string(), "--quiet"});
     }
 
-    static inline std::unique_ptr<TempDir> planFolder;
-    static inline std::filesystem::path path;
     TempDir out;
 };
 

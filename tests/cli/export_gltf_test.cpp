@@ -35,17 +35,8 @@ std::vector<float> accessorFloats(const tinygltf::Model& model, int index) {
     return values;
 }
 
-class ExportGltfCommand : public ::testing::Test {
+class ExportGltfCommand : public PlannedSmallScene {
 protected:
-    static void SetUpTestSuite() {
-        planFolder = std::make_unique<TempDir>();
-        const auto scene = writeSmallScene(planFolder->path());
-        path = *planFolder / "path.json";
-        const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
-        ASSERT_EQ(plan.exitCode, 0) << describe(plan);
-    }
-    static void TearDownTestSuite() { planFolder.reset(); }
-
     static tinygltf::Model load(const std::filesystem::path& file) {
         tinygltf::TinyGLTF loader;
         tinygltf::Model model;
@@ -119,8 +110,6 @@ protected:
         }
     }
 
-    static inline std::unique_ptr<TempDir> planFolder;
-    static inline std::filesystem::path path;
     TempDir out;
 };
 

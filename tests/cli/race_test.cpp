@@ -21,20 +21,16 @@ using Clock = std::chrono::steady_clock;
 const std::vector<std::string> kFrames = {"--size",    "160x90", "--spp", "1",
                                           "--seconds", "4",      "--fps", "12"};
 
-class RenderRace : public ::testing::Test {
+class RenderRace : public PlannedSmallScene {
 protected:
     static void SetUpTestSuite() {
-        planFolder = std::make_unique<TempDir>();
-        const auto scene = writeSmallScene(planFolder->path());
-        path = *planFolder / "path.json";
-        const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
-        ASSERT_EQ(plan.exitCode, 0) << describe(plan);
-        reference = *planFolder / "reference";
+        PlannedSmallScene::SetUpTestSuite();
+        if (path.empty()) return;
+        reference = *suiteFolder / "reference";
         const CommandResult full = runFlypath(
             args({"render", path.string(), "-o", reference.string(), "--quiet"}, kFrames));
         ASSERT_EQ(full.exitCode, 0) << describe(full);
     }
-    static void TearDownTestSuite() { planFolder.reset(); }
 
     std::unique_ptr<ChildProcess> start(const std::filesystem::path& folder,
                                         const std::vector<std::string>& options,
@@ -53,8 +49,6 @@ protected:
         }
     }
 
-    static inline std::unique_ptr<TempDir> planFolder;
-    static inline std::filesystem::path path;
     static inline std::filesystem::path reference;
     TempDir out;
 };

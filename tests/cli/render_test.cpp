@@ -5,13 +5,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 
 #include "cli/cli_fixtures.h"
 #include "flypath/assets/image_io.h"
 #include "flypath/core/atomic_file.h"
 #include "flypath/renderer/render_scene.h"
-#include "support/child_process.h"
 
 namespace flypath {
 namespace {
@@ -32,25 +32,10 @@ std::vector<std::string> withManifest(std::vector<std::string> frames) {
     return frames;
 }
 
-// The id of a process that has exited (and been reaped): no process has it now.
-long exitedProcessId() {
-    flypath::testing::ChildProcess child("/bin/true", {}, "/dev/null", "/dev/null");
-    child.waitFor(std::chrono::seconds(10));
-    return long(child.pid());
-}
+using flypath::testing::exitedProcessId;
 
-class RenderCommand : public ::testing::Test {
+class RenderCommand : public PlannedSmallScene {
 protected:
-    // One plan of the small scene for the whole suite.
-    static void SetUpTestSuite() {
-        planFolder = std::make_unique<TempDir>();
-        const auto scene = writeSmallScene(planFolder->path());
-        path = *planFolder / "path.json";
-        const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
-        ASSERT_EQ(plan.exitCode, 0) << describe(plan);
-    }
-    static void TearDownTestSuite() { planFolder.reset(); }
-
     // kSixFrames with `options`: a setting of kSixFrames given again replaces its value.
     static CommandResult render(const std::filesystem::path& folder,
                                 const std::vector<std::string>& options = {}) {
@@ -78,8 +63,6 @@ protected:
         }
     }
 
-    static inline std::unique_ptr<TempDir> planFolder;
-    static inline std::filesystem::path path;
     TempDir out;
 };
 
@@ -374,31 +357,29 @@ TEST_F(RenderBadInput, PathFileThatIsNotJson) {
     expectRejected(renderFile(in / "notjson.json"), "notjson.json");
 }
 
-TEST_F(RenderBadInput, PathFileOfTheWrongFormat) {
-    nlohmann::json wrong = plannedPath();
-    wrong["format"] = "flypath-scene";
-    writeText(in / "wrong.json", wrong.dump());
-    const CommandResult result = renderFile(in / "wrong.json");
-    expectRejected(result, "wrong.json");
-    EXPECT_NE(result.err.find("format"), std::string::npos) << result.err;
-}
-
-TEST_F(RenderBadInput, PathFileWithoutKeyframes) {
-    nlohmann::json missing = plannedPath();
-    missing.erase("keyframes");
-    writeText(in / "nokeys.json", missing.dump());
-    const CommandResult result = renderFile(in / "nokeys.json");
-    expectRejected(result, "nokeys.json");
-    EXPECT_NE(result.err.find("keyframes"), std::string::npos) << result.err;
-}
-
-TEST_F(RenderBadInput, PathFileWithABrokenKeyframe) {
-    nlohmann::json broken = plannedPath();
-    broken["keyframes"][1]["position"] = {1.0, 2.0};
-    writeText(in / "broken.json", broken.dump());
-    const CommandResult result = renderFile(in / "broken.json");
-    expectRejected(result, "broken.json");
-    EXPECT_NE(result.err.find("keyframes[1]"), std::string::npos) << result.err;
+// Planned path files with one thing wrong: each is refused, naming the file and the key.
+TEST_F(RenderBadInput, BrokenPathFiles) {
+    struct Case {
+        std::string file, key;
+        std::function<void(nlohmann::json&)> edit;
+    };
+    const std::vector<Case> cases = {
+        {"wrong.json", "format", [](nlohmann::json& p) { p["format"] = "flypath-scene"; }},
+        {"nokeys.json", "keyframes", [](nlohmann::json& p) { p.erase("keyframes"); }},
+        {"broken.json", "keyframes[1]",
+         [](nlohmann::json& p) {
+             p["keyframes"][1]["position"] = {1.0, 2.0};
+         }},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.file);
+        nlohmann::json edited = plannedPath();
+        c.edit(edited);
+        writeText(in / c.file, edited.dump());
+        const CommandResult result = renderFile(in / c.file);
+        expectRejected(result, c.file);
+        EXPECT_NE(result.err.find(c.key), std::string::npos) << result.err;
+    }
 }
 
 TEST_F(RenderBadInput, MissingPathFile) {

@@ -25,21 +25,17 @@ using testing::runProgram;
 using testing::TempDir;
 
 // Planned once for the whole suite: planning is the slow part, the report is what is tested.
-class ReportTest : public ::testing::Test {
+class ReportTest : public cli_testing::SuiteFolderTest {
 protected:
     static void SetUpTestSuite() {
-        folder_ = std::make_unique<TempDir>();
-        const auto scene = writeSixKeyframeScene(folder_->path());
-        const auto result = runFlypath(
-            {"plan", scene.string(), "-o", pathJson().string(), "--threads", "2", "--quiet"});
-        ASSERT_EQ(result.exitCode, 0) << result.err;
+        SuiteFolderTest::SetUpTestSuite();
+        const auto scene = writeSixKeyframeScene(suiteFolder->path());
+        ASSERT_FALSE(
+            cli_testing::planInto(scene, suiteFolder->path(), {"--threads", "2", "--quiet"})
+                .empty());
     }
-    static void TearDownTestSuite() { folder_.reset(); }
-    static std::filesystem::path pathJson() { return folder_->path() / "path.json"; }
-
-    static std::unique_ptr<TempDir> folder_;
+    static std::filesystem::path pathJson() { return suiteFolder->path() / "path.json"; }
 };
-std::unique_ptr<TempDir> ReportTest::folder_;
 
 // Removes data: URIs, whose base64 may contain anything ("//" included). Scanned by hand:
 // std::regex recurses per character and overflows the stack on megabytes of base64.

@@ -1,11 +1,7 @@
 // SIGINT/SIGTERM during long commands: flypath stops promptly with exit code 130 and a message,
 // leaves no partial or temporary file, and an interrupted render resumes to the same frames.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -17,9 +13,8 @@
 #include <vector>
 
 #include "flypath/assets/image_io.h"
+#include "support/child_process.h"
 #include "support/test_support.h"
-
-extern char** environ;
 
 namespace flypath {
 namespace {
@@ -45,56 +40,15 @@ std::filesystem::path writeQuickScene(const std::filesystem::path& folder) {
 }
 
 // A flypath child process whose stderr goes to a file, so the test can watch it run.
-class Child {
+class Child : public testing::ChildProcess {
 public:
     Child(const std::vector<std::string>& args, const std::filesystem::path& errFile)
-        : errFile_(errFile) {
-        std::vector<std::string> storage{FLYPATH_BINARY};
-        storage.insert(storage.end(), args.begin(), args.end());
-        std::vector<char*> argv;
-        for (auto& a : storage) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        posix_spawn_file_actions_t actions;
-        posix_spawn_file_actions_init(&actions);
-        posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-        posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-        posix_spawn_file_actions_addopen(&actions, 2, errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                         0644);
-        if (posix_spawn(&pid_, FLYPATH_BINARY, &actions, nullptr, argv.data(), environ) != 0) {
-            pid_ = -1;
-        }
-        posix_spawn_file_actions_destroy(&actions);
-    }
-    ~Child() {
-        if (pid_ > 0 && !exitCode_) {
-            ::kill(pid_, SIGKILL);
-            int status = 0;
-            ::waitpid(pid_, &status, 0);
-        }
-    }
-    bool started() const { return pid_ > 0; }
-    void signal(int number) { ::kill(pid_, number); }
+        : ChildProcess(FLYPATH_BINARY, args, "/dev/null", errFile), errFile_(errFile) {}
+    void signal(int number) { ::kill(pid(), number); }
     std::string err() const { return readFile(errFile_); }
-
-    // The exit code (128 + signal when killed), or nothing if it is still running at the deadline.
-    std::optional<int> waitFor(std::chrono::duration<double> limit) {
-        const auto deadline = Clock::now() + limit;
-        while (!exitCode_) {
-            int status = 0;
-            if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-                exitCode_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-                break;
-            }
-            if (Clock::now() > deadline) break;
-            std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        }
-        return exitCode_;
-    }
 
 private:
     std::filesystem::path errFile_;
-    pid_t pid_ = -1;
-    std::optional<int> exitCode_;
 };
 
 // Polls until `ready` holds or the child exits; false on timeout or early exit.

@@ -235,10 +235,8 @@ TEST(StillCommand, ModelWarningsPrintEvenWithQuiet) {
 
 TEST(StillCommand, KeyframeOfAPlanIsTheSameViewAsItsCamera) {
     TempDir work;
-    const auto scene = writeSmallScene(work.path());
-    const auto path = work / "path.json";
-    const CommandResult plan = runFlypath({"plan", scene, "-o", path, "--quiet"});
-    ASSERT_EQ(plan.exitCode, 0) << describe(plan);
+    const auto path = planSmallScene(work.path());
+    ASSERT_FALSE(path.empty());
     const nlohmann::json keyframe = readJson(path)["keyframes"][1];
     char camera[160];
     std::snprintf(camera, sizeof camera, "%.17g,%.17g,%.17g,%.17g",
@@ -248,7 +246,8 @@ TEST(StillCommand, KeyframeOfAPlanIsTheSameViewAsItsCamera) {
     const CommandResult fromKeyframe =
         still({"--keyframe", path.string() + ":1", "-o", work / "keyframe.png"});
     ASSERT_EQ(fromKeyframe.exitCode, 0) << describe(fromKeyframe);
-    const CommandResult fromCamera = still({scene, "--camera", camera, "-o", work / "camera.png"});
+    const CommandResult fromCamera =
+        still({work / "scene.json", "--camera", camera, "-o", work / "camera.png"});
     ASSERT_EQ(fromCamera.exitCode, 0) << describe(fromCamera);
     EXPECT_TRUE(readFile(work / "keyframe.png") == readFile(work / "camera.png"));
 }

@@ -13,6 +13,7 @@
 namespace flypath {
 namespace {
 
+using cli_testing::SuiteFolderTest;
 using cli_testing::writeSixKeyframeScene;
 
 using testing::readFile;
@@ -41,24 +42,19 @@ std::vector<std::string> tableRows(const std::string& out) {
     return rows;
 }
 
-class StudyTest : public ::testing::Test {
+class StudyTest : public SuiteFolderTest {
 protected:
     static void SetUpTestSuite() {
-        folder_ = std::make_unique<TempDir>();
-        scene_ = writeSixKeyframeScene(folder_->path());
-        const auto whole = folder_->path() / "whole";
+        SuiteFolderTest::SetUpTestSuite();
+        scene_ = writeSixKeyframeScene(suiteFolder->path());
+        const auto whole = suiteFolder->path() / "whole";
         result_ = runFlypath({"study", scene_.string(), "--paths", "2", "--seed", "3", "-o",
                               whole.string(), "--threads", "2", "--quiet"});
     }
-    static void TearDownTestSuite() { folder_.reset(); }
 
-    static std::unique_ptr<TempDir> folder_;
-    static std::filesystem::path scene_;
-    static testing::CommandResult result_;
+    static inline std::filesystem::path scene_;
+    static inline testing::CommandResult result_;
 };
-std::unique_ptr<TempDir> StudyTest::folder_;
-std::filesystem::path StudyTest::scene_;
-testing::CommandResult StudyTest::result_;
 
 TEST_F(StudyTest, PrintsTableWithOneBestPathPerCriterion) {
     ASSERT_EQ(result_.exitCode, 0) << result_.err;
@@ -72,7 +68,7 @@ TEST_F(StudyTest, PrintsTableWithOneBestPathPerCriterion) {
             << criterion << "\n"
             << result_.out;
     }
-    const auto whole = folder_->path() / "whole";
+    const auto whole = suiteFolder->path() / "whole";
     const auto study = nlohmann::json::parse(readFile(whole / "study.json"));
     EXPECT_EQ(study["format"], "flypath-study");
     ASSERT_EQ(study["best"].size(), 5u);
@@ -121,11 +117,12 @@ TEST_F(StudyTest, ShardsMergeIntoTheUnshardedResult) {
                     (out / "merged").string(), "--threads", "2", "--quiet"});
     ASSERT_EQ(merged.exitCode, 0) << merged.err;
     EXPECT_EQ(tableRows(merged.out).size(), 5u) << merged.out;
-    const auto whole = nlohmann::json::parse(readFile(folder_->path() / "whole" / "study.json"));
+    const auto whole =
+        nlohmann::json::parse(readFile(suiteFolder->path() / "whole" / "study.json"));
     const auto combined = nlohmann::json::parse(readFile(out / "merged" / "study.json"));
     EXPECT_EQ(withoutTiming(whole), withoutTiming(combined));
     for (const char* name : {"thirds", "combo"}) {
-        EXPECT_EQ(readFile(folder_->path() / "whole" / (std::string(name) + ".png")),
+        EXPECT_EQ(readFile(suiteFolder->path() / "whole" / (std::string(name) + ".png")),
                   readFile(out / "merged" / (std::string(name) + ".png")))
             << name;
     }

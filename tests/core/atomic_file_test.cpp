@@ -4,26 +4,12 @@
 #include "flypath/core/atomic_file.h"
 
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "support/test_support.h"
 
-extern char** environ;
-
 namespace flypath {
 namespace {
-
-// The id of a process that has exited (and been reaped).
-long deadPid() {
-    pid_t pid = 0;
-    char* argv[] = {const_cast<char*>("/bin/true"), nullptr};
-    if (posix_spawn(&pid, "/bin/true", nullptr, nullptr, argv, environ) != 0) return -1;
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return long(pid);
-}
 
 TEST(AtomicFile, TemporaryNamesCarryHostAndProcessAndKeepTheExtension) {
     const auto temporary = temporarySibling("dir/frame_00001.png");
@@ -54,7 +40,7 @@ TEST(AtomicFile, OwnersOfOtherNamesAreUnknown) {
 }
 
 TEST(AtomicFile, OnlyAnOwnerOnThisHostWithoutAProcessIsDead) {
-    const long gone = deadPid();
+    const long gone = testing::exitedProcessId();
     ASSERT_GT(gone, 0);
     EXPECT_TRUE(temporaryOwnerIsDead({temporaryHostTag(), gone}));
     EXPECT_FALSE(temporaryOwnerIsDead({temporaryHostTag(), long(::getpid())}));

@@ -8,7 +8,7 @@
 
 #include "flypath/pipeline/evaluate.h"
 #include "flypath/pipeline/plan_scene.h"
-#include "support/test_support.h"
+#include "support/render_support.h"
 
 namespace flypath {
 namespace {
@@ -124,24 +124,10 @@ TEST(Framing, TheSubjectsScreenRectIsCloseToItsPixels) {
         const CameraConfig config{45.0 * k, s.orbit.radiusMax, s.camera.heightMin + 0.1 * k,
                                   3.0 * k};
         const CameraPose pose = poseFromConfig(config, s.orbit, s.camera.fovDeg);
-        RenderOptions options;
-        options.width = 320;
-        options.height = 180;
-        options.shade = false;
-        ImageBuffers view;
-        scene.render(pose, options, view);
-        int x0 = options.width, y0 = options.height, x1 = -1, y1 = -1;
-        for (int y = 0; y < view.height; ++y) {
-            for (int x = 0; x < view.width; ++x) {
-                if (view.id[std::size_t(y) * view.width + x] != kIdSubject) continue;
-                x0 = std::min(x0, x);
-                y0 = std::min(y0, y);
-                x1 = std::max(x1, x);
-                y1 = std::max(y1, y);
-            }
-        }
+        const auto [x0, y0, x1, y1] =
+            testing::subjectPixelBox(testing::unshadedView(scene, pose, 320, 180));
         ASSERT_GE(x1, 0) << "view " << k;
-        const ScreenRect rect = scene.subjectScreenRect(pose, options.width, options.height);
+        const ScreenRect rect = scene.subjectScreenRect(pose, 320, 180);
         // It holds every subject pixel, within a few pixels of their box (leaf boxes are a 64th
         // of the model, and the base sunk into the sand is partly hidden).
         EXPECT_LE(rect.x0, x0 + 0.5) << "view " << k;

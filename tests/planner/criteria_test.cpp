@@ -5,20 +5,16 @@
 
 #include "flypath/planner/plan.h"
 #include "flypath/scoring/evaluation.h"
+#include "support/analytic_evaluation.h"
 
 namespace flypath {
 namespace {
 
+// Best at height 9, pitch 20; cameras below height 3 count as inside geometry.
 Evaluation analyticEvaluation(const CameraConfig& c) {
-    Evaluation e;
-    e.valid = c.height >= 3.0;
     const double landscape = std::exp(-(c.height - 9.0) * (c.height - 9.0) / 30.0 -
                                       (c.pitchDeg - 20.0) * (c.pitchDeg - 20.0) / 800.0);
-    e.scores.thirdsError = 1.0 - landscape;
-    e.scores.normalsFraction = 0.4 * landscape;
-    e.scores.weight = (1.0 - e.scores.thirdsError) + e.scores.normalsFraction;
-    e.quality = e.valid ? e.scores.weight : 0.0;
-    return e;
+    return testing::landscapeEvaluation(landscape, c.height >= 3.0);
 }
 
 PlanningProblem analyticProblem(Criterion criterion) {

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "flypath/scoring/evaluation.h"
+#include "support/analytic_evaluation.h"
 
 namespace flypath {
 namespace {
@@ -19,16 +20,11 @@ namespace {
 // Cameras below height 3 count as inside geometry. Evaluated with tbb::parallel_for so thread
 // counts can be compared.
 Evaluation analyticEvaluation(const CameraConfig& c) {
-    Evaluation e;
-    e.valid = c.height >= 3.0;
     const double landscape = std::exp(-(c.height - 9.0) * (c.height - 9.0) / 30.0 -
                                       (c.pitchDeg - 20.0) * (c.pitchDeg - 20.0) / 800.0 -
                                       (c.radius - 27.0) * (c.radius - 27.0) / 50.0) *
                              (0.85 + 0.15 * std::cos(glm::radians(c.angleDeg)));
-    e.scores.thirdsError = 1.0 - landscape;
-    e.scores.normalsFraction = 0.4 * landscape;
-    e.scores.weight = (1.0 - e.scores.thirdsError) + e.scores.normalsFraction;
-    e.quality = e.valid ? e.scores.weight : 0.0;
+    Evaluation e = testing::landscapeEvaluation(landscape, c.height >= 3.0);
     e.clearance = c.height;
     return e;
 }

@@ -10,7 +10,7 @@
 #include "flypath/assets/scene_file.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
-#include "support/test_support.h"
+#include "support/render_support.h"
 #include "texture_filter.h"
 
 namespace flypath {
@@ -46,28 +46,15 @@ TEST(FrameSettings, DefaultIsAdaptiveUpToSixteenSamples) {
     EXPECT_STREQ(samplePattern(fixed), kSamplePattern);
 }
 
-class BuiltInFrames : public ::testing::Test {
+class BuiltInFrames : public testing::BuiltInSceneTest {
 protected:
-    static void SetUpTestSuite() {
-        auto settings = loadSceneFile(testing::builtInScene());
-        ASSERT_TRUE(settings.ok()) << settings.error().message;
-        auto scene = loadRenderScene(settings.value());
-        ASSERT_TRUE(scene.ok()) << scene.error().message;
-        scene_ = new RenderScene(std::move(scene).value());
-    }
-    static void TearDownTestSuite() {
-        delete scene_;
-        scene_ = nullptr;
-    }
     // Keyframe 3 of the built-in scene's default plan (`flypath plan`): low over the sand,
     // the wreck, seaweed, bubbles and caustics in view.
     static CameraPose keyframe() {
         const SceneSettings& s = scene_->settings();
         return poseFromConfig({98.18, 26.33, 4.65, 9.92}, s.orbit, s.camera.fovDeg);
     }
-    static RenderScene* scene_;
 };
-RenderScene* BuiltInFrames::scene_ = nullptr;
 
 TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     ImageBuffers reference, adaptive, four;
@@ -138,27 +125,7 @@ Model texturedModel() {
     Model model;
     model.textures.push_back(checker(1024, 32));
     model.materials.push_back({glm::vec4(1.0f), 0});
-    TriangleMesh sphere;
-    const int rings = 64, segments = 128;
-    for (int i = 0; i <= rings; ++i) {
-        const double theta = glm::pi<double>() * i / rings;
-        for (int j = 0; j <= segments; ++j) {
-            const double phi = glm::two_pi<double>() * j / segments;
-            const glm::dvec3 n{std::sin(theta) * std::cos(phi), std::cos(theta),
-                               std::sin(theta) * std::sin(phi)};
-            sphere.positions.push_back(glm::vec3(glm::dvec3(0.0, 3.1, 0.0) + 3.0 * n));
-            sphere.normals.push_back(glm::vec3(n));
-            sphere.uvs.push_back({float(4.0 * j / segments), float(2.0 * i / rings)});
-        }
-    }
-    for (int i = 0; i < rings; ++i) {
-        for (int j = 0; j < segments; ++j) {
-            const unsigned a = unsigned(i * (segments + 1) + j), b = a + 1,
-                           c = a + unsigned(segments + 1), d = c + 1;
-            sphere.triangles.push_back({a, b, c});
-            sphere.triangles.push_back({b, d, c});
-        }
-    }
+    TriangleMesh sphere = testing::uvSphere({0.0, 3.1, 0.0}, 3.0, 64, 128, glm::dvec2(4.0, 2.0));
     sphere.material = 0;
     model.meshes.push_back(std::move(sphere));
     // A 40 x 40 floor, the checker repeated 4 times across it, a little above the studio's

@@ -9,7 +9,7 @@
 #include "flypath/assets/scene_file.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
-#include "support/test_support.h"
+#include "support/render_support.h"
 
 namespace flypath {
 namespace {
@@ -135,33 +135,28 @@ TEST(Environment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
     EXPECT_EQ(posedInPlace.positions, b.positions);
 }
 
-class BuiltInUnderwaterScene : public ::testing::Test {
+class BuiltInUnderwaterScene : public testing::BuiltInSceneTest {
 protected:
-    static void SetUpTestSuite() {
-        auto scene = loadRenderScene(builtInSettings());
-        ASSERT_TRUE(scene.ok()) << scene.error().message;
-        scene_ = new RenderScene(std::move(scene).value());
+    // A width x height frame (one sample a pixel) from the camera `config` of the scene at time
+    // t; then the scene is set back to time 0.
+    static ImageBuffers renderAt(double t, const CameraConfig& config, int width, int height) {
+        const SceneSettings& s = scene_->settings();
+        RenderOptions options;
+        options.width = width;
+        options.height = height;
+        options.spp = 1;
+        ImageBuffers view;
+        EXPECT_TRUE(scene_->setTime(t).ok());
+        scene_->render(poseFromConfig(config, s.orbit, s.camera.fovDeg), options, view);
+        EXPECT_TRUE(scene_->setTime(0.0).ok());
+        return view;
     }
-    static void TearDownTestSuite() {
-        delete scene_;
-        scene_ = nullptr;
-    }
-    static RenderScene* scene_;
 };
-RenderScene* BuiltInUnderwaterScene::scene_ = nullptr;
 
 TEST_F(BuiltInUnderwaterScene, WreckCoversMoreThanTwoPercentFromEightAngles) {
-    const SceneSettings& s = scene_->settings();
-    RenderOptions options;
-    options.width = 320;
-    options.height = 240;
-    options.shade = false;
-    ImageBuffers view;
     for (int k = 0; k < 8; ++k) {
-        const CameraConfig config{45.0 * k, 0.5 * (s.orbit.radiusMin + s.orbit.radiusMax),
-                                  0.5 * (s.camera.heightMin + s.camera.heightMax),
-                                  0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
-        scene_->render(poseFromConfig(config, s.orbit, s.camera.fovDeg), options, view);
+        const ImageBuffers view = testing::unshadedView(
+            *scene_, testing::midRangePose(scene_->settings(), 45.0 * k), 320, 240);
         long subject = 0;
         for (auto id : view.id) subject += id == kIdSubject;
         EXPECT_GT(double(subject) / double(view.pixelCount()), 0.02) << "angle " << 45 * k;
@@ -169,18 +164,8 @@ TEST_F(BuiltInUnderwaterScene, WreckCoversMoreThanTwoPercentFromEightAngles) {
 }
 
 TEST_F(BuiltInUnderwaterScene, AnimationChangesOnlySeaweedBubblesAndCausticLight) {
-    const SceneSettings& s = scene_->settings();
-    const CameraPose pose = poseFromConfig({60.0, 26.0, 7.0, 18.0}, s.orbit, s.camera.fovDeg);
-    RenderOptions options;
-    options.width = 160;
-    options.height = 90;
-    options.spp = 1;
-    ImageBuffers at0, at1;
-    ASSERT_TRUE(scene_->setTime(0.0).ok());
-    scene_->render(pose, options, at0);
-    ASSERT_TRUE(scene_->setTime(1.0).ok());
-    scene_->render(pose, options, at1);
-    ASSERT_TRUE(scene_->setTime(0.0).ok());
+    const CameraConfig camera{60.0, 26.0, 7.0, 18.0};
+    const ImageBuffers at0 = renderAt(0.0, camera, 160, 90), at1 = renderAt(1.0, camera, 160, 90);
     long changed = 0, movingChanged = 0;
     for (std::size_t i = 0; i < at0.pixelCount(); ++i) {
         const bool moving = at0.id[i] == kIdSeaweed || at0.id[i] == kIdBubbles ||
@@ -205,18 +190,9 @@ TEST_F(BuiltInUnderwaterScene, AnimationChangesOnlySeaweedBubblesAndCausticLight
 }
 
 TEST_F(BuiltInUnderwaterScene, SameTimeAndSeedGiveTheSameImage) {
-    const SceneSettings& s = scene_->settings();
-    const CameraPose pose = poseFromConfig({150.0, 27.0, 8.0, 20.0}, s.orbit, s.camera.fovDeg);
-    RenderOptions options;
-    options.width = 96;
-    options.height = 54;
-    ImageBuffers first, second;
-    ASSERT_TRUE(scene_->setTime(2.5).ok());
-    scene_->render(pose, options, first);
-    ASSERT_TRUE(scene_->setTime(0.0).ok());
-    ASSERT_TRUE(scene_->setTime(2.5).ok());
-    scene_->render(pose, options, second);
-    ASSERT_TRUE(scene_->setTime(0.0).ok());
+    const CameraConfig camera{150.0, 27.0, 8.0, 20.0};
+    const ImageBuffers first = renderAt(2.5, camera, 96, 54),
+                       second = renderAt(2.5, camera, 96, 54);
     EXPECT_EQ(first.color, second.color);
     EXPECT_EQ(first.id, second.id);
 }

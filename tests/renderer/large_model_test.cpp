@@ -14,6 +14,7 @@
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/camera.h"
 #include "flypath/renderer/render_scene.h"
+#include "support/render_support.h"
 
 namespace flypath {
 namespace {
@@ -34,39 +35,8 @@ protected:
         scene_ = nullptr;
     }
 
-    struct Counts {
-        std::size_t subject = 0;
-        std::size_t traced = 0;
-    };
-    static Counts compare(const CameraPose& pose, int width, int height) {
-        RenderOptions full;
-        full.width = width;
-        full.height = height;
-        full.shade = false;
-        RenderOptions masked = full;
-        masked.subjectOnly = true;
-        ImageBuffers a, b;
-        scene_->render(pose, full, a);
-        scene_->render(pose, masked, b);
-        Counts counts;
-        std::size_t mismatches = 0;
-        for (std::size_t i = 0; i < a.pixelCount(); ++i) {
-            const bool subjectA = a.id[i] == kIdSubject;
-            if (subjectA != (b.id[i] == kIdSubject)) ++mismatches;
-            if (subjectA) {
-                ++counts.subject;
-                if (std::memcmp(&a.normal[3 * i], &b.normal[3 * i], 3 * sizeof(float)) != 0 ||
-                    a.depth[i] != b.depth[i]) {
-                    ++mismatches;
-                }
-            }
-            if (b.id[i] != kIdNothing) {
-                ++counts.traced;
-                if (a.id[i] != b.id[i]) ++mismatches;
-            }
-        }
-        EXPECT_EQ(mismatches, 0u);
-        return counts;
+    static testing::SubjectOnlyComparison compare(const CameraPose& pose, int width, int height) {
+        return testing::compareSubjectOnly(*scene_, pose, width, height);
     }
 
     static RenderScene* scene_;
@@ -76,7 +46,7 @@ RenderScene* LargeModel::scene_ = nullptr;
 TEST_F(LargeModel, SubjectPixelsMatchAFullRenderAllAroundTheOrbit) {
     EXPECT_EQ(scene_->stats().subjectTriangles, 1024000u);
     const SceneSettings& settings = scene_->settings();
-    std::size_t subject = 0, traced = 0, total = 0;
+    testing::SubjectOnlyComparison all;
     for (int k = 0; k < 8; ++k) {
         CameraConfig config;
         config.angleDeg = 45.0 * k + 10.0;
@@ -87,15 +57,12 @@ TEST_F(LargeModel, SubjectPixelsMatchAFullRenderAllAroundTheOrbit) {
         // Up to 24 degrees down: from the lowest heights of the orbit, which is fitted to
         // leave room for the whole torus, a steeper view passes in front of it.
         config.pitchDeg = settings.camera.pitchMinDeg + (k % 5) * 6.0;
-        const Counts counts =
+        const testing::SubjectOnlyComparison view =
             compare(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), 320, 240);
-        EXPECT_GT(counts.subject, 0u) << "view " << k;
-        subject += counts.subject;
-        traced += counts.traced;
-        total += 320 * 240;
+        EXPECT_GT(view.subject, 0u) << "view " << k;
+        all += view;
     }
-    EXPECT_LT(traced, total * 3 / 4);
-    EXPECT_GE(traced, subject);
+    testing::expectExactAndCheaper(all);
 }
 
 TEST_F(LargeModel, CamerasCloseByAndInsideStayExact) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <glm/gtc/constants.hpp>
 
+#include "support/render_support.h"
+
 namespace flypath {
 namespace {
 
@@ -24,28 +26,7 @@ TriangleMesh quad(double cx, double cy, double zPlane, double w, double h) {
     return mesh;
 }
 
-TriangleMesh sphere(glm::dvec3 centre, double radius, int rings, int segments) {
-    TriangleMesh mesh;
-    for (int i = 0; i <= rings; ++i) {
-        const double theta = glm::pi<double>() * i / rings;
-        for (int j = 0; j <= segments; ++j) {
-            const double phi = glm::two_pi<double>() * j / segments;
-            const glm::dvec3 n{std::sin(theta) * std::cos(phi), std::cos(theta),
-                               std::sin(theta) * std::sin(phi)};
-            mesh.positions.push_back(glm::vec3(centre + radius * n));
-            mesh.normals.push_back(glm::vec3(n));
-        }
-    }
-    for (int i = 0; i < rings; ++i) {
-        for (int j = 0; j < segments; ++j) {
-            const unsigned a = unsigned(i * (segments + 1) + j), b = a + 1,
-                           c = a + unsigned(segments + 1), d = c + 1;
-            mesh.triangles.push_back({a, b, c});
-            mesh.triangles.push_back({b, d, c});
-        }
-    }
-    return mesh;
-}
+using testing::uvSphere;
 
 RenderScene studioScene(TriangleMesh mesh) {
     Model model;
@@ -112,7 +93,7 @@ TEST(RenderScene, QuadAtKnownDistanceHasExactDepthNormalAndMask) {
 
 TEST(RenderScene, SphereSilhouetteAreaMatchesTheory) {
     const double distance = 20.0, radius = 3.0;
-    RenderScene scene = studioScene(sphere({0.0, kAltitude, -distance}, radius, 256, 512));
+    RenderScene scene = studioScene(uvSphere({0.0, kAltitude, -distance}, radius, 256, 512));
     RenderOptions options;
     options.width = 400;
     options.height = 400;
@@ -129,7 +110,7 @@ TEST(RenderScene, SphereSilhouetteAreaMatchesTheory) {
 }
 
 TEST(RenderScene, OutputDoesNotDependOnThreadCount) {
-    RenderScene scene = studioScene(sphere({0.0, 1.0, 0.0}, 1.0, 32, 64));
+    RenderScene scene = studioScene(uvSphere({0.0, 1.0, 0.0}, 1.0, 32, 64));
     CameraPose pose = poseFromConfig({30.0, 5.0, 2.0, 15.0}, scene.settings().orbit, 50.0);
     RenderOptions options;
     options.width = 161;  // not a multiple of the tile size
@@ -149,7 +130,7 @@ TEST(RenderScene, OutputDoesNotDependOnThreadCount) {
 }
 
 TEST(RenderScene, ClearanceMeasuresDistanceAndDetectsInside) {
-    RenderScene scene = studioScene(sphere({0.0, 10.0, 0.0}, 2.0, 64, 128));
+    RenderScene scene = studioScene(uvSphere({0.0, 10.0, 0.0}, 2.0, 64, 128));
     // 3 units from the sphere's surface, 13 above the floor.
     EXPECT_NEAR(scene.clearance({5.0, 10.0, 0.0}), 3.0, 0.15);
     EXPECT_LT(scene.clearance({0.0, 10.0, 0.0}), 0.0);   // inside
@@ -158,7 +139,7 @@ TEST(RenderScene, ClearanceMeasuresDistanceAndDetectsInside) {
 }
 
 TEST(RenderScene, ShadedStudioViewIsLitAndOpaque) {
-    RenderScene scene = studioScene(sphere({0.0, 1.0, 0.0}, 1.0, 32, 64));
+    RenderScene scene = studioScene(uvSphere({0.0, 1.0, 0.0}, 1.0, 32, 64));
     CameraPose pose = poseFromConfig({30.0, 6.0, 2.0, 10.0}, scene.settings().orbit, 50.0);
     RenderOptions options;
     options.width = 64;

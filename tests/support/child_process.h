@@ -49,15 +49,15 @@ public:
     // The exit code (128 + signal when killed), or nothing if it still runs at the deadline.
     std::optional<int> waitFor(std::chrono::duration<double> limit) {
         const auto deadline = std::chrono::steady_clock::now() + limit;
-        while (pid_ > 0 && !exitCode_) {
-            int status = 0;
-            if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-                exitCode_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-                break;
-            }
+        while (pid_ > 0 && !exitCode_ && !reap(WNOHANG)) {
             if (std::chrono::steady_clock::now() > deadline) break;
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
+        return exitCode_;
+    }
+    // Blocks until it exits: the exit code (nothing if it never started).
+    std::optional<int> wait() {
+        if (pid_ > 0 && !exitCode_) reap(0);
         return exitCode_;
     }
     bool running() { return started() && !waitFor(std::chrono::seconds(0)); }
@@ -72,6 +72,14 @@ public:
     }
 
 private:
+    // One waitpid with `options`: true (and the exit code kept) when the child has exited.
+    bool reap(int options) {
+        int status = 0;
+        if (::waitpid(pid_, &status, options) != pid_) return false;
+        exitCode_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return true;
+    }
+
     pid_t pid_ = -1;
     std::optional<int> exitCode_;
 };

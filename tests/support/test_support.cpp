@@ -1,9 +1,6 @@
 #include "support/test_support.h"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -14,8 +11,7 @@
 #include <stdexcept>
 
 #include "flypath/assets/scene_file.h"
-
-extern char** environ;
+#include "support/child_process.h"
 
 namespace flypath::testing {
 
@@ -58,34 +54,22 @@ CommandResult runProgram(const std::string& program, const std::vector<std::stri
     const auto outFile = scratch / "stdout";
     const auto errFile = scratch / "stderr";
 
-    std::vector<std::string> argvStorage;
-    argvStorage.push_back(program);
-    argvStorage.insert(argvStorage.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argvStorage) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 1, outFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    posix_spawn_file_actions_addopen(&actions, 2, errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
-    pid_t pid = 0;
     CommandResult result;
-    if (posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ) != 0) {
-        posix_spawn_file_actions_destroy(&actions);
+    ChildProcess child(program, args, outFile, errFile);
+    if (!child.started()) {
         result.err = "could not start " + program;
         return result;
     }
-    posix_spawn_file_actions_destroy(&actions);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    result.exitCode = child.wait().value_or(-1);
     result.out = readFile(outFile);
     result.err = readFile(errFile);
     return result;
+}
+
+long exitedProcessId() {
+    ChildProcess child("/bin/true", {}, "/dev/null", "/dev/null");
+    child.wait();
+    return long(child.pid());
 }
 
 CommandResult runFlypath(const std::vector<std::string>& args) {
@@ -94,6 +78,29 @@ CommandResult runFlypath(const std::vector<std::string>& args) {
 
 std::filesystem::path builtInScene() {
     return std::filesystem::path(FLYPATH_SOURCE_SCENES_DIR) / "shipwreck" / "scene.json";
+}
+
+TriangleMesh uvSphereMesh(int rings, int segments,
+                          const std::function<void(TriangleMesh&, const SpherePoint&)>& vertex) {
+    TriangleMesh mesh;
+    for (int i = 0; i <= rings; ++i) {
+        const double theta = glm::pi<double>() * i / rings;
+        for (int j = 0; j <= segments; ++j) {
+            const double phi = glm::two_pi<double>() * j / segments;
+            const glm::dvec3 unit{std::sin(theta) * std::cos(phi), std::cos(theta),
+                                  std::sin(theta) * std::sin(phi)};
+            vertex(mesh, {i, j, theta, phi, unit});
+        }
+    }
+    for (int i = 0; i < rings; ++i) {
+        for (int j = 0; j < segments; ++j) {
+            const auto a = unsigned(i * (segments + 1) + j), b = a + 1,
+                       c = a + unsigned(segments + 1), d = c + 1;
+            mesh.triangles.push_back({a, b, c});
+            mesh.triangles.push_back({b, d, c});
+        }
+    }
+    return mesh;
 }
 
 Model boxModel() {
@@ -154,31 +161,17 @@ Model ellipsoidsModel(const std::vector<Ellipsoid>& parts, double scale) {
     constexpr int kRings = 20, kSegments = 32;
     Model model;
     for (const Ellipsoid& part : parts) {
-        TriangleMesh mesh;
-        for (int i = 0; i <= kRings; ++i) {
-            const double theta = glm::pi<double>() * i / kRings;
-            for (int j = 0; j <= kSegments; ++j) {
-                const double phi = glm::two_pi<double>() * j / kSegments;
-                const glm::dvec3 unit{std::sin(theta) * std::cos(phi), std::cos(theta),
-                                      std::sin(theta) * std::sin(phi)};
-                const double bump =
-                    1.0 + part.lumps * (std::sin(5.0 * phi + 2.0 * theta) * std::sin(3.0 * theta));
-                const glm::dvec3 p = part.centre + part.radii * unit * bump;
-                mesh.positions.push_back(glm::vec3(p * scale));
-                mesh.normals.push_back(glm::vec3(glm::normalize(unit / part.radii)));
-                const double band = 0.8 + 0.2 * std::sin(9.0 * theta + 4.0 * phi);
-                mesh.colors.push_back(glm::vec4(glm::vec3(part.colour * band), 1.0f));
-            }
-        }
-        for (int i = 0; i < kRings; ++i) {
-            for (int j = 0; j < kSegments; ++j) {
-                const auto a = unsigned(i * (kSegments + 1) + j), b = a + 1,
-                           c = a + unsigned(kSegments + 1), d = c + 1;
-                // Counter-clockwise seen from outside.
-                mesh.triangles.push_back({a, b, c});
-                mesh.triangles.push_back({b, d, c});
-            }
-        }
+        // Bumped by a few sines, coloured with soft bands.
+        TriangleMesh mesh =
+            uvSphereMesh(kRings, kSegments, [&](TriangleMesh& m, const SpherePoint& at) {
+                const double bump = 1.0 + part.lumps * (std::sin(5.0 * at.phi + 2.0 * at.theta) *
+                                                        std::sin(3.0 * at.theta));
+                const glm::dvec3 p = part.centre + part.radii * at.unit * bump;
+                m.positions.push_back(glm::vec3(p * scale));
+                m.normals.push_back(glm::vec3(glm::normalize(at.unit / part.radii)));
+                const double band = 0.8 + 0.2 * std::sin(9.0 * at.theta + 4.0 * at.phi);
+                m.colors.push_back(glm::vec4(glm::vec3(part.colour * band), 1.0f));
+            });
         model.meshes.push_back(std::move(mesh));
     }
     return model;

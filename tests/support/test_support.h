@@ -1,6 +1,8 @@
 #pragma once
 // Helpers shared by the test suites: temporary folders, running the flypath binary.
 #include <filesystem>
+#include <functional>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
 
@@ -33,10 +35,25 @@ struct CommandResult {
 CommandResult runFlypath(const std::vector<std::string>& args);
 // Runs any program with arguments (no shell).
 CommandResult runProgram(const std::string& program, const std::vector<std::string>& args);
+// The id of a process that has exited (and been reaped): no process has it now.
+long exitedProcessId();
 
 std::string readFile(const std::filesystem::path& file);
 void writeText(const std::filesystem::path& file, const std::string& text);
 std::filesystem::path builtInScene();  // scenes/shipwreck/scene.json in the source tree
+
+// A UV sphere's point: ring i of `rings` (theta = pi i / rings from the +y pole), segment j of
+// `segments` (phi = 2 pi j / segments), and the unit direction there.
+struct SpherePoint {
+    int ring, segment;
+    double theta, phi;
+    glm::dvec3 unit;
+};
+// A UV sphere of `rings` x `segments` quads: `vertex` adds each of its (rings + 1) x
+// (segments + 1) points to the mesh, ring by ring; the faces are counter-clockwise seen from
+// outside.
+TriangleMesh uvSphereMesh(int rings, int segments,
+                          const std::function<void(TriangleMesh&, const SpherePoint&)>& vertex);
 
 // A 4 x 3 x 4 box standing on the ground at the origin, flat-shaded, faces counter-clockwise
 // seen from outside: a closed subject whose views have known answers.
