@@ -19,34 +19,37 @@ namespace {
 
 using testing::FuzzInput;
 
-class GltfTextFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
-class GltfBinaryFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
-class SceneFileFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
-class PlyFuzzRegression : public ::testing::TestWithParam<FuzzInput> {};
+// Replays the corpus file of the test's parameter through a fuzz target: it must not throw.
+class FuzzRegression : public ::testing::TestWithParam<FuzzInput> {
+protected:
+    template <class Target>
+    void replay(Target target) {
+        const FuzzInput& input = GetParam();
+        if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
+        EXPECT_NO_THROW(target(input.bytes.data(), input.bytes.size()));
+    }
+    static void model(const std::uint8_t* data, std::size_t size, const char* extension) {
+        fuzzing::runModelInput(data, size, extension);
+    }
+};
+class GltfTextFuzzRegression : public FuzzRegression {};
+class GltfBinaryFuzzRegression : public FuzzRegression {};
+class SceneFileFuzzRegression : public FuzzRegression {};
+class PlyFuzzRegression : public FuzzRegression {};
 
 TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
-    const FuzzInput& input = GetParam();
-    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".gltf"));
+    replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".gltf"); });
 }
 
 TEST_P(GltfBinaryFuzzRegression, ReplaysCleanly) {
-    const FuzzInput& input = GetParam();
-    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".glb"));
+    replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".glb"); });
 }
 
 TEST_P(PlyFuzzRegression, ReplaysCleanly) {
-    const FuzzInput& input = GetParam();
-    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runModelInput(input.bytes.data(), input.bytes.size(), ".ply"));
+    replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".ply"); });
 }
 
-TEST_P(SceneFileFuzzRegression, ReplaysCleanly) {
-    const FuzzInput& input = GetParam();
-    if (!input.skipReason.empty()) GTEST_SKIP() << input.skipReason;
-    EXPECT_NO_THROW(fuzzing::runSceneFileInput(input.bytes.data(), input.bytes.size()));
-}
+TEST_P(SceneFileFuzzRegression, ReplaysCleanly) { replay(fuzzing::runSceneFileInput); }
 
 std::string paramName(const ::testing::TestParamInfo<FuzzInput>& info) {
     return testing::fuzzInputTestName(info.param);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "flypath/assets/gltf_loader.h"
+#include "support/compressed_gltf.h"
 #include "support/gltf_builder.h"
 #include "support/test_meshes.h"
 #include "support/test_support.h"
@@ -36,20 +37,13 @@ struct DracoOptions {
 std::vector<unsigned char> dracoEncode(const TestMesh& source, const DracoOptions& options,
                                        std::map<std::string, int>& ids) {
     draco::Mesh mesh;
-    const int vertices = int(source.positions.size());
-    mesh.set_num_points(vertices);
+    mesh.set_num_points(int(source.positions.size()));
+    // The values' Draco type, bytes per component, and the id it gets.
     auto add = [&](draco::GeometryAttribute::Type type, int components, draco::DataType dataType,
                    bool normalized, const void* values, int componentBytes, int uniqueId) {
-        draco::GeometryAttribute attribute;
-        attribute.Init(type, nullptr, components, dataType, normalized, componentBytes * components,
-                       0);
-        const int id = mesh.AddAttribute(attribute, true, vertices);
-        for (int v = 0; v < vertices; ++v) {
-            mesh.attribute(id)->SetAttributeValue(
-                draco::AttributeValueIndex(v),
-                static_cast<const char*>(values) + std::size_t(v) * componentBytes * components);
-        }
-        mesh.attribute(id)->set_unique_id(uniqueId);
+        addDracoAttribute(mesh, type, components, dataType, normalized, values,
+                          std::size_t(componentBytes) * components)
+            ->set_unique_id(uniqueId);
         return uniqueId;
     };
     ids["POSITION"] = add(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32, false,
@@ -60,11 +54,7 @@ std::vector<unsigned char> dracoEncode(const TestMesh& source, const DracoOption
                             source.uvs.data(), 4, 11);
     ids["COLOR_0"] =
         add(draco::GeometryAttribute::COLOR, 4, draco::DT_UINT8, true, source.colors.data(), 1, 0);
-    for (std::size_t i = 0; i < source.indices.size(); i += 3) {
-        draco::Mesh::Face face;
-        for (int k = 0; k < 3; ++k) face[k] = draco::PointIndex(source.indices[i + k]);
-        mesh.AddFace(face);
-    }
+    addDracoFaces(mesh, source.indices);
     draco::Encoder encoder;
     encoder.SetEncodingMethod(options.method);
     if (options.quantize) {
@@ -124,11 +114,8 @@ TEST(GltfDraco, EdgebreakerAndSequentialDecodeTheSameTrianglesAndAttributes) {
         const GltfBuilder builder = dracoGltf(mesh, {method, true});
         for (const auto& file :
              {builder.writeGltf(dir / "draco.gltf"), builder.writeGlb(dir / "draco.glb")}) {
-            Expected<Model> model = loadGltf(file);
-            ASSERT_TRUE(model) << model.error().message;
-            EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
-            EXPECT_EQ(trianglesOf(*model, mesh, 1e-4f), trianglesOf(mesh));
-            expectSameAttributes(*model, mesh, 1e-4f, true, true);
+            const Expected<Model> model = loadGltf(file);
+            ASSERT_TRUE(expectLoadedAs(model, mesh, 1e-4f, true, true));
             const TriangleMesh& loaded = model->meshes.at(0);
             const int corner = vertexAt(mesh, loaded.positions[0], 1e-4f);
             ASSERT_GE(corner, 0);
@@ -208,32 +195,6 @@ TEST(GltfDraco, LimitsAndBrokenDataAreClearErrors) {
 
 // ---- meshopt --------------------------------------------------------------------------------
 
-// Adds a bufferView whose data is meshopt-compressed into buffer 0, with its uncompressed
-// layout in fallback buffer 1 (which has no data).
-int addCompressedView(GltfBuilder& builder, const std::vector<unsigned char>& compressed,
-                      std::size_t count, std::size_t stride, const char* mode, const char* filter,
-                      bool attributes, std::size_t& fallbackOffset) {
-    const std::size_t offset = builder.append(compressed.data(), compressed.size());
-    json extension = {
-        {"buffer", 0},          {"byteOffset", offset}, {"byteLength", compressed.size()},
-        {"byteStride", stride}, {"count", count},       {"mode", mode}};
-    if (filter != nullptr) extension["filter"] = filter;
-    json view = {{"buffer", 1},
-                 {"byteOffset", fallbackOffset},
-                 {"byteLength", count * stride},
-                 {"extensions", {{"EXT_meshopt_compression", extension}}}};
-    if (attributes) view["byteStride"] = stride;
-    fallbackOffset += (count * stride + 3) / 4 * 4;
-    builder.document["bufferViews"].push_back(view);
-    return int(builder.document["bufferViews"].size()) - 1;
-}
-
-std::vector<unsigned char> encodeVertices(const void* data, std::size_t count, std::size_t stride) {
-    std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count, stride));
-    out.resize(meshopt_encodeVertexBuffer(out.data(), out.size(), data, count, stride));
-    return out;
-}
-
 struct MeshoptOptions {
     const char* indexMode = "TRIANGLES";
     bool fallbackFlag = true;  // mark buffer 1 with "fallback": true (else: only no uri)
@@ -246,8 +207,8 @@ GltfBuilder meshoptGltf(const TestMesh& mesh, const MeshoptOptions& options = {}
     const std::size_t n = mesh.positions.size();
     std::size_t fallback = 0;
     const int positions =
-        builder.addAccessor(addCompressedView(builder, encodeVertices(mesh.positions.data(), n, 12),
-                                              n, 12, "ATTRIBUTES", nullptr, true, fallback),
+        builder.addAccessor(addMeshoptView(builder, meshoptVertices(mesh.positions.data(), n, 12),
+                                           n, 12, "ATTRIBUTES", nullptr, true, fallback),
                             kFloat, n, "VEC3");
 
     std::vector<float> normals4;
@@ -255,33 +216,23 @@ GltfBuilder meshoptGltf(const TestMesh& mesh, const MeshoptOptions& options = {}
     std::vector<std::int8_t> octahedral(n * 4);
     meshopt_encodeFilterOct(octahedral.data(), n, 4, 8, normals4.data());
     const int normals =
-        builder.addAccessor(addCompressedView(builder, encodeVertices(octahedral.data(), n, 4), n,
-                                              4, "ATTRIBUTES", "OCTAHEDRAL", true, fallback),
+        builder.addAccessor(addMeshoptView(builder, meshoptVertices(octahedral.data(), n, 4), n, 4,
+                                           "ATTRIBUTES", "OCTAHEDRAL", true, fallback),
                             kByte, n, "VEC3", {{"normalized", true}});
 
     std::vector<std::uint32_t> exponential(n * 2);
     meshopt_encodeFilterExp(exponential.data(), n, 8, 15,
                             reinterpret_cast<const float*>(mesh.uvs.data()));
     const int uvs =
-        builder.addAccessor(addCompressedView(builder, encodeVertices(exponential.data(), n, 8), n,
-                                              8, "ATTRIBUTES", "EXPONENTIAL", true, fallback),
+        builder.addAccessor(addMeshoptView(builder, meshoptVertices(exponential.data(), n, 8), n, 8,
+                                           "ATTRIBUTES", "EXPONENTIAL", true, fallback),
                             kFloat, n, "VEC2");
 
-    std::vector<unsigned char> encodedIndices;
-    if (std::string(options.indexMode) == "TRIANGLES") {
-        encodedIndices.resize(meshopt_encodeIndexBufferBound(mesh.indices.size(), n));
-        encodedIndices.resize(meshopt_encodeIndexBuffer(encodedIndices.data(),
-                                                        encodedIndices.size(), mesh.indices.data(),
-                                                        mesh.indices.size()));
-    } else {
-        encodedIndices.resize(meshopt_encodeIndexSequenceBound(mesh.indices.size(), n));
-        encodedIndices.resize(
-            meshopt_encodeIndexSequence(encodedIndices.data(), encodedIndices.size(),
-                                        mesh.indices.data(), mesh.indices.size()));
-    }
+    const std::vector<unsigned char> encodedIndices =
+        meshoptIndices(mesh.indices, n, std::string(options.indexMode) == "TRIANGLES");
     const int indices =
-        builder.addAccessor(addCompressedView(builder, encodedIndices, mesh.indices.size(), 2,
-                                              options.indexMode, nullptr, false, fallback),
+        builder.addAccessor(addMeshoptView(builder, encodedIndices, mesh.indices.size(), 2,
+                                           options.indexMode, nullptr, false, fallback),
                             kUnsignedShort, mesh.indices.size(), "SCALAR");
 
     builder.addMesh(
@@ -307,11 +258,7 @@ TEST(GltfMeshopt, CompressedGlbAndGltfLoadTheMeshWithoutReadingTheFallbackBuffer
             const GltfBuilder builder = meshoptGltf(mesh, {mode, flagged});
             for (const auto& file :
                  {builder.writeGlb(dir / "meshopt.glb"), builder.writeGltf(dir / "meshopt.gltf")}) {
-                Expected<Model> model = loadGltf(file);
-                ASSERT_TRUE(model) << model.error().message;
-                EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
-                EXPECT_EQ(trianglesOf(*model, mesh, 0.0f), trianglesOf(mesh));
-                expectSameAttributes(*model, mesh, 0.0f, true, false);
+                EXPECT_TRUE(expectLoadedAs(loadGltf(file), mesh, 0.0f, true, false));
             }
         }
     }
@@ -379,10 +326,10 @@ TEST(GltfMeshopt, EveryFilterAndModeDecodes) {
 
     GltfBuilder builder;
     std::size_t fallback = 0;
-    addCompressedView(builder, encodeVertices(quat.data(), n, 8), n, 8, "ATTRIBUTES", "QUATERNION",
-                      true, fallback);
-    addCompressedView(builder, encodeVertices(exp.data(), n, 12), n, 12, "ATTRIBUTES",
-                      "EXPONENTIAL", true, fallback);
+    addMeshoptView(builder, meshoptVertices(quat.data(), n, 8), n, 8, "ATTRIBUTES", "QUATERNION",
+                   true, fallback);
+    addMeshoptView(builder, meshoptVertices(exp.data(), n, 12), n, 12, "ATTRIBUTES", "EXPONENTIAL",
+                   true, fallback);
     builder.extraBuffers.push_back(
         {{"byteLength", fallback},
          {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});

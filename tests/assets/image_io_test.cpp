@@ -69,20 +69,24 @@ TEST(ImageIo, ExrHasTheContractChannelsAndRoundTrips) {
     }
 }
 
+// Writes `image` twice, as a.EXT and b.EXT in `dir`: the two files must be the same bytes.
+void expectSameBytesTwice(const testing::TempDir& dir, const ImageBuffers& image,
+                          const std::string& extension) {
+    const auto a = dir / ("a" + extension), b = dir / ("b" + extension);
+    ASSERT_TRUE(writeImage(a, image).ok());
+    ASSERT_TRUE(writeImage(b, image).ok());
+    EXPECT_EQ(testing::readFile(a), testing::readFile(b));
+}
+
 TEST(ImageIo, ExrIsByteIdenticalAcrossWrites) {
     testing::TempDir dir;
-    const ImageBuffers image = gradient(16, 9);
-    ASSERT_TRUE(writeExr(dir / "a.exr", image).ok());
-    ASSERT_TRUE(writeExr(dir / "b.exr", image).ok());
-    EXPECT_EQ(testing::readFile(dir / "a.exr"), testing::readFile(dir / "b.exr"));
+    expectSameBytesTwice(dir, gradient(16, 9), ".exr");
 }
 
 TEST(ImageIo, PngIsEightBitSrgbAndRepeatable) {
     testing::TempDir dir;
     const ImageBuffers image = gradient(40, 30);
-    ASSERT_TRUE(writePng(dir / "a.png", image).ok());
-    ASSERT_TRUE(writePng(dir / "b.png", image).ok());
-    EXPECT_EQ(testing::readFile(dir / "a.png"), testing::readFile(dir / "b.png"));
+    expectSameBytesTwice(dir, image, ".png");
     auto back = readPngAsColor(dir / "a.png");
     ASSERT_TRUE(back.ok());
     const std::size_t pixel = 5 * 40 + 17;
@@ -103,16 +107,6 @@ TEST(ImageIo, UnwritableFolderIsAnErrorNamingThePathAndLeavesNothing) {
     for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
         ADD_FAILURE() << "left behind: " << entry.path();
     }
-}
-
-TEST(AtomicFile, WritesCompleteFilesOnlyAndReportsFailure) {
-    testing::TempDir dir;
-    ASSERT_TRUE(writeFileAtomically(dir / "a.txt", "hello").ok());
-    EXPECT_EQ(testing::readFile(dir / "a.txt"), "hello");
-    const Status failed = writeFileAtomically(dir / "nope" / "a.txt", "x");
-    EXPECT_FALSE(failed.ok());
-    EXPECT_NE(temporarySibling(dir / "frame.png").extension(), ".tmp");
-    EXPECT_EQ(temporarySibling(dir / "frame.png").extension(), ".png");
 }
 
 }  // namespace

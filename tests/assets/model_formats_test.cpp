@@ -20,7 +20,9 @@
 #include "flypath/core/camera.h"
 #include "flypath/renderer/render_scene.h"
 #include "flypath/scoring/scores.h"
+#include "support/compressed_gltf.h"
 #include "support/gltf_builder.h"
+#include "support/render_support.h"
 #include "support/test_support.h"
 
 namespace flypath {
@@ -92,14 +94,9 @@ fs::path writeDraco(const Source& s, const fs::path& file) {
     const int n = int(s.positions.size());
     mesh.set_num_points(n);
     auto add = [&](draco::GeometryAttribute::Type type, int components, const float* values) {
-        draco::GeometryAttribute attribute;
-        attribute.Init(type, nullptr, components, draco::DT_FLOAT32, false, 4 * components, 0);
-        const int id = mesh.AddAttribute(attribute, true, n);
-        for (int v = 0; v < n; ++v) {
-            mesh.attribute(id)->SetAttributeValue(draco::AttributeValueIndex(v),
-                                                  values + v * components);
-        }
-        return int(mesh.attribute(id)->unique_id());
+        return int(addDracoAttribute(mesh, type, components, draco::DT_FLOAT32, false, values,
+                                     sizeof(float) * components)
+                       ->unique_id());
     };
     const std::vector<float> positions = flatten(s.positions), normals = flatten(s.normals);
     std::vector<float> colors;
@@ -107,11 +104,7 @@ fs::path writeDraco(const Source& s, const fs::path& file) {
     const json ids = {{"POSITION", add(draco::GeometryAttribute::POSITION, 3, positions.data())},
                       {"NORMAL", add(draco::GeometryAttribute::NORMAL, 3, normals.data())},
                       {"COLOR_0", add(draco::GeometryAttribute::COLOR, 4, colors.data())}};
-    for (std::size_t i = 0; i < s.indices.size(); i += 3) {
-        draco::Mesh::Face face;
-        for (int k = 0; k < 3; ++k) face[k] = draco::PointIndex(s.indices[i + k]);
-        mesh.AddFace(face);
-    }
+    addDracoFaces(mesh, s.indices);
     draco::Encoder encoder;  // edgebreaker, gltf-transform's default quantization
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 14);
     encoder.SetAttributeQuantization(draco::GeometryAttribute::NORMAL, 10);
@@ -141,24 +134,7 @@ fs::path writeMeshopt(const Source& s, const fs::path& file) {
     auto compressed = [&](const std::vector<unsigned char>& bytes, std::size_t count,
                           std::size_t stride, const char* mode, const char* filter,
                           bool attributes) {
-        const std::size_t offset = builder.append(bytes.data(), bytes.size());
-        json extension = {
-            {"buffer", 0},          {"byteOffset", offset}, {"byteLength", bytes.size()},
-            {"byteStride", stride}, {"count", count},       {"mode", mode}};
-        if (filter) extension["filter"] = filter;
-        json view = {{"buffer", 1},
-                     {"byteOffset", fallback},
-                     {"byteLength", count * stride},
-                     {"extensions", {{"EXT_meshopt_compression", extension}}}};
-        if (attributes) view["byteStride"] = stride;
-        fallback += (count * stride + 3) / 4 * 4;
-        builder.document["bufferViews"].push_back(view);
-        return int(builder.document["bufferViews"].size()) - 1;
-    };
-    auto vertices = [](const void* data, std::size_t count, std::size_t stride) {
-        std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(count, stride));
-        out.resize(meshopt_encodeVertexBuffer(out.data(), out.size(), data, count, stride));
-        return out;
+        return addMeshoptView(builder, bytes, count, stride, mode, filter, attributes, fallback);
     };
     const std::size_t n = s.positions.size();
     const std::vector<float> positions = flatten(s.positions);
@@ -170,17 +146,15 @@ fs::path writeMeshopt(const Source& s, const fs::path& file) {
     for (const glm::vec4& c : s.colors) {
         for (int k = 0; k < 4; ++k) colors.push_back(std::uint8_t(std::lround(255.0f * c[k])));
     }
-    std::vector<unsigned char> indices(meshopt_encodeIndexBufferBound(s.indices.size(), n));
-    indices.resize(meshopt_encodeIndexBuffer(indices.data(), indices.size(), s.indices.data(),
-                                             s.indices.size()));
+    const std::vector<unsigned char> indices = meshoptIndices(s.indices, n, true);
     const json attributes = {
-        {"POSITION", builder.addAccessor(compressed(vertices(positions.data(), n, 12), n, 12,
+        {"POSITION", builder.addAccessor(compressed(meshoptVertices(positions.data(), n, 12), n, 12,
                                                     "ATTRIBUTES", nullptr, true),
                                          kFloat, n, "VEC3")},
-        {"NORMAL", builder.addAccessor(compressed(vertices(octahedral.data(), n, 4), n, 4,
+        {"NORMAL", builder.addAccessor(compressed(meshoptVertices(octahedral.data(), n, 4), n, 4,
                                                   "ATTRIBUTES", "OCTAHEDRAL", true),
                                        kByte, n, "VEC3", {{"normalized", true}})},
-        {"COLOR_0", builder.addAccessor(compressed(vertices(colors.data(), n, 4), n, 4,
+        {"COLOR_0", builder.addAccessor(compressed(meshoptVertices(colors.data(), n, 4), n, 4,
                                                    "ATTRIBUTES", nullptr, true),
                                         kUnsignedByte, n, "VEC4", {{"normalized", true}})}};
     builder.addMesh({{"attributes", attributes},
@@ -282,19 +256,13 @@ std::uint8_t srgb8(float linear) {
 }
 
 fs::path writePly(const Source& s, const fs::path& file) {
-    const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                               std::to_string(s.positions.size()) +
-                               "\nproperty float x\nproperty float y\nproperty float z\n"
-                               "property float nx\nproperty float ny\nproperty float nz\n"
-                               "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-                               "element face " +
-                               std::to_string(s.indices.size() / 3) +
-                               "\nproperty list uchar int vertex_indices\nend_header\n";
-    std::vector<unsigned char> bytes(header.begin(), header.end());
-    auto put = [&](const void* data, std::size_t size) {
-        const auto* b = static_cast<const unsigned char*>(data);
-        bytes.insert(bytes.end(), b, b + size);
-    };
+    std::vector<unsigned char> bytes =
+        plyHeader(s.positions.size(),
+                  "property float x\nproperty float y\nproperty float z\n"
+                  "property float nx\nproperty float ny\nproperty float nz\n"
+                  "property uchar red\nproperty uchar green\nproperty uchar blue\n",
+                  s.indices.size() / 3, "uchar int");
+    auto put = [&](const void* data, std::size_t size) { appendBytes(bytes, data, size); };
     for (std::size_t v = 0; v < s.positions.size(); ++v) {
         put(&s.positions[v], 12);
         put(&s.normals[v], 12);
@@ -341,18 +309,8 @@ long subjectPixels(Model model, const fs::path& plain) {
     Expected<RenderScene> scene = RenderScene::fromModel(std::move(model), std::move(settings));
     EXPECT_TRUE(scene) << scene.error().message;
     if (!scene) return -1;
-    const SceneSettings& s = scene->settings();
-    const CameraConfig config{40.0, 0.5 * (s.orbit.radiusMin + s.orbit.radiusMax),
-                              0.5 * (s.camera.heightMin + s.camera.heightMax),
-                              0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
-    const CameraPose pose = poseFromConfig(config, s.orbit, s.camera.fovDeg);
-    RenderOptions options;
-    options.width = 480;
-    options.height = 270;
-    options.shade = false;
-    ImageBuffers view;
-    scene->render(pose, options, view);
-    return scoreView(view, ScoringSettings{}).subjectPixels;
+    const CameraPose pose = midRangePose(scene->settings(), 40.0);
+    return scoreView(unshadedView(*scene, pose, 480, 270), ScoringSettings{}).subjectPixels;
 }
 
 TEST(ModelFormats, EveryFormatOfTheWreckShowsTheSameSubject) {

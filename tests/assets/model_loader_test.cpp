@@ -83,18 +83,13 @@ std::string plyAscii(const TestMesh& mesh) {
 }
 
 std::vector<unsigned char> plyBinary(const TestMesh& mesh, const char* countType = "uchar") {
-    const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
-                               std::to_string(mesh.positions.size()) +
-                               "\nproperty float x\nproperty float y\nproperty float z\n"
-                               "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-                               "property uchar alpha\nelement face " +
-                               std::to_string(mesh.indices.size() / 3) + "\nproperty list " +
-                               countType + " uint vertex_indices\nend_header\n";
-    std::vector<unsigned char> bytes(header.begin(), header.end());
-    auto put = [&](const void* data, std::size_t size) {
-        const auto* b = static_cast<const unsigned char*>(data);
-        bytes.insert(bytes.end(), b, b + size);
-    };
+    std::vector<unsigned char> bytes =
+        plyHeader(mesh.positions.size(),
+                  "property float x\nproperty float y\nproperty float z\n"
+                  "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+                  "property uchar alpha\n",
+                  mesh.indices.size() / 3, std::string(countType) + " uint");
+    auto put = [&](const void* data, std::size_t size) { appendBytes(bytes, data, size); };
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
         put(&mesh.positions[v], 12);
         put(&mesh.colors[v], 4);
@@ -123,11 +118,8 @@ TEST(ObjLoader, LoadsGeometryUvsNormalsAndTheMtlMaterialWithItsTexture) {
     const auto file = dir / "grid.obj";
     writeText(file, objText(mesh, "mtllib grid.mtl\no grid\n", "painted"));
 
-    Expected<Model> model = loadModel(file);
-    ASSERT_TRUE(model) << model.error().message;
-    EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
-    EXPECT_EQ(trianglesOf(*model, mesh, 1e-5f), trianglesOf(mesh));
-    expectSameAttributes(*model, mesh, 1e-5f, true, false);
+    const Expected<Model> model = loadModel(file);
+    ASSERT_TRUE(expectLoadedAs(model, mesh, 1e-5f, true, false));
     ASSERT_EQ(model->materials.size(), 1u);
     EXPECT_NEAR(model->materials[0].baseColorFactor.r, 0.8f, 1e-6f);
     EXPECT_NEAR(model->materials[0].baseColorFactor.a, 0.5f, 1e-6f);

@@ -47,6 +47,25 @@ inline void writeText(const std::filesystem::path& file, const std::string& text
     writeBytes(file, std::vector<unsigned char>(text.begin(), text.end()));
 }
 
+// Appends the `size` bytes at `data`.
+inline void appendBytes(std::vector<unsigned char>& bytes, const void* data, std::size_t size) {
+    const auto* begin = static_cast<const unsigned char*>(data);
+    bytes.insert(bytes.end(), begin, begin + size);
+}
+
+// The header of a binary little-endian PLY: `vertices` vertices of `vertexProperties` (one
+// "property TYPE NAME\n" line each), `faces` faces listed as `faceList` ("COUNT_TYPE
+// INDEX_TYPE"); the vertex and face bytes follow it.
+inline std::vector<unsigned char> plyHeader(std::size_t vertices,
+                                            const std::string& vertexProperties, std::size_t faces,
+                                            const std::string& faceList) {
+    const std::string header = "ply\nformat binary_little_endian 1.0\nelement vertex " +
+                               std::to_string(vertices) + "\n" + vertexProperties +
+                               "element face " + std::to_string(faces) + "\nproperty list " +
+                               faceList + " vertex_indices\nend_header\n";
+    return std::vector<unsigned char>(header.begin(), header.end());
+}
+
 // A PNG of width x height RGBA8 texels.
 inline std::vector<unsigned char> pngBytes(int width, int height,
                                            const std::vector<unsigned char>& rgba) {

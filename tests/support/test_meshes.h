@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "flypath/core/expected.h"
 #include "flypath/core/mesh.h"
 
 namespace flypath::testing {
@@ -108,6 +109,20 @@ inline void expectSameAttributes(const Model& model, const TestMesh& original, f
             }
         }
     }
+}
+
+// A model that loaded without a warning, its triangles and attributes the mesh's within
+// `tolerance`; false (with a test failure) when it did not load.
+inline bool expectLoadedAs(const Expected<Model>& model, const TestMesh& mesh, float tolerance,
+                           bool uvs, bool colors) {
+    if (!model) {
+        ADD_FAILURE() << model.error().message;
+        return false;
+    }
+    EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
+    EXPECT_EQ(trianglesOf(*model, mesh, tolerance), trianglesOf(mesh));
+    expectSameAttributes(*model, mesh, tolerance, uvs, colors);
+    return true;
 }
 
 }  // namespace flypath::testing
