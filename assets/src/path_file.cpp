@@ -120,6 +120,19 @@ void optional(const Json& parent, const std::string& key, const std::string& whe
     if (it != parent.end()) out = parse(*it, join(where, key));
 }
 
+// An optional array of objects at parent[key]: read(entry, "where.key[i]", i) for each.
+template <class Read>
+void eachObject(const Json& parent, const std::string& key, const std::string& where, Read read) {
+    auto list = parent.find(key);
+    if (list == parent.end()) return;
+    const std::string field = join(where, key);
+    if (!list->is_array()) throw FieldError{field, "expected an array"};
+    for (std::size_t i = 0; i < list->size(); ++i) {
+        const std::string at = field + "[" + std::to_string(i) + "]";
+        read(object((*list)[i], at), at, i);
+    }
+}
+
 // Absent: the defaults. Present: read and checked as a scene file's sections are.
 void readSettings(const Json& root, PathFile& file) {
     auto it = root.find("settings");
@@ -178,26 +191,17 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     optional(value, "valid", at, key.valid, boolean);
     optional(value, "clearance", at, key.clearance, number);
     optional(value, "yaw_deg", at, key.config.yawDeg, number);
-    if (auto subjects = value.find("subjects"); subjects != value.end()) {
-        if (!subjects->is_array()) throw FieldError{join(at, "subjects"), "expected an array"};
-        for (std::size_t s = 0; s < subjects->size(); ++s) {
-            const std::string where = join(at, "subjects[" + std::to_string(s) + "]");
-            const Json& entry = object((*subjects)[s], where);
-            PathSubjectScore subject;
-            subject.name = string(require(entry, "name", where), join(where, "name"));
-            subject.pixelsFraction =
-                number(require(entry, "pixels_fraction", where), join(where, "pixels_fraction"));
-            subject.thirdsError =
-                number(require(entry, "thirds_error", where), join(where, "thirds_error"));
-            key.subjects.push_back(std::move(subject));
-        }
-    }
-    if (auto points = value.find("points_of_interest"); points != value.end()) {
-        if (!points->is_array())
-            throw FieldError{join(at, "points_of_interest"), "expected an array"};
-        for (std::size_t p = 0; p < points->size(); ++p) {
-            const std::string where = join(at, "points_of_interest[" + std::to_string(p) + "]");
-            const Json& entry = object((*points)[p], where);
+    eachObject(value, "subjects", at, [&](const Json& entry, const std::string& where, auto) {
+        PathSubjectScore subject;
+        subject.name = string(require(entry, "name", where), join(where, "name"));
+        subject.pixelsFraction =
+            number(require(entry, "pixels_fraction", where), join(where, "pixels_fraction"));
+        subject.thirdsError =
+            number(require(entry, "thirds_error", where), join(where, "thirds_error"));
+        key.subjects.push_back(std::move(subject));
+    });
+    eachObject(
+        value, "points_of_interest", at, [&](const Json& entry, const std::string& where, auto) {
             PathPointScore point;
             point.name = string(require(entry, "name", where), join(where, "name"));
             point.framed = boolean(require(entry, "framed", where), join(where, "framed"));
@@ -205,8 +209,7 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
             point.thirdsDistance =
                 number(require(entry, "thirds_distance", where), join(where, "thirds_distance"));
             key.points.push_back(std::move(point));
-        }
-    }
+        });
     return key;
 }
 
@@ -257,11 +260,8 @@ PathFile readPathJson(const Json& root) {
     const Json& roadmap = object(require(root, "roadmap", ""), "roadmap");
     file.roadmapNodes = integer(require(roadmap, "nodes", "roadmap"), "roadmap.nodes");
     file.evaluations = integer(require(roadmap, "evaluations", "roadmap"), "roadmap.evaluations");
-    if (auto tree = roadmap.find("tree"); tree != roadmap.end()) {
-        if (!tree->is_array()) throw FieldError{"roadmap.tree", "expected an array"};
-        for (std::size_t i = 0; i < tree->size(); ++i) {
-            const std::string at = "roadmap.tree[" + std::to_string(i) + "]";
-            const Json& entry = object((*tree)[i], at);
+    eachObject(
+        roadmap, "tree", "roadmap", [&](const Json& entry, const std::string& at, std::size_t i) {
             PathRoadmapNode node;
             node.parent = smallInteger(require(entry, "parent", at), join(at, "parent"));
             if (node.parent < -1 || node.parent >= static_cast<int>(i))
@@ -275,8 +275,7 @@ PathFile readPathJson(const Json& root) {
             node.quality = number(require(entry, "quality", at), join(at, "quality"));
             node.valid = boolean(require(entry, "valid", at), join(at, "valid"));
             file.roadmap.push_back(node);
-        }
-    }
+        });
 
     if (auto timing = root.find("timing"); timing != root.end()) {
         object(*timing, "timing");
@@ -311,18 +310,13 @@ PathFile readPathJson(const Json& root) {
             file.subjectNames.push_back(
                 string((*subjects)[i], "subjects[" + std::to_string(i) + "]"));
     }
-    if (auto points = root.find("points_of_interest"); points != root.end()) {
-        if (!points->is_array()) throw FieldError{"points_of_interest", "expected an array"};
-        for (std::size_t i = 0; i < points->size(); ++i) {
-            const std::string at = "points_of_interest[" + std::to_string(i) + "]";
-            const Json& entry = object((*points)[i], at);
-            PathPoint point;
-            point.name = string(require(entry, "name", at), join(at, "name"));
-            point.position = vector3(require(entry, "position", at), join(at, "position"));
-            optional(entry, "min_keyframes", at, point.minKeyframes, smallInteger);
-            file.points.push_back(std::move(point));
-        }
-    }
+    eachObject(root, "points_of_interest", "", [&](const Json& entry, const std::string& at, auto) {
+        PathPoint point;
+        point.name = string(require(entry, "name", at), join(at, "name"));
+        point.position = vector3(require(entry, "position", at), join(at, "position"));
+        optional(entry, "min_keyframes", at, point.minKeyframes, smallInteger);
+        file.points.push_back(std::move(point));
+    });
     readSettings(root, file);
     return file;
 }

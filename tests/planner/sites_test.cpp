@@ -11,10 +11,14 @@
 namespace flypath {
 namespace {
 
-PlanningProblem openProblem() {
+// An orbit around the origin at 16:9; yaw range and the yaw and pitch deltas as given.
+PlanningProblem openProblem(double yawRange = 0.0, double yawDelta = 5.0, double pitchDelta = 7.5) {
     PlanningProblem problem;
     problem.orbit.centre = {0.0, 0.0, 0.0};
     problem.aspect = 16.0 / 9.0;
+    problem.camera.yawRangeDeg = yawRange;
+    problem.camera.yawDeltaDeg = yawDelta;
+    problem.camera.pitchDeltaDeg = pitchDelta;
     return problem;
 }
 
@@ -60,10 +64,7 @@ TEST(Sites, ProjectionAndThirdsDistanceHaveKnownAnswers) {
 }
 
 TEST(Sites, AimingWithYawPutsThePointOnAThirdsIntersection) {
-    PlanningProblem problem = openProblem();
-    problem.camera.yawRangeDeg = 40.0;
-    problem.camera.yawDeltaDeg = 40.0;
-    problem.camera.pitchDeltaDeg = 40.0;
+    const PlanningProblem problem = openProblem(40.0, 40.0, 40.0);
     const glm::dvec3 point{3.0, 1.0, 8.0};
     const CameraConfig start{30.0, 26.0, 8.0, 15.0, 0.0};
     ASSERT_GT(distanceToThirds(start, point, problem), 0.04);
@@ -75,10 +76,7 @@ TEST(Sites, AimingWithYawPutsThePointOnAThirdsIntersection) {
 }
 
 TEST(Sites, AimingStaysWithinTheStepFromItsParent) {
-    PlanningProblem problem = openProblem();
-    problem.camera.yawRangeDeg = 10.0;
-    problem.camera.yawDeltaDeg = 2.0;
-    problem.camera.pitchDeltaDeg = 1.0;
+    const PlanningProblem problem = openProblem(10.0, 2.0, 1.0);
     const CameraConfig parent{30.0, 26.0, 8.0, 15.0, 9.0};
     const CameraConfig aimed = aimAt(parent, {-6.0, 0.0, -9.0}, problem, parent, 0.0);
     EXPECT_LE(std::abs(aimed.pitchDeg - parent.pitchDeg), 1.0 + 1e-12);
@@ -87,8 +85,7 @@ TEST(Sites, AimingStaysWithinTheStepFromItsParent) {
 }
 
 TEST(Sites, WithoutYawAimingUsesTheRadiusAndPitch) {
-    PlanningProblem problem = openProblem();
-    problem.camera.pitchDeltaDeg = 30.0;
+    PlanningProblem problem = openProblem(0.0, 5.0, 30.0);
     problem.orbit.radiusMin = 10.0;
     problem.orbit.radiusMax = 40.0;
     const glm::dvec3 point{0.0, 0.0, 7.0};
@@ -127,9 +124,7 @@ TEST(Sites, StepLimitsFollowTheMotionLimits) {
 }
 
 TEST(Sites, PlannedChildrenKeepTheYawRangeAndTheStepLimits) {
-    PlanningProblem problem = openProblem();
-    problem.camera.yawRangeDeg = 12.0;
-    problem.camera.yawDeltaDeg = 4.0;
+    PlanningProblem problem = openProblem(12.0, 4.0);
     problem.camera.maxPitchRateDegS = 3.0;
     problem.orbit.centre = {0.0, 0.0, 0.0};
     problem.scorer = [](const std::vector<CameraConfig>& configs) {
