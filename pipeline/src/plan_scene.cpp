@@ -133,6 +133,9 @@ std::vector<double> frameThirdsErrors(const RenderScene& scene, Criterion criter
     options.width = std::max(width, 1);
     options.height = std::max(height, 1);
     options.parallel = false;  // the frames are the parallel dimension
+    // The mask detector's thirds error reads only the subject's ids (its top row): no normals,
+    // no hit attributes to fetch.
+    options.castOnly = evaluator.scoring().detector == Detector::Mask;
     std::vector<double> errors(poses.size());
     tbb::enumerable_thread_specific<ImageBuffers> buffers;
     tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {

@@ -227,6 +227,16 @@ struct RenderScene::Impl {
     void shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
                     const std::array<glm::dvec3, kPacket>& directions, const int* valid,
                     RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const;
+    // Writes the depth, id and eye-space normal of a pixel's first sample.
+    static void writeAovs(const View& v, const SurfaceHit& hit, std::size_t pixel,
+                          ImageBuffers& out);
+    // The ids, depths and normals of one tile without shading (one sample a pixel): all its
+    // (marked) packets are traced first and their hits read after, so that the fetches of the
+    // hit triangles' indices and normals, prefetched as each packet returns, overlap the tracing
+    // of the packets after it instead of stalling one lane at a time. The same pixels as
+    // renderTile would write. Returns the primary rays traced.
+    std::uint64_t aovTile(const View& v, int width, int x0, int y0, int x1, int y1,
+                          const PacketMask* mask, ImageBuffers& out) const;
     // The pixels [x0, x1) x [y0, y1) of one tile, options.spp samples each; with a mask, only
     // its marked packets. Returns the primary rays traced.
     std::uint64_t renderTile(const View& v, const RenderOptions& options, int x0, int y0, int x1,
@@ -445,12 +455,19 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     const TriangleMesh& mesh = *info.mesh;
     const glm::uvec3 tri = mesh.triangles[prim];
     const float w = 1.0f - u - v;
-    const glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y],
-                    p2 = mesh.positions[tri.z];
-    glm::dvec3 n = mesh.normals.empty()
-                       ? glm::dvec3(glm::cross(p1 - p0, p2 - p0))
-                       : glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
-                                    v * mesh.normals[tri.z]);
+    // The corners are read only where they are needed (no normals, or a texture footprint): on
+    // a model larger than the caches each array read is a miss of its own.
+    const auto corners = [&] {
+        return std::array<glm::vec3, 3>{mesh.positions[tri.x], mesh.positions[tri.y],
+                                        mesh.positions[tri.z]};
+    };
+    glm::dvec3 n;
+    if (mesh.normals.empty()) {
+        const auto [p0, p1, p2] = corners();
+        n = glm::dvec3(glm::cross(p1 - p0, p2 - p0));
+    } else {
+        n = glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
+    }
     const double len = glm::length(n);
     s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
     s.shadingNormal = s.normal;
@@ -476,6 +493,7 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
             if (material.baseColorTexture >= 0 && material.baseColorTexture < int(mips.size()) &&
                 !mesh.uvs.empty()) {
                 const MipTexture& texture = mips[std::size_t(material.baseColorTexture)];
+                const auto [p0, p1, p2] = corners();
                 const glm::vec2 t0 = mesh.uvs[tri.x], t1 = mesh.uvs[tri.y], t2 = mesh.uvs[tri.z];
                 const glm::vec2 uv = w * t0 + u * t1 + v * t2;
                 // The ray's footprint in texels: its width on the surface (wider where the
@@ -642,10 +660,94 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
     }
 }
 
+void RenderScene::Impl::writeAovs(const View& v, const SurfaceHit& hit, std::size_t pixel,
+                                  ImageBuffers& out) {
+    out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
+    out.id[pixel] = hit.id;
+    out.subject[pixel] = hit.subject;
+    const glm::dvec3 n = hit.hit ? v.eyeFromWorld * hit.normal : glm::dvec3(0.0);
+    out.normal[3 * pixel + 0] = float(n.x);
+    out.normal[3 * pixel + 1] = float(n.y);
+    out.normal[3 * pixel + 2] = float(n.z);
+}
+
+std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y0, int x1, int y1,
+                                         const PacketMask* mask, ImageBuffers& out) const {
+    constexpr int kTilePackets = (kTileWidth / kPacketWidth) * (kTileHeight / kPacketHeight);
+    struct Traced {
+        RayHitPacket packet;
+        alignas(32) int valid[kPacket];
+        int xs = 0, ys = 0;
+    };
+    std::array<Traced, kTilePackets> traced;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    const glm::vec2 offset = sampleOffset(0);
+    std::uint64_t samples = 0;
+    int count = 0;
+    for (int ys = y0; ys < y1; ys += kPacketHeight) {
+        for (int xs = x0; xs < x1; xs += kPacketWidth) {
+            if (mask && !mask->traced(xs, ys)) continue;
+            Traced& t = traced[std::size_t(count++)];
+            t.xs = xs;
+            t.ys = ys;
+            float px[kPacket], py[kPacket];
+            for (int lane = 0; lane < kPacket; ++lane) {
+                const int x = xs + lane % kPacketWidth, y = ys + lane / kPacketWidth;
+                const bool inside = x < x1 && y < y1;
+                t.valid[lane] = inside ? -1 : 0;
+                samples += inside ? 1 : 0;
+                px[lane] = float(x) + offset.x;
+                py[lane] = float(y) + offset.y;
+            }
+            std::array<glm::dvec3, kPacket> directions{};
+            castPrimary(v, px, py, t.valid, context, t.packet, directions);
+            const RTCRayHit8& rh = t.packet.rh;
+            for (int lane = 0; lane < kPacket; ++lane) {
+                if (!t.valid[lane] || rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
+                const GeometryInfo* info = geometryOf(rh.hit.instID[0][lane], rh.hit.geomID[lane]);
+                if (info) __builtin_prefetch(&info->mesh->triangles[rh.hit.primID[lane]]);
+            }
+        }
+    }
+    // The hit triangles' indices are in cache (or on their way): fetch the vertex attributes
+    // surface() reads.
+    for (int i = 0; i < count; ++i) {
+        const RTCRayHit8& rh = traced[std::size_t(i)].packet.rh;
+        for (int lane = 0; lane < kPacket; ++lane) {
+            if (!traced[std::size_t(i)].valid[lane] ||
+                rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
+                continue;
+            }
+            const GeometryInfo* info = geometryOf(rh.hit.instID[0][lane], rh.hit.geomID[lane]);
+            if (!info) continue;
+            const TriangleMesh& mesh = *info->mesh;
+            const glm::uvec3 tri = mesh.triangles[rh.hit.primID[lane]];
+            const std::vector<glm::vec3>& attribute =
+                mesh.normals.empty() ? mesh.positions : mesh.normals;
+            for (unsigned vertex : {tri.x, tri.y, tri.z}) __builtin_prefetch(&attribute[vertex]);
+        }
+    }
+    for (int i = 0; i < count; ++i) {
+        const Traced& t = traced[std::size_t(i)];
+        for (int lane = 0; lane < kPacket; ++lane) {
+            if (!t.valid[lane]) continue;
+            const int x = t.xs + lane % kPacketWidth, y = t.ys + lane / kPacketWidth;
+            writeAovs(v, surface(t.packet.rh, lane, false, v.pixelAngle),
+                      std::size_t(y) * width + x, out);
+        }
+    }
+    return samples;
+}
+
 std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& options, int x0,
                                             int y0, int x1, int y1, const PacketMask* mask,
                                             ImageBuffers& out) const {
     const bool shadeColor = options.shade && !options.castOnly;
+    if (!shadeColor && !options.castOnly) {
+        return aovTile(v, options.width, x0, y0, x1, y1, mask, out);
+    }
     const int spp = shadeColor ? std::max(1, options.spp) : 1;
     RTCIntersectContext primaryContext;
     rtcInitIntersectContext(&primaryContext);
@@ -708,17 +810,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
-                        if (!valid[lane]) continue;
-                        const std::size_t pixel = pixels[lane];
-                        const SurfaceHit& hit = hits[lane];
-                        out.depth[pixel] = hit.hit ? hit.distance : kInfinity;
-                        out.id[pixel] = hit.id;
-                        out.subject[pixel] = hit.subject;
-                        const glm::dvec3 n =
-                            hit.hit ? v.eyeFromWorld * hit.normal : glm::dvec3(0.0);
-                        out.normal[3 * pixel + 0] = float(n.x);
-                        out.normal[3 * pixel + 1] = float(n.y);
-                        out.normal[3 * pixel + 2] = float(n.z);
+                        if (valid[lane]) writeAovs(v, hits[lane], pixels[lane], out);
                     }
                 }
                 if (!shadeColor) continue;
@@ -1167,7 +1259,7 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
     out.subject.resize(pixels);
     PacketMask mask;
     bool masked = false;
-    if (options.subjectOnly && !options.castOnly) {
+    if (options.subjectOnly) {
         mask.packetWidth = kPacketWidth;
         mask.packetHeight = kPacketHeight;
         masked = impl_->subjectTree.markPackets(pose, options.width, options.height, mask);

@@ -28,8 +28,9 @@ TEST(Site, EverySubjectAndThePointAreFramedWithinTheMotionLimits) {
     const Bounds crate = scene->subjectBoundsEach().at(1);
     EXPECT_NEAR(lid.position.y, crate.max.y, 0.3);
     const glm::dvec3 wreckCentre(scene->subjectBoundsEach().at(0).centre());
-    EXPECT_NEAR(glm::length(glm::dvec2(lid.position.x - wreckCentre.x, lid.position.z - wreckCentre.z)),
-                15.0, 1.5);
+    EXPECT_NEAR(
+        glm::length(glm::dvec2(lid.position.x - wreckCentre.x, lid.position.z - wreckCentre.z)),
+        15.0, 1.5);
 
     PlanRequest request = PlanRequest::from(scene->settings());
     request.checkFraming = false;
@@ -59,8 +60,8 @@ TEST(Site, EverySubjectAndThePointAreFramedWithinTheMotionLimits) {
 
     // The pitch-rate limit holds on every played frame, measured from the poses flown.
     const std::vector<CameraPose> frames = framePoses(file, scene->settings().render);
-    const MotionRates rates = measureRates(frames, scene->settings().orbit.centre,
-                                           scene->settings().render.fps);
+    const MotionRates rates =
+        measureRates(frames, scene->settings().orbit.centre, scene->settings().render.fps);
     EXPECT_LE(rates.pitchDegS, 4.0 + 1e-9) << "at frame " << rates.pitchFrame;
     EXPECT_NEAR(file.playback.maxPitchRateDegS, rates.pitchDegS, 1e-9);
 }

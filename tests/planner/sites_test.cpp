@@ -193,7 +193,8 @@ TEST(Sites, PlaybackEasesKeyframesUntilNoFrameTurnsTooFast) {
     const auto frames = playbackPoses(CameraSpline(keyPoses), settings.fps, settings.seconds);
     EXPECT_LE(measureRates(frames, {0.0, 0.0, 0.0}, settings.fps).pitchDegS, 4.0);
     // Without a limit nothing is eased.
-    Expected<RepairedPath> free = repairForPlayback(keys, OrbitSettings{}, 50.0, PlaybackSettings{}, clear);
+    Expected<RepairedPath> free =
+        repairForPlayback(keys, OrbitSettings{}, 50.0, PlaybackSettings{}, clear);
     ASSERT_TRUE(free);
     EXPECT_TRUE(free->easedKeyframes.empty());
     EXPECT_GT(free->report.rates.pitchDegS, 4.0);

@@ -33,7 +33,10 @@ protected:
         std::size_t subject = 0;  // subject pixels in the full render
         std::size_t traced = 0;   // pixels the masked render traced (anything but water)
     };
-    // Renders the pose in full and subject-only and compares them pixel by pixel.
+    // Renders the pose in full and subject-only and compares them pixel by pixel; also the ids
+    // alone of the subject (castOnly, as the playback check renders) and the ids, depths and
+    // normals a shaded render writes beside its colours (the unshaded renders trace a tile's
+    // packets before they read the hits, the shaded one a packet at a time).
     static Counts compare(const CameraPose& pose, int width, int height) {
         RenderOptions full;
         full.width = width;
@@ -41,17 +44,29 @@ protected:
         full.shade = false;
         RenderOptions masked = full;
         masked.subjectOnly = true;
-        ImageBuffers a, b;
+        RenderOptions idsOnly = masked;
+        idsOnly.castOnly = true;
+        RenderOptions shaded = full;
+        shaded.shade = true;
+        ImageBuffers a, b, ids, colour;
         scene_->render(pose, full, a);
         scene_->render(pose, masked, b);
+        scene_->render(pose, idsOnly, ids);
+        scene_->render(pose, shaded, colour);
+        EXPECT_TRUE(ids.normal.empty());
         Counts counts;
         for (std::size_t i = 0; i < a.pixelCount(); ++i) {
             const bool subjectA = a.id[i] == kIdSubject, subjectB = b.id[i] == kIdSubject;
             EXPECT_EQ(subjectA, subjectB) << "pixel " << i;
+            EXPECT_EQ(subjectA, ids.id[i] == kIdSubject) << "pixel " << i;
+            EXPECT_EQ(a.id[i], colour.id[i]) << "pixel " << i;
+            EXPECT_EQ(a.depth[i], colour.depth[i]) << "pixel " << i;
+            for (int c = 0; c < 3; ++c) EXPECT_EQ(a.normal[3 * i + c], colour.normal[3 * i + c]);
             if (subjectA) {
                 ++counts.subject;
                 for (int c = 0; c < 3; ++c) EXPECT_EQ(a.normal[3 * i + c], b.normal[3 * i + c]);
                 EXPECT_EQ(a.depth[i], b.depth[i]);
+                EXPECT_EQ(a.depth[i], ids.depth[i]);
             }
             if (b.id[i] != kIdNothing) {
                 ++counts.traced;

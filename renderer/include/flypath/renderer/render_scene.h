@@ -54,7 +54,8 @@ struct RenderOptions {
     bool shade = true;     // colour with shadows, caustics and water; false: id/normal/depth only
     bool parallel = true;  // tiles on the TBB pool; false for callers that parallelize over views
     // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
-    // evaluation throughput is measured against.
+    // evaluation throughput is measured against, and, with subjectOnly, what a score that
+    // reads only ids needs (the playback check's thirds error).
     bool castOnly = false;
     // Trace only the pixels that can show the subject; the rest read as open water (id
     // nothing, depth infinite, normal and colour 0). What the mask detector's scores need,
