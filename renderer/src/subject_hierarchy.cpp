@@ -9,6 +9,7 @@
 #include <cfloat>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <utility>
 
 namespace flypath {
 
@@ -162,6 +163,135 @@ std::size_t SubjectHierarchy::leafCount() const {
         std::count_if(nodes_.begin(), nodes_.end(), [](const Node& n) { return n.right == 0; }));
 }
 
+namespace {
+
+// A view of the hierarchy: eye space, and eye space to pixel coordinates (x right, y down) as
+// the primary rays are generated.
+struct ViewProjection {
+    glm::dmat3 eye;
+    glm::dvec3 origin;
+    double tanHalf, aspect;
+    double fx, fy, cx, cy;
+    double nearZ;  // boxes are clipped to z <= -nearZ before they are projected
+    // Points of the view frustum nearer than nearZ to the camera plane lie in this ball.
+    double nearBall;
+
+    ViewProjection(const CameraPose& pose, int width, int height, double near)
+        : eye(eyeFromWorld(pose)),
+          origin(pose.position),
+          tanHalf(std::tan(glm::radians(pose.fovDeg) * 0.5)),
+          aspect(double(width) / double(height)),
+          fx(0.5 * width / (tanHalf * aspect)),
+          fy(0.5 * height / tanHalf),
+          cx(0.5 * width),
+          cy(0.5 * height),
+          nearZ(near),
+          nearBall(1.01 * nearZ * std::sqrt(1.0 + tanHalf * tanHalf * (1.0 + aspect * aspect))) {}
+};
+
+// The bounding rectangle of projected points, in pixels.
+struct PixelRect {
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    void add(const ViewProjection& view, const glm::dvec3& e) {
+        const double inv = -1.0 / e.z;
+        const double x = view.cx + view.fx * e.x * inv, y = view.cy - view.fy * e.y * inv;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+    }
+};
+
+// What a visitor of SubjectHierarchy::walk tells it to do with the node it was shown.
+enum class Step { skip, descend, stop };
+
+}  // namespace
+
+// One node as a view sees it.
+struct SubjectHierarchy::NodeView {
+    glm::dvec3 lo, hi;                 // the box, world space
+    std::array<glm::dvec3, 8> corner;  // eye space; corner k takes hi on the axes of its bits
+    bool leaf = false;
+    bool canDescend = false;  // an inner node, with room for its children on the stack
+    bool allFront = true;     // every corner at z <= -nearZ
+    bool anyFront = false;    // some corner at z <= -nearZ
+    bool allBehind = true;    // every corner at z >= 0 (behind the camera plane)
+
+    NodeView(const Node& node, const ViewProjection& view)
+        : lo(node.min[0], node.min[1], node.min[2]),
+          hi(node.max[0], node.max[1], node.max[2]),
+          leaf(node.right == 0) {
+        const glm::dvec3 base = view.eye * (lo - view.origin);
+        const glm::dvec3 step[3] = {view.eye[0] * (hi.x - lo.x), view.eye[1] * (hi.y - lo.y),
+                                    view.eye[2] * (hi.z - lo.z)};
+        for (int k = 0; k < 8; ++k) {
+            corner[k] = base + ((k & 1) ? step[0] : glm::dvec3(0.0)) +
+                        ((k & 2) ? step[1] : glm::dvec3(0.0)) +
+                        ((k & 4) ? step[2] : glm::dvec3(0.0));
+            const bool front = corner[k].z <= -view.nearZ;
+            allFront = allFront && front;
+            anyFront = anyFront || front;
+            allBehind = allBehind && corner[k].z >= 0.0;
+        }
+    }
+
+    // The projection of the whole box (allFront).
+    PixelRect project(const ViewProjection& view) const {
+        PixelRect rect;
+        for (const glm::dvec3& e : corner) rect.add(view, e);
+        return rect;
+    }
+    // The projection of the box clipped to z <= -nearZ: its corners there, and where its edges
+    // cross the plane.
+    PixelRect projectClipped(const ViewProjection& view) const {
+        PixelRect rect;
+        const double nearZ = view.nearZ;
+        for (int k = 0; k < 8; ++k) {
+            if (corner[k].z <= -nearZ) rect.add(view, corner[k]);
+            for (int bit = 1; bit < 8; bit <<= 1) {
+                if (k & bit) continue;
+                const glm::dvec3 &a = corner[k], &b = corner[k | bit];
+                if ((a.z <= -nearZ) == (b.z <= -nearZ)) continue;
+                const double s = (-nearZ - a.z) / (b.z - a.z);
+                glm::dvec3 p = a + s * (b - a);
+                p.z = -nearZ;
+                rect.add(view, p);
+            }
+        }
+        return rect;
+    }
+};
+
+// Depth first from the root, left child first: `visit(const NodeView&, const ViewProjection&)`
+// returns what to do with the node shown. False when a visitor stopped the walk. The one traversal
+// of markPackets and screenRect, inlined into each: the visitor's captured state stays in
+// registers, as in a loop of its own.
+template <class Visitor>
+[[gnu::always_inline]] inline bool SubjectHierarchy::walk(const CameraPose& pose, int width,
+                                                          int height, Visitor&& visit) const {
+    const ViewProjection view(pose, width, height, nearDistance_);
+    std::array<std::uint32_t, 128> stack{};
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const std::uint32_t index = stack[--top];
+        const Node& node = nodes_[index];
+        NodeView seen(node, view);
+        seen.canDescend = !seen.leaf && top + 2 <= int(stack.size());
+        switch (visit(std::as_const(seen), view)) {
+            case Step::skip:
+                break;
+            case Step::stop:
+                return false;
+            case Step::descend:
+                stack[top++] = node.right;
+                stack[top++] = index + 1;
+                break;
+        }
+    }
+    return true;
+}
+
 bool SubjectHierarchy::markPackets(const CameraPose& pose, int width, int height,
                                    PacketMask& mask) const {
     const int columns = (width + mask.packetWidth - 1) / mask.packetWidth;
@@ -170,182 +300,77 @@ bool SubjectHierarchy::markPackets(const CameraPose& pose, int width, int height
     mask.marks.assign(std::size_t(columns) * rows, 0);
     if (nodes_.empty()) return true;
 
-    const glm::dmat3 eye = eyeFromWorld(pose);
-    const glm::dvec3 origin = pose.position;
-    const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
-    const double aspect = double(width) / double(height);
-    // Eye space to pixel coordinates (x right, y down), as the primary rays are generated.
-    const double fx = 0.5 * width / (tanHalf * aspect), fy = 0.5 * height / tanHalf;
-    const double cx = 0.5 * width, cy = 0.5 * height;
-    const double nearZ = nearDistance_;
-    // Points of the view frustum nearer than nearZ to the camera plane lie in this ball.
-    const double nearBall =
-        1.01 * nearZ * std::sqrt(1.0 + tanHalf * tanHalf * (1.0 + aspect * aspect));
-
-    std::array<std::uint32_t, 128> stack{};
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const std::uint32_t index = stack[--top];
-        const Node& node = nodes_[index];
-        const bool leaf = node.right == 0;
-        const glm::dvec3 lo(node.min[0], node.min[1], node.min[2]);
-        const glm::dvec3 hi(node.max[0], node.max[1], node.max[2]);
-        // The eight corners in eye space: corner k takes hi on the axes of its bits.
-        const glm::dvec3 base = eye * (lo - origin);
-        const glm::dvec3 step[3] = {eye[0] * (hi.x - lo.x), eye[1] * (hi.y - lo.y),
-                                    eye[2] * (hi.z - lo.z)};
-        std::array<glm::dvec3, 8> corner;
-        bool allFront = true, anyFront = false, allBehind = true;
-        for (int k = 0; k < 8; ++k) {
-            corner[k] = base + ((k & 1) ? step[0] : glm::dvec3(0.0)) +
-                        ((k & 2) ? step[1] : glm::dvec3(0.0)) +
-                        ((k & 4) ? step[2] : glm::dvec3(0.0));
-            const bool front = corner[k].z <= -nearZ;
-            allFront = allFront && front;
-            anyFront = anyFront || front;
-            allBehind = allBehind && corner[k].z >= 0.0;
-        }
+    return walk(pose, width, height, [&](const NodeView& node, const ViewProjection& view) {
         // Primary rays leave the camera forward (eye z < 0).
-        if (allBehind) continue;
-        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-        const auto project = [&](const glm::dvec3& e) {
-            const double inv = -1.0 / e.z;
-            const double x = cx + fx * e.x * inv, y = cy - fy * e.y * inv;
-            x0 = std::min(x0, x);
-            x1 = std::max(x1, x);
-            y0 = std::min(y0, y);
-            y1 = std::max(y1, y);
-        };
-        if (allFront) {
-            for (const glm::dvec3& e : corner) project(e);
+        if (node.allBehind) return Step::skip;
+        PixelRect r;
+        if (node.allFront) {
+            r = node.project(view);
         } else {
             // Part of the box is nearer than the near plane (or behind the camera). Rays reach
-            // that part only close to the camera: inside nearBall of it.
-            const glm::dvec3 nearest = glm::clamp(origin, lo, hi);
-            if (glm::length(nearest - origin) <= nearBall) {
-                if (leaf) return false;
-                stack[top++] = node.right;
-                stack[top++] = index + 1;
-                continue;
+            // that part only close to the camera: inside nearBall of it. A leaf there makes the
+            // view trace everything.
+            const glm::dvec3 nearest = glm::clamp(view.origin, node.lo, node.hi);
+            if (glm::length(nearest - view.origin) <= view.nearBall) {
+                return node.canDescend ? Step::descend : Step::stop;
             }
-            // The rest is the box clipped to z <= -nearZ: its corners there, and where its
-            // edges cross the plane.
-            for (int k = 0; k < 8; ++k) {
-                if (corner[k].z <= -nearZ) project(corner[k]);
-                for (int bit = 1; bit < 8; bit <<= 1) {
-                    if (k & bit) continue;
-                    const glm::dvec3 &a = corner[k], &b = corner[k | bit];
-                    if ((a.z <= -nearZ) == (b.z <= -nearZ)) continue;
-                    const double s = (-nearZ - a.z) / (b.z - a.z);
-                    glm::dvec3 p = a + s * (b - a);
-                    p.z = -nearZ;
-                    project(p);
-                }
-            }
-            if (!anyFront) continue;  // nothing in front of the plane
+            if (!node.anyFront) return Step::skip;  // nothing in front of the plane
+            r = node.projectClipped(view);
         }
         // One pixel of margin for rounding; pixels are covered by their sample positions.
-        x0 -= 1.0;
-        y0 -= 1.0;
-        x1 += 1.0;
-        y1 += 1.0;
-        if (!(x1 >= 0.0 && y1 >= 0.0 && x0 < width && y0 < height)) continue;
-        const int px0 = int(std::max(0.0, x0)) / mask.packetWidth;
-        const int px1 = int(std::min(double(width - 1), x1)) / mask.packetWidth;
-        const int py0 = int(std::max(0.0, y0)) / mask.packetHeight;
-        const int py1 = int(std::min(double(height - 1), y1)) / mask.packetHeight;
+        r.x0 -= 1.0;
+        r.y0 -= 1.0;
+        r.x1 += 1.0;
+        r.y1 += 1.0;
+        if (!(r.x1 >= 0.0 && r.y1 >= 0.0 && r.x0 < width && r.y0 < height)) return Step::skip;
+        const int px0 = int(std::max(0.0, r.x0)) / mask.packetWidth;
+        const int px1 = int(std::min(double(width - 1), r.x1)) / mask.packetWidth;
+        const int py0 = int(std::max(0.0, r.y0)) / mask.packetHeight;
+        const int py1 = int(std::min(double(height - 1), r.y1)) / mask.packetHeight;
         const long packets = long(px1 - px0 + 1) * long(py1 - py0 + 1);
-        if (leaf || packets <= kStopPackets || top + 2 > int(stack.size())) {
+        if (!node.canDescend || packets <= kStopPackets) {
             for (int py = py0; py <= py1; ++py) {
                 std::uint8_t* row = &mask.marks[std::size_t(py) * columns];
                 std::fill(row + px0, row + px1 + 1, std::uint8_t(1));
             }
-            continue;
+            return Step::skip;
         }
-        stack[top++] = node.right;
-        stack[top++] = index + 1;
-    }
-    return true;
+        return Step::descend;
+    });
 }
 
 ScreenRect SubjectHierarchy::screenRect(const CameraPose& pose, int width, int height) const {
     ScreenRect rect;
     rect.x0 = rect.y0 = INFINITY;
     rect.x1 = rect.y1 = -INFINITY;
-    const auto finish = [&rect] {
-        if (!(rect.x1 >= rect.x0 && rect.y1 >= rect.y0)) rect.x0 = rect.y0 = rect.x1 = rect.y1 = 0;
-        return rect;
-    };
-    if (nodes_.empty() || width <= 0 || height <= 0) return finish();
-
-    const glm::dmat3 eye = eyeFromWorld(pose);
-    const glm::dvec3 origin = pose.position;
-    const double tanHalf = std::tan(glm::radians(pose.fovDeg) * 0.5);
-    const double aspect = double(width) / double(height);
-    const double fx = 0.5 * width / (tanHalf * aspect), fy = 0.5 * height / tanHalf;
-    const double cx = 0.5 * width, cy = 0.5 * height;
-    const double nearZ = nearDistance_;
-
-    std::array<std::uint32_t, 128> stack{};
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const std::uint32_t index = stack[--top];
-        const Node& node = nodes_[index];
-        const bool leaf = node.right == 0;
-        const glm::dvec3 lo(node.min[0], node.min[1], node.min[2]);
-        const glm::dvec3 hi(node.max[0], node.max[1], node.max[2]);
-        const glm::dvec3 base = eye * (lo - origin);
-        const glm::dvec3 step[3] = {eye[0] * (hi.x - lo.x), eye[1] * (hi.y - lo.y),
-                                    eye[2] * (hi.z - lo.z)};
-        std::array<glm::dvec3, 8> corner;
-        bool allFront = true, anyFront = false;
-        for (int k = 0; k < 8; ++k) {
-            corner[k] = base + ((k & 1) ? step[0] : glm::dvec3(0.0)) +
-                        ((k & 2) ? step[1] : glm::dvec3(0.0)) +
-                        ((k & 4) ? step[2] : glm::dvec3(0.0));
-            const bool front = corner[k].z <= -nearZ;
-            allFront = allFront && front;
-            anyFront = anyFront || front;
-        }
-        if (!anyFront) continue;  // wholly behind the near plane: not in view
-        const bool descend = !leaf && top + 2 <= int(stack.size());
-        if (!allFront && descend) {
-            // Crosses the camera plane: its children may not.
-            stack[top++] = node.right;
-            stack[top++] = index + 1;
-            continue;
-        }
-        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-        const auto project = [&](const glm::dvec3& e) {
-            const double inv = -1.0 / e.z;
-            const double x = cx + fx * e.x * inv, y = cy - fy * e.y * inv;
-            x0 = std::min(x0, x);
-            x1 = std::max(x1, x);
-            y0 = std::min(y0, y);
-            y1 = std::max(y1, y);
-        };
-        if (allFront) {
-            for (const glm::dvec3& e : corner) project(e);
-        } else {
-            // A leaf across the camera plane: the subject reaches beside the camera.
+    if (!nodes_.empty() && width > 0 && height > 0) {
+        const bool bounded =
+            walk(pose, width, height, [&rect](const NodeView& node, const ViewProjection& view) {
+                if (!node.anyFront) return Step::skip;  // wholly behind the near plane: not in view
+                if (!node.allFront) {
+                    // Crosses the camera plane: its children may not. A leaf across it: the subject
+                    // reaches beside the camera.
+                    return node.canDescend ? Step::descend : Step::stop;
+                }
+                const PixelRect r = node.project(view);
+                // Inside what is already covered: nothing below this node can widen the rectangle.
+                if (r.x0 >= rect.x0 && r.x1 <= rect.x1 && r.y0 >= rect.y0 && r.y1 <= rect.y1) {
+                    return Step::skip;
+                }
+                if (node.canDescend) return Step::descend;
+                rect.x0 = std::min(rect.x0, r.x0);
+                rect.x1 = std::max(rect.x1, r.x1);
+                rect.y0 = std::min(rect.y0, r.y0);
+                rect.y1 = std::max(rect.y1, r.y1);
+                return Step::skip;
+            });
+        if (!bounded) {
             rect.bounded = false;
             return rect;
         }
-        // Inside what is already covered: nothing below this node can widen the rectangle.
-        if (x0 >= rect.x0 && x1 <= rect.x1 && y0 >= rect.y0 && y1 <= rect.y1) continue;
-        if (leaf || !descend) {
-            rect.x0 = std::min(rect.x0, x0);
-            rect.x1 = std::max(rect.x1, x1);
-            rect.y0 = std::min(rect.y0, y0);
-            rect.y1 = std::max(rect.y1, y1);
-            continue;
-        }
-        stack[top++] = node.right;
-        stack[top++] = index + 1;
     }
-    return finish();
+    if (!(rect.x1 >= rect.x0 && rect.y1 >= rect.y0)) rect.x0 = rect.y0 = rect.x1 = rect.y1 = 0;
+    return rect;
 }
 
 }  // namespace flypath

@@ -65,6 +65,9 @@ private:
         std::uint32_t right = 0;
     };
     std::vector<Node> nodes_;  // depth-first
+    struct NodeView;           // a node as one view sees it
+    template <class Visitor>
+    bool walk(const CameraPose& pose, int width, int height, Visitor&& visit) const;
     float nearDistance_ = 0.0f;
 };
 
