@@ -673,6 +673,8 @@ void RenderScene::Impl::writeAovs(const View& v, const SurfaceHit& hit, std::siz
 
 std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y0, int x1, int y1,
                                          const PacketMask* mask, ImageBuffers& out) const {
+    static_assert(kTileWidth % kPacketWidth == 0 && kTileHeight % kPacketHeight == 0,
+                  "a tile is a whole number of packets");
     constexpr int kTilePackets = (kTileWidth / kPacketWidth) * (kTileHeight / kPacketHeight);
     struct Traced {
         RayHitPacket packet;
