@@ -60,6 +60,8 @@ protected:
             EXPECT_EQ(subjectA, subjectB) << "pixel " << i;
             EXPECT_EQ(subjectA, ids.id[i] == kIdSubject) << "pixel " << i;
             EXPECT_EQ(a.id[i], colour.id[i]) << "pixel " << i;
+            EXPECT_EQ(a.subject[i], colour.subject[i]) << "pixel " << i;
+            EXPECT_EQ(a.subject[i], ids.subject[i]) << "pixel " << i;
             EXPECT_EQ(a.depth[i], colour.depth[i]) << "pixel " << i;
             for (int c = 0; c < 3; ++c) EXPECT_EQ(a.normal[3 * i + c], colour.normal[3 * i + c]);
             if (subjectA) {
