@@ -120,15 +120,39 @@ struct SubjectOnlyComparison {
 
 // Renders `pose` in full and subject-only; the subject's pixels (ids, normals, depth) must be
 // the same, and what the subject-only render traced must be what the full render saw there.
+// Also the ids alone of the subject (castOnly, as the playback check renders) and the ids,
+// subject indices, depths and normals a shaded render writes beside its colours (the unshaded
+// renders trace a tile's packets before they read the hits, the shaded one a packet at a time).
 inline SubjectOnlyComparison compareSubjectOnly(const RenderScene& scene, const CameraPose& pose,
                                                 int width, int height) {
     const ImageBuffers a = unshadedView(scene, pose, width, height);
     const ImageBuffers b = unshadedView(scene, pose, width, height, true);
+    RenderOptions idsOnly;
+    idsOnly.width = width;
+    idsOnly.height = height;
+    idsOnly.shade = false;
+    idsOnly.subjectOnly = true;
+    idsOnly.castOnly = true;
+    RenderOptions shaded = idsOnly;
+    shaded.subjectOnly = false;
+    shaded.castOnly = false;
+    shaded.shade = true;
+    ImageBuffers ids, colour;
+    scene.render(pose, idsOnly, ids);
+    scene.render(pose, shaded, colour);
+    EXPECT_TRUE(ids.normal.empty());
     SubjectOnlyComparison result;
     result.pixels = a.pixelCount();
     for (std::size_t i = 0; i < a.pixelCount(); ++i) {
         const bool subjectA = a.id[i] == kIdSubject;
         if (subjectA != (b.id[i] == kIdSubject)) ++result.mismatches;
+        if (subjectA != (ids.id[i] == kIdSubject) || a.subject[i] != ids.subject[i])
+            ++result.mismatches;
+        if (a.id[i] != colour.id[i] || a.subject[i] != colour.subject[i] ||
+            a.depth[i] != colour.depth[i] ||
+            std::memcmp(&a.normal[3 * i], &colour.normal[3 * i], 3 * sizeof(float)) != 0)
+            ++result.mismatches;
+        if (subjectA && a.depth[i] != ids.depth[i]) ++result.mismatches;
         if (subjectA) {
             ++result.subject;
             if (std::memcmp(&a.normal[3 * i], &b.normal[3 * i], 3 * sizeof(float)) != 0 ||
