@@ -38,12 +38,31 @@ struct SrgbThresholds {
             }
             thresholds[std::size_t(k - 1)] = std::bit_cast<float>(high);
         }
+        fillBuckets();
+    }
+    // The value at the start of each bucket of floats that share their top bits (exponent and
+    // kBucketBits of mantissa), from kFirstBucket (below which every float maps to 0) to 1.0:
+    // a bucket is narrower than the steps near 1, so at most a few thresholds fall inside one
+    // and a lookup is the bucket's start and a step or two up.
+    static constexpr int kBucketShift = 23 - 7;
+    static constexpr std::uint32_t kFirstBucket = 0x38000000u >> kBucketShift;  // 2^-15
+    static constexpr std::uint32_t kEndBucket = 0x3F800000u >> kBucketShift;    // 1.0
+    std::array<std::uint8_t, kEndBucket - kFirstBucket> buckets{};
+    void fillBuckets() {
+        for (std::uint32_t b = kFirstBucket; b < kEndBucket; ++b) {
+            const float start = std::bit_cast<float>(b << kBucketShift);
+            buckets[b - kFirstBucket] = std::uint8_t(
+                std::upper_bound(thresholds.begin(), thresholds.end(), start) - thresholds.begin());
+        }
     }
     std::uint8_t operator()(float linear) const {
         if (!(linear > 0.0f)) return 0;  // also NaN
         if (linear >= 1.0f) return 255;
-        return std::uint8_t(std::upper_bound(thresholds.begin(), thresholds.end(), linear) -
-                            thresholds.begin());
+        const std::uint32_t bucket = std::bit_cast<std::uint32_t>(linear) >> kBucketShift;
+        if (bucket < kFirstBucket) return 0;
+        unsigned value = buckets[bucket - kFirstBucket];
+        while (value < 255 && linear >= thresholds[value]) ++value;
+        return std::uint8_t(value);
     }
 };
 
