@@ -424,26 +424,63 @@ constexpr double kSandTileWorldSize = 64.0;  // scene units per sand tile (times
 constexpr double kRippleAngle = 0.4;         // radians from +x: the ripples run across it
 }  // namespace
 
-float Environment::Tile::sample(double u, double v) const {
+void Environment::Tile::build(int tileSize, std::vector<glm::vec2> texels) {
+    size = tileSize;
+    levels.clear();
+    levels.push_back(std::move(texels));
+    // Each level averages 2x2 texels of the one below: an exact box filter, periodic as the
+    // tile is.
+    for (int side = tileSize / 2; side >= 1; side /= 2) {
+        const std::vector<glm::vec2>& below = levels.back();
+        const int from = side * 2;
+        std::vector<glm::vec2> level(std::size_t(side) * side);
+        for (int y = 0; y < side; ++y) {
+            for (int x = 0; x < side; ++x) {
+                const std::size_t a = std::size_t(2 * y) * from + 2 * x, b = a + from;
+                level[std::size_t(y) * side + x] =
+                    0.25f * ((below[a] + below[a + 1]) + (below[b] + below[b + 1]));
+            }
+        }
+        levels.push_back(std::move(level));
+    }
+}
+
+glm::vec2 Environment::Tile::bilinear(int level, double u, double v) const {
     // Sizes are powers of two, so wrapping is a mask; this sits on the hot shading path.
-    const int mask = size - 1;
-    const double x = u * size - 0.5, y = v * size - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    const auto ix = std::int64_t(fx), iy = std::int64_t(fy);
+    const int side = size >> level;
+    const int mask = side - 1;
+    const double x = u * side - 0.5, y = v * side - 0.5;
+    // floor without a libm call (the build targets baseline x86-64, without SSE4.1's round).
+    auto floorInt = [](double d) {
+        const auto i = std::int64_t(d);
+        return i - std::int64_t(double(i) > d);
+    };
+    const std::int64_t ix = floorInt(x), iy = floorInt(y);
     const int x0 = int(ix & mask), y0 = int(iy & mask);
     const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-    const float tx = float(x - fx), ty = float(y - fy);
-    const float* row0 = &values[std::size_t(y0) * size];
-    const float* row1 = &values[std::size_t(y1) * size];
-    const float a = row0[x0] + (row0[x1] - row0[x0]) * tx;
-    const float b = row1[x0] + (row1[x1] - row1[x0]) * tx;
+    const float tx = float(x - double(ix)), ty = float(y - double(iy));
+    const std::vector<glm::vec2>& values = levels[std::size_t(level)];
+    const glm::vec2* row0 = &values[std::size_t(y0) * side];
+    const glm::vec2* row1 = &values[std::size_t(y1) * side];
+    const glm::vec2 a = row0[x0] + (row0[x1] - row0[x0]) * tx;
+    const glm::vec2 b = row1[x0] + (row1[x1] - row1[x0]) * tx;
     return a + (b - a) * ty;
+}
+
+glm::vec2 Environment::Tile::sample(double u, double v, double texels) const {
+    if (!(texels > 1.0)) return bilinear(0, u, v);  // also NaN
+    const int top = int(levels.size()) - 1;
+    const double lod = std::min(std::log2(texels), double(top));
+    const int lower = std::min(int(lod), top);
+    const float t = float(lod - lower);
+    const glm::vec2 a = bilinear(lower, u, v);
+    if (lower == top || t <= 0.0f) return a;
+    return a + (bilinear(lower + 1, u, v) - a) * t;
 }
 
 void Environment::bakeTiles() {
     // Caustics: bright thin lines along the edges of a periodic Voronoi diagram (F2 - F1 small).
-    causticTile_.size = kCausticTileSize;
-    causticTile_.values.resize(std::size_t(kCausticTileSize) * kCausticTileSize);
+    std::vector<glm::vec2> caustic(std::size_t(kCausticTileSize) * kCausticTileSize);
     const int cells = kCausticCellsPerTile;
     std::vector<glm::dvec2> points(std::size_t(cells) * cells);
     for (int j = 0; j < cells; ++j) {
@@ -476,13 +513,17 @@ void Environment::bakeTiles() {
                 }
             }
             const double edge = f2 - f1;
-            causticTile_.values[std::size_t(y) * kCausticTileSize + x] =
-                float(std::exp(-edge * edge * 60.0));
+            // The line's brightness and its square root: the caustics multiply the roots of
+            // two layers, and the mean of a product of independent layers is the product of
+            // their means, so both filter as averages.
+            const double value = std::exp(-edge * edge * 60.0);
+            caustic[std::size_t(y) * kCausticTileSize + x] =
+                glm::vec2(float(value), float(std::sqrt(value)));
         }
     }
+    causticTile_.build(kCausticTileSize, std::move(caustic));
     // Sand: soft patches, periodic so the tile repeats without a seam.
-    sandTile_.size = kSandTileSize;
-    sandTile_.values.resize(std::size_t(kSandTileSize) * kSandTileSize);
+    std::vector<glm::vec2> sand(std::size_t(kSandTileSize) * kSandTileSize);
     const std::uint64_t sandSeed = seed_ ^ kSandSalt;
     for (int y = 0; y < kSandTileSize; ++y) {
         for (int x = 0; x < kSandTileSize; ++x) {
@@ -493,47 +534,85 @@ void Environment::bakeTiles() {
             };
             const double value = (1 - u) * (1 - v) * n(u, v) + u * (1 - v) * n(u - 1, v) +
                                  (1 - u) * v * n(u, v - 1) + u * v * n(u - 1, v - 1);
-            sandTile_.values[std::size_t(y) * kSandTileSize + x] = float(value);
+            sand[std::size_t(y) * kSandTileSize + x].x = float(value);
         }
     }
+    constexpr int half = kSandTileSize / 2;
+    for (int y = 0; y < kSandTileSize; ++y) {
+        for (int x = 0; x < kSandTileSize; ++x) {
+            const int sx = (x + half) % kSandTileSize, sy = (y + half) % kSandTileSize;
+            sand[std::size_t(y) * kSandTileSize + x].y =
+                sand[std::size_t(sy) * kSandTileSize + sx].x;
+        }
+    }
+    sandTile_.build(kSandTileSize, std::move(sand));
     rippleCos_ = std::cos(kRippleAngle);
     rippleSin_ = std::sin(kRippleAngle);
 }
 
-double Environment::caustics(double x, double z, double t) const {
+double Environment::caustics(double x, double z, double t, double footprint) const {
     const double scale = water_.causticsScale * scale_ * kCausticCellsPerTile;
     const double speed = water_.causticsSpeed * 0.05;
+    const double texels = footprint / scale * kCausticTileSize;
     // Two layers drifting across each other: their product flickers like real caustics.
-    const double a = causticTile_.sample(x / scale + speed * t, z / scale + 0.6 * speed * t);
-    const double b =
-        causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t, x / (1.37 * scale) - speed * t);
-    const double network = std::sqrt(a * b) + 0.25 * (a + b);
+    const glm::vec2 a =
+        causticTile_.sample(x / scale + speed * t, z / scale + 0.6 * speed * t, texels);
+    const glm::vec2 b = causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t,
+                                            x / (1.37 * scale) - speed * t, texels / 1.37);
+    const double network = double(a.y) * double(b.y) + 0.25 * (double(a.x) + double(b.x));
     return 1.0 + water_.causticsStrength * (1.6 * network - 0.45);
 }
 
-glm::dvec3 Environment::sandColor(double x, double z) const {
+Environment::Sand Environment::sand(double x, double z, const glm::dvec3& normal,
+                                    const glm::dvec3& direction, double across,
+                                    double footprint) const {
     const double world = kSandTileWorldSize * scale_;
-    const double n = sandTile_.sample(x / world, z / world);
-    // Grains: one hash per small cell, no interpolation.
+    const glm::vec2 patches =
+        sandTile_.sample(x / world, z / world, footprint / world * kSandTileSize);
+    Sand out;
+    // Grains: one hash per small cell, no interpolation. Their mean is 0: under a footprint of
+    // many cells the grain fades out (the weight that minimises the expected error of one
+    // cell's value against the footprint's average is about the share of the footprint one
+    // cell covers).
     const double cell = 0.3 * scale_;
+    const double cells = footprint / cell;
+    const double grain = 1.0 / (1.0 + cells * cells);
     const double speckle =
         procedural::unit(procedural::hash(seed_ ^ kSandSalt, std::int64_t(std::floor(x / cell)),
                                           std::int64_t(std::floor(z / cell)))) -
         0.5;
     const glm::dvec3 light{0.56, 0.50, 0.39}, dark{0.36, 0.33, 0.27};
-    return glm::mix(dark, light, std::clamp(0.55 + 0.6 * n + 0.08 * speckle, 0.0, 1.0));
-}
+    out.albedo = glm::mix(
+        dark, light, std::clamp(0.55 + 0.6 * double(patches.x) + 0.08 * grain * speckle, 0.0, 1.0));
 
-glm::dvec3 Environment::rippleNormal(double x, double z, const glm::dvec3& normal) const {
     const double k = glm::two_pi<double>() / (water_.rippleWavelength * scale_);
     // Ripples run across the current; the large sand patches bend their crests a little.
-    const double world = kSandTileWorldSize * scale_;
-    const double bend = 3.0 * sandTile_.sample(x / world + 0.5, z / world + 0.5);
+    const double bend = 3.0 * double(patches.y);
     const double phase = k * (x * rippleCos_ + z * rippleSin_) + bend;
-    // Asymmetric ripples (steep lee side) read as sand rather than a sine wave.
+    // Asymmetric ripples (steep lee side) read as sand rather than a sine wave: the slope
+    // goes as c (1 + c / 2) = c + 1/4 + cos(2 phase) / 4 with c = cos(phase).
     const double c = std::cos(phase);
-    const double slope = water_.rippleAmplitude * scale_ * k * c * (1.0 + 0.5 * c);
-    return glm::normalize(normal + glm::dvec3(-slope * rippleCos_, 0.0, -slope * rippleSin_));
+    double g1 = 1.0, g2 = 1.0;
+    if (across > 0.0) {
+        // The footprint's extent along the wave direction w (in the ground plane): a ray
+        // footprint `across` wide, on a plane of normal n, spans
+        // across * sqrt(1 + (w.d)^2 / (n.d)^2) along w. A box of that width keeps a wave of
+        // number k at about exp(-(k width)^2 / 24) (the box's variance, as a Gaussian's).
+        const double wd = rippleCos_ * direction.x + rippleSin_ * direction.z;
+        const double nd = std::max(std::abs(glm::dot(normal, direction)), 1e-3);
+        const double kw = k * across;
+        const double kw2 = kw * kw * (1.0 + (wd * wd) / (nd * nd));
+        // A rational stand-in for the Gaussian exp(-q) (the same to second order in q, and
+        // as smooth, without an exp a sample).
+        const double q = kw2 / 24.0;
+        g1 = 1.0 / (1.0 + q * (1.0 + 0.5 * q));
+        const double g1sq = g1 * g1;
+        g2 = g1sq * g1sq;  // twice the wave number
+    }
+    const double shape = g1 * c + 0.25 + 0.25 * g2 * (2.0 * c * c - 1.0);
+    const double slope = water_.rippleAmplitude * scale_ * k * shape;
+    out.normal = glm::normalize(normal + glm::dvec3(-slope * rippleCos_, 0.0, -slope * rippleSin_));
+    return out;
 }
 
 }  // namespace flypath

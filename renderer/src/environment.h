@@ -75,19 +75,37 @@ public:
     void seaweedMesh(double t, TriangleMesh& out) const;
     void bubbleMesh(double t, TriangleMesh& out) const;
 
+    // The patterns below are filtered over a pixel's footprint on the surface, `footprint`
+    // scene units wide (0: a point), as the subject's textures are: where many caustic lines,
+    // sand grains or ripples fall under one pixel it reads as their average, so one sample a
+    // pixel does not alias (and adaptive sampling spends no samples there).
+    //
     // Light pattern of the animated caustics on a surface at (x, z): about 1 on average.
-    double caustics(double x, double z, double t) const;
-    // Sand albedo and a shading normal perturbed by the ripples.
-    glm::dvec3 sandColor(double x, double z) const;
-    glm::dvec3 rippleNormal(double x, double z, const glm::dvec3& normal) const;
+    double caustics(double x, double z, double t, double footprint = 0.0) const;
+    // Sand albedo and a shading normal perturbed by the ripples, at (x, z) on the ground of
+    // geometric `normal`, seen along the unit `direction`; `across` is the ray's footprint
+    // width across the ray (0: a point), `footprint` its width on the surface as for
+    // caustics. The ripples are filtered along their wave direction, in which the ground's
+    // slant stretches the footprint.
+    struct Sand {
+        glm::dvec3 albedo{0.0};
+        glm::dvec3 normal{0.0, 1.0, 0.0};
+    };
+    Sand sand(double x, double z, const glm::dvec3& normal, const glm::dvec3& direction = {},
+              double across = 0.0, double footprint = 0.0) const;
 
 private:
-    // A square, periodic tile of scalar values sampled bilinearly with wrap-around: procedural
-    // patterns are baked once at build time so shading a sample is a few texel reads.
+    // A square, periodic tile of two values a texel, sampled bilinearly with wrap-around:
+    // procedural patterns are baked once at build time so shading a sample is a few texel
+    // reads. Its box-filtered mip levels (each halves the side, down to one texel) give the
+    // average over a footprint: sampled trilinearly at log2 of the footprint in texels.
     struct Tile {
-        int size = 0;
-        std::vector<float> values;
-        float sample(double u, double v) const;  // u, v in tile units (1 = one tile)
+        int size = 0;                                // of level 0, a power of two
+        std::vector<std::vector<glm::vec2>> levels;  // level l: (size >> l)^2 texels
+        void build(int tileSize, std::vector<glm::vec2> texels);
+        // u, v in tile units (1 = one tile); `texels`: the footprint in level-0 texels.
+        glm::vec2 sample(double u, double v, double texels = 0.0) const;
+        glm::vec2 bilinear(int level, double u, double v) const;
     };
     void bakeTiles();
     void buildRocks(const Bounds& subject);
@@ -102,8 +120,10 @@ private:
     TriangleMesh rocks_;
     std::vector<SeaweedStrand> seaweed_;
     std::vector<BubbleStream> bubbles_;
-    Tile causticTile_;  // Voronoi cell edges: where refracted light gathers
-    Tile sandTile_;     // large-scale light and dark patches of the sand
+    Tile causticTile_;  // Voronoi cell edges, where refracted light gathers: (a, sqrt(a))
+    // Large-scale light and dark patches of the sand, and (y) the same half a tile away, which
+    // bends the ripples' crests: one lookup gives both.
+    Tile sandTile_;
     double rippleCos_ = 1.0, rippleSin_ = 0.0;
 };
 

@@ -85,6 +85,9 @@ struct SurfaceHit {
     glm::dvec3 normal{0.0, 1.0, 0.0};         // surface normal (the AOV), world, not flipped
     glm::dvec3 shadingNormal{0.0, 1.0, 0.0};  // with ripples and other shading detail
     glm::dvec3 albedo{0.0};
+    // The width of the ray's footprint on the surface (scene units; the geometric mean of the
+    // footprint ellipse's axes): what the procedural patterns are filtered over.
+    double footprint = 0.0;
 };
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
@@ -169,6 +172,16 @@ struct RenderScene::Impl {
     // and points beside the instance cost a quarter of the built-in scene's ray-cast time.
     embree::Scene staticScene;
     embree::Scene scene;
+    // What shadow rays trace: the same without the ground, which cannot shadow anything a
+    // camera sees (the ground's slopes stay far below the sun's elevation; what lies under it
+    // is hidden), so the rays from the ground that fill most frames leave the scene without
+    // walking the ground's BVH. The subject and rocks are instanced in a static scene of their
+    // own (Embree reads the subject's arrays, shared as in `staticScene`, so only a BVH is
+    // added); the seaweed and bubbles are the same geometries as in `scene`. Large subjects
+    // (kLargeModelTriangles) trace shadows in `scene`, so as not to hold a second BVH.
+    embree::Scene shadowStatic;
+    embree::Scene shadowScene;
+    RTCScene shadowTarget() const { return shadowScene ? shadowScene.get() : scene.get(); }
     // Hits in the instanced static scene, and hits on the top scene's own (animated) geometry.
     std::array<std::vector<GeometryInfo>, 2> geometries;
     static constexpr unsigned kStaticInstance = 0, kAnimatedInstance = 1;
@@ -185,9 +198,10 @@ struct RenderScene::Impl {
 
     Status buildEmbree(RayIsa isa);
     // `shared`: Embree reads the mesh's arrays, which must outlive the scene unchanged.
+    RTCGeometry newTriangles(const TriangleMesh& mesh, bool shared);
     unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
                              ObjectId id, int material, bool shared = false);
-    void attachInstance(RTCScene instanced);
+    void attachInstance(RTCScene instanced, RTCScene target);
     // What a hit is: the instance id tells the static geometry from the animated.
     const GeometryInfo* geometryOf(unsigned instId, unsigned geomId) const {
         const auto& table =
@@ -245,9 +259,7 @@ struct RenderScene::Impl {
     std::vector<MipTexture> mips;
 };
 
-unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
-                                            const TriangleMesh& mesh, ObjectId id, int material,
-                                            bool shared) {
+RTCGeometry RenderScene::Impl::newTriangles(const TriangleMesh& mesh, bool shared) {
     RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     // Shared, Embree reads the mesh's own arrays instead of copies (18 bytes a triangle fewer
     // on a closed mesh). It loads a vertex with one 16-byte load, so the vertex array needs
@@ -277,6 +289,13 @@ unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
         }
     }
     rtcCommitGeometry(g);
+    return g;
+}
+
+unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
+                                            const TriangleMesh& mesh, ObjectId id, int material,
+                                            bool shared) {
+    RTCGeometry g = newTriangles(mesh, shared);
     const unsigned geomId = rtcAttachGeometry(target, g);
     rtcReleaseGeometry(g);  // the scene holds the reference now
     auto& table = geometries[instance];
@@ -285,13 +304,13 @@ unsigned RenderScene::Impl::attachTriangles(RTCScene target, unsigned instance,
     return geomId;
 }
 
-void RenderScene::Impl::attachInstance(RTCScene instanced) {
+void RenderScene::Impl::attachInstance(RTCScene instanced, RTCScene target) {
     RTCGeometry instance = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_INSTANCE);
     rtcSetGeometryInstancedScene(instance, instanced);
     const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};
     rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
     rtcCommitGeometry(instance);
-    rtcAttachGeometry(scene.get(), instance);
+    rtcAttachGeometry(target, instance);
     rtcReleaseGeometry(instance);
 }
 
@@ -387,7 +406,25 @@ Status RenderScene::Impl::buildEmbree(RayIsa isa) {
         attachTriangles(staticScene.get(), kStaticInstance, environment.rocks(), kIdRocks, -1);
     }
     rtcCommitScene(staticScene.get());
-    attachInstance(staticScene.get());
+    attachInstance(staticScene.get(), scene.get());
+    if (!large) {
+        shadowStatic = embree::Scene(rtcNewScene(device.get()));
+        rtcSetSceneBuildQuality(shadowStatic.get(), RTC_BUILD_QUALITY_HIGH);
+        shadowScene = embree::Scene(rtcNewScene(device.get()));
+        for (const TriangleMesh& mesh : subject.meshes) {
+            if (mesh.triangles.empty()) continue;
+            RTCGeometry g = newTriangles(mesh, true);
+            rtcAttachGeometry(shadowStatic.get(), g);
+            rtcReleaseGeometry(g);
+        }
+        if (!environment.rocks().triangles.empty()) {
+            RTCGeometry g = newTriangles(environment.rocks(), false);
+            rtcAttachGeometry(shadowStatic.get(), g);
+            rtcReleaseGeometry(g);
+        }
+        rtcCommitScene(shadowStatic.get());
+        attachInstance(shadowStatic.get(), shadowScene.get());
+    }
 
     // The top scene is rebuilt for every t: a fast build of some 20k triangles.
     environment.seaweedMesh(time, seaweedMesh);
@@ -395,10 +432,14 @@ Status RenderScene::Impl::buildEmbree(RayIsa isa) {
     if (!seaweedMesh.triangles.empty()) {
         seaweedGeometry =
             attachTriangles(scene.get(), kAnimatedInstance, seaweedMesh, kIdSeaweed, -1);
+        if (shadowScene)
+            rtcAttachGeometry(shadowScene.get(), rtcGetGeometry(scene.get(), seaweedGeometry));
     }
     if (!bubbleMesh.triangles.empty()) {
         bubbleGeometry =
             attachTriangles(scene.get(), kAnimatedInstance, bubbleMesh, kIdBubbles, -1);
+        if (shadowScene)
+            rtcAttachGeometry(shadowScene.get(), rtcGetGeometry(scene.get(), bubbleGeometry));
     }
     return poseAnimated();
 }
@@ -419,6 +460,7 @@ Status RenderScene::Impl::poseAnimated() {
         update(bubbleGeometry, bubbleMesh);
     }
     rtcCommitScene(scene.get());
+    if (shadowScene) rtcCommitScene(shadowScene.get());
     // The error callback records the first failure (an allocation in the rebuild, say); it is
     // reported here rather than thrown through Embree.
     if (errors.code != RTC_ERROR_NONE) return Error::runtime("Embree: " + errors.message);
@@ -457,10 +499,15 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     if (!withMaterial) return s;
 
     glm::dvec3 albedo{0.7};
+    // The ray's width at the hit, across the ray, and on the surface (wider at a slant).
+    const double across = double(s.distance) * spread;
+    s.footprint = across / std::sqrt(std::max(std::abs(glm::dot(s.normal, direction)), 1e-3));
     if (info.id == kIdSeafloor) {
         if (environment.underwater()) {
-            albedo = environment.sandColor(s.position.x, s.position.z);
-            s.shadingNormal = environment.rippleNormal(s.position.x, s.position.z, s.normal);
+            const Environment::Sand sand = environment.sand(s.position.x, s.position.z, s.normal,
+                                                            direction, across, s.footprint);
+            albedo = sand.albedo;
+            s.shadingNormal = sand.normal;
         } else {
             albedo = settings.studio.groundColor;
         }
@@ -530,7 +577,8 @@ glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec
     const glm::dvec3 throughWater = glm::exp(-water.absorption * depth);
     const double shadowStrength = std::exp(-depth / water.shadowFadeDepth);
     const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
-    const double caustic = environment.caustics(hit.position.x, hit.position.z, time);
+    const double caustic =
+        environment.caustics(hit.position.x, hit.position.z, time, hit.footprint);
     return water.sunIntensity * ndl * shadow * caustic * throughWater * glm::dvec3(1.0, 0.97, 0.90);
 }
 
@@ -634,7 +682,7 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
         shadow.r.tnear[lane] = v.shadowBias;
         shadow.r.tfar[lane] = kInfinity;
     }
-    rtcOccluded8(shadowValid, scene.get(), &context, &shadow.r);
+    rtcOccluded8(shadowValid, shadowTarget(), &context, &shadow.r);
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
         const double visibility = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
@@ -750,6 +798,10 @@ struct Srgb8 {
 Srgb8 toSrgb8(float r, float g, float b) {
     return {{linearToSrgb8Fast(r), linearToSrgb8Fast(g), linearToSrgb8Fast(b)}};
 }
+// Adaptive sampling: an object or depth edge refines a pixel only where its two sides differ
+// by more than this many 8-bit steps in a channel.
+constexpr int kEdgeContrast = 2;
+
 int difference(const Srgb8& a, const Srgb8& b) {
     return std::max({std::abs(int(a.c[0]) - int(b.c[0])), std::abs(int(a.c[1]) - int(b.c[1])),
                      std::abs(int(a.c[2]) - int(b.c[2]))});
@@ -777,29 +829,44 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
                 const int bx = std::clamp(x + pair[0], 0, w - 1),
                           by = std::clamp(y + pair[1], 0, h - 1);
                 const std::size_t a = std::size_t(ay) * w + ax, b = std::size_t(by) * w + bx;
-                // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
-                if (image.id[a] != idp || image.id[b] != idp) {
-                    refine = true;
-                    break;
-                }
-                // Depth edges: one part of an object in front of another.
-                const float da = image.depth[a], db = image.depth[b];
-                if (std::isfinite(dp) &&
-                    ((std::isfinite(da) &&
-                      std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
-                     (std::isfinite(db) &&
-                      std::abs(dp - db) > rules.depthRatio * std::min(dp, db)))) {
-                    refine = true;
-                    break;
-                }
+                const Srgb8 &ca = colours[a], &cb = colours[b];
                 // Colour that does not change linearly through the pixel (an edge, a thin line,
                 // detail): a smooth gradient, however steep, is sampled well by its centre.
-                const Srgb8 &ca = colours[a], &cb = colours[b];
                 for (int c = 0; c < 3 && !refine; ++c) {
                     const int curvature = 2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c]);
                     refine = std::abs(curvature) > 2 * rules.neighbourContrast;
                 }
                 if (refine) break;
+                // Edges of objects and in depth count only where the two sides differ in colour:
+                // far away, fog makes them the water's colour, and more samples would change
+                // the pixel by less than kEdgeContrast steps.
+                const bool contrastA = difference(cp, ca) > kEdgeContrast;
+                const bool contrastB = difference(cp, cb) > kEdgeContrast;
+                if (!contrastA && !contrastB) continue;
+                // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
+                if ((contrastA && image.id[a] != idp) || (contrastB && image.id[b] != idp)) {
+                    refine = true;
+                    break;
+                }
+                // Depth edges: one part of an object in front of another. Inverse depth is
+                // linear across the image on a plane, however slanted, so a plane seen at a
+                // grazing angle (the far seafloor, where depth grows fast from row to row) is
+                // no edge, and a step in depth is one.
+                const float da = image.depth[a], db = image.depth[b];
+                if (std::isfinite(dp) && std::isfinite(da) && std::isfinite(db)) {
+                    const float curvature = std::abs(2.0f / dp - 1.0f / da - 1.0f / db);
+                    if (curvature * dp > rules.depthRatio) {
+                        refine = true;
+                        break;
+                    }
+                } else if (std::isfinite(dp) &&
+                           ((contrastA && std::isfinite(da) &&
+                             std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
+                            (contrastB && std::isfinite(db) &&
+                             std::abs(dp - db) > rules.depthRatio * std::min(dp, db)))) {
+                    refine = true;
+                    break;
+                }
             }
             marks[p] = refine ? 1 : 0;
         }

@@ -1,5 +1,5 @@
 // The underwater environment of the built-in scene: seeded placement, framing of the wreck,
-// and animation that changes only what moves.
+// animation that changes only what moves, and procedural patterns filtered over a footprint.
 #include "environment.h"
 
 #include <gtest/gtest.h>
@@ -25,6 +25,56 @@ Bounds wreckBounds() {
     b.extend(glm::vec3(-12.0f, -1.0f, -7.0f));
     b.extend(glm::vec3(12.0f, 4.0f, 7.0f));
     return b;
+}
+
+// The caustics, the sand's colour and its ripples over a footprint W wide are, within a few
+// percent, the mean of point samples over the W x W square: much closer to it than the one
+// point at the centre, which is what a pixel of one sample saw before they were filtered.
+TEST(Environment, FilteredPatternsAreTheAverageOfTheirFootprint) {
+    SceneSettings settings = builtInSettings();
+    Environment env(settings, 1.0);
+    const glm::dvec3 up{0.0, 1.0, 0.0}, down{0.0, -1.0, 0.0};
+    constexpr double kWidth = 6.0;  // two caustic cells, 20 sand grains, 2.7 ripple waves
+    constexpr int kGrid = 48;
+    double filteredError[3] = {0, 0, 0}, pointError[3] = {0, 0, 0};
+    int points = 0;
+    for (int i = 0; i < 40; ++i) {
+        const double x = -50.0 + 2.37 * i, z = 30.0 - 1.91 * i, t = 0.3 * i;
+        double mean[3] = {0, 0, 0};
+        for (int a = 0; a < kGrid; ++a) {
+            for (int b = 0; b < kGrid; ++b) {
+                const double px = x + kWidth * ((a + 0.5) / kGrid - 0.5);
+                const double pz = z + kWidth * ((b + 0.5) / kGrid - 0.5);
+                const Environment::Sand sand = env.sand(px, pz, up);
+                mean[0] += env.caustics(px, pz, t);
+                mean[1] += sand.albedo.r;
+                mean[2] += sand.normal.x;
+            }
+        }
+        for (double& m : mean) m /= double(kGrid) * kGrid;
+        const Environment::Sand point = env.sand(x, z, up);
+        const Environment::Sand filtered = env.sand(x, z, up, down, kWidth, kWidth);
+        const double pointValues[3] = {env.caustics(x, z, t), point.albedo.r, point.normal.x};
+        const double filteredValues[3] = {env.caustics(x, z, t, kWidth), filtered.albedo.r,
+                                          filtered.normal.x};
+        for (int k = 0; k < 3; ++k) {
+            filteredError[k] += std::abs(filteredValues[k] - mean[k]);
+            pointError[k] += std::abs(pointValues[k] - mean[k]);
+        }
+        ++points;
+    }
+    for (int k = 0; k < 3; ++k) {
+        SCOPED_TRACE(k == 0 ? "caustics" : k == 1 ? "sand colour" : "ripple normal");
+        EXPECT_LT(filteredError[k], 0.5 * pointError[k]);
+    }
+    // Mean absolute errors: caustic light is about 1 on average, the sand's red about 0.45,
+    // the ripples tilt the normal by up to 0.2.
+    EXPECT_LT(filteredError[0] / points, 0.05);
+    EXPECT_LT(filteredError[1] / points, 0.01);
+    EXPECT_LT(filteredError[2] / points, 0.02);
+    // A footprint of 0 is the point sample.
+    EXPECT_EQ(env.caustics(3.0, 4.0, 1.0, 0.0), env.caustics(3.0, 4.0, 1.0));
+    EXPECT_EQ(env.sand(3.0, 4.0, up, down, 0.0, 0.0).normal, env.sand(3.0, 4.0, up).normal);
 }
 
 TEST(Environment, PlacementIsIdenticalForTheSameSeedAndDiffersForAnother) {
