@@ -23,7 +23,12 @@ namespace {
 
 // Fixed encoder threads keep the video identical whatever --threads is.
 constexpr const char* kEncoderThreads = "2";
-constexpr const char* kQuality = "18";  // x264 constant rate factor: visually lossless
+// x264's constant rate factor and preset: `veryfast` at 16 takes less than half the CPU time
+// of `medium` at 18 (which the encoder shares with the renderer) and is closer to the frames
+// (49.3 against 49.0 dB PSNR in YUV 4:2:0 on the built-in fly-through), for files about a
+// quarter larger (BENCHMARKS.md "Final frames").
+constexpr const char* kQuality = "16";
+constexpr const char* kPreset = "veryfast";
 
 std::string fpsText(double fps) {
     char text[32];
@@ -101,7 +106,7 @@ Status waitFor(int pid, const std::filesystem::path& file, const std::filesystem
 }
 
 std::vector<std::string> encoderArgs() {
-    return {"-c:v",    "libx264",  "-preset",       "medium",    "-crf",       kQuality, "-pix_fmt",
+    return {"-c:v",    "libx264",  "-preset",       kPreset,     "-crf",       kQuality, "-pix_fmt",
             "yuv420p", "-threads", kEncoderThreads, "-movflags", "+faststart", "-f",     "mp4"};
 }
 
