@@ -39,7 +39,11 @@ struct AdaptiveSampling {
     // Colours are compared as the 8-bit sRGB values they are written as, by their largest
     // channel difference.
     int neighbourContrast = 6;
-    float depthRatio = 0.1f;  // |d1 - d2| > depthRatio * min(d1, d2) is a depth edge
+    // A depth edge: inverse depth bends through a pixel by more than depthRatio of its own
+    // (|2 / d - 1 / d1 - 1 / d2| > depthRatio / d for the neighbours d1, d2 on either side;
+    // beside open water, |d - d1| > depthRatio * min(d, d1)). Object and depth edges count only
+    // where the two sides' colours differ by more than 2 steps.
+    float depthRatio = 0.1f;
     int secondStageSamples = 4;
     int sampleSpread = 10;  // the spread of a pixel's samples that asks for more
 };
