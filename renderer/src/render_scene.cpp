@@ -269,35 +269,30 @@ struct RenderScene::Impl {
     std::vector<MipTexture> mips;
 };
 
+namespace {
+
+// One of a geometry's buffers: Embree reads `items` in place when shared, else a copy of them.
+template <class Item>
+void setGeometryBuffer(RTCGeometry g, RTCBufferType type, RTCFormat format,
+                       const std::vector<Item>& items, bool shared) {
+    if (shared) {
+        rtcSetSharedGeometryBuffer(g, type, 0, format, items.data(), 0, sizeof(Item), items.size());
+        return;
+    }
+    void* copy = rtcSetNewGeometryBuffer(g, type, 0, format, sizeof(Item), items.size());
+    if (copy && !items.empty()) std::memcpy(copy, items.data(), items.size() * sizeof(Item));
+}
+
+}  // namespace
+
 RTCGeometry RenderScene::Impl::newTriangles(const TriangleMesh& mesh, bool shared) {
     RTCGeometry g = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     // Shared, Embree reads the mesh's own arrays instead of copies (18 bytes a triangle fewer
     // on a closed mesh). It loads a vertex with one 16-byte load, so the vertex array needs
     // capacity for one more float after the last vertex (buildEmbree sees to it).
-    if (shared && mesh.positions.capacity() > mesh.positions.size()) {
-        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                   mesh.positions.data(), 0, sizeof(glm::vec3),
-                                   mesh.positions.size());
-    } else {
-        auto* vertices = static_cast<float*>(
-            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                    3 * sizeof(float), mesh.positions.size()));
-        if (vertices && !mesh.positions.empty()) {
-            std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
-        }
-    }
-    if (shared) {
-        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                   mesh.triangles.data(), 0, sizeof(glm::uvec3),
-                                   mesh.triangles.size());
-    } else {
-        auto* indices = static_cast<unsigned*>(
-            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                    3 * sizeof(unsigned), mesh.triangles.size()));
-        if (indices && !mesh.triangles.empty()) {
-            std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * sizeof(glm::uvec3));
-        }
-    }
+    setGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, mesh.positions,
+                      shared && mesh.positions.capacity() > mesh.positions.size());
+    setGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3, mesh.triangles, shared);
     rtcCommitGeometry(g);
     return g;
 }
