@@ -280,9 +280,13 @@ Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
             std::string exceeded;
             if (easeMotion(keyframes, report.rates, segments, settings, eased, exceeded)) {
                 if (++easings > settings.easeAttempts) {
-                    return Error::runtime("playback: " + exceeded + " and easing the keyframes (" +
-                                          std::to_string(settings.easeAttempts) +
-                                          " rounds) did not slow it");
+                    // Easing moves keyframe values towards each other; what it cannot slow is
+                    // the pitch the spline adds between keyframes far apart on the orbit.
+                    return Error::runtime(
+                        "playback: " + exceeded + " and easing the keyframes (" +
+                        std::to_string(settings.easeAttempts) +
+                        " rounds) did not slow it; more keyframes (planner.nodes) shorten the "
+                        "turns between them, or raise the limit");
                 }
                 --attempt;  // easing rounds do not use up the clearance repair's attempts
                 continue;

@@ -1,6 +1,7 @@
 // The built-in site (scenes/site/scene.json): the wreck and a crate 15 units from it, a point of
 // interest on the crate's lid node, free yaw and a pitch-rate limit, planned end to end.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include "flypath/assets/scene_file.h"
 #include "flypath/pipeline/plan_scene.h"
@@ -64,6 +65,29 @@ TEST(Site, EverySubjectAndThePointAreFramedWithinTheMotionLimits) {
         measureRates(frames, scene->settings().orbit.centre, scene->settings().render.fps);
     EXPECT_LE(rates.pitchDegS, 4.0 + 1e-9) << "at frame " << rates.pitchFrame;
     EXPECT_NEAR(file.playback.maxPitchRateDegS, rates.pitchDegS, 1e-9);
+}
+
+// Aiming, the points term, yaw and the easing keep the plan a function of the seed alone.
+TEST(Site, ThePlanIsTheSameOnOneAndTwoThreads) {
+    auto settings = loadSceneFile(siteScene());
+    ASSERT_TRUE(settings.ok()) << settings.error().message;
+    settings->planner.rootCandidates = 40;  // quicker; the path keeps its 12 keyframes
+    auto scene = loadRenderScene(settings.value());
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    std::vector<std::string> paths;
+    for (int threads : {1, 2}) {
+        tbb::task_arena arena(threads);
+        arena.execute([&] {
+            PlanRequest request = PlanRequest::from(scene->settings());
+            request.checkFraming = false;
+            auto plan = planScene(scene.value(), request);
+            ASSERT_TRUE(plan.ok()) << plan.error().message;
+            PathFile file = makePathFile(plan.value(), scene.value(), SceneReference{}, request);
+            paths.push_back(pathFileToJson(file));
+        });
+    }
+    ASSERT_EQ(paths.size(), 2u);
+    EXPECT_EQ(paths[0], paths[1]);
 }
 
 }  // namespace

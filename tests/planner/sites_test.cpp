@@ -195,5 +195,20 @@ TEST(Sites, PlaybackEasesKeyframesUntilNoFrameTurnsTooFast) {
     EXPECT_GT(free->report.rates.pitchDegS, 4.0);
 }
 
+TEST(Sites, ALimitTheSplineCannotMeetIsAnErrorThatSaysWhy) {
+    // Three keyframes half an orbit apart at one pitch: between them the spline's turn raises
+    // the pitch, which moving the keyframes' pitches together cannot slow.
+    std::vector<CameraConfig> keys;
+    for (int k = 0; k < 3; ++k) keys.push_back({180.0 * k, 27.0, 8.0, 40.0, 0.0});
+    PlaybackSettings settings;
+    settings.maxPitchRateDegS = 0.5;
+    Expected<RepairedPath> repaired = repairForPlayback(keys, OrbitSettings{}, 50.0, settings,
+                                                        [](const glm::dvec3& p) { return p.y; });
+    ASSERT_FALSE(repaired);
+    EXPECT_NE(repaired.error().message.find("max_pitch_rate_deg_s"), std::string::npos)
+        << repaired.error().message;
+    EXPECT_NE(repaired.error().message.find("planner.nodes"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace flypath
