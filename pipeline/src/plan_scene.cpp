@@ -93,8 +93,7 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
             for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
                 Evaluation& evaluation = path.keyframes[k].evaluation;
                 if (std::binary_search(changed.begin(), changed.end(), int(k)) && evaluation.valid)
-                    evaluation.quality += pointDemandBonus(evaluation.scores, framed, problem,
-                                                           problem.pointFramedDistance);
+                    evaluation.quality += pointDemandBonus(evaluation.scores, framed, problem);
                 for (std::size_t p = 0; p < framed.size() && p < evaluation.scores.points.size();
                      ++p)
                     framed[p] += evaluation.scores.points[p].framed ? 1 : 0;

@@ -86,7 +86,7 @@ StepLimits stepLimits(const PlanningProblem& problem) {
 }
 
 double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framedBefore,
-                        const PlanningProblem& problem, double framedDistance) {
+                        const PlanningProblem& problem) {
     if (problem.points.empty() || scores.points.size() != problem.points.size()) return 0.0;
     double sum = 0.0;
     int needed = 0;
@@ -98,7 +98,7 @@ double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framed
         if (point.framed) {
             sum += 1.0;
         } else if (point.visible) {
-            const double reach = 4.0 * framedDistance;
+            const double reach = 4.0 * problem.pointFramedDistance;
             sum += 0.25 * std::max(0.0, 1.0 - point.thirdsDistance / reach);
         }
     }
@@ -222,8 +222,7 @@ std::vector<int> PrmPlanner::framedOnChain(int node) const {
 void PrmPlanner::insert(const CameraConfig& config, int parent, const Evaluation& scored) {
     Evaluation evaluation = scored;
     if (!problem_.points.empty() && evaluation.valid) {
-        evaluation.quality += pointDemandBonus(evaluation.scores, framedOnChain(parent), problem_,
-                                               problem_.pointFramedDistance);
+        evaluation.quality += pointDemandBonus(evaluation.scores, framedOnChain(parent), problem_);
     }
     RoadmapNode node;
     node.config = config;
@@ -253,20 +252,22 @@ PlanStatus PrmPlanner::chooseRoot() {
     std::vector<Evaluation> evaluations = problem_.scorer(candidates);
     evaluations_ += static_cast<long>(candidates.size());
     if (evaluations.size() != candidates.size()) return PlanStatus::ScorerFailed;
-    if (!problem_.points.empty()) {
-        for (Evaluation& evaluation : evaluations) {
-            if (evaluation.valid)
-                evaluation.quality +=
-                    pointDemandBonus(evaluation.scores, {}, problem_, problem_.pointFramedDistance);
-        }
-    }
+    // Ranked as insert() will score them: with the points bonus of a path that starts there.
+    const auto rootQuality = [&](std::size_t i) {
+        return evaluations[i].quality +
+               (problem_.points.empty() ? 0.0
+                                        : pointDemandBonus(evaluations[i].scores, {}, problem_));
+    };
     int best = -1;
+    double bestQuality = 0.0;
     for (std::size_t i = 0; i < evaluations.size(); ++i) {
         if (!evaluations[i].valid) continue;
         // Strictly greater: ties go to the lowest index.
-        if (best < 0 ||
-            evaluations[i].quality > evaluations[static_cast<std::size_t>(best)].quality)
+        const double q = rootQuality(i);
+        if (best < 0 || q > bestQuality) {
             best = static_cast<int>(i);
+            bestQuality = q;
+        }
     }
     if (best < 0) return PlanStatus::NoValidRoot;
     for (std::size_t i = 0; i < evaluations.size(); ++i) {
@@ -274,12 +275,8 @@ PlanStatus PrmPlanner::chooseRoot() {
         rootPoints_.push_back({candidates[i].pitchDeg, candidates[i].height, candidates[i].radius});
         rootOffsets_.push_back(evaluations[i].scores.thirdsOffset);
     }
-    // The root's quality already holds its points bonus (no keyframes before it).
-    const std::vector<AimPoint> points = std::move(problem_.points);
-    problem_.points.clear();
     insert(candidates[static_cast<std::size_t>(best)], -1,
            evaluations[static_cast<std::size_t>(best)]);
-    problem_.points = points;
     reportProgress();
     return PlanStatus::Solved;
 }

@@ -100,16 +100,17 @@ TEST(Sites, ThePointsTermCountsOnlyPointsThePathStillNeeds) {
     PlanningProblem problem = openProblem();
     problem.points = {{{0.0, 0.0, 0.0}, 2}, {{1.0, 0.0, 0.0}, 1}};
     problem.pointWeight = 0.5;
+    problem.pointFramedDistance = 0.04;
     ViewScores scores;
     scores.points = {{true, 0.01, true}, {true, 0.5, false}};
     // Point 0 framed (1), point 1 visible but far (0): mean 0.5 over two needed points.
-    EXPECT_NEAR(pointDemandBonus(scores, {0, 0}, problem, 0.04), 0.5 * 0.5, 1e-12);
+    EXPECT_NEAR(pointDemandBonus(scores, {0, 0}, problem), 0.5 * 0.5, 1e-12);
     // Point 0 already framed twice on the path: only point 1 is needed, and it is not framed.
-    EXPECT_NEAR(pointDemandBonus(scores, {2, 0}, problem, 0.04), 0.0, 1e-12);
+    EXPECT_NEAR(pointDemandBonus(scores, {2, 0}, problem), 0.0, 1e-12);
     // Near an intersection it earns part of a framing, so random children can climb to it.
     scores.points[1].thirdsDistance = 0.08;
-    EXPECT_NEAR(pointDemandBonus(scores, {2, 0}, problem, 0.04), 0.5 * 0.25 * 0.5, 1e-12);
-    EXPECT_EQ(pointDemandBonus(scores, {2, 1}, problem, 0.04), 0.0);
+    EXPECT_NEAR(pointDemandBonus(scores, {2, 0}, problem), 0.5 * 0.25 * 0.5, 1e-12);
+    EXPECT_EQ(pointDemandBonus(scores, {2, 1}, problem), 0.0);
 }
 
 TEST(Sites, StepLimitsFollowTheMotionLimits) {

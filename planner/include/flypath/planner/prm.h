@@ -68,7 +68,7 @@ StepLimits stepLimits(const PlanningProblem& problem);
 // path, `framedBefore`), of 1 for a framed point and up to 0.25 for a visible one near an
 // intersection (within 4 x point_framed_distance), so random children can climb towards it.
 double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framedBefore,
-                        const PlanningProblem& problem, double framedDistance);
+                        const PlanningProblem& problem);
 
 // `config` turned so that `point` lands on the thirds intersection nearest where it projects:
 // pitch always, yaw when camera.yaw_range_deg allows, and, without yaw, the radius within
