@@ -47,8 +47,9 @@ void BM_BareRayCast(benchmark::State& state) {
 BENCHMARK(BM_BareRayCast)->Arg(64)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // BENCHMARKS.md "Final frames": 1280x720 frames of one view, shaded, with shadows, tiles on
-// the pool. BM_RenderFrame/default is what `render` does by default (adaptive sampling, up to
-// RenderSettings::spp); /1, /4 and /16 are fixed samples a pixel, for comparison. Counters:
+// the pool. BM_RenderFrame/default is what `render` does by default on the built-in scene
+// (adaptive sampling up to its render.spp), /adaptive16 the same up to 16 samples; /1, /4 and /16
+// are fixed samples a pixel, for comparison. Counters:
 // frames and pixels a second, primary rays a pixel, and the PSNR (8-bit sRGB, dB) against a
 // 64-spp fixed render of the same view (rendered once, outside the timing).
 const CameraPose& frameView(const RenderScene& scene) {
@@ -103,13 +104,24 @@ void BM_RenderFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(4)->Arg(16)->UseRealTime()->Unit(benchmark::kMillisecond);
 
+// What `render`, `still` and `run` do by default on the built-in scene: its scene.json's
+// render settings (adaptive, up to its render.spp of 4 samples a pixel; scripts/run.sh).
 void BM_RenderFrameDefault(benchmark::State& state) {
+    const RenderScene* scene = builtInSceneOrSkip(state);
+    if (!scene) return;
+    renderFrames(state, frameRenderOptions(scene->settings().render));
+}
+// Adaptive up to 16 samples: what a scene file that gives no render.spp gets.
+void BM_RenderFrameAdaptive16(benchmark::State& state) {
     renderFrames(state, frameRenderOptions(RenderSettings{}));
 }
-// Named BM_RenderFrame/default, beside the fixed ones.
+// Named BM_RenderFrame/default and /adaptive16, beside the fixed ones.
 const auto* registeredDefault =
     benchmark::RegisterBenchmark("BM_RenderFrame/default", BM_RenderFrameDefault) -> UseRealTime()
         -> Unit(benchmark::kMillisecond);
+const auto* registeredAdaptive16 =
+    benchmark::RegisterBenchmark("BM_RenderFrame/adaptive16", BM_RenderFrameAdaptive16)
+        -> UseRealTime() -> Unit(benchmark::kMillisecond);
 
 // Preparing the scene for a new time t: seaweed and bubbles re-posed, the scene recommitted.
 void BM_SetTime(benchmark::State& state) {

@@ -5,3 +5,6 @@ flypath_module(renderer
           src/texture_filter.cpp
   PUBLIC flypath::core
   PRIVATE embree TBB::tbb)
+# Shading calls sqrt and friends for every sample: without errno (which nothing here reads) they
+# are single instructions instead of a call guarded by a branch. The results are the same.
+target_compile_options(flypath_renderer PRIVATE -fno-math-errno)

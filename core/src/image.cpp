@@ -41,18 +41,27 @@ struct SrgbThresholds {
         fillBuckets();
     }
     // The value at the start of each bucket of floats that share their top bits (exponent and
-    // kBucketBits of mantissa), from kFirstBucket (below which every float maps to 0) to 1.0:
-    // a bucket is narrower than the steps near 1, so at most a few thresholds fall inside one
-    // and a lookup is the bucket's start and a step or two up.
-    static constexpr int kBucketShift = 23 - 7;
+    // 9 bits of mantissa), from kFirstBucket (below which every float maps to 0) to 1.0: a
+    // bucket is narrower than the steps, so at most one threshold falls inside one (the
+    // constructor checks; `steps` is the most) and a lookup is the bucket's start and one
+    // comparison, without a branch.
+    static constexpr int kBucketShift = 23 - 9;
     static constexpr std::uint32_t kFirstBucket = 0x38000000u >> kBucketShift;  // 2^-15
     static constexpr std::uint32_t kEndBucket = 0x3F800000u >> kBucketShift;    // 1.0
     std::array<std::uint8_t, kEndBucket - kFirstBucket> buckets{};
+    // thresholds with a 256th entry above every value below 1.
+    std::array<float, 256> above{};
+    int steps = 0;
     void fillBuckets() {
+        std::copy(thresholds.begin(), thresholds.end(), above.begin());
+        above[255] = 2.0f;
         for (std::uint32_t b = kFirstBucket; b < kEndBucket; ++b) {
             const float start = std::bit_cast<float>(b << kBucketShift);
-            buckets[b - kFirstBucket] = std::uint8_t(
-                std::upper_bound(thresholds.begin(), thresholds.end(), start) - thresholds.begin());
+            const float end = std::bit_cast<float>(((b + 1) << kBucketShift) - 1);
+            const auto first = std::upper_bound(thresholds.begin(), thresholds.end(), start);
+            const auto last = std::upper_bound(thresholds.begin(), thresholds.end(), end);
+            buckets[b - kFirstBucket] = std::uint8_t(first - thresholds.begin());
+            steps = std::max(steps, int(last - first));
         }
     }
     std::uint8_t operator()(float linear) const {
@@ -61,7 +70,10 @@ struct SrgbThresholds {
         const std::uint32_t bucket = std::bit_cast<std::uint32_t>(linear) >> kBucketShift;
         if (bucket < kFirstBucket) return 0;
         unsigned value = buckets[bucket - kFirstBucket];
-        while (value < 255 && linear >= thresholds[value]) ++value;
+        value += unsigned(linear >= above[value]);
+        if (steps > 1) {  // not with these buckets; kept so a change of kBucketShift stays exact
+            while (value < 255 && linear >= thresholds[value]) ++value;
+        }
         return std::uint8_t(value);
     }
 };

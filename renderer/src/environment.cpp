@@ -4,6 +4,7 @@
 #include <cmath>
 #include <glm/gtc/constants.hpp>
 
+#include "fast_math.h"
 #include "procedural.h"
 
 namespace flypath {
@@ -445,37 +446,60 @@ void Environment::Tile::build(int tileSize, std::vector<glm::vec2> texels) {
     }
 }
 
-glm::vec2 Environment::Tile::bilinear(int level, double u, double v) const {
-    // Sizes are powers of two, so wrapping is a mask; this sits on the hot shading path.
-    const int side = size >> level;
-    const int mask = side - 1;
-    const double x = u * side - 0.5, y = v * side - 0.5;
-    // floor without a libm call (the build targets baseline x86-64, without SSE4.1's round).
-    auto floorInt = [](double d) {
-        const auto i = std::int64_t(d);
-        return i - std::int64_t(double(i) > d);
-    };
-    const std::int64_t ix = floorInt(x), iy = floorInt(y);
-    const int x0 = int(ix & mask), y0 = int(iy & mask);
-    const int x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-    const float tx = float(x - double(ix)), ty = float(y - double(iy));
-    const std::vector<glm::vec2>& values = levels[std::size_t(level)];
-    const glm::vec2* row0 = &values[std::size_t(y0) * side];
-    const glm::vec2* row1 = &values[std::size_t(y1) * side];
-    const glm::vec2 a = row0[x0] + (row0[x1] - row0[x0]) * tx;
-    const glm::vec2 b = row1[x0] + (row1[x1] - row1[x0]) * tx;
-    return a + (b - a) * ty;
+void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f8 v,
+                                 fastmath::f8& outX, fastmath::f8& outY) const {
+    using namespace fastmath;
+    // Sizes are powers of two, so wrapping is a mask.
+    const i8 side = splati(size) >> level;
+    const f8 sideF = toFloat(side);
+    const f8 x = u * sideF - splat(0.5f), y = v * sideF - splat(0.5f);
+    const i8 ix = floorToInt(x), iy = floorToInt(y);
+    const f8 tx = x - toFloat(ix), ty = y - toFloat(iy);
+    const i8 mask = side - 1;
+    const i8 x0 = ix & mask, y0 = iy & mask;
+    const i8 x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
+    // The four corners of every lane: components x and y of 00, 10, 01, 11.
+    alignas(32) float corner[8][kLanes];
+    for (int lane = 0; lane < kLanes; ++lane) {
+        const glm::vec2* values = levels[std::size_t(level[lane])].data();
+        const glm::vec2* row0 = values + std::size_t(y0[lane]) * std::size_t(side[lane]);
+        const glm::vec2* row1 = values + std::size_t(y1[lane]) * std::size_t(side[lane]);
+        const glm::vec2 c00 = row0[x0[lane]], c10 = row0[x1[lane]];
+        const glm::vec2 c01 = row1[x0[lane]], c11 = row1[x1[lane]];
+        corner[0][lane] = c00.x;
+        corner[1][lane] = c00.y;
+        corner[2][lane] = c10.x;
+        corner[3][lane] = c10.y;
+        corner[4][lane] = c01.x;
+        corner[5][lane] = c01.y;
+        corner[6][lane] = c11.x;
+        corner[7][lane] = c11.y;
+    }
+    const auto lerp = [](f8 a, f8 b, f8 t) { return a + (b - a) * t; };
+    outX = lerp(lerp(load8(corner[0]), load8(corner[2]), tx),
+                lerp(load8(corner[4]), load8(corner[6]), tx), ty);
+    outY = lerp(lerp(load8(corner[1]), load8(corner[3]), tx),
+                lerp(load8(corner[5]), load8(corner[7]), tx), ty);
 }
 
-glm::vec2 Environment::Tile::sample(double u, double v, double texels) const {
-    if (!(texels > 1.0)) return bilinear(0, u, v);  // also NaN
+void Environment::Tile::sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& outX,
+                               fastmath::f8& outY) const {
+    using namespace fastmath;
     const int top = int(levels.size()) - 1;
-    const double lod = std::min(std::log2(texels), double(top));
-    const int lower = std::min(int(lod), top);
-    const float t = float(lod - lower);
-    const glm::vec2 a = bilinear(lower, u, v);
-    if (lower == top || t <= 0.0f) return a;
-    return a + (bilinear(lower + 1, u, v) - a) * t;
+    // Level 0 up to one texel (NaN included), trilinear between the two levels around lod
+    // above it, the coarsest level beyond.
+    lod = min(max(lod, splat(0.0f)), splat(float(top)));
+    const i8 lower = __builtin_convertvector(lod, i8);
+    const f8 t = lod - toFloat(lower);
+    bilinear(lower, u, v, outX, outY);
+    bool blend = false;
+    for (int lane = 0; lane < kLanes; ++lane) blend |= t[lane] > 0.0f;
+    if (!blend) return;
+    const i8 upper = lower - (lower < splati(top));  // true is -1; the top level stays
+    f8 x, y;
+    bilinear(upper, u, v, x, y);
+    outX += (x - outX) * t;
+    outY += (y - outY) * t;
 }
 
 void Environment::bakeTiles() {
@@ -551,68 +575,127 @@ void Environment::bakeTiles() {
 }
 
 double Environment::caustics(double x, double z, double t, double footprint) const {
-    const double scale = water_.causticsScale * scale_ * kCausticCellsPerTile;
-    const double speed = water_.causticsSpeed * 0.05;
-    const double texels = footprint / scale * kCausticTileSize;
-    // Two layers drifting across each other: their product flickers like real caustics.
-    const glm::vec2 a =
-        causticTile_.sample(x / scale + speed * t, z / scale + 0.6 * speed * t, texels);
-    const glm::vec2 b = causticTile_.sample(-z / (1.37 * scale) + 0.8 * speed * t,
-                                            x / (1.37 * scale) - speed * t, texels / 1.37);
-    const double network = double(a.y) * double(b.y) + 0.25 * (double(a.x) + double(b.x));
-    return 1.0 + water_.causticsStrength * (1.6 * network - 0.45);
+    double out = 0.0;
+    caustics(&x, &z, t, &footprint, 1, &out);
+    return out;
 }
 
 Environment::Sand Environment::sand(double x, double z, const glm::dvec3& normal,
                                     const glm::dvec3& direction, double across,
                                     double footprint) const {
-    const double world = kSandTileWorldSize * scale_;
-    const glm::vec2 patches =
-        sandTile_.sample(x / world, z / world, footprint / world * kSandTileSize);
+    const SandQuery query{x, z, normal, direction, across, footprint};
     Sand out;
+    sand(&query, 1, &out);
+    return out;
+}
+
+namespace {
+// A footprint of `texels` level-0 texels as a level of detail (0 up to one texel).
+fastmath::f8 levelOfDetail(fastmath::f8 texels) {
+    using namespace fastmath;
+    return select(texels > splat(1.0f), fastmath::log2(texels), splat(0.0f));
+}
+}  // namespace
+
+void Environment::caustics(const double* x, const double* z, double t, const double* footprint,
+                           int count, double* out) const {
+    using namespace fastmath;
+    alignas(32) float xs[kLanes] = {}, zs[kLanes] = {}, fs[kLanes] = {};
+    for (int lane = 0; lane < count; ++lane) {
+        xs[lane] = float(x[lane]);
+        zs[lane] = float(z[lane]);
+        fs[lane] = float(footprint[lane]);
+    }
+    const f8 X = load8(xs), Z = load8(zs);
+    const double scale = water_.causticsScale * scale_ * kCausticCellsPerTile;
+    const float inverse = float(1.0 / scale), across = float(1.0 / (1.37 * scale));
+    const double speed = water_.causticsSpeed * 0.05;
+    // The second layer is 1.37 times larger: its footprint is log2(1.37) levels finer.
+    const f8 lod = levelOfDetail(load8(fs) * splat(inverse * kCausticTileSize));
+    constexpr float kLog2Of137 = 0.45417589f;
+    // Two layers drifting across each other: their product flickers like real caustics.
+    f8 ax, ay, bx, by;
+    causticTile_.sample(X * splat(inverse) + splat(float(speed * t)),
+                        Z * splat(inverse) + splat(float(0.6 * speed * t)), lod, ax, ay);
+    causticTile_.sample(Z * splat(-across) + splat(float(0.8 * speed * t)),
+                        X * splat(across) - splat(float(speed * t)), lod - splat(kLog2Of137), bx,
+                        by);
+    const f8 network = ay * by + splat(0.25f) * (ax + bx);
+    const f8 light = splat(1.0f) +
+                     splat(float(water_.causticsStrength)) * (splat(1.6f) * network - splat(0.45f));
+    for (int lane = 0; lane < count; ++lane) out[lane] = double(light[lane]);
+}
+
+void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
+    using namespace fastmath;
+    alignas(32) float q[11][kLanes] = {};
+    for (int lane = 0; lane < count; ++lane) {
+        const SandQuery& s = queries[lane];
+        const double values[11] = {
+            s.x,           s.z,           s.normal.x, s.normal.y,  s.normal.z, s.direction.x,
+            s.direction.y, s.direction.z, s.across,   s.footprint, 0.0};
+        for (int k = 0; k < 11; ++k) q[k][lane] = float(values[k]);
+    }
+    const f8 X = load8(q[0]), Z = load8(q[1]);
+    const f8 nx = load8(q[2]), ny = load8(q[3]), nz = load8(q[4]);
+    const f8 dx = load8(q[5]), dy = load8(q[6]), dz = load8(q[7]);
+    const f8 across = load8(q[8]), footprint = load8(q[9]);
+
+    const float inverseWorld = float(1.0 / (kSandTileWorldSize * scale_));
+    f8 patchX, patchY;
+    sandTile_.sample(X * splat(inverseWorld), Z * splat(inverseWorld),
+                     levelOfDetail(footprint * splat(inverseWorld * kSandTileSize)), patchX,
+                     patchY);
     // Grains: one hash per small cell, no interpolation. Their mean is 0: under a footprint of
     // many cells the grain fades out (the weight that minimises the expected error of one
     // cell's value against the footprint's average is about the share of the footprint one
     // cell covers).
-    const double cell = 0.3 * scale_;
-    const double cells = footprint / cell;
-    const double grain = 1.0 / (1.0 + cells * cells);
-    const double speckle =
-        procedural::unit(procedural::hash(seed_ ^ kSandSalt, std::int64_t(std::floor(x / cell)),
-                                          std::int64_t(std::floor(z / cell)))) -
-        0.5;
-    const glm::dvec3 light{0.56, 0.50, 0.39}, dark{0.36, 0.33, 0.27};
-    out.albedo = glm::mix(
-        dark, light, std::clamp(0.55 + 0.6 * double(patches.x) + 0.08 * grain * speckle, 0.0, 1.0));
+    const float inverseCell = float(1.0 / (0.3 * scale_));
+    const f8 cells = footprint * splat(inverseCell);
+    const f8 grain = splat(1.0f) / (splat(1.0f) + cells * cells);
+    const i8 cellX = floorToInt(X * splat(inverseCell)), cellZ = floorToInt(Z * splat(inverseCell));
+    alignas(32) float speckles[kLanes] = {};
+    for (int lane = 0; lane < count; ++lane) {
+        speckles[lane] = float(
+            procedural::unit(procedural::hash(seed_ ^ kSandSalt, cellX[lane], cellZ[lane])) - 0.5);
+    }
+    const f8 mixing =
+        min(max(splat(0.55f) + splat(0.6f) * patchX + splat(0.08f) * grain * load8(speckles),
+                splat(0.0f)),
+            splat(1.0f));
+    constexpr float light[3] = {0.56f, 0.50f, 0.39f}, dark[3] = {0.36f, 0.33f, 0.27f};
+    f8 albedo[3];
+    for (int c = 0; c < 3; ++c) albedo[c] = splat(dark[c]) + splat(light[c] - dark[c]) * mixing;
 
-    const double k = glm::two_pi<double>() / (water_.rippleWavelength * scale_);
+    const float k = float(glm::two_pi<double>() / (water_.rippleWavelength * scale_));
+    const f8 rc = splat(float(rippleCos_)), rs = splat(float(rippleSin_));
     // Ripples run across the current; the large sand patches bend their crests a little.
-    const double bend = 3.0 * double(patches.y);
-    const double phase = k * (x * rippleCos_ + z * rippleSin_) + bend;
+    const f8 phase = splat(k) * (X * rc + Z * rs) + splat(3.0f) * patchY;
     // Asymmetric ripples (steep lee side) read as sand rather than a sine wave: the slope
     // goes as c (1 + c / 2) = c + 1/4 + cos(2 phase) / 4 with c = cos(phase).
-    const double c = std::cos(phase);
-    double g1 = 1.0, g2 = 1.0;
-    if (across > 0.0) {
-        // The footprint's extent along the wave direction w (in the ground plane): a ray
-        // footprint `across` wide, on a plane of normal n, spans
-        // across * sqrt(1 + (w.d)^2 / (n.d)^2) along w. A box of that width keeps a wave of
-        // number k at about exp(-(k width)^2 / 24) (the box's variance, as a Gaussian's).
-        const double wd = rippleCos_ * direction.x + rippleSin_ * direction.z;
-        const double nd = std::max(std::abs(glm::dot(normal, direction)), 1e-3);
-        const double kw = k * across;
-        const double kw2 = kw * kw * (1.0 + (wd * wd) / (nd * nd));
-        // A rational stand-in for the Gaussian exp(-q) (the same to second order in q, and
-        // as smooth, without an exp a sample).
-        const double q = kw2 / 24.0;
-        g1 = 1.0 / (1.0 + q * (1.0 + 0.5 * q));
-        const double g1sq = g1 * g1;
-        g2 = g1sq * g1sq;  // twice the wave number
+    const f8 c = fastmath::cos(phase);
+    // Filtered by the footprint: a ray footprint `across` wide, on a plane of normal n, spans
+    // across * sqrt(1 + (w.d)^2 / (n.d)^2) along the wave direction w (in the ground plane).
+    // A box of that width keeps a wave of number k at about exp(-(k width)^2 / 24) (the box's
+    // variance, as a Gaussian's), here by a rational stand-in the same to second order in q,
+    // and as smooth. A point (across 0) keeps the ripples whole.
+    const f8 wd = rc * dx + rs * dz;
+    const f8 nd = max(fastmath::abs(nx * dx + ny * dy + nz * dz), splat(1e-3f));
+    const f8 kw = splat(k) * across;
+    const f8 q24 = kw * kw * (splat(1.0f) + (wd * wd) / (nd * nd)) * splat(1.0f / 24.0f);
+    const f8 g1 = splat(1.0f) / (splat(1.0f) + q24 * (splat(1.0f) + splat(0.5f) * q24));
+    const f8 g1sq = g1 * g1;
+    const f8 g2 = g1sq * g1sq;  // twice the wave number
+    const f8 shape =
+        g1 * c + splat(0.25f) + splat(0.25f) * g2 * (splat(2.0f) * c * c - splat(1.0f));
+    const f8 slope = splat(float(water_.rippleAmplitude * scale_) * k) * shape;
+    const f8 bx = nx - slope * rc, by = ny, bz = nz - slope * rs;
+    const f8 inverseLength = splat(1.0f) / fastmath::sqrt(bx * bx + by * by + bz * bz);
+    for (int lane = 0; lane < count; ++lane) {
+        out[lane].albedo = {albedo[0][lane], albedo[1][lane], albedo[2][lane]};
+        out[lane].normal = {bx[lane] * inverseLength[lane], by[lane] * inverseLength[lane],
+                            bz[lane] * inverseLength[lane]};
     }
-    const double shape = g1 * c + 0.25 + 0.25 * g2 * (2.0 * c * c - 1.0);
-    const double slope = water_.rippleAmplitude * scale_ * k * shape;
-    out.normal = glm::normalize(normal + glm::dvec3(-slope * rippleCos_, 0.0, -slope * rippleSin_));
-    return out;
 }
 
 }  // namespace flypath

@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "fast_math.h"
 #include "flypath/core/mesh.h"
 #include "flypath/core/settings.h"
 
@@ -94,6 +95,20 @@ public:
     Sand sand(double x, double z, const glm::dvec3& normal, const glm::dvec3& direction = {},
               double across = 0.0, double footprint = 0.0) const;
 
+    // The same for up to kLanes points at once (a ray packet's seafloor hits), in single
+    // precision: each lane gets what the one-point functions above give it (they are these with
+    // one lane).
+    static constexpr int kLanes = 8;
+    struct SandQuery {
+        double x = 0.0, z = 0.0;
+        glm::dvec3 normal{0.0, 1.0, 0.0};
+        glm::dvec3 direction{0.0};
+        double across = 0.0, footprint = 0.0;
+    };
+    void sand(const SandQuery* queries, int count, Sand* out) const;
+    void caustics(const double* x, const double* z, double t, const double* footprint, int count,
+                  double* out) const;
+
 private:
     // A square, periodic tile of two values a texel, sampled bilinearly with wrap-around:
     // procedural patterns are baked once at build time so shading a sample is a few texel
@@ -103,9 +118,11 @@ private:
         int size = 0;                                // of level 0, a power of two
         std::vector<std::vector<glm::vec2>> levels;  // level l: (size >> l)^2 texels
         void build(int tileSize, std::vector<glm::vec2> texels);
-        // u, v in tile units (1 = one tile); `texels`: the footprint in level-0 texels.
-        glm::vec2 sample(double u, double v, double texels = 0.0) const;
-        glm::vec2 bilinear(int level, double u, double v) const;
+        // Eight lanes at a level of detail each: log2 of the footprint in level-0 texels.
+        void sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& x,
+                    fastmath::f8& y) const;
+        void bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f8 v, fastmath::f8& x,
+                      fastmath::f8& y) const;
     };
     void bakeTiles();
     void buildRocks(const Bounds& subject);

@@ -15,6 +15,7 @@
 
 #include "embree_handles.h"
 #include "environment.h"
+#include "fast_math.h"
 #include "subject_hierarchy.h"
 #include "texture_filter.h"
 
@@ -88,6 +89,8 @@ struct SurfaceHit {
     // The width of the ray's footprint on the surface (scene units; the geometric mean of the
     // footprint ellipse's axes): what the procedural patterns are filtered over.
     double footprint = 0.0;
+    double across = 0.0;  // the ray's width at the hit, across the ray
+    bool sand = false;    // albedo and shading normal still to come from the seafloor's sand
 };
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
@@ -229,10 +232,16 @@ struct RenderScene::Impl {
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
     // with textures filtered over the footprint of a ray spreading `spread` radians.
     SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread) const;
+    // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
+    // lanes at once.
+    void surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial, double spread,
+                  std::array<SurfaceHit, kPacket>& hits) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
-    glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility) const;
+    // `caustic`: the caustics' light at the hit (Environment::caustics; 1 in the studio).
+    glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility,
+                     double caustic) const;
     glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
-                           double visibility) const;
+                           double visibility, double caustic) const;
     // Primary rays through the image points (px[l], py[l]) of the valid lanes.
     void castPrimary(const View& v, const float* px, const float* py, const int* valid,
                      RTCIntersectContext& context, RayHitPacket& packet,
@@ -257,8 +266,10 @@ struct RenderScene::Impl {
                              int y1, const PacketMask* mask, ImageBuffers& out) const;
     // Adaptive sampling, after one sample a pixel: marks the pixels of rows [y0, y1) that
     // differ from a neighbour (object id, depth, colour).
+    // `srgb`: the image as 8-bit sRGB, `inverseDepth`: 1 / depth (0 on open water).
     void markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
-                        const std::vector<std::uint8_t>& srgb, std::vector<std::uint8_t>& marks,
+                        const std::vector<std::uint8_t>& srgb,
+                        const std::vector<float>& inverseDepth, std::vector<std::uint8_t>& marks,
                         int y0, int y1) const;
     // More samples in the marked pixels of one tile: a second stage for all of them, the rest
     // up to options.spp where the second stage's samples disagree. Returns the rays traced.
@@ -514,12 +525,10 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     // The ray's width at the hit, across the ray, and on the surface (wider at a slant).
     const double across = double(s.distance) * spread;
     s.footprint = across / std::sqrt(std::max(std::abs(glm::dot(s.normal, direction)), 1e-3));
+    s.across = across;
     if (info.id == kIdSeafloor) {
         if (environment.underwater()) {
-            const Environment::Sand sand = environment.sand(s.position.x, s.position.z, s.normal,
-                                                            direction, across, s.footprint);
-            albedo = sand.albedo;
-            s.shadingNormal = sand.normal;
+            s.sand = true;  // surfaces() shades the packet's sand together
         } else {
             albedo = settings.studio.groundColor;
         }
@@ -562,6 +571,32 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     return s;
 }
 
+void RenderScene::Impl::surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial,
+                                 double spread, std::array<SurfaceHit, kPacket>& hits) const {
+    std::array<Environment::SandQuery, kPacket> queries;
+    std::array<int, kPacket> lanes{};
+    int count = 0;
+    for (int lane = 0; lane < kPacket; ++lane) {
+        if (!valid[lane]) continue;
+        SurfaceHit& hit = hits[lane];
+        hit = surface(rh, lane, withMaterial, spread);
+        if (!hit.sand) continue;
+        const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
+        queries[std::size_t(count)] = {hit.position.x, hit.position.z, hit.normal,
+                                       direction,      hit.across,     hit.footprint};
+        lanes[std::size_t(count++)] = lane;
+    }
+    if (count == 0) return;
+    std::array<Environment::Sand, kPacket> sand;
+    environment.sand(queries.data(), count, sand.data());
+    for (int i = 0; i < count; ++i) {
+        SurfaceHit& hit = hits[std::size_t(lanes[std::size_t(i)])];
+        hit.albedo = sand[std::size_t(i)].albedo;
+        hit.shadingNormal = sand[std::size_t(i)].normal;
+        hit.sand = false;
+    }
+}
+
 glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
     if (environment.underwater()) {
         const UnderwaterSettings& water = settings.underwater;
@@ -576,7 +611,7 @@ glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
 }
 
 glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
-                                          double visibility) const {
+                                          double visibility, double caustic) const {
     const double ndl = std::max(0.0, glm::dot(shadingNormal, sun));
     if (!environment.underwater()) {
         const StudioSettings& studio = settings.studio;
@@ -587,16 +622,17 @@ glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec
     // scene's times its scale, README "Bring your own model").
     const double depth = std::max(0.0, water.surfaceHeight - hit.position.y / environment.scale());
     // Light loses red first on its way down; shadows soften with depth as light scatters.
-    const glm::dvec3 throughWater = glm::exp(-water.absorption * depth);
-    const double shadowStrength = std::exp(-depth / water.shadowFadeDepth);
+    float fade[4];
+    fastmath::exp4(float(-water.absorption.r * depth), float(-water.absorption.g * depth),
+                   float(-water.absorption.b * depth), float(-depth / water.shadowFadeDepth), fade);
+    const glm::dvec3 throughWater{fade[0], fade[1], fade[2]};
+    const double shadowStrength = fade[3];
     const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
-    const double caustic =
-        environment.caustics(hit.position.x, hit.position.z, time, hit.footprint);
     return water.sunIntensity * ndl * shadow * caustic * throughWater * glm::dvec3(1.0, 0.97, 0.90);
 }
 
 glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& direction,
-                                    double visibility) const {
+                                    double visibility, double caustic) const {
     if (!hit.hit) return background(direction);
     // Thin plates are seen from both sides: light the side that faces the viewer.
     const glm::dvec3 n =
@@ -606,20 +642,23 @@ glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& dir
         const UnderwaterSettings& water = settings.underwater;
         const glm::dvec3 ambient =
             water.ambient * (0.55 + 0.45 * n.y) * (water.waterColor * 1.6 + glm::dvec3(0.12));
-        color = hit.albedo * (ambient + directLight(hit, n, visibility));
+        color = hit.albedo * (ambient + directLight(hit, n, visibility, caustic));
         if (hit.id == kIdBubbles) {
             const double rim = 1.0 - std::abs(glm::dot(n, direction));
             color += glm::dvec3(0.5, 0.6, 0.6) * rim * rim;
         }
         const double distance = hit.distance / environment.scale();
-        const glm::dvec3 transmittance =
-            glm::exp(-(glm::dvec3(water.fogDensity) + water.absorption) * distance);
+        const glm::dvec3 extinction = glm::dvec3(water.fogDensity) + water.absorption;
+        float through[4];
+        fastmath::exp4(float(-extinction.r * distance), float(-extinction.g * distance),
+                       float(-extinction.b * distance), 0.0f, through);
+        const glm::dvec3 transmittance{through[0], through[1], through[2]};
         return color * transmittance + background(direction) * (glm::dvec3(1.0) - transmittance);
     }
     const StudioSettings& studio = settings.studio;
     const glm::dvec3 ambient =
         studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);
-    color = hit.albedo * (ambient + directLight(hit, n, visibility));
+    color = hit.albedo * (ambient + directLight(hit, n, visibility, caustic));
     return color;
 }
 
@@ -696,10 +735,31 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
         shadow.r.tfar[lane] = kInfinity;
     }
     rtcOccluded8(shadowValid, shadowTarget(), &context, &shadow.r);
+    // The caustics' light on every lane's hit, the packet at once.
+    std::array<double, kPacket> caustic;
+    caustic.fill(1.0);
+    if (environment.underwater()) {
+        std::array<double, kPacket> x{}, z{}, footprint{};
+        std::array<int, kPacket> lanes{};
+        int count = 0;
+        for (int lane = 0; lane < kPacket; ++lane) {
+            if (!valid[lane] || !hits[lane].hit) continue;
+            x[std::size_t(count)] = hits[lane].position.x;
+            z[std::size_t(count)] = hits[lane].position.z;
+            footprint[std::size_t(count)] = hits[lane].footprint;
+            lanes[std::size_t(count++)] = lane;
+        }
+        std::array<double, kPacket> light{};
+        if (count > 0) {
+            environment.caustics(x.data(), z.data(), time, footprint.data(), count, light.data());
+        }
+        for (int i = 0; i < count; ++i)
+            caustic[std::size_t(lanes[std::size_t(i)])] = light[std::size_t(i)];
+    }
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
         const double visibility = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
-        colours[lane] = shade(hits[lane], directions[lane], visibility);
+        colours[lane] = shade(hits[lane], directions[lane], visibility, caustic[std::size_t(lane)]);
     }
 }
 
@@ -847,11 +907,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     continue;
                 }
                 std::array<SurfaceHit, kPacket> hits;
-                for (int lane = 0; lane < kPacket; ++lane) {
-                    if (valid[lane]) {
-                        hits[lane] = surface(packet.rh, lane, shadeColor, spread);
-                    }
-                }
+                surfaces(packet.rh, valid, shadeColor, spread, hits);
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
@@ -900,6 +956,7 @@ int difference(const Srgb8& a, const Srgb8& b) {
 
 void RenderScene::Impl::markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
                                        const std::vector<std::uint8_t>& srgb,
+                                       const std::vector<float>& inverseDepth,
                                        std::vector<std::uint8_t>& marks, int y0, int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
@@ -943,8 +1000,10 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
                 // no edge, and a step in depth is one.
                 const float da = image.depth[a], db = image.depth[b];
                 if (std::isfinite(dp) && std::isfinite(da) && std::isfinite(db)) {
-                    const float curvature = std::abs(2.0f / dp - 1.0f / da - 1.0f / db);
-                    if (curvature * dp > rules.depthRatio) {
+                    // |2 / dp - 1 / da - 1 / db| dp > depthRatio, without a division.
+                    const float curvature =
+                        std::abs(2.0f * inverseDepth[p] - inverseDepth[a] - inverseDepth[b]);
+                    if (curvature > rules.depthRatio * inverseDepth[p]) {
                         refine = true;
                         break;
                     }
@@ -975,6 +1034,12 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         unsigned ids = 0;     // bit i: a sample saw object id i
         int count = 1;
     };
+    bool any = false;
+    for (int y = y0; y < y1 && !any; ++y) {
+        const std::uint8_t* row = &marks[std::size_t(y) * options.width];
+        for (int x = x0; x < x1; ++x) any |= row[x] != 0;
+    }
+    if (!any) return 0;
     std::array<PixelSamples, kTilePixels> pixels;
     int marked = 0;
     for (int y = y0; y < y1; ++y) {
@@ -1027,9 +1092,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             std::array<glm::dvec3, kPacket> directions{};
             castPrimary(v, px, py, valid, primaryContext, packet, directions);
             std::array<SurfaceHit, kPacket> hits;
-            for (int lane = 0; lane < kPacket; ++lane) {
-                if (valid[lane]) hits[lane] = surface(packet.rh, lane, true, spread);
-            }
+            surfaces(packet.rh, valid, true, spread, hits);
             std::array<glm::dvec3, kPacket> colours{};
             shadeLanes(v, hits, directions, valid, shadowContext, colours);
             for (int lane = 0; lane < kPacket; ++lane) {
@@ -1364,28 +1427,32 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
     forTiles([&](int x0, int y0, int x1, int y1) {
         return impl_->renderTile(v, first, x0, y0, x1, y1, masked ? &mask : nullptr, out);
     });
+
     RenderStats stats;
     if (adaptive) {
         std::vector<std::uint8_t> marks(pixels, 0), srgb(pixels * 3);
+        std::vector<float> inverseDepth(pixels);
         const AdaptiveSampling& rules = options.adaptive;
         auto convert = [&](int y0, int y1) {
             for (std::size_t p = std::size_t(y0) * options.width;
                  p < std::size_t(y1) * options.width; ++p) {
                 for (int c = 0; c < 3; ++c)
                     srgb[3 * p + c] = linearToSrgb8Fast(out.color[4 * p + c]);
+                inverseDepth[p] = 1.0f / out.depth[p];
             }
         };
         if (options.parallel) {
             tbb::parallel_for(
                 tbb::blocked_range<int>(0, options.height),
                 [&](const tbb::blocked_range<int>& r) { convert(r.begin(), r.end()); });
-            tbb::parallel_for(
-                tbb::blocked_range<int>(0, options.height), [&](const tbb::blocked_range<int>& r) {
-                    impl_->markRefinement(out, rules, srgb, marks, r.begin(), r.end());
-                });
+            tbb::parallel_for(tbb::blocked_range<int>(0, options.height),
+                              [&](const tbb::blocked_range<int>& r) {
+                                  impl_->markRefinement(out, rules, srgb, inverseDepth, marks,
+                                                        r.begin(), r.end());
+                              });
         } else {
             convert(0, options.height);
-            impl_->markRefinement(out, rules, srgb, marks, 0, options.height);
+            impl_->markRefinement(out, rules, srgb, inverseDepth, marks, 0, options.height);
         }
         for (std::uint8_t m : marks) stats.refinedPixels += m;
         forTiles([&](int x0, int y0, int x1, int y1) {

@@ -1,0 +1,146 @@
+#pragma once
+// Short, branch-free stand-ins for libm functions on the shading path, accurate to about
+// single precision (what the frame is stored in). Plain arithmetic on SSE2, which every x86-64
+// has: the same inputs give the same bits on any thread and any x86-64 CPU.
+#include <emmintrin.h>
+
+#include <cstdint>
+#include <cstring>
+
+namespace flypath::fastmath {
+
+// floor(d) as an integer, for |d| < 2^62, without a libm call (the build targets baseline
+// x86-64, without SSE4.1's round).
+inline std::int64_t floorToInt(double d) {
+    const auto i = std::int64_t(d);
+    return i - std::int64_t(double(i) > d);
+}
+
+// cos(x) within 1e-7 for |x| < 1e9: reduced to [-pi/4, pi/4] by the nearest multiple of pi/2
+// (pi/2 in two parts, so the reduction stays exact to about 1e-16 of x), then Cephes'
+// single-precision minimax polynomials for sin and cos, evaluated in double.
+inline double cos(double x) {
+    constexpr double kTwoOverPi = 0.63661977236758134308;
+    constexpr double kHalfPiHigh = 1.57079632679489655800;
+    constexpr double kHalfPiLow = 6.12323399573676603587e-17;
+    const double q = x * kTwoOverPi;
+    const std::int64_t j = std::int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
+    const double r = (x - double(j) * kHalfPiHigh) - double(j) * kHalfPiLow;
+    const double r2 = r * r;
+    const double c =
+        1.0 - 0.5 * r2 +
+        r2 * r2 * (4.166664568298827e-2 + r2 * (-1.388731625493765e-3 + r2 * 2.443315711809948e-5));
+    const double s =
+        r + r * r2 * (-1.6666654611e-1 + r2 * (8.3321608736e-3 + r2 * -1.9515295891e-4));
+    // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
+    const double value = (j & 1) ? s : c;
+    return ((j + 1) & 2) ? -value : value;
+}
+
+// exp of four floats at once, relative error under 3e-6 (arguments clamped to [-87, 88]):
+// 2^t with t = x log2(e) split into the nearest integer n and f in [-1/2, 1/2]; 2^f by its
+// Taylor series to the 6th power, 2^n into the exponent bits.
+inline __m128 exp4(__m128 x) {
+    x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(-87.0f)), _mm_set1_ps(88.0f));
+    const __m128 t = _mm_mul_ps(x, _mm_set1_ps(1.44269504088896341f));
+    const __m128i n = _mm_cvtps_epi32(t);  // round to nearest (the default MXCSR mode)
+    const __m128 f = _mm_mul_ps(_mm_sub_ps(t, _mm_cvtepi32_ps(n)), _mm_set1_ps(0.693147180559945f));
+    // e^f for |f| <= ln(2) / 2.
+    __m128 p = _mm_set1_ps(1.0f / 720.0f);
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(1.0f / 120.0f));
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(1.0f / 24.0f));
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(1.0f / 6.0f));
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(0.5f));
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(1.0f));
+    p = _mm_add_ps(_mm_mul_ps(p, f), _mm_set1_ps(1.0f));
+    const __m128i scale = _mm_slli_epi32(_mm_add_epi32(n, _mm_set1_epi32(127)), 23);
+    return _mm_mul_ps(p, _mm_castsi128_ps(scale));
+}
+
+// exp of a, b, c, d (as exp4), returned in out[0..3].
+inline void exp4(float a, float b, float c, float d, float out[4]) {
+    _mm_storeu_ps(out, exp4(_mm_setr_ps(a, b, c, d)));
+}
+
+}  // namespace flypath::fastmath
+
+// The eight-lane helpers are inline: no vector crosses a call boundary, whatever GCC's note on
+// the AVX calling convention says.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+namespace flypath::fastmath {
+
+// Eight floats or ints, one per lane of a ray packet (GCC vector extensions: on baseline
+// x86-64 each operation is two SSE2 instructions). Comparisons give -1 (true) or 0 per lane.
+using f8 = float __attribute__((vector_size(32), aligned(32)));
+using i8 = std::int32_t __attribute__((vector_size(32), aligned(32)));
+
+inline f8 splat(float v) { return f8{v, v, v, v, v, v, v, v}; }
+inline i8 splati(std::int32_t v) { return i8{v, v, v, v, v, v, v, v}; }
+inline f8 load8(const float* p) {
+    f8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+inline f8 select(i8 mask, f8 a, f8 b) {
+    const i8 bits = (mask & i8(a)) | (~mask & i8(b));
+    return f8(bits);
+}
+inline f8 min(f8 a, f8 b) { return select(a < b, a, b); }
+inline f8 max(f8 a, f8 b) { return select(a > b, a, b); }
+inline f8 abs(f8 a) { return f8(i8(a) & splati(0x7FFFFFFF)); }
+inline f8 sqrt(f8 a) {
+    __m128 half[2];
+    std::memcpy(half, &a, sizeof a);
+    half[0] = _mm_sqrt_ps(half[0]);
+    half[1] = _mm_sqrt_ps(half[1]);
+    f8 out;
+    std::memcpy(&out, half, sizeof out);
+    return out;
+}
+// floor, as ints, for |x| < 2^31.
+inline i8 floorToInt(f8 x) {
+    const i8 truncated = __builtin_convertvector(x, i8);
+    return truncated + (__builtin_convertvector(truncated, f8) > x);  // true is -1
+}
+inline f8 toFloat(i8 i) { return __builtin_convertvector(i, f8); }
+
+// cos(x) within 2e-7 + 1e-7 |x| ulp-wise for |x| < 8192 (Cephes' cosf: reduction by pi/2 in
+// three parts, minimax polynomials on [-pi/4, pi/4]).
+inline f8 cos(f8 x) {
+    const f8 q = x * splat(0.636619772367581343f);
+    const i8 j = floorToInt(q + splat(0.5f));
+    const f8 jf = toFloat(j);
+    const f8 r = ((x - jf * splat(1.5703125f)) - jf * splat(4.837512969970703125e-4f)) -
+                 jf * splat(7.54978995489188216e-8f);
+    const f8 r2 = r * r;
+    const f8 c = splat(1.0f) - splat(0.5f) * r2 +
+                 r2 * r2 *
+                     (splat(4.166664568298827e-2f) +
+                      r2 * (splat(-1.388731625493765e-3f) + r2 * splat(2.443315711809948e-5f)));
+    const f8 s =
+        r + r * r2 *
+                (splat(-1.6666654611e-1f) + r2 * (splat(8.3321608736e-3f) + r2 * splat(-1.9515295891e-4f)));
+    // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
+    const f8 value = select((j & 1) != 0, s, c);
+    return f8(i8(value) ^ (((j + 1) & 2) << 30));
+}
+
+// log2(x) within 1e-6 for finite x > 0 (Embree's and OIIO's approach: the exponent from the
+// bits; log2 of the mantissa m in [sqrt(1/2), sqrt(2)) as 2 atanh(s) / ln 2, s = (m-1)/(m+1)).
+inline f8 log2(f8 x) {
+    i8 bits = i8(x);
+    i8 exponent = ((bits >> 23) & 0xFF) - 127;
+    bits = (bits & 0x007FFFFF) | 0x3F800000;  // m in [1, 2)
+    f8 m = f8(bits);
+    const i8 high = m > splat(1.41421356f);
+    m = select(high, m * splat(0.5f), m);
+    exponent -= high;  // true is -1
+    const f8 s = (m - splat(1.0f)) / (m + splat(1.0f)), s2 = s * s;
+    const f8 atanh =
+        s * (splat(1.0f) +
+             s2 * (splat(1.0f / 3.0f) + s2 * (splat(1.0f / 5.0f) + s2 * splat(1.0f / 7.0f))));
+    return toFloat(exponent) + splat(2.88539008177792681f) * atanh;
+}
+
+}  // namespace flypath::fastmath
