@@ -118,9 +118,9 @@ inline f8 cos(f8 x) {
                  r2 * r2 *
                      (splat(4.166664568298827e-2f) +
                       r2 * (splat(-1.388731625493765e-3f) + r2 * splat(2.443315711809948e-5f)));
-    const f8 s =
-        r + r * r2 *
-                (splat(-1.6666654611e-1f) + r2 * (splat(8.3321608736e-3f) + r2 * splat(-1.9515295891e-4f)));
+    const f8 s = r + r * r2 *
+                         (splat(-1.6666654611e-1f) +
+                          r2 * (splat(8.3321608736e-3f) + r2 * splat(-1.9515295891e-4f)));
     // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
     const f8 value = select((j & 1) != 0, s, c);
     return f8(i8(value) ^ (((j + 1) & 2) << 30));
@@ -137,9 +137,8 @@ inline f8 log2(f8 x) {
     m = select(high, m * splat(0.5f), m);
     exponent -= high;  // true is -1
     const f8 s = (m - splat(1.0f)) / (m + splat(1.0f)), s2 = s * s;
-    const f8 atanh =
-        s * (splat(1.0f) +
-             s2 * (splat(1.0f / 3.0f) + s2 * (splat(1.0f / 5.0f) + s2 * splat(1.0f / 7.0f))));
+    const f8 atanh = s * (splat(1.0f) + s2 * (splat(1.0f / 3.0f) +
+                                              s2 * (splat(1.0f / 5.0f) + s2 * splat(1.0f / 7.0f))));
     return toFloat(exponent) + splat(2.88539008177792681f) * atanh;
 }
 

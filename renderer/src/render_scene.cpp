@@ -231,7 +231,8 @@ struct RenderScene::Impl {
 
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
     // with textures filtered over the footprint of a ray spreading `spread` radians.
-    SurfaceHit surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread) const;
+    void surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread,
+                 SurfaceHit& out) const;
     // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
     // lanes at once.
     void surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial, double spread,
@@ -483,17 +484,25 @@ Status RenderScene::Impl::poseAnimated() {
     return Status::success();
 }
 
-SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial,
-                                      double spread) const {
-    SurfaceHit s;
+void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread,
+                                SurfaceHit& s) const {
+    // Every field a reader may look at is written here: `s` is reused from lane to lane, and
+    // zeroing the whole struct for every sample cost more than the rest of this function.
+    s.sand = false;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = geometryOf(rh.hit.instID[0][lane], geomId);
-    if (geomId == RTC_INVALID_GEOMETRY_ID || !found) return s;
+    if (geomId == RTC_INVALID_GEOMETRY_ID || !found) {
+        s.hit = false;
+        s.distance = kInfinity;
+        s.id = kIdNothing;
+        s.subject = 0;
+        return;
+    }
     const GeometryInfo& info = *found;
     s.hit = true;
     s.distance = rh.ray.tfar[lane];
     s.id = info.id;
-    if (info.id == kIdSubject) s.subject = std::uint8_t(info.mesh->subject + 1);
+    s.subject = info.id == kIdSubject ? std::uint8_t(info.mesh->subject + 1) : std::uint8_t(0);
     const glm::dvec3 origin{rh.ray.org_x[lane], rh.ray.org_y[lane], rh.ray.org_z[lane]};
     const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
     s.position = origin + double(s.distance) * direction;
@@ -519,7 +528,7 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
     const double len = glm::length(n);
     s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
     s.shadingNormal = s.normal;
-    if (!withMaterial) return s;
+    if (!withMaterial) return;
 
     glm::dvec3 albedo{0.7};
     // The ray's width at the hit, across the ray, and on the surface (wider at a slant).
@@ -568,7 +577,6 @@ SurfaceHit RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withM
         albedo = glm::dvec3(color);
     }
     s.albedo = albedo;
-    return s;
 }
 
 void RenderScene::Impl::surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial,
@@ -579,7 +587,7 @@ void RenderScene::Impl::surfaces(const RTCRayHit8& rh, const int* valid, bool wi
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
         SurfaceHit& hit = hits[lane];
-        hit = surface(rh, lane, withMaterial, spread);
+        surface(rh, lane, withMaterial, spread, hit);
         if (!hit.sand) continue;
         const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
         queries[std::size_t(count)] = {hit.position.x, hit.position.z, hit.normal,
@@ -834,13 +842,14 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
             for (unsigned vertex : {tri.x, tri.y, tri.z}) __builtin_prefetch(&attribute[vertex]);
         }
     }
+    SurfaceHit hit;
     for (int i = 0; i < count; ++i) {
         const Traced& t = traced[std::size_t(i)];
         for (int lane = 0; lane < kPacket; ++lane) {
             if (!t.valid[lane]) continue;
             const int x = t.xs + lane % kPacketWidth, y = t.ys + lane / kPacketWidth;
-            writeAovs(v, surface(t.packet.rh, lane, false, v.pixelAngle),
-                      std::size_t(y) * width + x, out);
+            surface(t.packet.rh, lane, false, v.pixelAngle, hit);
+            writeAovs(v, hit, std::size_t(y) * width + x, out);
         }
     }
     return samples;
@@ -863,6 +872,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
     // Each of the spp samples filters textures over its share of the pixel, so that their
     // average is the pixel's box filter, as one sample's lookup over the whole pixel is.
     const double spread = v.pixelAngle / std::sqrt(double(spp));
+    std::array<SurfaceHit, kPacket> hits;  // reused by every packet (surface() sets them)
 
     for (int ys = y0; ys < y1; ys += kPacketHeight) {
         for (int xs = x0; xs < x1; xs += kPacketWidth) {
@@ -906,7 +916,6 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                     continue;
                 }
-                std::array<SurfaceHit, kPacket> hits;
                 surfaces(packet.rh, valid, shadeColor, spread, hits);
 
                 if (sample == 0) {
@@ -960,34 +969,42 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
                                        std::vector<std::uint8_t>& marks, int y0, int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
-    // The neighbours in opposite pairs: left/right, up/down and the two diagonals.
-    constexpr int kPairs[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+    const int curvatureLimit = 2 * rules.neighbourContrast;
     for (int y = y0; y < y1; ++y) {
+        const std::size_t row = std::size_t(y) * w;
+        const std::size_t up = std::size_t(std::max(y - 1, 0)) * w;
+        const std::size_t down = std::size_t(std::min(y + 1, h - 1)) * w;
         for (int x = 0; x < w; ++x) {
-            const std::size_t p = std::size_t(y) * w + x;
+            const std::size_t left = std::size_t(std::max(x - 1, 0));
+            const std::size_t right = std::size_t(std::min(x + 1, w - 1));
+            const std::size_t p = row + x;
+            // The neighbours in opposite pairs (a, b), clamped at the image's border:
+            // left/right, up/down and the two diagonals.
+            const std::size_t as[4] = {row + left, up + x, up + left, down + left};
+            const std::size_t bs[4] = {row + right, down + x, down + right, up + right};
             const Srgb8& cp = colours[p];
+            // Colour that does not change linearly through the pixel (an edge, a thin line,
+            // detail): a smooth gradient, however steep, is sampled well by its centre. A pixel
+            // is refined where any pair asks for it, so the pairs' colour is looked at first,
+            // without a branch.
+            int curvature = 0;
+            for (int k = 0; k < 4; ++k) {
+                const Srgb8 &ca = colours[as[k]], &cb = colours[bs[k]];
+                for (int c = 0; c < 3; ++c) {
+                    curvature = std::max(curvature,
+                                         std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])));
+                }
+            }
+            bool refine = curvature > curvatureLimit;
             const float dp = image.depth[p];
             const std::uint8_t idp = image.id[p];
-            bool refine = false;
-            for (const auto& pair : kPairs) {
-                const int ax = std::clamp(x - pair[0], 0, w - 1),
-                          ay = std::clamp(y - pair[1], 0, h - 1);
-                const int bx = std::clamp(x + pair[0], 0, w - 1),
-                          by = std::clamp(y + pair[1], 0, h - 1);
-                const std::size_t a = std::size_t(ay) * w + ax, b = std::size_t(by) * w + bx;
-                const Srgb8 &ca = colours[a], &cb = colours[b];
-                // Colour that does not change linearly through the pixel (an edge, a thin line,
-                // detail): a smooth gradient, however steep, is sampled well by its centre.
-                for (int c = 0; c < 3 && !refine; ++c) {
-                    const int curvature = 2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c]);
-                    refine = std::abs(curvature) > 2 * rules.neighbourContrast;
-                }
-                if (refine) break;
+            for (int k = 0; k < 4 && !refine; ++k) {
+                const std::size_t a = as[k], b = bs[k];
                 // Edges of objects and in depth count only where the two sides differ in colour:
                 // far away, fog makes them the water's colour, and more samples would change
                 // the pixel by less than kEdgeContrast steps.
-                const bool contrastA = difference(cp, ca) > kEdgeContrast;
-                const bool contrastB = difference(cp, cb) > kEdgeContrast;
+                const bool contrastA = difference(cp, colours[a]) > kEdgeContrast;
+                const bool contrastB = difference(cp, colours[b]) > kEdgeContrast;
                 if (!contrastA && !contrastB) continue;
                 // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
                 if ((contrastA && image.id[a] != idp) || (contrastB && image.id[b] != idp)) {
@@ -1001,19 +1018,14 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
                 const float da = image.depth[a], db = image.depth[b];
                 if (std::isfinite(dp) && std::isfinite(da) && std::isfinite(db)) {
                     // |2 / dp - 1 / da - 1 / db| dp > depthRatio, without a division.
-                    const float curvature =
+                    const float bend =
                         std::abs(2.0f * inverseDepth[p] - inverseDepth[a] - inverseDepth[b]);
-                    if (curvature > rules.depthRatio * inverseDepth[p]) {
-                        refine = true;
-                        break;
-                    }
-                } else if (std::isfinite(dp) &&
-                           ((contrastA && std::isfinite(da) &&
-                             std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
-                            (contrastB && std::isfinite(db) &&
-                             std::abs(dp - db) > rules.depthRatio * std::min(dp, db)))) {
-                    refine = true;
-                    break;
+                    refine = bend > rules.depthRatio * inverseDepth[p];
+                } else if (std::isfinite(dp)) {
+                    refine = (contrastA && std::isfinite(da) &&
+                              std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
+                             (contrastB && std::isfinite(db) &&
+                              std::abs(dp - db) > rules.depthRatio * std::min(dp, db));
                 }
             }
             marks[p] = refine ? 1 : 0;
@@ -1073,6 +1085,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         const long items = long(listed) * perPixel;
         // Texture footprints as in renderTile, for a pixel of `last` samples.
         const double spread = v.pixelAngle / std::sqrt(double(last));
+        std::array<SurfaceHit, kPacket> hits;  // reused by every packet (surface() sets them)
         for (long begin = 0; begin < items; begin += kPacket) {
             float px[kPacket], py[kPacket];
             alignas(32) int valid[kPacket];
@@ -1091,7 +1104,6 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};
             castPrimary(v, px, py, valid, primaryContext, packet, directions);
-            std::array<SurfaceHit, kPacket> hits;
             surfaces(packet.rh, valid, true, spread, hits);
             std::array<glm::dvec3, kPacket> colours{};
             shadeLanes(v, hits, directions, valid, shadowContext, colours);
