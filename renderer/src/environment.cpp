@@ -1,7 +1,10 @@
 #include "environment.h"
 
+#include <xmmintrin.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <glm/gtc/constants.hpp>
 
 #include "fast_math.h"
@@ -444,6 +447,18 @@ void Environment::Tile::build(int tileSize, std::vector<glm::vec2> texels) {
         }
         levels.push_back(std::move(level));
     }
+    padded.clear();
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        const int side = tileSize >> l, stride = side + 1;
+        std::vector<glm::vec2> rows(std::size_t(stride) * stride);
+        for (int y = 0; y < stride; ++y) {
+            for (int x = 0; x < stride; ++x) {
+                rows[std::size_t(y) * stride + x] =
+                    levels[l][std::size_t(y % side) * side + std::size_t(x % side)];
+            }
+        }
+        padded.push_back(std::move(rows));
+    }
 }
 
 void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f8 v,
@@ -456,30 +471,42 @@ void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f
     const i8 ix = floorToInt(x), iy = floorToInt(y);
     const f8 tx = x - toFloat(ix), ty = y - toFloat(iy);
     const i8 mask = side - 1;
-    const i8 x0 = ix & mask, y0 = iy & mask;
-    const i8 x1 = (x0 + 1) & mask, y1 = (y0 + 1) & mask;
-    // The four corners of every lane: components x and y of 00, 10, 01, 11.
-    alignas(32) float corner[8][kLanes];
+    // Texel (x0, y0) and its right neighbour, and the two below them, in the padded level.
+    const i8 stride = side + 1;
+    alignas(32) std::int32_t first[kLanes], rowStep[kLanes], levelOf[kLanes];
+    const i8 index = (iy & mask) * stride + (ix & mask);
+    std::memcpy(first, &index, sizeof first);
+    std::memcpy(rowStep, &stride, sizeof rowStep);
+    std::memcpy(levelOf, &level, sizeof levelOf);
+    __m128 corners[8][2];  // [4 row + component][lane group]
+    __m128 rows[2][kLanes];
     for (int lane = 0; lane < kLanes; ++lane) {
-        const glm::vec2* values = levels[std::size_t(level[lane])].data();
-        const glm::vec2* row0 = values + std::size_t(y0[lane]) * std::size_t(side[lane]);
-        const glm::vec2* row1 = values + std::size_t(y1[lane]) * std::size_t(side[lane]);
-        const glm::vec2 c00 = row0[x0[lane]], c10 = row0[x1[lane]];
-        const glm::vec2 c01 = row1[x0[lane]], c11 = row1[x1[lane]];
-        corner[0][lane] = c00.x;
-        corner[1][lane] = c00.y;
-        corner[2][lane] = c10.x;
-        corner[3][lane] = c10.y;
-        corner[4][lane] = c01.x;
-        corner[5][lane] = c01.y;
-        corner[6][lane] = c11.x;
-        corner[7][lane] = c11.y;
+        const float* top =
+            reinterpret_cast<const float*>(padded[std::size_t(levelOf[lane])].data() + first[lane]);
+        rows[0][lane] = _mm_loadu_ps(top);
+        rows[1][lane] = _mm_loadu_ps(top + 2 * rowStep[lane]);
     }
+    // Lanes to components: after the transpose, corners[4 r + k][g] holds component k
+    // (c0.x, c0.y, c1.x, c1.y) of row r for lanes 4 g .. 4 g + 3.
+    for (int r = 0; r < 2; ++r) {
+        for (int g = 0; g < 2; ++g) {
+            __m128 a = rows[r][4 * g], b = rows[r][4 * g + 1], c = rows[r][4 * g + 2],
+                   d = rows[r][4 * g + 3];
+            _MM_TRANSPOSE4_PS(a, b, c, d);
+            corners[4 * r + 0][g] = a;
+            corners[4 * r + 1][g] = b;
+            corners[4 * r + 2][g] = c;
+            corners[4 * r + 3][g] = d;
+        }
+    }
+    const auto component = [&](int k) {
+        f8 v;
+        std::memcpy(&v, corners[k], sizeof v);
+        return v;
+    };
     const auto lerp = [](f8 a, f8 b, f8 t) { return a + (b - a) * t; };
-    outX = lerp(lerp(load8(corner[0]), load8(corner[2]), tx),
-                lerp(load8(corner[4]), load8(corner[6]), tx), ty);
-    outY = lerp(lerp(load8(corner[1]), load8(corner[3]), tx),
-                lerp(load8(corner[5]), load8(corner[7]), tx), ty);
+    outX = lerp(lerp(component(0), component(2), tx), lerp(component(4), component(6), tx), ty);
+    outY = lerp(lerp(component(1), component(3), tx), lerp(component(5), component(7), tx), ty);
 }
 
 void Environment::Tile::sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& outX,

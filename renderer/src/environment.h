@@ -117,6 +117,9 @@ private:
     struct Tile {
         int size = 0;                                // of level 0, a power of two
         std::vector<std::vector<glm::vec2>> levels;  // level l: (size >> l)^2 texels
+        // The same with the first row and column repeated after the last, rows (size >> l) + 1
+        // texels apart: a bilinear lookup's four texels are two 16-byte loads, without wrapping.
+        std::vector<std::vector<glm::vec2>> padded;
         void build(int tileSize, std::vector<glm::vec2> texels);
         // Eight lanes at a level of detail each: log2 of the footprint in level-0 texels.
         void sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& x,
