@@ -82,6 +82,11 @@ inline f8 load8(const float* p) {
     std::memcpy(&v, p, sizeof v);
     return v;
 }
+inline i8 load8i(const std::int32_t* p) {
+    i8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
 inline f8 select(i8 mask, f8 a, f8 b) {
     const i8 bits = (mask & i8(a)) | (~mask & i8(b));
     return f8(bits);
@@ -124,6 +129,17 @@ inline f8 cos(f8 x) {
     // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
     const f8 value = select((j & 1) != 0, s, c);
     return f8(i8(value) ^ (((j + 1) & 2) << 30));
+}
+
+// exp of eight lanes (exp4 on each half).
+inline f8 exp(f8 x) {
+    __m128 half[2];
+    std::memcpy(half, &x, sizeof x);
+    half[0] = exp4(half[0]);
+    half[1] = exp4(half[1]);
+    f8 out;
+    std::memcpy(&out, half, sizeof out);
+    return out;
 }
 
 // log2(x) within 1e-6 for finite x > 0 (Embree's and OIIO's approach: the exponent from the

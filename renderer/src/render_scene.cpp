@@ -251,6 +251,12 @@ struct RenderScene::Impl {
     void shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
                     const std::array<glm::dvec3, kPacket>& directions, const int* valid,
                     RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const;
+    // shade() of the valid lanes in the underwater environment, the packet at once.
+    void shadeUnderwater(const std::array<SurfaceHit, kPacket>& hits,
+                         const std::array<glm::dvec3, kPacket>& directions, const int* valid,
+                         const std::array<double, kPacket>& visibility,
+                         const std::array<double, kPacket>& caustic,
+                         std::array<glm::dvec3, kPacket>& colours) const;
     // Writes the depth, id and eye-space normal of a pixel's first sample.
     static void writeAovs(const View& v, const SurfaceHit& hit, std::size_t pixel,
                           ImageBuffers& out);
@@ -764,10 +770,96 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
         for (int i = 0; i < count; ++i)
             caustic[std::size_t(lanes[std::size_t(i)])] = light[std::size_t(i)];
     }
+    std::array<double, kPacket> visibility{};
+    for (int lane = 0; lane < kPacket; ++lane) {
+        visibility[std::size_t(lane)] = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
+    }
+    if (environment.underwater()) {
+        shadeUnderwater(hits, directions, valid, visibility, caustic, colours);
+        return;
+    }
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
-        const double visibility = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
-        colours[lane] = shade(hits[lane], directions[lane], visibility, caustic[std::size_t(lane)]);
+        colours[lane] = shade(hits[lane], directions[lane], visibility[std::size_t(lane)],
+                              caustic[std::size_t(lane)]);
+    }
+}
+
+void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& hits,
+                                        const std::array<glm::dvec3, kPacket>& directions,
+                                        const int* valid,
+                                        const std::array<double, kPacket>& visibility,
+                                        const std::array<double, kPacket>& caustic,
+                                        std::array<glm::dvec3, kPacket>& colours) const {
+    using namespace fastmath;
+    // shade() for eight lanes at once, in single precision.
+    enum { kDx, kDy, kDz, kNx, kNy, kNz, kAr, kAg, kAb, kY, kDistance, kVisibility, kCaustic };
+    alignas(32) float in[13][kPacket] = {};
+    alignas(32) std::int32_t hitMask[kPacket] = {}, bubbleMask[kPacket] = {};
+    for (int lane = 0; lane < kPacket; ++lane) {
+        const SurfaceHit& h = hits[lane];
+        const glm::dvec3& d = directions[lane];
+        in[kDx][lane] = float(d.x);
+        in[kDy][lane] = float(d.y);
+        in[kDz][lane] = float(d.z);
+        if (!valid[lane] || !h.hit) continue;
+        hitMask[lane] = -1;
+        bubbleMask[lane] = h.id == kIdBubbles ? -1 : 0;
+        in[kNx][lane] = float(h.shadingNormal.x);
+        in[kNy][lane] = float(h.shadingNormal.y);
+        in[kNz][lane] = float(h.shadingNormal.z);
+        in[kAr][lane] = float(h.albedo.r);
+        in[kAg][lane] = float(h.albedo.g);
+        in[kAb][lane] = float(h.albedo.b);
+        in[kY][lane] = float(h.position.y);
+        in[kDistance][lane] = h.distance;
+        in[kVisibility][lane] = float(visibility[std::size_t(lane)]);
+        in[kCaustic][lane] = float(caustic[std::size_t(lane)]);
+    }
+    const UnderwaterSettings& water = settings.underwater;
+    const f8 dx = load8(in[kDx]), dy = load8(in[kDy]), dz = load8(in[kDz]);
+    // Thin plates are seen from both sides: light the side that faces the viewer.
+    f8 nx = load8(in[kNx]), ny = load8(in[kNy]), nz = load8(in[kNz]);
+    const i8 back = nx * dx + ny * dy + nz * dz > splat(0.0f);
+    nx = select(back, -nx, nx);
+    ny = select(back, -ny, ny);
+    nz = select(back, -nz, nz);
+    const f8 ndl = max(splat(0.0f), nx * splat(float(sun.x)) + ny * splat(float(sun.y)) +
+                                        nz * splat(float(sun.z)));
+    // Depth below the surface in reference units (README "Bring your own model"); light loses
+    // red first on its way down, and shadows soften with depth as light scatters.
+    const float inverseScale = float(1.0 / environment.scale());
+    const f8 depth =
+        max(splat(0.0f), splat(float(water.surfaceHeight)) - load8(in[kY]) * splat(inverseScale));
+    const f8 shadowStrength = fastmath::exp(-depth * splat(float(1.0 / water.shadowFadeDepth)));
+    const f8 shadow = splat(1.0f) - shadowStrength * (splat(1.0f) - load8(in[kVisibility]));
+    const f8 direct = splat(float(water.sunIntensity)) * ndl * shadow * load8(in[kCaustic]);
+    const f8 ambient = splat(float(water.ambient)) * (splat(0.55f) + splat(0.45f) * ny);
+    const f8 rim = splat(1.0f) - fastmath::abs(nx * dx + ny * dy + nz * dz);
+    const f8 distance = load8(in[kDistance]) * splat(inverseScale);
+    // The background: brighter towards the surface, darker into the depths.
+    const f8 up = min(max(dy, splat(-1.0f)), splat(1.0f));
+    const f8 upper = max(up, splat(0.0f));
+    const f8 glow = upper * fastmath::sqrt(upper);
+    const double sunTint[3] = {1.0, 0.97, 0.90}, rimTint[3] = {0.5, 0.6, 0.6},
+                 glowTint[3] = {0.10, 0.22, 0.22};
+    f8 out[3];
+    for (int c = 0; c < 3; ++c) {
+        const f8 throughWater = fastmath::exp(-depth * splat(float(water.absorption[c])));
+        f8 color = load8(in[kAr + c]) * (ambient * splat(float(water.waterColor[c] * 1.6 + 0.12)) +
+                                         direct * throughWater * splat(float(sunTint[c])));
+        color += f8(i8(splat(float(rimTint[c])) * rim * rim) & load8i(bubbleMask));
+        const f8 transmittance =
+            fastmath::exp(-distance * splat(float(water.fogDensity + water.absorption[c])));
+        const f8 background =
+            splat(float(water.waterColor[c])) * (splat(0.75f) + splat(0.45f) * up) +
+            glow * splat(float(glowTint[c]));
+        out[c] =
+            select(load8i(hitMask),
+                   color * transmittance + background * (splat(1.0f) - transmittance), background);
+    }
+    for (int lane = 0; lane < kPacket; ++lane) {
+        if (valid[lane]) colours[lane] = {out[0][lane], out[1][lane], out[2][lane]};
     }
 }
 
