@@ -1055,6 +1055,26 @@ int difference(const Srgb8& a, const Srgb8& b) {
 
 }  // namespace
 
+namespace {
+
+// Whether a depth edge runs through pixel p between its neighbours a and b, in inverse depth
+// (0 on open water; README "Sampling"): inverse depth is linear across the image on a plane,
+// however slanted, so a plane seen at a grazing angle (the far seafloor, where depth grows
+// fast from row to row) is no edge, and a step in depth is one. With both neighbours at a
+// finite depth, inverse depth bends through p by more than `ratio` of its own; beside open
+// water, a neighbour's depth differs from p's by more than `ratio` of the nearer one
+// (|1/ia - 1/ip| > ratio min(1/ia, 1/ip), without a division). `sideA`/`sideB` say which
+// neighbours count (their colour differs from p's); the candidate pass counts both.
+inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, bool sideB) {
+    const bool finiteA = ia > 0.0f, finiteB = ib > 0.0f;
+    const bool bend = std::abs(2.0f * ip - ia - ib) > ratio * ip;
+    const bool stepA = sideA & finiteA & (std::abs(ia - ip) > ratio * std::min(ip, ia));
+    const bool stepB = sideB & finiteB & (std::abs(ib - ip) > ratio * std::min(ip, ib));
+    return (ip > 0.0f) & (finiteA & finiteB ? (sideA | sideB) & bend : stepA | stepB);
+}
+
+}  // namespace
+
 void RenderScene::Impl::markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
                                        const std::vector<std::uint8_t>& srgb,
                                        const std::vector<float>& inverseDepth,
@@ -1062,65 +1082,99 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
     const int curvatureLimit = 2 * rules.neighbourContrast;
-    for (int y = y0; y < y1; ++y) {
+    const float ratio = rules.depthRatio;
+    // The whole test for pixel (x, y), its neighbours clamped at the image's border.
+    const auto refine = [&](int x, int y) {
         const std::size_t row = std::size_t(y) * w;
         const std::size_t up = std::size_t(std::max(y - 1, 0)) * w;
         const std::size_t down = std::size_t(std::min(y + 1, h - 1)) * w;
-        for (int x = 0; x < w; ++x) {
-            const std::size_t left = std::size_t(std::max(x - 1, 0));
-            const std::size_t right = std::size_t(std::min(x + 1, w - 1));
-            const std::size_t p = row + x;
-            // The neighbours in opposite pairs (a, b), clamped at the image's border:
-            // left/right, up/down and the two diagonals.
-            const std::size_t as[4] = {row + left, up + x, up + left, down + left};
-            const std::size_t bs[4] = {row + right, down + x, down + right, up + right};
-            const Srgb8& cp = colours[p];
-            // Colour that does not change linearly through the pixel (an edge, a thin line,
-            // detail): a smooth gradient, however steep, is sampled well by its centre. A pixel
-            // is refined where any pair asks for it, so the pairs' colour is looked at first,
-            // without a branch.
-            int curvature = 0;
-            for (int k = 0; k < 4; ++k) {
-                const Srgb8 &ca = colours[as[k]], &cb = colours[bs[k]];
-                for (int c = 0; c < 3; ++c) {
-                    curvature = std::max(curvature,
-                                         std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])));
+        const std::size_t left = std::size_t(std::max(x - 1, 0));
+        const std::size_t right = std::size_t(std::min(x + 1, w - 1));
+        const std::size_t p = row + x;
+        // The neighbours in opposite pairs (a, b): left/right, up/down and the two diagonals.
+        const std::size_t as[4] = {row + left, up + x, up + left, down + left};
+        const std::size_t bs[4] = {row + right, down + x, down + right, up + right};
+        const Srgb8& cp = colours[p];
+        // Colour that does not change linearly through the pixel (an edge, a thin line,
+        // detail): a smooth gradient, however steep, is sampled well by its centre.
+        for (int k = 0; k < 4; ++k) {
+            const Srgb8 &ca = colours[as[k]], &cb = colours[bs[k]];
+            for (int c = 0; c < 3; ++c) {
+                if (std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])) > curvatureLimit) {
+                    return true;
                 }
             }
-            bool refine = curvature > curvatureLimit;
-            const float dp = image.depth[p];
-            const std::uint8_t idp = image.id[p];
-            for (int k = 0; k < 4 && !refine; ++k) {
-                const std::size_t a = as[k], b = bs[k];
-                // Edges of objects and in depth count only where the two sides differ in colour:
-                // far away, fog makes them the water's colour, and more samples would change
-                // the pixel by less than kEdgeContrast steps.
-                const bool contrastA = difference(cp, colours[a]) > kEdgeContrast;
-                const bool contrastB = difference(cp, colours[b]) > kEdgeContrast;
-                if (!contrastA && !contrastB) continue;
-                // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
-                if ((contrastA && image.id[a] != idp) || (contrastB && image.id[b] != idp)) {
-                    refine = true;
-                    break;
-                }
-                // Depth edges: one part of an object in front of another. Inverse depth is
-                // linear across the image on a plane, however slanted, so a plane seen at a
-                // grazing angle (the far seafloor, where depth grows fast from row to row) is
-                // no edge, and a step in depth is one.
-                const float da = image.depth[a], db = image.depth[b];
-                if (std::isfinite(dp) && std::isfinite(da) && std::isfinite(db)) {
-                    // |2 / dp - 1 / da - 1 / db| dp > depthRatio, without a division.
-                    const float bend =
-                        std::abs(2.0f * inverseDepth[p] - inverseDepth[a] - inverseDepth[b]);
-                    refine = bend > rules.depthRatio * inverseDepth[p];
-                } else if (std::isfinite(dp)) {
-                    refine = (contrastA && std::isfinite(da) &&
-                              std::abs(dp - da) > rules.depthRatio * std::min(dp, da)) ||
-                             (contrastB && std::isfinite(db) &&
-                              std::abs(dp - db) > rules.depthRatio * std::min(dp, db));
-                }
+        }
+        const float ip = inverseDepth[p];
+        const std::uint8_t idp = image.id[p];
+        for (int k = 0; k < 4; ++k) {
+            const std::size_t a = as[k], b = bs[k];
+            // Edges of objects and in depth count only where the two sides differ in colour:
+            // far away, fog makes them the water's colour, and more samples would change the
+            // pixel by less than kEdgeContrast steps.
+            const bool contrastA = difference(cp, colours[a]) > kEdgeContrast;
+            const bool contrastB = difference(cp, colours[b]) > kEdgeContrast;
+            if (!contrastA && !contrastB) continue;
+            // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
+            if ((contrastA && image.id[a] != idp) || (contrastB && image.id[b] != idp)) {
+                return true;
             }
-            marks[p] = refine ? 1 : 0;
+            if (depthEdge(ip, inverseDepth[a], inverseDepth[b], ratio, contrastA, contrastB)) {
+                return true;
+            }
+        }
+        return false;
+    };
+    // Inside the border, two passes over a row that the compiler can vectorize find the
+    // pixels whose colour bends (which are refined) and those that might be at an object or
+    // depth edge whatever the colours (a superset of those that are); only the latter take
+    // the whole test.
+    std::vector<std::uint8_t> bends(std::size_t(3) * w), candidates(w);
+    for (int y = y0; y < y1; ++y) {
+        std::uint8_t* mark = &marks[std::size_t(y) * w];
+        if (y == 0 || y == h - 1 || w < 3) {
+            for (int x = 0; x < w; ++x) mark[x] = refine(x, y) ? 1 : 0;
+            continue;
+        }
+        const std::uint8_t* c = &srgb[std::size_t(y) * w * 3];
+        const std::uint8_t* cu = c - std::size_t(3) * w;
+        const std::uint8_t* cd = c + std::size_t(3) * w;
+        for (int j = 3; j < 3 * (w - 1); ++j) {
+            const int twice = 2 * int(c[j]);
+            const int horizontal = std::abs(twice - int(c[j - 3]) - int(c[j + 3]));
+            const int vertical = std::abs(twice - int(cu[j]) - int(cd[j]));
+            const int diagonal = std::abs(twice - int(cu[j - 3]) - int(cd[j + 3]));
+            const int antidiagonal = std::abs(twice - int(cd[j - 3]) - int(cu[j + 3]));
+            bends[std::size_t(j)] = std::max(std::max(horizontal, vertical),
+                                             std::max(diagonal, antidiagonal)) > curvatureLimit;
+        }
+        const std::uint8_t* id = &image.id[std::size_t(y) * w];
+        const std::uint8_t* idu = id - w;
+        const std::uint8_t* idd = id + w;
+        const float* d = &inverseDepth[std::size_t(y) * w];
+        const float* du = d - w;
+        const float* dd = d + w;
+        for (int x = 1; x < w - 1; ++x) {
+            const std::uint8_t i = id[x];
+            const bool objects = (id[x - 1] != i) | (id[x + 1] != i) | (idu[x] != i) |
+                                 (idd[x] != i) | (idu[x - 1] != i) | (idd[x + 1] != i) |
+                                 (idd[x - 1] != i) | (idu[x + 1] != i);
+            const float ip = d[x];
+            const bool depths = depthEdge(ip, d[x - 1], d[x + 1], ratio, true, true) |
+                                depthEdge(ip, du[x], dd[x], ratio, true, true) |
+                                depthEdge(ip, du[x - 1], dd[x + 1], ratio, true, true) |
+                                depthEdge(ip, dd[x - 1], du[x + 1], ratio, true, true);
+            candidates[std::size_t(x)] = objects | depths;
+        }
+        mark[0] = refine(0, y) ? 1 : 0;
+        mark[w - 1] = refine(w - 1, y) ? 1 : 0;
+        for (int x = 1; x < w - 1; ++x) {
+            const std::size_t j = std::size_t(3) * x;
+            if (bends[j] | bends[j + 1] | bends[j + 2]) {
+                mark[x] = 1;
+            } else {
+                mark[x] = candidates[std::size_t(x)] && refine(x, y) ? 1 : 0;
+            }
         }
     }
 }
@@ -1542,7 +1596,7 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
                  p < std::size_t(y1) * options.width; ++p) {
                 for (int c = 0; c < 3; ++c)
                     srgb[3 * p + c] = linearToSrgb8Fast(out.color[4 * p + c]);
-                inverseDepth[p] = 1.0f / out.depth[p];
+                inverseDepth[p] = 1.0f / out.depth[p];  // 0 on open water
             }
         };
         if (options.parallel) {
