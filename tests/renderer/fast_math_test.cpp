@@ -32,12 +32,12 @@ TEST(FastMath, EightLaneCosineLogAndFloor) {
     for (int i = 1; i < 20000; ++i) {
         const f8 x = splat(float(i) * 0.0917f) * f8{1, -1, 0.5f, -0.25f, 2, -3, 0.01f, 4};
         const f8 c = fastmath::cos(x);
-        const f8 positive = splat(float(i) * 0.0137f) * f8{1, 0.5f, 0.01f, 1e-3f, 2, 3, 1e-4f, 1e3f};
+        const f8 positive =
+            splat(float(i) * 0.0137f) * f8{1, 0.5f, 0.01f, 1e-3f, 2, 3, 1e-4f, 1e3f};
         const f8 l = fastmath::log2(positive);
         for (int k = 0; k < 8; ++k) {
             cosError = std::max(cosError, std::abs(double(c[k]) - std::cos(double(x[k]))));
-            logError =
-                std::max(logError, std::abs(double(l[k]) - std::log2(double(positive[k]))));
+            logError = std::max(logError, std::abs(double(l[k]) - std::log2(double(positive[k]))));
         }
     }
     EXPECT_LT(cosError, 5e-7);  // |x| up to 7300 rad, float arguments
@@ -85,8 +85,8 @@ TEST(FastMath, PacketSandAndCausticsAreThePointPatterns) {
         q.z = 40.0 - 5.1 * i;
         q.normal = glm::normalize(glm::dvec3(0.05 * (i % 3), 1.0, -0.03 * (i % 5)));
         q.direction = glm::normalize(glm::dvec3(0.3, -0.4 - 0.02 * i, 0.8));
-        q.across = 0.004 * i;       // a point, then footprints up to ~0.1
-        q.footprint = 0.011 * i;    // of up to four mip levels
+        q.across = 0.004 * i;     // a point, then footprints up to ~0.1
+        q.footprint = 0.011 * i;  // of up to four mip levels
         queries.push_back(q);
     }
     for (int count : {1, 3, 8}) {
