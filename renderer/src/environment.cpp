@@ -430,7 +430,7 @@ constexpr double kRippleAngle = 0.4;         // radians from +x: the ripples run
 
 void Environment::Tile::build(int tileSize, std::vector<glm::vec2> texels) {
     size = tileSize;
-    levels.clear();
+    std::vector<std::vector<glm::vec2>> levels;
     levels.push_back(std::move(texels));
     // Each level averages 2x2 texels of the one below: an exact box filter, periodic as the
     // tile is.
@@ -500,9 +500,9 @@ void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f
         }
     }
     const auto component = [&](int k) {
-        f8 v;
-        std::memcpy(&v, corners[k], sizeof v);
-        return v;
+        f8 lanes;
+        std::memcpy(&lanes, corners[k], sizeof lanes);
+        return lanes;
     };
     const auto lerp = [](f8 a, f8 b, f8 t) { return a + (b - a) * t; };
     outX = lerp(lerp(component(0), component(2), tx), lerp(component(4), component(6), tx), ty);
@@ -512,7 +512,7 @@ void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f
 void Environment::Tile::sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& outX,
                                fastmath::f8& outY) const {
     using namespace fastmath;
-    const int top = int(levels.size()) - 1;
+    const int top = int(padded.size()) - 1;
     // Level 0 up to one texel (NaN included), trilinear between the two levels around lod
     // above it, the coarsest level beyond.
     lod = min(max(lod, splat(0.0f)), splat(float(top)));

@@ -115,10 +115,10 @@ private:
     // reads. Its box-filtered mip levels (each halves the side, down to one texel) give the
     // average over a footprint: sampled trilinearly at log2 of the footprint in texels.
     struct Tile {
-        int size = 0;                                // of level 0, a power of two
-        std::vector<std::vector<glm::vec2>> levels;  // level l: (size >> l)^2 texels
-        // The same with the first row and column repeated after the last, rows (size >> l) + 1
-        // texels apart: a bilinear lookup's four texels are two 16-byte loads, without wrapping.
+        int size = 0;  // of level 0, a power of two
+        // Level l: (size >> l)^2 texels with the first row and column repeated after the last,
+        // rows (size >> l) + 1 texels apart, so a bilinear lookup's four texels are two
+        // 16-byte loads, without wrapping.
         std::vector<std::vector<glm::vec2>> padded;
         void build(int tileSize, std::vector<glm::vec2> texels);
         // Eight lanes at a level of detail each: log2 of the footprint in level-0 texels.

@@ -7,35 +7,11 @@
 #include <cstdint>
 #include <cstring>
 
+// The eight-lane helpers are inline: no vector crosses a call boundary, whatever GCC's note on
+// the AVX calling convention says.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace flypath::fastmath {
-
-// floor(d) as an integer, for |d| < 2^62, without a libm call (the build targets baseline
-// x86-64, without SSE4.1's round).
-inline std::int64_t floorToInt(double d) {
-    const auto i = std::int64_t(d);
-    return i - std::int64_t(double(i) > d);
-}
-
-// cos(x) within 1e-7 for |x| < 1e9: reduced to [-pi/4, pi/4] by the nearest multiple of pi/2
-// (pi/2 in two parts, so the reduction stays exact to about 1e-16 of x), then Cephes'
-// single-precision minimax polynomials for sin and cos, evaluated in double.
-inline double cos(double x) {
-    constexpr double kTwoOverPi = 0.63661977236758134308;
-    constexpr double kHalfPiHigh = 1.57079632679489655800;
-    constexpr double kHalfPiLow = 6.12323399573676603587e-17;
-    const double q = x * kTwoOverPi;
-    const std::int64_t j = std::int64_t(q + (q >= 0.0 ? 0.5 : -0.5));
-    const double r = (x - double(j) * kHalfPiHigh) - double(j) * kHalfPiLow;
-    const double r2 = r * r;
-    const double c =
-        1.0 - 0.5 * r2 +
-        r2 * r2 * (4.166664568298827e-2 + r2 * (-1.388731625493765e-3 + r2 * 2.443315711809948e-5));
-    const double s =
-        r + r * r2 * (-1.6666654611e-1 + r2 * (8.3321608736e-3 + r2 * -1.9515295891e-4));
-    // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
-    const double value = (j & 1) ? s : c;
-    return ((j + 1) & 2) ? -value : value;
-}
 
 // exp of four floats at once, relative error under 3e-6 (arguments clamped to [-87, 88]):
 // 2^t with t = x log2(e) split into the nearest integer n and f in [-1/2, 1/2]; 2^f by its
@@ -56,19 +32,6 @@ inline __m128 exp4(__m128 x) {
     const __m128i scale = _mm_slli_epi32(_mm_add_epi32(n, _mm_set1_epi32(127)), 23);
     return _mm_mul_ps(p, _mm_castsi128_ps(scale));
 }
-
-// exp of a, b, c, d (as exp4), returned in out[0..3].
-inline void exp4(float a, float b, float c, float d, float out[4]) {
-    _mm_storeu_ps(out, exp4(_mm_setr_ps(a, b, c, d)));
-}
-
-}  // namespace flypath::fastmath
-
-// The eight-lane helpers are inline: no vector crosses a call boundary, whatever GCC's note on
-// the AVX calling convention says.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-namespace flypath::fastmath {
 
 // Eight floats or ints, one per lane of a ray packet (GCC vector extensions: on baseline
 // x86-64 each operation is two SSE2 instructions). Comparisons give -1 (true) or 0 per lane.
@@ -94,14 +57,17 @@ inline f8 select(i8 mask, f8 a, f8 b) {
 inline f8 min(f8 a, f8 b) { return select(a < b, a, b); }
 inline f8 max(f8 a, f8 b) { return select(a > b, a, b); }
 inline f8 abs(f8 a) { return f8(i8(a) & splati(0x7FFFFFFF)); }
-inline f8 sqrt(f8 a) {
+// Applies an SSE function of four floats to both halves of eight lanes, in place.
+inline void onHalves(f8& a, __m128 (*op)(__m128)) {
     __m128 half[2];
     std::memcpy(half, &a, sizeof a);
-    half[0] = _mm_sqrt_ps(half[0]);
-    half[1] = _mm_sqrt_ps(half[1]);
-    f8 out;
-    std::memcpy(&out, half, sizeof out);
-    return out;
+    half[0] = op(half[0]);
+    half[1] = op(half[1]);
+    std::memcpy(&a, half, sizeof a);
+}
+inline f8 sqrt(f8 a) {
+    onHalves(a, [](__m128 h) { return _mm_sqrt_ps(h); });
+    return a;
 }
 // floor, as ints, for |x| < 2^31.
 inline i8 floorToInt(f8 x) {
@@ -133,13 +99,8 @@ inline f8 cos(f8 x) {
 
 // exp of eight lanes (exp4 on each half).
 inline f8 exp(f8 x) {
-    __m128 half[2];
-    std::memcpy(half, &x, sizeof x);
-    half[0] = exp4(half[0]);
-    half[1] = exp4(half[1]);
-    f8 out;
-    std::memcpy(&out, half, sizeof out);
-    return out;
+    onHalves(x, exp4);
+    return x;
 }
 
 // log2(x) within 1e-6 for finite x > 0 (Embree's and OIIO's approach: the exponent from the

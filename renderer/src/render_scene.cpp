@@ -238,11 +238,10 @@ struct RenderScene::Impl {
     void surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial, double spread,
                   std::array<SurfaceHit, kPacket>& hits) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
-    // `caustic`: the caustics' light at the hit (Environment::caustics; 1 in the studio).
-    glm::dvec3 shade(const SurfaceHit& hit, const glm::dvec3& direction, double visibility,
-                     double caustic) const;
-    glm::dvec3 directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
-                           double visibility, double caustic) const;
+    // The colour of one lane's sample in the studio (`visibility`: 0 in the sun's shadow, else
+    // 1); shadeUnderwater shades a packet's lanes in the underwater environment.
+    glm::dvec3 shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction,
+                           double visibility) const;
     // Primary rays through the image points (px[l], py[l]) of the valid lanes.
     void castPrimary(const View& v, const float* px, const float* py, const int* valid,
                      RTCIntersectContext& context, RayHitPacket& packet,
@@ -251,11 +250,12 @@ struct RenderScene::Impl {
     void shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
                     const std::array<glm::dvec3, kPacket>& directions, const int* valid,
                     RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const;
-    // shade() of the valid lanes in the underwater environment, the packet at once.
+    // The colours of a packet's valid lanes in the underwater environment, all at once: sun
+    // light through the water with its caustics and the shadow's softening with depth, the
+    // ambient light, the bubbles' rims, and the fog towards the background.
     void shadeUnderwater(const std::array<SurfaceHit, kPacket>& hits,
                          const std::array<glm::dvec3, kPacket>& directions, const int* valid,
                          const std::array<double, kPacket>& visibility,
-                         const std::array<double, kPacket>& caustic,
                          std::array<glm::dvec3, kPacket>& colours) const;
     // Writes the depth, id and eye-space normal of a pixel's first sample.
     static void writeAovs(const View& v, const SurfaceHit& hit, std::size_t pixel,
@@ -624,56 +624,17 @@ glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
     return glm::mix(glm::dvec3(0.92, 0.93, 0.95), studio.skyColor, std::sqrt(t));
 }
 
-glm::dvec3 RenderScene::Impl::directLight(const SurfaceHit& hit, const glm::dvec3& shadingNormal,
-                                          double visibility, double caustic) const {
-    const double ndl = std::max(0.0, glm::dot(shadingNormal, sun));
-    if (!environment.underwater()) {
-        const StudioSettings& studio = settings.studio;
-        return glm::dvec3(studio.sunIntensity * ndl * visibility);
-    }
-    const UnderwaterSettings& water = settings.underwater;
-    // Depth below the surface in reference units (the environment's lengths are the built-in
-    // scene's times its scale, README "Bring your own model").
-    const double depth = std::max(0.0, water.surfaceHeight - hit.position.y / environment.scale());
-    // Light loses red first on its way down; shadows soften with depth as light scatters.
-    float fade[4];
-    fastmath::exp4(float(-water.absorption.r * depth), float(-water.absorption.g * depth),
-                   float(-water.absorption.b * depth), float(-depth / water.shadowFadeDepth), fade);
-    const glm::dvec3 throughWater{fade[0], fade[1], fade[2]};
-    const double shadowStrength = fade[3];
-    const double shadow = 1.0 - shadowStrength * (1.0 - visibility);
-    return water.sunIntensity * ndl * shadow * caustic * throughWater * glm::dvec3(1.0, 0.97, 0.90);
-}
-
-glm::dvec3 RenderScene::Impl::shade(const SurfaceHit& hit, const glm::dvec3& direction,
-                                    double visibility, double caustic) const {
+glm::dvec3 RenderScene::Impl::shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction,
+                                          double visibility) const {
     if (!hit.hit) return background(direction);
     // Thin plates are seen from both sides: light the side that faces the viewer.
     const glm::dvec3 n =
         glm::dot(hit.shadingNormal, direction) > 0.0 ? -hit.shadingNormal : hit.shadingNormal;
-    glm::dvec3 color;
-    if (environment.underwater()) {
-        const UnderwaterSettings& water = settings.underwater;
-        const glm::dvec3 ambient =
-            water.ambient * (0.55 + 0.45 * n.y) * (water.waterColor * 1.6 + glm::dvec3(0.12));
-        color = hit.albedo * (ambient + directLight(hit, n, visibility, caustic));
-        if (hit.id == kIdBubbles) {
-            const double rim = 1.0 - std::abs(glm::dot(n, direction));
-            color += glm::dvec3(0.5, 0.6, 0.6) * rim * rim;
-        }
-        const double distance = hit.distance / environment.scale();
-        const glm::dvec3 extinction = glm::dvec3(water.fogDensity) + water.absorption;
-        float through[4];
-        fastmath::exp4(float(-extinction.r * distance), float(-extinction.g * distance),
-                       float(-extinction.b * distance), 0.0f, through);
-        const glm::dvec3 transmittance{through[0], through[1], through[2]};
-        return color * transmittance + background(direction) * (glm::dvec3(1.0) - transmittance);
-    }
     const StudioSettings& studio = settings.studio;
     const glm::dvec3 ambient =
         studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);
-    color = hit.albedo * (ambient + directLight(hit, n, visibility, caustic));
-    return color;
+    const double direct = studio.sunIntensity * std::max(0.0, glm::dot(n, sun)) * visibility;
+    return hit.albedo * (ambient + glm::dvec3(direct));
 }
 
 RenderScene::Impl::View RenderScene::Impl::view(const CameraPose& pose,
@@ -749,39 +710,17 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
         shadow.r.tfar[lane] = kInfinity;
     }
     rtcOccluded8(shadowValid, shadowTarget(), &context, &shadow.r);
-    // The caustics' light on every lane's hit, the packet at once.
-    std::array<double, kPacket> caustic;
-    caustic.fill(1.0);
-    if (environment.underwater()) {
-        std::array<double, kPacket> x{}, z{}, footprint{};
-        std::array<int, kPacket> lanes{};
-        int count = 0;
-        for (int lane = 0; lane < kPacket; ++lane) {
-            if (!valid[lane] || !hits[lane].hit) continue;
-            x[std::size_t(count)] = hits[lane].position.x;
-            z[std::size_t(count)] = hits[lane].position.z;
-            footprint[std::size_t(count)] = hits[lane].footprint;
-            lanes[std::size_t(count++)] = lane;
-        }
-        std::array<double, kPacket> light{};
-        if (count > 0) {
-            environment.caustics(x.data(), z.data(), time, footprint.data(), count, light.data());
-        }
-        for (int i = 0; i < count; ++i)
-            caustic[std::size_t(lanes[std::size_t(i)])] = light[std::size_t(i)];
-    }
     std::array<double, kPacket> visibility{};
     for (int lane = 0; lane < kPacket; ++lane) {
         visibility[std::size_t(lane)] = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
     }
     if (environment.underwater()) {
-        shadeUnderwater(hits, directions, valid, visibility, caustic, colours);
+        shadeUnderwater(hits, directions, valid, visibility, colours);
         return;
     }
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
-        colours[lane] = shade(hits[lane], directions[lane], visibility[std::size_t(lane)],
-                              caustic[std::size_t(lane)]);
+        colours[lane] = shadeStudio(hits[lane], directions[lane], visibility[std::size_t(lane)]);
     }
 }
 
@@ -789,10 +728,24 @@ void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& h
                                         const std::array<glm::dvec3, kPacket>& directions,
                                         const int* valid,
                                         const std::array<double, kPacket>& visibility,
-                                        const std::array<double, kPacket>& caustic,
                                         std::array<glm::dvec3, kPacket>& colours) const {
     using namespace fastmath;
-    // shade() for eight lanes at once, in single precision.
+    // The caustics' light on every lane's hit, the packet at once.
+    std::array<double, kPacket> x{}, z{}, footprint{};
+    std::array<int, kPacket> lanes{};
+    int count = 0;
+    for (int lane = 0; lane < kPacket; ++lane) {
+        if (!valid[lane] || !hits[lane].hit) continue;
+        x[std::size_t(count)] = hits[lane].position.x;
+        z[std::size_t(count)] = hits[lane].position.z;
+        footprint[std::size_t(count)] = hits[lane].footprint;
+        lanes[std::size_t(count++)] = lane;
+    }
+    std::array<double, kPacket> light{};
+    if (count > 0) {
+        environment.caustics(x.data(), z.data(), time, footprint.data(), count, light.data());
+    }
+    // Then the light and the water for eight lanes at once, in single precision.
     enum { kDx, kDy, kDz, kNx, kNy, kNz, kAr, kAg, kAb, kY, kDistance, kVisibility, kCaustic };
     alignas(32) float in[13][kPacket] = {};
     alignas(32) std::int32_t hitMask[kPacket] = {}, bubbleMask[kPacket] = {};
@@ -814,8 +767,9 @@ void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& h
         in[kY][lane] = float(h.position.y);
         in[kDistance][lane] = h.distance;
         in[kVisibility][lane] = float(visibility[std::size_t(lane)]);
-        in[kCaustic][lane] = float(caustic[std::size_t(lane)]);
     }
+    for (int i = 0; i < count; ++i)
+        in[kCaustic][lanes[std::size_t(i)]] = float(light[std::size_t(i)]);
     const UnderwaterSettings& water = settings.underwater;
     const f8 dx = load8(in[kDx]), dy = load8(in[kDy]), dz = load8(in[kDz]);
     // Thin plates are seen from both sides: light the side that faces the viewer.

@@ -1,5 +1,5 @@
-// The libm stand-ins of the shading path against libm, and the eight-lane seafloor patterns
-// against the same patterns asked for one point at a time.
+// The eight-lane libm stand-ins of the shading path against libm, and the eight-lane seafloor
+// patterns against the same patterns asked for one point at a time.
 #include "fast_math.h"
 
 #include <gtest/gtest.h>
@@ -12,19 +12,6 @@
 
 namespace flypath {
 namespace {
-
-TEST(FastMath, CosineMatchesLibmToSinglePrecision) {
-    double worst = 0.0;
-    for (int i = -200000; i <= 200000; ++i) {
-        const double x = i * 0.00731;  // up to 1462 rad, the ripples' phases far out
-        worst = std::max(worst, std::abs(fastmath::cos(x) - std::cos(x)));
-    }
-    EXPECT_LT(worst, 1e-7);
-    // Exact at the quadrant points.
-    EXPECT_DOUBLE_EQ(fastmath::cos(0.0), 1.0);
-    EXPECT_NEAR(fastmath::cos(M_PI), -1.0, 1e-15);
-    EXPECT_NEAR(fastmath::cos(M_PI / 2), 0.0, 1e-15);
-}
 
 TEST(FastMath, EightLaneCosineLogAndFloor) {
     using namespace fastmath;
@@ -45,31 +32,33 @@ TEST(FastMath, EightLaneCosineLogAndFloor) {
     const i8 floors = floorToInt(f8{-1.5f, -0.5f, 0.5f, 1.5f, -2.0f, 2.0f, -0.0f, 3.999f});
     const int expected[8] = {-2, -1, 0, 1, -2, 2, 0, 3};
     for (int k = 0; k < 8; ++k) EXPECT_EQ(floors[k], expected[k]) << k;
-    EXPECT_EQ(fastmath::floorToInt(-0.25), -1);
-    EXPECT_EQ(fastmath::floorToInt(7.0), 7);
+    // Exact at the quadrant points.
+    const f8 quadrants = fastmath::cos(f8{0.0f, float(M_PI / 2), float(M_PI), float(3 * M_PI / 2),
+                                          float(-M_PI), 0.0f, 0.0f, 0.0f});
+    const float cosines[5] = {1.0f, 0.0f, -1.0f, 0.0f, -1.0f};
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(quadrants[k], cosines[k], 1e-7f) << k;
 }
 
 TEST(FastMath, ExponentialMatchesLibmToSinglePrecision) {
+    using namespace fastmath;
     double worst = 0.0;
     for (int i = 0; i <= 100000; ++i) {
         const float x = -80.0f + float(i) * 0.0016f;  // [-80, 80]
-        float out[4];
-        fastmath::exp4(x, 0.5f * x, -0.1f * x, 0.0f, out);
-        const double args[3] = {x, 0.5f * x, -0.1f * x};
-        for (int k = 0; k < 3; ++k) {
-            const double reference = std::exp(args[k]);
+        const f8 args{x, 0.5f * x, -0.1f * x, 0.0f, -x, 0.01f * x, 0.9f * x, -0.7f * x};
+        const f8 out = fastmath::exp(args);
+        for (int k = 0; k < 8; ++k) {
+            const double reference = std::exp(double(args[k]));
             worst = std::max(worst, std::abs(out[k] - reference) / reference);
         }
         EXPECT_EQ(out[3], 1.0f);
     }
     EXPECT_LT(worst, 5e-6);
-    // Far below the float range it is 0-ish, not a NaN or garbage.
-    float tiny[4];
-    fastmath::exp4(-1000.0f, -200.0f, 1000.0f, 88.0f, tiny);
-    EXPECT_LT(tiny[0], 1e-37f);
-    EXPECT_LT(tiny[1], 1e-37f);
-    EXPECT_TRUE(std::isfinite(tiny[2]));
-    EXPECT_TRUE(std::isfinite(tiny[3]));
+    // Beyond the float range it is clamped: tiny or large, never a NaN or an infinity.
+    const f8 edges = fastmath::exp(f8{-1000.0f, -200.0f, 1000.0f, 88.0f, 0, 0, 0, 0});
+    EXPECT_LT(edges[0], 1e-37f);
+    EXPECT_LT(edges[1], 1e-37f);
+    EXPECT_TRUE(std::isfinite(edges[2]));
+    EXPECT_TRUE(std::isfinite(edges[3]));
 }
 
 // A packet's seafloor hits shaded together give each lane what it gets alone, whichever
