@@ -608,9 +608,9 @@ double Environment::caustics(double x, double z, double t, double footprint) con
 }
 
 Environment::Sand Environment::sand(double x, double z, const glm::dvec3& normal,
-                                    const glm::dvec3& direction, double across,
+                                    const glm::dvec3& stepX, const glm::dvec3& stepY,
                                     double footprint) const {
-    const SandQuery query{x, z, normal, direction, across, footprint};
+    const SandQuery query{x, z, normal, stepX, stepY, footprint};
     Sand out;
     sand(&query, 1, &out);
     return out;
@@ -655,18 +655,16 @@ void Environment::caustics(const double* x, const double* z, double t, const dou
 
 void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
     using namespace fastmath;
-    alignas(32) float q[11][kLanes] = {};
+    alignas(32) float q[10][kLanes] = {};
     for (int lane = 0; lane < count; ++lane) {
         const SandQuery& s = queries[lane];
-        const double values[11] = {
-            s.x,           s.z,           s.normal.x, s.normal.y,  s.normal.z, s.direction.x,
-            s.direction.y, s.direction.z, s.across,   s.footprint, 0.0};
-        for (int k = 0; k < 11; ++k) q[k][lane] = float(values[k]);
+        const double values[10] = {s.x,       s.z,       s.normal.x, s.normal.y, s.normal.z,
+                                   s.stepX.x, s.stepX.z, s.stepY.x,  s.stepY.z,  s.footprint};
+        for (int k = 0; k < 10; ++k) q[k][lane] = float(values[k]);
     }
     const f8 X = load8(q[0]), Z = load8(q[1]);
     const f8 nx = load8(q[2]), ny = load8(q[3]), nz = load8(q[4]);
-    const f8 dx = load8(q[5]), dy = load8(q[6]), dz = load8(q[7]);
-    const f8 across = load8(q[8]), footprint = load8(q[9]);
+    const f8 footprint = load8(q[9]);
 
     const float inverseWorld = float(1.0 / (kSandTileWorldSize * scale_));
     f8 patchX, patchY;
@@ -701,23 +699,39 @@ void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
     // Asymmetric ripples (steep lee side) read as sand rather than a sine wave: the slope
     // goes as c (1 + c / 2) = c + 1/4 + cos(2 phase) / 4 with c = cos(phase).
     const f8 c = fastmath::cos(phase);
-    // Filtered by the footprint: a ray footprint `across` wide, on a plane of normal n, spans
-    // across * sqrt(1 + (w.d)^2 / (n.d)^2) along the wave direction w (in the ground plane).
-    // A box of that width keeps a wave of number k at about exp(-(k width)^2 / 24) (the box's
-    // variance, as a Gaussian's), here by a rational stand-in the same to second order in q,
-    // and as smooth. A point (across 0) keeps the ripples whole.
-    const f8 wd = rc * dx + rs * dz;
-    const f8 nd = max(fastmath::abs(nx * dx + ny * dy + nz * dz), splat(1e-3f));
-    const f8 kw = splat(k) * across;
-    const f8 q24 = kw * kw * (splat(1.0f) + (wd * wd) / (nd * nd)) * splat(1.0f / 24.0f);
-    const f8 g1 = splat(1.0f) / (splat(1.0f) + q24 * (splat(1.0f) + splat(0.5f) * q24));
-    const f8 g1sq = g1 * g1;
-    const f8 g2 = g1sq * g1sq;  // twice the wave number
-    const f8 shape =
-        g1 * c + splat(0.25f) + splat(0.25f) * g2 * (splat(2.0f) * c * c - splat(1.0f));
-    const f8 slope = splat(float(water_.rippleAmplitude * scale_) * k) * shape;
+    // Averaged over the footprint's parallelogram, in which the phase grows by a and b along
+    // its two sides, a wave cos(phase) keeps sinc(a / 2) sinc(b / 2) of itself (the pixel's box,
+    // exactly, for a plane), and its second harmonic sinc(a) sinc(b) = that times
+    // cos(a / 2) cos(b / 2). A point keeps the ripples whole.
+    // (Clamped where the sinc is about 0 anyway, inside the range sinCos is exact for.)
+    const auto half = [&](f8 x, f8 z) {
+        return min(max(splat(0.5f * k) * (rc * x + rs * z), splat(-4096.0f)), splat(4096.0f));
+    };
+    const f8 halfA = half(load8(q[5]), load8(q[6])), halfB = half(load8(q[7]), load8(q[8]));
+    f8 sinA = halfA, sinB = halfB, cosA, cosB;
+    fastmath::sinCos(sinA, cosA);
+    fastmath::sinCos(sinB, cosB);
+    const auto sinc = [](f8 sine, f8 x) {
+        const i8 small = x * x < splat(1e-6f);
+        return select(small, splat(1.0f) - x * x * splat(1.0f / 6.0f),
+                      sine / select(small, splat(1.0f), x));
+    };
+    const f8 g1 = sinc(sinA, halfA) * sinc(sinB, halfB);
+    const f8 g2 = g1 * cosA * cosB;
+    const f8 cos2 = splat(2.0f) * c * c - splat(1.0f);
+    const f8 shape = g1 * c + splat(0.25f) + splat(0.25f) * g2 * cos2;
+    const float amplitude = float(water_.rippleAmplitude * scale_) * k;  // the largest slope
+    const f8 slope = splat(amplitude) * shape;
+    // The slopes the filter took out vary over the footprint by about (their variance, the
+    // second harmonic's averaged over its phase) amplitude^2 ((1 - g1^2 + cos2 (g2 - g1^2)) / 2
+    // + (1 - g2^2) / 32). Lighting goes as n.l / |n| with n = (n0 - slope w), so on average as
+    // n.l / sqrt(|n|^2 + variance): the filtered normal is divided by that length.
+    const f8 variance = splat(amplitude * amplitude) *
+                        (splat(0.5f) * (splat(1.0f) - g1 * g1 + cos2 * (g2 - g1 * g1)) +
+                         splat(1.0f / 32.0f) * (splat(1.0f) - g2 * g2));
     const f8 bx = nx - slope * rc, by = ny, bz = nz - slope * rs;
-    const f8 inverseLength = splat(1.0f) / fastmath::sqrt(bx * bx + by * by + bz * bz);
+    const f8 inverseLength =
+        splat(1.0f) / fastmath::sqrt(bx * bx + by * by + bz * bz + max(variance, splat(0.0f)));
     for (int lane = 0; lane < count; ++lane) {
         out[lane].albedo = {albedo[0][lane], albedo[1][lane], albedo[2][lane]};
         out[lane].normal = {bx[lane] * inverseLength[lane], by[lane] * inverseLength[lane],

@@ -84,16 +84,19 @@ public:
     // Light pattern of the animated caustics on a surface at (x, z): about 1 on average.
     double caustics(double x, double z, double t, double footprint = 0.0) const;
     // Sand albedo and a shading normal perturbed by the ripples, at (x, z) on the ground of
-    // geometric `normal`, seen along the unit `direction`; `across` is the ray's footprint
-    // width across the ray (0: a point), `footprint` its width on the surface as for
-    // caustics. The ripples are filtered along their wave direction, in which the ground's
-    // slant stretches the footprint.
+    // geometric `normal`. `stepX` and `stepY` are the sides of the footprint on the ground, the
+    // parallelogram that a pixel's (or a sample's) square covers (0: a point); `footprint` its
+    // width, the square root of its area, as for caustics. The ripples are a wave across the
+    // ground: their average over the parallelogram is exact (a sinc of each side's reach along
+    // the wave), and the normal comes out shorter by what the slopes averaged away would have
+    // taken from its lighting (to second order), so that far sand is as bright as its pixels'
+    // many samples make it.
     struct Sand {
         glm::dvec3 albedo{0.0};
-        glm::dvec3 normal{0.0, 1.0, 0.0};
+        glm::dvec3 normal{0.0, 1.0, 0.0};  // unit length for a point, shorter when filtered
     };
-    Sand sand(double x, double z, const glm::dvec3& normal, const glm::dvec3& direction = {},
-              double across = 0.0, double footprint = 0.0) const;
+    Sand sand(double x, double z, const glm::dvec3& normal, const glm::dvec3& stepX = {},
+              const glm::dvec3& stepY = {}, double footprint = 0.0) const;
 
     // The same for up to kLanes points at once (a ray packet's seafloor hits), in single
     // precision: each lane gets what the one-point functions above give it (they are these with
@@ -102,8 +105,8 @@ public:
     struct SandQuery {
         double x = 0.0, z = 0.0;
         glm::dvec3 normal{0.0, 1.0, 0.0};
-        glm::dvec3 direction{0.0};
-        double across = 0.0, footprint = 0.0;
+        glm::dvec3 stepX{0.0}, stepY{0.0};
+        double footprint = 0.0;
     };
     void sand(const SandQuery* queries, int count, Sand* out) const;
     void caustics(const double* x, const double* z, double t, const double* footprint, int count,

@@ -89,8 +89,7 @@ struct SurfaceHit {
     // The width of the ray's footprint on the surface (scene units; the geometric mean of the
     // footprint ellipse's axes): what the procedural patterns are filtered over.
     double footprint = 0.0;
-    double across = 0.0;  // the ray's width at the hit, across the ray
-    bool sand = false;    // albedo and shading normal still to come from the seafloor's sand
+    bool sand = false;  // albedo and shading normal still to come from the seafloor's sand
 };
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
@@ -235,8 +234,8 @@ struct RenderScene::Impl {
                  SurfaceHit& out) const;
     // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
     // lanes at once.
-    void surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial, double spread,
-                  std::array<SurfaceHit, kPacket>& hits) const;
+    void surfaces(const View& v, const RTCRayHit8& rh, const int* valid, bool withMaterial,
+                  double spread, std::array<SurfaceHit, kPacket>& hits) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     // The colour of one lane's sample in the studio (`visibility`: 0 in the sun's shadow, else
     // 1); shadeUnderwater shades a packet's lanes in the underwater environment.
@@ -540,7 +539,6 @@ void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMateria
     // The ray's width at the hit, across the ray, and on the surface (wider at a slant).
     const double across = double(s.distance) * spread;
     s.footprint = across / std::sqrt(std::max(std::abs(glm::dot(s.normal, direction)), 1e-3));
-    s.across = across;
     if (info.id == kIdSeafloor) {
         if (environment.underwater()) {
             s.sand = true;  // surfaces() shades the packet's sand together
@@ -585,8 +583,9 @@ void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMateria
     s.albedo = albedo;
 }
 
-void RenderScene::Impl::surfaces(const RTCRayHit8& rh, const int* valid, bool withMaterial,
-                                 double spread, std::array<SurfaceHit, kPacket>& hits) const {
+void RenderScene::Impl::surfaces(const View& v, const RTCRayHit8& rh, const int* valid,
+                                 bool withMaterial, double spread,
+                                 std::array<SurfaceHit, kPacket>& hits) const {
     std::array<Environment::SandQuery, kPacket> queries;
     std::array<int, kPacket> lanes{};
     int count = 0;
@@ -595,9 +594,25 @@ void RenderScene::Impl::surfaces(const RTCRayHit8& rh, const int* valid, bool wi
         SurfaceHit& hit = hits[lane];
         surface(rh, lane, withMaterial, spread, hit);
         if (!hit.sand) continue;
-        const glm::dvec3 direction{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
-        queries[std::size_t(count)] = {hit.position.x, hit.position.z, hit.normal,
-                                       direction,      hit.across,     hit.footprint};
+        const glm::dvec3 d{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
+        // The footprint's sides on the ground: where the rays through the neighbouring image
+        // points `spread` (a pixel's, or a sample's share of it) to the right and below meet
+        // the ground's plane. A primary direction is (right ex + up ey - back) / |D|, whose
+        // derivative along the image is right (or up) times the pixel step / |D|, with
+        // 1 / |D| = -d.back; moving the ray's end along d onto the plane takes out its
+        // component along the normal.
+        const double step = spread * -glm::dot(d, glm::dvec3(v.back));
+        double nd = glm::dot(hit.normal, d);
+        nd = nd < 0.0 ? std::min(nd, -1e-3) : std::max(nd, 1e-3);
+        const auto onGround = [&](const glm::dvec3& side) {
+            return double(hit.distance) * (side - d * (glm::dot(hit.normal, side) / nd));
+        };
+        queries[std::size_t(count)] = {hit.position.x,
+                                       hit.position.z,
+                                       hit.normal,
+                                       onGround(glm::dvec3(v.right) * step),
+                                       onGround(glm::dvec3(v.up) * step),
+                                       hit.footprint};
         lanes[std::size_t(count++)] = lane;
     }
     if (count == 0) return;
@@ -695,8 +710,9 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
         shadow.r.id[lane] = unsigned(lane);
         shadow.r.flags[lane] = 0;
         if (!valid[lane] || !hits[lane].hit) continue;
+        // The side the viewer sees is the surface's (as in shadeUnderwater).
         const glm::dvec3& sn = hits[lane].shadingNormal;
-        const glm::dvec3 n = glm::dot(sn, directions[lane]) > 0.0 ? -sn : sn;
+        const glm::dvec3 n = glm::dot(hits[lane].normal, directions[lane]) > 0.0 ? -sn : sn;
         if (glm::dot(n, sun) <= 0.0) continue;
         shadowValid[lane] = -1;
         const glm::dvec3 origin = hits[lane].position + double(v.shadowBias) * n;
@@ -748,7 +764,8 @@ void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& h
     // Then the light and the water for eight lanes at once, in single precision.
     enum { kDx, kDy, kDz, kNx, kNy, kNz, kAr, kAg, kAb, kY, kDistance, kVisibility, kCaustic };
     alignas(32) float in[13][kPacket] = {};
-    alignas(32) std::int32_t hitMask[kPacket] = {}, bubbleMask[kPacket] = {};
+    alignas(32) std::int32_t hitMask[kPacket] = {}, bubbleMask[kPacket] = {},
+                             backMask[kPacket] = {};
     for (int lane = 0; lane < kPacket; ++lane) {
         const SurfaceHit& h = hits[lane];
         const glm::dvec3& d = directions[lane];
@@ -758,6 +775,7 @@ void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& h
         if (!valid[lane] || !h.hit) continue;
         hitMask[lane] = -1;
         bubbleMask[lane] = h.id == kIdBubbles ? -1 : 0;
+        backMask[lane] = glm::dot(h.normal, d) > 0.0 ? -1 : 0;
         in[kNx][lane] = float(h.shadingNormal.x);
         in[kNy][lane] = float(h.shadingNormal.y);
         in[kNz][lane] = float(h.shadingNormal.z);
@@ -772,9 +790,12 @@ void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& h
         in[kCaustic][lanes[std::size_t(i)]] = float(light[std::size_t(i)]);
     const UnderwaterSettings& water = settings.underwater;
     const f8 dx = load8(in[kDx]), dy = load8(in[kDy]), dz = load8(in[kDz]);
-    // Thin plates are seen from both sides: light the side that faces the viewer.
+    // Thin plates are seen from both sides: light the side that faces the viewer. That side is
+    // the surface's, not its shading normal's: a ripple's lee side, tilted away from a viewer
+    // who looks along the seafloor, is still the seafloor's top, and lit as such (so that one
+    // filtered sample there is lit as the pixel's many samples are on average).
     f8 nx = load8(in[kNx]), ny = load8(in[kNy]), nz = load8(in[kNz]);
-    const i8 back = nx * dx + ny * dy + nz * dz > splat(0.0f);
+    const i8 back = load8i(backMask);
     nx = select(back, -nx, nx);
     ny = select(back, -ny, ny);
     nz = select(back, -nz, nz);
@@ -962,7 +983,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                     continue;
                 }
-                surfaces(packet.rh, valid, shadeColor, spread, hits);
+                surfaces(v, packet.rh, valid, shadeColor, spread, hits);
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
@@ -1204,7 +1225,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};
             castPrimary(v, px, py, valid, primaryContext, packet, directions);
-            surfaces(packet.rh, valid, true, spread, hits);
+            surfaces(v, packet.rh, valid, true, spread, hits);
             std::array<glm::dvec3, kPacket> colours{};
             shadeLanes(v, hits, directions, valid, shadowContext, colours);
             for (int lane = 0; lane < kPacket; ++lane) {

@@ -33,7 +33,7 @@ Bounds wreckBounds() {
 TEST(Environment, FilteredPatternsAreTheAverageOfTheirFootprint) {
     SceneSettings settings = builtInSettings();
     Environment env(settings, 1.0);
-    const glm::dvec3 up{0.0, 1.0, 0.0}, down{0.0, -1.0, 0.0};
+    const glm::dvec3 up{0.0, 1.0, 0.0};
     constexpr double kWidth = 6.0;  // two caustic cells, 20 sand grains, 2.7 ripple waves
     constexpr int kGrid = 48;
     double filteredError[3] = {0, 0, 0}, pointError[3] = {0, 0, 0};
@@ -53,7 +53,8 @@ TEST(Environment, FilteredPatternsAreTheAverageOfTheirFootprint) {
         }
         for (double& m : mean) m /= double(kGrid) * kGrid;
         const Environment::Sand point = env.sand(x, z, up);
-        const Environment::Sand filtered = env.sand(x, z, up, down, kWidth, kWidth);
+        const Environment::Sand filtered =
+            env.sand(x, z, up, {kWidth, 0.0, 0.0}, {0.0, 0.0, kWidth}, kWidth);
         const double pointValues[3] = {env.caustics(x, z, t), point.albedo.r, point.normal.x};
         const double filteredValues[3] = {env.caustics(x, z, t, kWidth), filtered.albedo.r,
                                           filtered.normal.x};
@@ -74,7 +75,7 @@ TEST(Environment, FilteredPatternsAreTheAverageOfTheirFootprint) {
     EXPECT_LT(filteredError[2] / points, 0.02);
     // A footprint of 0 is the point sample.
     EXPECT_EQ(env.caustics(3.0, 4.0, 1.0, 0.0), env.caustics(3.0, 4.0, 1.0));
-    EXPECT_EQ(env.sand(3.0, 4.0, up, down, 0.0, 0.0).normal, env.sand(3.0, 4.0, up).normal);
+    EXPECT_EQ(env.sand(3.0, 4.0, up, {}, {}, 0.0).normal, env.sand(3.0, 4.0, up).normal);
 }
 
 TEST(Environment, PlacementIsIdenticalForTheSameSeedAndDiffersForAnother) {

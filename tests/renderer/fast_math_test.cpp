@@ -13,21 +13,26 @@
 namespace flypath {
 namespace {
 
-TEST(FastMath, EightLaneCosineLogAndFloor) {
+TEST(FastMath, EightLaneSineCosineLogAndFloor) {
     using namespace fastmath;
-    double cosError = 0.0, logError = 0.0;
+    double cosError = 0.0, sinError = 0.0, logError = 0.0;
     for (int i = 1; i < 20000; ++i) {
         const f8 x = splat(float(i) * 0.0917f) * f8{1, -1, 0.5f, -0.25f, 2, -3, 0.01f, 4};
         const f8 c = fastmath::cos(x);
+        f8 s = x, alsoC;
+        sinCos(s, alsoC);
         const f8 positive =
             splat(float(i) * 0.0137f) * f8{1, 0.5f, 0.01f, 1e-3f, 2, 3, 1e-4f, 1e3f};
         const f8 l = fastmath::log2(positive);
         for (int k = 0; k < 8; ++k) {
             cosError = std::max(cosError, std::abs(double(c[k]) - std::cos(double(x[k]))));
+            sinError = std::max(sinError, std::abs(double(s[k]) - std::sin(double(x[k]))));
+            EXPECT_EQ(alsoC[k], c[k]);
             logError = std::max(logError, std::abs(double(l[k]) - std::log2(double(positive[k]))));
         }
     }
     EXPECT_LT(cosError, 5e-7);  // |x| up to 7300 rad, float arguments
+    EXPECT_LT(sinError, 5e-7);
     EXPECT_LT(logError, 2e-6);
     const i8 floors = floorToInt(f8{-1.5f, -0.5f, 0.5f, 1.5f, -2.0f, 2.0f, -0.0f, 3.999f});
     const int expected[8] = {-2, -1, 0, 1, -2, 2, 0, 3};
@@ -37,6 +42,12 @@ TEST(FastMath, EightLaneCosineLogAndFloor) {
                                           float(-M_PI), 0.0f, 0.0f, 0.0f});
     const float cosines[5] = {1.0f, 0.0f, -1.0f, 0.0f, -1.0f};
     for (int k = 0; k < 5; ++k) EXPECT_NEAR(quadrants[k], cosines[k], 1e-7f) << k;
+    f8 sines =
+        f8{0.0f, float(M_PI / 2), float(M_PI), float(3 * M_PI / 2), float(-M_PI / 2), 0, 0, 0};
+    f8 unused;
+    sinCos(sines, unused);
+    const float expectedSines[5] = {0.0f, 1.0f, 0.0f, -1.0f, -1.0f};
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(sines[k], expectedSines[k], 1e-7f) << k;
 }
 
 TEST(FastMath, ExponentialMatchesLibmToSinglePrecision) {
@@ -73,9 +84,9 @@ TEST(FastMath, PacketSandAndCausticsAreThePointPatterns) {
         q.x = -90.0 + 7.3 * i;
         q.z = 40.0 - 5.1 * i;
         q.normal = glm::normalize(glm::dvec3(0.05 * (i % 3), 1.0, -0.03 * (i % 5)));
-        q.direction = glm::normalize(glm::dvec3(0.3, -0.4 - 0.02 * i, 0.8));
-        q.across = 0.004 * i;     // a point, then footprints up to ~0.1
-        q.footprint = 0.011 * i;  // of up to four mip levels
+        q.stepX = glm::dvec3(0.004 * i, 0.001 * i, -0.002 * i);  // a point, then up to ~0.1
+        q.stepY = glm::dvec3(-0.01 * i, 0.0, 0.03 * i);          // and up to ~0.7
+        q.footprint = 0.011 * i;                                 // of up to four mip levels
         queries.push_back(q);
     }
     for (int count : {1, 3, 8}) {
@@ -92,11 +103,16 @@ TEST(FastMath, PacketSandAndCausticsAreThePointPatterns) {
             for (int k = 0; k < count; ++k) {
                 const Environment::SandQuery& q = queries[first + k];
                 const Environment::Sand alone =
-                    env.sand(q.x, q.z, q.normal, q.direction, q.across, q.footprint);
+                    env.sand(q.x, q.z, q.normal, q.stepX, q.stepY, q.footprint);
                 EXPECT_EQ(together[k].albedo, alone.albedo);
                 EXPECT_EQ(together[k].normal, alone.normal);
                 EXPECT_EQ(light[k], env.caustics(q.x, q.z, 2.5, q.footprint));
-                EXPECT_NEAR(glm::length(alone.normal), 1.0, 1e-6);
+                // Unit length for a point, shorter by what the filter took out.
+                if (first + k == 0) {
+                    EXPECT_NEAR(glm::length(alone.normal), 1.0, 1e-6);
+                }
+                EXPECT_LE(glm::length(alone.normal), 1.0 + 1e-6);
+                EXPECT_GT(glm::length(alone.normal), 0.9);
                 EXPECT_GT(alone.albedo.r, 0.3);
                 EXPECT_LT(alone.albedo.r, 0.6);
             }
