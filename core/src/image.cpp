@@ -96,9 +96,14 @@ std::vector<std::uint8_t> toRgb8(const ImageBuffers& image) {
 void toRgb8(const ImageBuffers& image, std::vector<std::uint8_t>& rgb) {
     rgb.assign(image.pixelCount() * 3, 0);
     if (image.color.size() != image.pixelCount() * 4) return;
+    toRgb8Rows(image, 0, image.height, rgb.data());
+}
+
+void toRgb8Rows(const ImageBuffers& image, int y0, int y1, std::uint8_t* rgb) {
     const SrgbThresholds& srgb = srgbThresholds();
-    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
-        for (int c = 0; c < 3; ++c) rgb[3 * i + c] = srgb(image.color[4 * i + c]);
+    const std::size_t end = std::size_t(y1) * std::size_t(image.width);
+    for (std::size_t i = std::size_t(y0) * std::size_t(image.width); i < end; ++i) {
+        for (int c = 0; c < 3; ++c) *rgb++ = srgb(image.color[4 * i + c]);
     }
 }
 

@@ -699,25 +699,22 @@ void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
     // Asymmetric ripples (steep lee side) read as sand rather than a sine wave: the slope
     // goes as c (1 + c / 2) = c + 1/4 + cos(2 phase) / 4 with c = cos(phase).
     const f8 c = fastmath::cos(phase);
-    // Averaged over the footprint's parallelogram, in which the phase grows by a and b along
-    // its two sides, a wave cos(phase) keeps sinc(a / 2) sinc(b / 2) of itself (the pixel's box,
-    // exactly, for a plane), and its second harmonic sinc(a) sinc(b) = that times
-    // cos(a / 2) cos(b / 2). A point keeps the ripples whole.
-    // (Clamped where the sinc is about 0 anyway, inside the range sinCos is exact for.)
+    // Averaged over the footprint's parallelogram, in which the phase grows by 2 halfA and
+    // 2 halfB along its two sides, a wave cos(phase) keeps sinc(halfA) sinc(halfB) of itself
+    // (the pixel's box, for a plane). Here a rational stand-in that agrees with it to second
+    // order (in the phase's variance over the box, (halfA^2 + halfB^2) / 3) and, unlike the
+    // sinc, has no lobes to alias; the second harmonic has four times the variance. A point
+    // keeps the ripples whole. (The sinc itself gave the same PSNR against 64 samples, at the
+    // price of two sines and cosines.)
+    // (Clamped where the wave is long gone, so that the squares below stay finite.)
     const auto half = [&](f8 x, f8 z) {
         return min(max(splat(0.5f * k) * (rc * x + rs * z), splat(-4096.0f)), splat(4096.0f));
     };
     const f8 halfA = half(load8(q[5]), load8(q[6])), halfB = half(load8(q[7]), load8(q[8]));
-    f8 sinA = halfA, sinB = halfB, cosA, cosB;
-    fastmath::sinCos(sinA, cosA);
-    fastmath::sinCos(sinB, cosB);
-    const auto sinc = [](f8 sine, f8 x) {
-        const i8 small = x * x < splat(1e-6f);
-        return select(small, splat(1.0f) - x * x * splat(1.0f / 6.0f),
-                      sine / select(small, splat(1.0f), x));
-    };
-    const f8 g1 = sinc(sinA, halfA) * sinc(sinB, halfB);
-    const f8 g2 = g1 * cosA * cosB;
+    const f8 q6 = (halfA * halfA + halfB * halfB) * splat(1.0f / 6.0f);
+    const f8 g1 = splat(1.0f) / (splat(1.0f) + q6 * (splat(1.0f) + splat(0.5f) * q6));
+    const f8 g1sq = g1 * g1;
+    const f8 g2 = g1sq * g1sq;
     const f8 cos2 = splat(2.0f) * c * c - splat(1.0f);
     const f8 shape = g1 * c + splat(0.25f) + splat(0.25f) * g2 * cos2;
     const float amplitude = float(water_.rippleAmplitude * scale_) * k;  // the largest slope

@@ -87,10 +87,9 @@ public:
     // geometric `normal`. `stepX` and `stepY` are the sides of the footprint on the ground, the
     // parallelogram that a pixel's (or a sample's) square covers (0: a point); `footprint` its
     // width, the square root of its area, as for caustics. The ripples are a wave across the
-    // ground: their average over the parallelogram is exact (a sinc of each side's reach along
-    // the wave), and the normal comes out shorter by what the slopes averaged away would have
-    // taken from its lighting (to second order), so that far sand is as bright as its pixels'
-    // many samples make it.
+    // ground, averaged over the parallelogram (to second order in the phase's spread over it),
+    // and the normal comes out shorter by what the slopes averaged away would have taken from
+    // its lighting, so that far sand is as bright as its pixels' many samples make it.
     struct Sand {
         glm::dvec3 albedo{0.0};
         glm::dvec3 normal{0.0, 1.0, 0.0};  // unit length for a point, shorter when filtered

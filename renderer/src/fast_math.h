@@ -76,32 +76,25 @@ inline i8 floorToInt(f8 x) {
 }
 inline f8 toFloat(i8 i) { return __builtin_convertvector(i, f8); }
 
-// sin(x) and cos(x) within 2e-7 + 1e-7 |x| ulp-wise for |x| < 8192 (Cephes' sinf and cosf:
-// reduction by pi/2 in three parts, minimax polynomials on [-pi/4, pi/4]), in place of x and
-// into c.
-inline void sinCos(f8& x, f8& c) {
+// cos(x) within 2e-7 + 1e-7 |x| ulp-wise for |x| < 8192 (Cephes' cosf: reduction by pi/2 in
+// three parts, minimax polynomials on [-pi/4, pi/4]).
+inline f8 cos(f8 x) {
     const f8 q = x * splat(0.636619772367581343f);
     const i8 j = floorToInt(q + splat(0.5f));
     const f8 jf = toFloat(j);
     const f8 r = ((x - jf * splat(1.5703125f)) - jf * splat(4.837512969970703125e-4f)) -
                  jf * splat(7.54978995489188216e-8f);
     const f8 r2 = r * r;
-    const f8 cr = splat(1.0f) - splat(0.5f) * r2 +
-                  r2 * r2 *
-                      (splat(4.166664568298827e-2f) +
-                       r2 * (splat(-1.388731625493765e-3f) + r2 * splat(2.443315711809948e-5f)));
-    const f8 sr = r + r * r2 *
-                          (splat(-1.6666654611e-1f) +
-                           r2 * (splat(8.3321608736e-3f) + r2 * splat(-1.9515295891e-4f)));
-    // x = r + j pi/2: cos x is c, -s, -c, s and sin x is s, c, -s, -c for j = 0, 1, 2, 3 (mod 4).
-    const i8 odd = (j & 1) != 0;
-    c = f8(i8(select(odd, sr, cr)) ^ (((j + 1) & 2) << 30));
-    x = f8(i8(select(odd, cr, sr)) ^ ((j & 2) << 30));
-}
-inline f8 cos(f8 x) {
-    f8 c;
-    sinCos(x, c);
-    return c;
+    const f8 c = splat(1.0f) - splat(0.5f) * r2 +
+                 r2 * r2 *
+                     (splat(4.166664568298827e-2f) +
+                      r2 * (splat(-1.388731625493765e-3f) + r2 * splat(2.443315711809948e-5f)));
+    const f8 s = r + r * r2 *
+                         (splat(-1.6666654611e-1f) +
+                          r2 * (splat(8.3321608736e-3f) + r2 * splat(-1.9515295891e-4f)));
+    // cos(r + j pi/2): c, -s, -c, s for j = 0, 1, 2, 3 (mod 4).
+    const f8 value = select((j & 1) != 0, s, c);
+    return f8(i8(value) ^ (((j + 1) & 2) << 30));
 }
 
 // exp of eight lanes (exp4 on each half).

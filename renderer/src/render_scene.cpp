@@ -1567,10 +1567,9 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         std::vector<float> inverseDepth(pixels);
         const AdaptiveSampling& rules = options.adaptive;
         auto convert = [&](int y0, int y1) {
+            toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * options.width * 3]);
             for (std::size_t p = std::size_t(y0) * options.width;
                  p < std::size_t(y1) * options.width; ++p) {
-                for (int c = 0; c < 3; ++c)
-                    srgb[3 * p + c] = linearToSrgb8Fast(out.color[4 * p + c]);
                 inverseDepth[p] = 1.0f / out.depth[p];  // 0 on open water
             }
         };

@@ -13,26 +13,21 @@
 namespace flypath {
 namespace {
 
-TEST(FastMath, EightLaneSineCosineLogAndFloor) {
+TEST(FastMath, EightLaneCosineLogAndFloor) {
     using namespace fastmath;
-    double cosError = 0.0, sinError = 0.0, logError = 0.0;
+    double cosError = 0.0, logError = 0.0;
     for (int i = 1; i < 20000; ++i) {
         const f8 x = splat(float(i) * 0.0917f) * f8{1, -1, 0.5f, -0.25f, 2, -3, 0.01f, 4};
         const f8 c = fastmath::cos(x);
-        f8 s = x, alsoC;
-        sinCos(s, alsoC);
         const f8 positive =
             splat(float(i) * 0.0137f) * f8{1, 0.5f, 0.01f, 1e-3f, 2, 3, 1e-4f, 1e3f};
         const f8 l = fastmath::log2(positive);
         for (int k = 0; k < 8; ++k) {
             cosError = std::max(cosError, std::abs(double(c[k]) - std::cos(double(x[k]))));
-            sinError = std::max(sinError, std::abs(double(s[k]) - std::sin(double(x[k]))));
-            EXPECT_EQ(alsoC[k], c[k]);
             logError = std::max(logError, std::abs(double(l[k]) - std::log2(double(positive[k]))));
         }
     }
     EXPECT_LT(cosError, 5e-7);  // |x| up to 7300 rad, float arguments
-    EXPECT_LT(sinError, 5e-7);
     EXPECT_LT(logError, 2e-6);
     const i8 floors = floorToInt(f8{-1.5f, -0.5f, 0.5f, 1.5f, -2.0f, 2.0f, -0.0f, 3.999f});
     const int expected[8] = {-2, -1, 0, 1, -2, 2, 0, 3};
@@ -42,12 +37,6 @@ TEST(FastMath, EightLaneSineCosineLogAndFloor) {
                                           float(-M_PI), 0.0f, 0.0f, 0.0f});
     const float cosines[5] = {1.0f, 0.0f, -1.0f, 0.0f, -1.0f};
     for (int k = 0; k < 5; ++k) EXPECT_NEAR(quadrants[k], cosines[k], 1e-7f) << k;
-    f8 sines =
-        f8{0.0f, float(M_PI / 2), float(M_PI), float(3 * M_PI / 2), float(-M_PI / 2), 0, 0, 0};
-    f8 unused;
-    sinCos(sines, unused);
-    const float expectedSines[5] = {0.0f, 1.0f, 0.0f, -1.0f, -1.0f};
-    for (int k = 0; k < 5; ++k) EXPECT_NEAR(sines[k], expectedSines[k], 1e-7f) << k;
 }
 
 TEST(FastMath, ExponentialMatchesLibmToSinglePrecision) {

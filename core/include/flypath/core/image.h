@@ -36,6 +36,8 @@ std::uint8_t linearToSrgb8Fast(float linear);
 std::vector<std::uint8_t> toRgb8(const ImageBuffers& image);
 // The same into `rgb`, whose memory is reused.
 void toRgb8(const ImageBuffers& image, std::vector<std::uint8_t>& rgb);
+// Rows [y0, y1) of the colour buffer (which must be there) into (y1 - y0) * width * 3 bytes.
+void toRgb8Rows(const ImageBuffers& image, int y0, int y1, std::uint8_t* rgb);
 
 // Peak signal-to-noise ratio in dB of two colour buffers of one size as 8-bit sRGB images
 // (R, G and B): 10 log10(255^2 / mean squared difference); +inf when they are the same.
