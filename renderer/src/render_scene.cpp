@@ -1056,7 +1056,11 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
                                        std::vector<std::uint8_t>& marks, int y0, int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
-    const int curvatureLimit = 2 * rules.neighbourContrast;
+    // The seafloor's patterns are filtered over each sample's footprint (README "Sampling"):
+    // where they bend, the centre sample already reads the pixel's average.
+    const auto curvatureLimit = [&](std::size_t p) {
+        return 2 * (image.id[p] == kIdSeafloor ? rules.seafloorContrast : rules.neighbourContrast);
+    };
     const float ratio = rules.depthRatio;
     // The whole test for pixel (x, y), its neighbours clamped at the image's border.
     const auto refine = [&](int x, int y) {
@@ -1072,10 +1076,11 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
         const Srgb8& cp = colours[p];
         // Colour that does not change linearly through the pixel (an edge, a thin line,
         // detail): a smooth gradient, however steep, is sampled well by its centre.
+        const int limit = curvatureLimit(p);
         for (int k = 0; k < 4; ++k) {
             const Srgb8 &ca = colours[as[k]], &cb = colours[bs[k]];
             for (int c = 0; c < 3; ++c) {
-                if (std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])) > curvatureLimit) {
+                if (std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])) > limit) {
                     return true;
                 }
             }
@@ -1104,7 +1109,8 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
     // pixels whose colour bends (which are refined) and those that might be at an object or
     // depth edge whatever the colours (a superset of those that are); only the latter take
     // the whole test.
-    std::vector<std::uint8_t> bends(std::size_t(3) * w), candidates(w);
+    std::vector<std::uint16_t> bends(std::size_t(3) * w);  // |2 c - a - b| at most, a channel
+    std::vector<std::uint8_t> candidates(w);
     for (int y = y0; y < y1; ++y) {
         std::uint8_t* mark = &marks[std::size_t(y) * w];
         if (y == 0 || y == h - 1 || w < 3) {
@@ -1120,8 +1126,8 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
             const int vertical = std::abs(twice - int(cu[j]) - int(cd[j]));
             const int diagonal = std::abs(twice - int(cu[j - 3]) - int(cd[j + 3]));
             const int antidiagonal = std::abs(twice - int(cd[j - 3]) - int(cu[j + 3]));
-            bends[std::size_t(j)] = std::max(std::max(horizontal, vertical),
-                                             std::max(diagonal, antidiagonal)) > curvatureLimit;
+            bends[std::size_t(j)] = std::uint16_t(
+                std::max(std::max(horizontal, vertical), std::max(diagonal, antidiagonal)));
         }
         const std::uint8_t* id = &image.id[std::size_t(y) * w];
         const std::uint8_t* idu = id - w;
@@ -1145,7 +1151,8 @@ void RenderScene::Impl::markRefinement(const ImageBuffers& image, const Adaptive
         mark[w - 1] = refine(w - 1, y) ? 1 : 0;
         for (int x = 1; x < w - 1; ++x) {
             const std::size_t j = std::size_t(3) * x;
-            if (bends[j] | bends[j + 1] | bends[j + 2]) {
+            const int bend = std::max(std::max(bends[j], bends[j + 1]), bends[j + 2]);
+            if (bend > curvatureLimit(std::size_t(y) * w + x)) {
                 mark[x] = 1;
             } else {
                 mark[x] = candidates[std::size_t(x)] && refine(x, y) ? 1 : 0;
@@ -1256,7 +1263,10 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         for (int i = 0; i < marked; ++i) {
             const PixelSamples& s = pixels[std::size_t(i)];
             const bool mixed = (s.ids & (s.ids - 1)) != 0;
-            if (mixed || difference(s.high, s.low) > rules.sampleSpread) {
+            const int spread = difference(s.high, s.low);
+            const int limit =
+                (s.ids & (1u << kIdSubject)) ? rules.subjectSpread : rules.sampleSpread;
+            if ((mixed && spread > rules.mixedSpread) || spread > limit) {
                 list[std::size_t(listed++)] = i;
             }
         }

@@ -65,7 +65,7 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     const double psnr = psnr8(adaptive, reference);
     // Measured 46.7 dB at 640x360 (more edges a pixel than at 1280x720, where the benchmark's
     // view reaches 50 dB: BENCHMARKS.md "Final frames").
-    EXPECT_GE(psnr, 46.0);
+    EXPECT_GE(psnr, 46.0) << psnr;
     // Better than four samples everywhere, for fewer rays.
     EXPECT_GT(psnr, psnr8(four, reference));
     EXPECT_LT(double(stats.samples), 4.0 * pixels);
@@ -158,7 +158,7 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     // Measured 37.9 dB at this size: the 48 dB is not reached on so hard a texture
     // (sharp checker edges everywhere, BENCHMARKS.md "Final frames"); this guards what is.
     const double psnr = psnr8(adaptive, reference);
-    EXPECT_GE(psnr, 37.0);
+    EXPECT_GE(psnr, 37.0) << psnr;
     EXPECT_GT(psnr, psnr8(four, reference) - 1.0);
 }
 

@@ -30,22 +30,34 @@ inline constexpr const char* kAdaptiveSamplePattern = "r2-adaptive";
 // Adaptive anti-aliasing (README "Sampling"): every pixel gets one sample, at its centre;
 // a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
 // seaweed, bubbles), in depth or in colour gets `secondStageSamples` in all, and where those
-// samples disagree (their colours spread, or they see different objects) the rest up to
-// RenderOptions::spp. Samples are the first ones of the same R2 sequence a fixed render uses,
-// averaged with equal weights. Only the first pass's finished image and a pixel's own samples
-// decide, so the result is the same for any thread count.
+// samples disagree (they see different objects and their colours differ, or their colours
+// spread far) the rest up to RenderOptions::spp. Samples are the first ones of the same R2 sequence
+// a fixed render uses, averaged with equal weights. Only the first pass's finished image and a
+// pixel's own samples decide, so the result is the same for any thread count.
 struct AdaptiveSampling {
     bool enabled = false;
     // Colours are compared as the 8-bit sRGB values they are written as, by their largest
     // channel difference.
+    // A pixel whose colour bends through it (|2 c - a - b| for its neighbours a, b on either
+    // side) by more than twice this; on the seafloor, by more than twice seafloorContrast. The
+    // seafloor's patterns are filtered over each sample's footprint, so that its centre sample
+    // reads the pixel's average: measured on the built-in scene (BENCHMARKS.md "Final frames"),
+    // below 12 the sand pixels this adds are smooth gradients and caustic lines that more
+    // samples do not change, and those samples did more good on silhouettes.
     int neighbourContrast = 6;
+    int seafloorContrast = 12;
     // A depth edge: inverse depth bends through a pixel by more than depthRatio of its own
     // (|2 / d - 1 / d1 - 1 / d2| > depthRatio / d for the neighbours d1, d2 on either side;
     // beside open water, |d - d1| > depthRatio * min(d, d1)). Object and depth edges count only
     // where the two sides' colours differ by more than 2 steps.
     float depthRatio = 0.1f;
     int secondStageSamples = 4;
-    int sampleSpread = 10;  // the spread of a pixel's samples that asks for more
+    // After the second stage, a pixel takes the rest of its samples where they saw more than
+    // one object and spread over more than mixedSpread 8-bit steps (an edge of something, what
+    // most of the error is), or spread over more than sampleSpread whatever they saw.
+    int mixedSpread = 8;
+    int sampleSpread = 48;
+    int subjectSpread = 16;
 };
 
 struct RenderOptions {
