@@ -63,9 +63,10 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     scene_->render(keyframe(), fixedFrame(4), four);
     const double pixels = double(kWidth) * kHeight;
     const double psnr = psnr8(adaptive, reference);
-    // Measured 46.7 dB at 640x360 (more edges a pixel than at 1280x720, where the benchmark's
-    // view reaches 50 dB: BENCHMARKS.md "Final frames").
-    EXPECT_GE(psnr, 46.0) << psnr;
+    // Measured 47.7 dB at 640x360 (46.7 before the third stage went to the pixels that see two
+    // objects; more edges a pixel than at 1280x720, where the benchmark's view reaches 49.5 dB
+    // up to 16 samples: BENCHMARKS.md "Final frames").
+    EXPECT_GE(psnr, 47.0) << psnr;
     // Better than four samples everywhere, for fewer rays.
     EXPECT_GT(psnr, psnr8(four, reference));
     EXPECT_LT(double(stats.samples), 4.0 * pixels);
@@ -155,7 +156,7 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, defaultFrame(), adaptive);
     ImageBuffers four;
     scene.render(pose, fixedFrame(4), four);
-    // Measured 37.9 dB at this size: the 48 dB is not reached on so hard a texture
+    // Measured 37.8 dB at this size: the 48 dB is not reached on so hard a texture
     // (sharp checker edges everywhere, BENCHMARKS.md "Final frames"); this guards what is.
     const double psnr = psnr8(adaptive, reference);
     EXPECT_GE(psnr, 37.0) << psnr;
