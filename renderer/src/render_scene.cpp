@@ -642,9 +642,10 @@ glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
 glm::dvec3 RenderScene::Impl::shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction,
                                           double visibility) const {
     if (!hit.hit) return background(direction);
-    // Thin plates are seen from both sides: light the side that faces the viewer.
+    // Thin plates are seen from both sides: light the side of the surface that faces the
+    // viewer (as shadeLanes and shadeUnderwater do).
     const glm::dvec3 n =
-        glm::dot(hit.shadingNormal, direction) > 0.0 ? -hit.shadingNormal : hit.shadingNormal;
+        glm::dot(hit.normal, direction) > 0.0 ? -hit.shadingNormal : hit.shadingNormal;
     const StudioSettings& studio = settings.studio;
     const glm::dvec3 ambient =
         studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);

@@ -31,19 +31,19 @@ inline constexpr const char* kAdaptiveSamplePattern = "r2-adaptive";
 // a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
 // seaweed, bubbles), in depth or in colour gets `secondStageSamples` in all, and where those
 // samples disagree (they see different objects and their colours differ, or their colours
-// spread far) the rest up to RenderOptions::spp. Samples are the first ones of the same R2 sequence
-// a fixed render uses, averaged with equal weights. Only the first pass's finished image and a
-// pixel's own samples decide, so the result is the same for any thread count.
+// spread far) the rest up to RenderOptions::spp. Samples are the first ones of the same R2
+// sequence a fixed render uses, averaged with equal weights. Only the first pass's finished
+// image and a pixel's own samples decide, so the result is the same for any thread count.
 struct AdaptiveSampling {
     bool enabled = false;
     // Colours are compared as the 8-bit sRGB values they are written as, by their largest
-    // channel difference.
-    // A pixel whose colour bends through it (|2 c - a - b| for its neighbours a, b on either
-    // side) by more than twice this; on the seafloor, by more than twice seafloorContrast. The
-    // seafloor's patterns are filtered over each sample's footprint, so that its centre sample
-    // reads the pixel's average: measured on the built-in scene (BENCHMARKS.md "Final frames"),
-    // below 12 the sand pixels this adds are smooth gradients and caustic lines that more
-    // samples do not change, and those samples did more good on silhouettes.
+    // channel difference. A pixel is refined whose colour bends through it (|2 c - a - b| for
+    // its neighbours a, b on either side) by more than twice neighbourContrast; on the
+    // seafloor, by more than twice seafloorContrast. The seafloor's patterns are filtered over
+    // each sample's footprint, so that its centre sample reads the pixel's average: measured
+    // on the built-in scene (BENCHMARKS.md "Final frames"), below 12 the sand pixels this adds
+    // are smooth gradients and caustic lines that more samples do not change, and those
+    // samples did more good on silhouettes.
     int neighbourContrast = 6;
     int seafloorContrast = 12;
     // A depth edge: inverse depth bends through a pixel by more than depthRatio of its own
@@ -54,7 +54,9 @@ struct AdaptiveSampling {
     int secondStageSamples = 4;
     // After the second stage, a pixel takes the rest of its samples where they saw more than
     // one object and spread over more than mixedSpread 8-bit steps (an edge of something, what
-    // most of the error is), or spread over more than sampleSpread whatever they saw.
+    // most of the error is), or spread over more than sampleSpread whatever they saw;
+    // subjectSpread where one of them saw the subject, whose textures have edges inside one
+    // object (at 48 the textured test model lost 2 dB).
     int mixedSpread = 8;
     int sampleSpread = 48;
     int subjectSpread = 16;
