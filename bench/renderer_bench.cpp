@@ -105,7 +105,7 @@ void BM_RenderFrame(benchmark::State& state) {
 BENCHMARK(BM_RenderFrame)->Arg(1)->Arg(4)->Arg(16)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // What `render`, `still` and `run` do by default on the built-in scene: its scene.json's
-// render settings (adaptive, up to its render.spp of 12 samples a pixel; scripts/run.sh).
+// render settings (adaptive, up to its render.spp of 8 samples a pixel; scripts/run.sh).
 void BM_RenderFrameDefault(benchmark::State& state) {
     const RenderScene* scene = builtInSceneOrSkip(state);
     if (!scene) return;

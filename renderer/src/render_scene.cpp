@@ -97,14 +97,34 @@ glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
     return {std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)};
 }
 
-// Stratified sample offsets inside a pixel: an R2 low-discrepancy sequence that starts at the
-// pixel centre, so sample 0 (which also fills the AOVs) is the centre ray. Single precision, as
-// the primary directions are computed; a table for the first kOffsetTable samples.
+// Sample offsets inside a pixel, in the order the samples are taken: the first pass's sample 0
+// (which also fills the AOVs) is the pixel centre; adaptive sampling adds samples 1-3, then
+// 4-11 (README "Sampling"). Every prefix that adaptive sampling or a fixed count stops at (1, 4,
+// 6, 8, 10, 12 and any even number beyond) averages to the pixel's centre: a set whose mean is off
+// the centre shifts every edge it measures (the R2 sequence that was here, started at the
+// centre, has its first 12 points' mean 0.1 pixel off, which cost refined edges more than
+// their noise). Samples 1-3 are a ring around the centre, 4-11 four pairs mirrored through it,
+// both placed to minimise the error in the area a straight edge covers (each sample filtering
+// its 1 / sqrt(n) share of the pixel): for 4 samples 0.031 of the pixel against R2's 0.110,
+// for 12 samples 0.015 against 0.060 (BENCHMARKS.md "Final frames"). From 12 on the R2
+// sequence's points come in pairs mirrored through the centre.
 glm::vec2 computeSampleOffset(int sample) {
+    static constexpr float kFirst[12][2] = {
+        {0.5000f, 0.5000f}, {0.7571f, 0.8064f}, {0.1061f, 0.5695f}, {0.6368f, 0.1241f},
+        {0.7994f, 0.4979f}, {0.2006f, 0.5021f}, {0.1461f, 0.1540f}, {0.8539f, 0.8460f},
+        {0.1500f, 0.8552f}, {0.8500f, 0.1448f}, {0.5095f, 0.7904f}, {0.4905f, 0.2096f}};
+    if (sample < 12) return {kFirst[sample][0], kFirst[sample][1]};
     constexpr double g = 1.32471795724474602596;
     const double a1 = 1.0 / g, a2 = 1.0 / (g * g);
-    double x = 0.5 + a1 * sample, y = 0.5 + a2 * sample;
-    return {float(x - std::floor(x)), float(y - std::floor(y))};
+    const int j = (sample - 12) / 2 + 1;
+    double x = 0.5 + a1 * j, y = 0.5 + a2 * j;
+    x -= std::floor(x);
+    y -= std::floor(y);
+    if (sample % 2 == 1) {
+        x = 1.0 - x;
+        y = 1.0 - y;
+    }
+    return {float(x), float(y)};
 }
 constexpr int kOffsetTable = 1024;
 const std::array<glm::vec2, kOffsetTable>& sampleOffsets() {
@@ -115,10 +135,15 @@ const std::array<glm::vec2, kOffsetTable>& sampleOffsets() {
     }();
     return table;
 }
-glm::vec2 sampleOffset(int sample) {
-    return sample < kOffsetTable ? sampleOffsets()[std::size_t(sample)]
-                                 : computeSampleOffset(sample);
+}  // namespace
+
+glm::vec2 pixelSampleOffset(int sample) {
+    return sample >= 0 && sample < kOffsetTable ? sampleOffsets()[std::size_t(sample)]
+                                                : computeSampleOffset(std::max(sample, 0));
 }
+
+namespace {
+glm::vec2 sampleOffset(int sample) { return pixelSampleOffset(sample); }
 
 // How much the --model orbit (radius 1.9-2.3 bounding radii) must widen for the subject to fit
 // whole in the frame: seen from the nearest point of the orbit's ellipse at its largest radius
@@ -228,14 +253,26 @@ struct RenderScene::Impl {
     };
     View view(const CameraPose& pose, const RenderOptions& options) const;
 
+    // A refinement sample's way to its pixel's centre: the step there (in pixels, x to the
+    // right, y down) and the depth at which the first pass's centre sample hit.
+    struct PixelCentre {
+        glm::vec2 step{0.0f};
+        float depth = 0.0f;
+    };
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
-    // with textures filtered over the footprint of a ray spreading `spread` radians.
-    void surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread,
-                 SurfaceHit& out) const;
-    // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
-    // lanes at once.
+    // with textures and patterns filtered over the footprint of a ray spreading `spread`
+    // radians. With `toCentre`, textures are read as multisampling reads them: over the whole
+    // pixel's footprint, centred where the pixel's centre falls on the sample's surface, so that
+    // every sample of a pixel on one textured surface reads the same filtered colour and the
+    // samples measure only which surfaces the pixel covers (where the centre ray saw another
+    // surface, the sample's own share, around the sample).
+    void surface(const View& camera, const RTCRayHit8& rh, int lane, bool withMaterial,
+                 double spread, const PixelCentre* toCentre, SurfaceHit& out) const;
+    // The same for every valid lane of a packet (toCentre: one step a lane, or none); the
+    // seafloor's sand is shaded for all its lanes at once.
     void surfaces(const View& v, const RTCRayHit8& rh, const int* valid, bool withMaterial,
-                  double spread, std::array<SurfaceHit, kPacket>& hits) const;
+                  double spread, std::array<SurfaceHit, kPacket>& hits,
+                  const PixelCentre* toCentre = nullptr) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     // The colour of one lane's sample in the studio (`visibility`: 0 in the sun's shadow, else
     // 1); shadeUnderwater shades a packet's lanes in the underwater environment.
@@ -489,7 +526,30 @@ Status RenderScene::Impl::poseAnimated() {
     return Status::success();
 }
 
-void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMaterial, double spread,
+namespace {
+// The sides of a primary ray's footprint on a surface's plane (normal `normal`, any length), at
+// `distance` along `d`: where the rays through the neighbouring image points `spread` (a
+// pixel's, or a sample's share of it) to the right and below meet the plane. A primary
+// direction is (right ex + up ey - back) / |D|, whose derivative along the image is right (or
+// up) times the pixel step / |D|, with 1 / |D| = -d.back; moving the ray's end along d onto the
+// plane takes out its component along the normal.
+std::pair<glm::dvec3, glm::dvec3> footprintSides(const RenderScene::Impl::View& v, double spread,
+                                                 const glm::dvec3& d, const glm::dvec3& normal,
+                                                 double distance) {
+    const double step = spread * -glm::dot(d, glm::dvec3(v.back));
+    const double length = glm::length(normal);
+    double nd = length > 0.0 ? glm::dot(normal, d) / length : 1.0;
+    nd = nd < 0.0 ? std::min(nd, -1e-3) : std::max(nd, 1e-3);
+    const glm::dvec3 n = length > 0.0 ? normal / length : glm::dvec3(0.0, 1.0, 0.0);
+    const auto onPlane = [&](const glm::dvec3& side) {
+        return distance * (side - d * (glm::dot(n, side) / nd));
+    };
+    return {onPlane(glm::dvec3(v.right) * step), onPlane(glm::dvec3(v.up) * step)};
+}
+}  // namespace
+
+void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int lane,
+                                bool withMaterial, double spread, const PixelCentre* toCentre,
                                 SurfaceHit& s) const {
     // Every field a reader may look at is written here: `s` is reused from lane to lane, and
     // zeroing the whole struct for every sample cost more than the rest of this function.
@@ -531,7 +591,7 @@ void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMateria
         n = glm::dvec3(w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
     }
     const double len = glm::length(n);
-    s.normal = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
+    s.normal = len > 0.0 ? n * (1.0 / len) : glm::dvec3(0.0, 1.0, 0.0);
     s.shadingNormal = s.normal;
     if (!withMaterial) return;
 
@@ -559,23 +619,45 @@ void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMateria
                 const MipTexture& texture = mips[std::size_t(material.baseColorTexture)];
                 const auto [p0, p1, p2] = corners();
                 const glm::vec2 t0 = mesh.uvs[tri.x], t1 = mesh.uvs[tri.y], t2 = mesh.uvs[tri.z];
-                const glm::vec2 uv = w * t0 + u * t1 + v * t2;
-                // The ray's footprint in texels: its width on the surface (wider where the
-                // surface is seen at a slant; the geometric mean of the footprint ellipse's
-                // axes) times the triangle's texels per unit length.
-                const glm::dvec3 edgeCross = glm::cross(glm::dvec3(p1 - p0), glm::dvec3(p2 - p0));
-                const double area = glm::length(edgeCross);
-                const glm::vec2 d1 = t1 - t0, d2 = t2 - t0;
-                const double uvArea = std::abs(double(d1.x) * d2.y - double(d1.y) * d2.x) *
-                                      double(texture.width()) * double(texture.height());
-                float texels = 0.0f;
-                if (area > 0.0) {
-                    const double slant =
-                        std::max(std::abs(glm::dot(edgeCross, direction)) / area, 1e-3);
-                    texels = float(double(s.distance) * spread / std::sqrt(slant) *
-                                   std::sqrt(uvArea / area));
+                // The footprint's sides on the triangle's plane, as barycentric steps along
+                // its edges (least squares: the sides lie in the plane), then in uv.
+                const glm::dvec3 e1 = glm::dvec3(p1 - p0), e2 = glm::dvec3(p2 - p0);
+                const auto [sideX, sideY] =
+                    footprintSides(camera, toCentre ? camera.pixelAngle : spread, direction,
+                                   glm::cross(e1, e2), s.distance);
+                const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
+                const double det = g11 * g22 - g12 * g12;
+                glm::vec2 uv = w * t0 + u * t1 + v * t2, uvX{0.0f}, uvY{0.0f};
+                if (det > 0.0) {
+                    const glm::dvec2 d1 = t1 - t0, d2 = t2 - t0;
+                    const auto barycentric = [&](const glm::dvec3& side) {
+                        const double r1 = glm::dot(e1, side), r2 = glm::dot(e2, side);
+                        return glm::dvec2((g22 * r1 - g12 * r2) / det, (g11 * r2 - g12 * r1) / det);
+                    };
+                    const glm::dvec2 bx = barycentric(sideX), by = barycentric(sideY);
+                    uvX = glm::vec2(bx.x * d1 + bx.y * d2);
+                    uvY = glm::vec2(by.x * d1 + by.y * d2);
+                    if (toCentre) {
+                        // The pixel's centre on the triangle's plane (sideY points up the
+                        // image, the step's y down), where the centre ray saw this surface (at
+                        // the depth the first pass found there): a surface seen in part of the
+                        // pixel only is read where the sample is, over its share.
+                        const glm::dvec3 offCentre =
+                            double(toCentre->step.x) * sideX - double(toCentre->step.y) * sideY;
+                        const double centreDistance = glm::length(s.position + offCentre - origin);
+                        if (std::abs(centreDistance - double(toCentre->depth)) <
+                            0.02 * centreDistance) {
+                            const glm::dvec2 c = glm::dvec2(u, v) + double(toCentre->step.x) * bx -
+                                                 double(toCentre->step.y) * by;
+                            uv = glm::vec2(glm::dvec2(t0) + c.x * d1 + c.y * d2);
+                        } else {
+                            const double share = spread / camera.pixelAngle;
+                            uvX *= float(share);
+                            uvY *= float(share);
+                        }
+                    }
                 }
-                color *= glm::dvec4(texture.sample(uv, texels));
+                color *= glm::dvec4(texture.sample(uv, uvX, uvY));
             }
         }
         albedo = glm::dvec3(color);
@@ -585,34 +667,20 @@ void RenderScene::Impl::surface(const RTCRayHit8& rh, int lane, bool withMateria
 
 void RenderScene::Impl::surfaces(const View& v, const RTCRayHit8& rh, const int* valid,
                                  bool withMaterial, double spread,
-                                 std::array<SurfaceHit, kPacket>& hits) const {
+                                 std::array<SurfaceHit, kPacket>& hits,
+                                 const PixelCentre* toCentre) const {
     std::array<Environment::SandQuery, kPacket> queries;
     std::array<int, kPacket> lanes{};
     int count = 0;
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
         SurfaceHit& hit = hits[lane];
-        surface(rh, lane, withMaterial, spread, hit);
+        surface(v, rh, lane, withMaterial, spread, toCentre ? &toCentre[lane] : nullptr, hit);
         if (!hit.sand) continue;
         const glm::dvec3 d{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
-        // The footprint's sides on the ground: where the rays through the neighbouring image
-        // points `spread` (a pixel's, or a sample's share of it) to the right and below meet
-        // the ground's plane. A primary direction is (right ex + up ey - back) / |D|, whose
-        // derivative along the image is right (or up) times the pixel step / |D|, with
-        // 1 / |D| = -d.back; moving the ray's end along d onto the plane takes out its
-        // component along the normal.
-        const double step = spread * -glm::dot(d, glm::dvec3(v.back));
-        double nd = glm::dot(hit.normal, d);
-        nd = nd < 0.0 ? std::min(nd, -1e-3) : std::max(nd, 1e-3);
-        const auto onGround = [&](const glm::dvec3& side) {
-            return double(hit.distance) * (side - d * (glm::dot(hit.normal, side) / nd));
-        };
-        queries[std::size_t(count)] = {hit.position.x,
-                                       hit.position.z,
-                                       hit.normal,
-                                       onGround(glm::dvec3(v.right) * step),
-                                       onGround(glm::dvec3(v.up) * step),
-                                       hit.footprint};
+        const auto [sideX, sideY] = footprintSides(v, spread, d, hit.normal, hit.distance);
+        queries[std::size_t(count)] = {hit.position.x, hit.position.z, hit.normal,
+                                       sideX,          sideY,          hit.footprint};
         lanes[std::size_t(count++)] = lane;
     }
     if (count == 0) return;
@@ -916,7 +984,7 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
         for (int lane = 0; lane < kPacket; ++lane) {
             if (!t.valid[lane]) continue;
             const int x = t.xs + lane % kPacketWidth, y = t.ys + lane / kPacketWidth;
-            surface(t.packet.rh, lane, false, v.pixelAngle, hit);
+            surface(v, t.packet.rh, lane, false, v.pixelAngle, nullptr, hit);
             writeAovs(v, hit, std::size_t(y) * width + x, out);
         }
     }
@@ -1219,6 +1287,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             float px[kPacket], py[kPacket];
             alignas(32) int valid[kPacket];
             int owner[kPacket];
+            PixelCentre toCentre[kPacket];
             for (int lane = 0; lane < kPacket; ++lane) {
                 const long item = begin + lane;
                 valid[lane] = item < items ? -1 : 0;
@@ -1229,11 +1298,12 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 const glm::vec2 offset = sampleOffset(first + int(used % perPixel));
                 px[lane] = float(s.x) + offset.x;
                 py[lane] = float(s.y) + offset.y;
+                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel]};
             }
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};
             castPrimary(v, px, py, valid, primaryContext, packet, directions);
-            surfaces(v, packet.rh, valid, true, spread, hits);
+            surfaces(v, packet.rh, valid, true, spread, hits, toCentre);
             std::array<glm::dvec3, kPacket> colours{};
             shadeLanes(v, hits, directions, valid, shadowContext, colours);
             for (int lane = 0; lane < kPacket; ++lane) {

@@ -107,4 +107,35 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, float texels) const {
     return glm::mix(a, bilinear(lower + 1, uv), t);
 }
 
+glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) const {
+    if (!base_) return glm::vec4(1.0f);
+    const glm::vec2 size{float(width()), float(height())};
+    const glm::vec2 a = sideA * size, b = sideB * size;  // in texels
+    const float lengthA = std::sqrt(glm::dot(a, a)), lengthB = std::sqrt(glm::dot(b, b));
+    if (!(std::max(lengthA, lengthB) > 1.0f)) return base_->sample(uv);  // also NaN
+    // kTapsAcross taps across the shorter side, as many along the longer one as keep the
+    // shares about square (up to kMaxTaps).
+    const float shortest = std::max(std::min(lengthA, lengthB), 1e-6f);
+    const auto taps = [&](float length) {
+        return int(std::clamp(std::ceil(float(kTapsAcross) * length / shortest - 0.25f), 1.0f,
+                              float(kMaxTaps)));
+    };
+    const int tapsA = taps(lengthA), tapsB = taps(lengthB);
+    // A share's width: the square root of its area, but never below its shorter side (a
+    // parallelogram flattened to a line still covers its length).
+    const float area = std::abs(a.x * b.y - a.y * b.x) / float(tapsA * tapsB);
+    const float share =
+        std::max(std::sqrt(area), std::min(lengthA / float(tapsA), lengthB / float(tapsB)));
+    const glm::vec2 stepA = sideA / float(tapsA), stepB = sideB / float(tapsB);
+    glm::vec4 sum(0.0f);
+    for (int j = 0; j < tapsB; ++j) {
+        for (int i = 0; i < tapsA; ++i) {
+            sum += sample(uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
+                              (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB,
+                          share);
+        }
+    }
+    return sum / float(tapsA * tapsB);
+}
+
 }  // namespace flypath

@@ -63,10 +63,9 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     scene_->render(keyframe(), fixedFrame(4), four);
     const double pixels = double(kWidth) * kHeight;
     const double psnr = psnr8(adaptive, reference);
-    // Measured 47.7 dB at 640x360 (46.7 before the third stage went to the pixels that see two
-    // objects; more edges a pixel than at 1280x720, where the benchmark's view reaches 49.5 dB
-    // up to 16 samples: BENCHMARKS.md "Final frames").
-    EXPECT_GE(psnr, 47.0) << psnr;
+    // Measured 50.5 dB at 640x360 (47.7 with the R2 sample pattern, whose prefixes are off the
+    // pixel's centre; more edges a pixel than at 1280x720: BENCHMARKS.md "Final frames").
+    EXPECT_GE(psnr, 49.5) << psnr;
     // Better than four samples everywhere, for fewer rays.
     EXPECT_GT(psnr, psnr8(four, reference));
     EXPECT_LT(double(stats.samples), 4.0 * pixels);
@@ -156,11 +155,13 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, defaultFrame(), adaptive);
     ImageBuffers four;
     scene.render(pose, fixedFrame(4), four);
-    // Measured 37.8 dB at this size: the 48 dB is not reached on so hard a texture
-    // (sharp checker edges everywhere, BENCHMARKS.md "Final frames"); this guards what is.
+    // Measured 46.6 dB at this size (37.8 with one trilinear lookup a sample, the R2 pattern
+    // and refinement samples that read their own share of the texture): the 48 dB is
+    // not reached on so hard a texture (sharp checker edges everywhere, a horizon at a grazing
+    // angle; BENCHMARKS.md "Final frames"); this guards what is.
     const double psnr = psnr8(adaptive, reference);
-    EXPECT_GE(psnr, 37.0) << psnr;
-    EXPECT_GT(psnr, psnr8(four, reference) - 1.0);
+    EXPECT_GE(psnr, 46.0) << psnr;
+    EXPECT_GT(psnr, psnr8(four, reference) + 5.0);
 }
 
 TEST(MipTexture, LevelsAverageTheTextureAndSmallFootprintsAreBilinear) {
@@ -186,6 +187,103 @@ TEST(MipTexture, LevelsAverageTheTextureAndSmallFootprintsAreBilinear) {
     const glm::vec4 blurred = mips.sample({8.0f / 48.0f, 4.0f / 48.0f}, 8.0f);
     EXPECT_GT(blurred.r, 0.1f);
     EXPECT_LT(blurred.r, 0.75f);
+}
+
+TEST(MipTexture, ParallelogramFootprintsReadTheBoxAverage) {
+    const Texture texture = checker(256, 16);  // squares of 16 texels, edges on the mip grid
+    const MipTexture mips(texture);
+    // The box average over a parallelogram, from 64 x 64 bilinear lookups (as many samples a
+    // pixel, each its own texel's worth, would read).
+    const auto boxAverage = [&](glm::vec2 uv, glm::vec2 a, glm::vec2 b) {
+        glm::dvec4 sum(0.0);
+        constexpr int n = 64;
+        for (int j = 0; j < n; ++j) {
+            for (int i = 0; i < n; ++i) {
+                const float s = (i + 0.5f) / n - 0.5f, t = (j + 0.5f) / n - 0.5f;
+                sum += glm::dvec4(texture.sample(uv + s * a + t * b));
+            }
+        }
+        return glm::vec4(sum / double(n * n));
+    };
+    std::uint64_t state = 12345;
+    const auto next = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return float((state >> 11) * 0x1.0p-53);
+    };
+    double shares = 0.0, single = 0.0;
+    const int cases = 200;
+    for (int c = 0; c < cases; ++c) {
+        const glm::vec2 uv{next(), next()};
+        // A pixel of 4-20 texels, seen square on or at a slant up to 1:6, at any angle.
+        const float width = (4.0f + 16.0f * next()) / 256.0f, slant = 1.0f + 5.0f * next();
+        const float angle = 6.2831853f * next();
+        const glm::vec2 along{std::cos(angle), std::sin(angle)};
+        const glm::vec2 a = width * slant * along, b = width * glm::vec2(-along.y, along.x);
+        const float truth = boxAverage(uv, a, b).r;
+        shares += std::pow(double(mips.sample(uv, a, b).r - truth), 2);
+        // One trilinear lookup over the same area, as before.
+        const float texels = 256.0f * std::sqrt(std::abs(a.x * b.y - a.y * b.x));
+        single += std::pow(double(mips.sample(uv, texels).r - truth), 2);
+    }
+    const double contrast = 0.8 - 0.05;  // the checker's red channel, light minus dark
+    const double rmsShares = std::sqrt(shares / cases) / contrast;
+    const double rmsSingle = std::sqrt(single / cases) / contrast;
+    // Measured 0.0027 and 0.11 of the contrast.
+    EXPECT_LT(rmsShares, 0.01) << rmsShares;
+    EXPECT_LT(rmsShares, 0.1 * rmsSingle) << rmsShares << " " << rmsSingle;
+    // Within a texel it is the texture's own lookup.
+    const glm::vec2 uv{0.37f, 0.61f};
+    EXPECT_EQ(mips.sample(uv, glm::vec2(0.5f / 256, 0.0f), glm::vec2(0.0f, 0.5f / 256)),
+              texture.sample(uv));
+}
+
+TEST(SamplePattern, EveryPrefixARenderStopsAtIsCentredAndMeasuresEdges) {
+    EXPECT_EQ(pixelSampleOffset(0), glm::vec2(0.5f));
+    for (int n : {1, 4, 6, 8, 10, 12, 16, 64, 100}) {
+        glm::dvec2 mean(0.0);
+        for (int i = 0; i < n; ++i) {
+            const glm::vec2 o = pixelSampleOffset(i);
+            EXPECT_GE(o.x, 0.0f);
+            EXPECT_LT(o.x, 1.0f);
+            EXPECT_GE(o.y, 0.0f);
+            EXPECT_LT(o.y, 1.0f);
+            mean += glm::dvec2(o);
+        }
+        mean /= double(n);
+        EXPECT_NEAR(mean.x, 0.5, 1e-4) << n;
+        EXPECT_NEAR(mean.y, 0.5, 1e-4) << n;
+    }
+    // The area a straight edge covers in the pixel, from n point samples, against the exact
+    // area (from a 256 x 256 grid): random edges that cross the pixel's neighbourhood.
+    std::uint64_t state = 777;
+    const auto next = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double((state >> 11) * 0x1.0p-53);
+    };
+    const auto rmsError = [&](int n) {
+        double sum = 0.0;
+        std::uint64_t saved = state;
+        const int edges = 300;
+        for (int e = 0; e < edges; ++e) {
+            const double angle = 6.283185307 * next(), offset = 1.2 * next() - 0.6;
+            const glm::dvec2 normal{std::cos(angle), std::sin(angle)};
+            const auto inside = [&](glm::dvec2 p) {
+                return glm::dot(normal, p - glm::dvec2(0.5)) > offset;
+            };
+            int covered = 0;
+            for (int y = 0; y < 256; ++y)
+                for (int x = 0; x < 256; ++x) covered += inside({(x + 0.5) / 256, (y + 0.5) / 256});
+            int hits = 0;
+            for (int i = 0; i < n; ++i) hits += inside(glm::dvec2(pixelSampleOffset(i)));
+            sum += std::pow(double(hits) / n - covered / 65536.0, 2);
+        }
+        state = saved;
+        return std::sqrt(sum / edges);
+    };
+    // Measured 0.103 and 0.046 of the pixel (the R2 sequence from the centre, the pattern
+    // before, gave 0.14 and 0.07 on such edges).
+    EXPECT_LT(rmsError(4), 0.12);
+    EXPECT_LT(rmsError(12), 0.055);
 }
 
 }  // namespace
