@@ -461,8 +461,9 @@ void Environment::Tile::build(int tileSize, std::vector<glm::vec2> texels) {
     }
 }
 
-void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f8 v,
-                                 fastmath::f8& outX, fastmath::f8& outY) const {
+FLYPATH_INLINE_LANES void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u,
+                                                      fastmath::f8 v, fastmath::f8& outX,
+                                                      fastmath::f8& outY) const {
     using namespace fastmath;
     // Sizes are powers of two, so wrapping is a mask.
     const i8 side = splati(size) >> level;
@@ -509,8 +510,9 @@ void Environment::Tile::bilinear(fastmath::i8 level, fastmath::f8 u, fastmath::f
     outY = lerp(lerp(component(1), component(3), tx), lerp(component(5), component(7), tx), ty);
 }
 
-void Environment::Tile::sample(fastmath::f8 u, fastmath::f8 v, fastmath::f8 lod, fastmath::f8& outX,
-                               fastmath::f8& outY) const {
+FLYPATH_INLINE_LANES void Environment::Tile::sample(fastmath::f8 u, fastmath::f8 v,
+                                                    fastmath::f8 lod, fastmath::f8& outX,
+                                                    fastmath::f8& outY) const {
     using namespace fastmath;
     const int top = int(padded.size()) - 1;
     // Level 0 up to one texel (NaN included), trilinear between the two levels around lod
@@ -618,14 +620,15 @@ Environment::Sand Environment::sand(double x, double z, const glm::dvec3& normal
 
 namespace {
 // A footprint of `texels` level-0 texels as a level of detail (0 up to one texel).
-fastmath::f8 levelOfDetail(fastmath::f8 texels) {
+FLYPATH_INLINE_LANES fastmath::f8 levelOfDetail(fastmath::f8 texels) {
     using namespace fastmath;
     return select(texels > splat(1.0f), fastmath::log2(texels), splat(0.0f));
 }
 }  // namespace
 
-void Environment::caustics(const double* x, const double* z, double t, const double* footprint,
-                           int count, double* out) const {
+FLYPATH_SIMD_CLONES void Environment::caustics(const double* x, const double* z, double t,
+                                               const double* footprint, int count,
+                                               double* out) const {
     using namespace fastmath;
     alignas(32) float xs[kLanes] = {}, zs[kLanes] = {}, fs[kLanes] = {};
     for (int lane = 0; lane < count; ++lane) {
@@ -653,7 +656,7 @@ void Environment::caustics(const double* x, const double* z, double t, const dou
     for (int lane = 0; lane < count; ++lane) out[lane] = double(light[lane]);
 }
 
-void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
+FLYPATH_SIMD_CLONES void Environment::sand(const SandQuery* queries, int count, Sand* out) const {
     using namespace fastmath;
     alignas(32) float q[10][kLanes] = {};
     for (int lane = 0; lane < count; ++lane) {

@@ -11,6 +11,22 @@
 // the AVX calling convention says.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
+// The shading path's packet functions are compiled twice, for AVX2 and for baseline x86-64,
+// and the loader picks the one the CPU runs (GCC's target_clones): the eight-lane helpers below
+// become one instruction an operation instead of two. Neither build uses FMA (-std=c++20 does
+// not contract a * b + c, and AVX2 alone does not enable it), so both give the same bits.
+// Only functions whose arguments are pointers, references and scalars are cloned: an eight-lane
+// vector is passed differently with AVX, so the helpers that take them are inlined into the
+// clones (FLYPATH_INLINE_LANES). -DFLYPATH_NO_SIMD_CLONES builds the baseline alone (to check
+// that both give the same bytes).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(FLYPATH_NO_SIMD_CLONES)
+#define FLYPATH_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define FLYPATH_SIMD_CLONES
+#endif
+#define FLYPATH_INLINE_LANES __attribute__((always_inline)) inline
+
 namespace flypath::fastmath {
 
 // exp of four floats at once, relative error under 3e-6 (arguments clamped to [-87, 88]):

@@ -89,7 +89,8 @@ struct SurfaceHit {
     // The width of the ray's footprint on the surface (scene units; the geometric mean of the
     // footprint ellipse's axes): what the procedural patterns are filtered over.
     double footprint = 0.0;
-    bool sand = false;  // albedo and shading normal still to come from the seafloor's sand
+    float slant = 1.0f;  // |n.d|, at least 1e-3: surfaces() divides the footprint by its root
+    bool sand = false;   // albedo and shading normal still to come from the seafloor's sand
 };
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
@@ -527,22 +528,21 @@ Status RenderScene::Impl::poseAnimated() {
 }
 
 namespace {
-// The sides of a primary ray's footprint on a surface's plane (normal `normal`, any length), at
-// `distance` along `d`: where the rays through the neighbouring image points `spread` (a
-// pixel's, or a sample's share of it) to the right and below meet the plane. A primary
-// direction is (right ex + up ey - back) / |D|, whose derivative along the image is right (or
-// up) times the pixel step / |D|, with 1 / |D| = -d.back; moving the ray's end along d onto the
-// plane takes out its component along the normal.
-std::pair<glm::dvec3, glm::dvec3> footprintSides(const RenderScene::Impl::View& v, double spread,
-                                                 const glm::dvec3& d, const glm::dvec3& normal,
-                                                 double distance) {
+// The sides of a primary ray's footprint on a surface's plane (unit normal `n`), at `distance`
+// along `d`: where the rays through the neighbouring image points `spread` (a pixel's, or a
+// sample's share of it) to the right and below meet the plane. A primary direction is
+// (right ex + up ey - back) / |D|, whose derivative along the image is right (or up) times the
+// pixel step / |D|, with 1 / |D| = -d.back; moving the ray's end along d onto the plane takes
+// out its component along the normal.
+inline std::pair<glm::dvec3, glm::dvec3> footprintSides(const RenderScene::Impl::View& v,
+                                                        double spread, const glm::dvec3& d,
+                                                        const glm::dvec3& n, double distance) {
     const double step = spread * -glm::dot(d, glm::dvec3(v.back));
-    const double length = glm::length(normal);
-    double nd = length > 0.0 ? glm::dot(normal, d) / length : 1.0;
+    double nd = glm::dot(n, d);
     nd = nd < 0.0 ? std::min(nd, -1e-3) : std::max(nd, 1e-3);
-    const glm::dvec3 n = length > 0.0 ? normal / length : glm::dvec3(0.0, 1.0, 0.0);
+    const double inverse = distance / nd;
     const auto onPlane = [&](const glm::dvec3& side) {
-        return distance * (side - d * (glm::dot(n, side) / nd));
+        return distance * side - d * (glm::dot(n, side) * inverse);
     };
     return {onPlane(glm::dvec3(v.right) * step), onPlane(glm::dvec3(v.up) * step)};
 }
@@ -596,9 +596,10 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
     if (!withMaterial) return;
 
     glm::dvec3 albedo{0.7};
-    // The ray's width at the hit, across the ray, and on the surface (wider at a slant).
-    const double across = double(s.distance) * spread;
-    s.footprint = across / std::sqrt(std::max(std::abs(glm::dot(s.normal, direction)), 1e-3));
+    // The ray's width at the hit, across the ray; surfaces() widens it by the slant, eight
+    // lanes at once.
+    s.footprint = double(s.distance) * spread;
+    s.slant = float(std::max(std::abs(glm::dot(s.normal, direction)), 1e-3));
     if (info.id == kIdSeafloor) {
         if (environment.underwater()) {
             s.sand = true;  // surfaces() shades the packet's sand together
@@ -622,9 +623,11 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                 // The footprint's sides on the triangle's plane, as barycentric steps along
                 // its edges (least squares: the sides lie in the plane), then in uv.
                 const glm::dvec3 e1 = glm::dvec3(p1 - p0), e2 = glm::dvec3(p2 - p0);
+                const glm::dvec3 plane = glm::cross(e1, e2);
+                const double planeLength = glm::length(plane);
                 const auto [sideX, sideY] =
                     footprintSides(camera, toCentre ? camera.pixelAngle : spread, direction,
-                                   glm::cross(e1, e2), s.distance);
+                                   planeLength > 0.0 ? plane / planeLength : s.normal, s.distance);
                 const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
                 const double det = g11 * g22 - g12 * g12;
                 glm::vec2 uv = w * t0 + u * t1 + v * t2, uvX{0.0f}, uvY{0.0f};
@@ -665,17 +668,38 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
     s.albedo = albedo;
 }
 
-void RenderScene::Impl::surfaces(const View& v, const RTCRayHit8& rh, const int* valid,
-                                 bool withMaterial, double spread,
-                                 std::array<SurfaceHit, kPacket>& hits,
-                                 const PixelCentre* toCentre) const {
+FLYPATH_SIMD_CLONES void RenderScene::Impl::surfaces(const View& v, const RTCRayHit8& rh,
+                                                     const int* valid, bool withMaterial,
+                                                     double spread,
+                                                     std::array<SurfaceHit, kPacket>& hits,
+                                                     const PixelCentre* toCentre) const {
+    for (int lane = 0; lane < kPacket; ++lane) {
+        if (valid[lane]) {
+            surface(v, rh, lane, withMaterial, spread, toCentre ? &toCentre[lane] : nullptr,
+                    hits[lane]);
+        }
+    }
+    if (!withMaterial) return;
+    {
+        // The footprint on the surface: wider by 1 / sqrt(|n.d|) at a slant.
+        using namespace fastmath;
+        alignas(32) float across[kPacket], slant[kPacket];
+        for (int lane = 0; lane < kPacket; ++lane) {
+            const bool used = valid[lane] && hits[lane].hit;
+            across[lane] = used ? float(hits[lane].footprint) : 0.0f;
+            slant[lane] = used ? hits[lane].slant : 1.0f;
+        }
+        const f8 footprint = load8(across) / fastmath::sqrt(load8(slant));
+        for (int lane = 0; lane < kPacket; ++lane) {
+            if (valid[lane] && hits[lane].hit) hits[lane].footprint = double(footprint[lane]);
+        }
+    }
     std::array<Environment::SandQuery, kPacket> queries;
     std::array<int, kPacket> lanes{};
     int count = 0;
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
         SurfaceHit& hit = hits[lane];
-        surface(v, rh, lane, withMaterial, spread, toCentre ? &toCentre[lane] : nullptr, hit);
         if (!hit.sand) continue;
         const glm::dvec3 d{rh.ray.dir_x[lane], rh.ray.dir_y[lane], rh.ray.dir_z[lane]};
         const auto [sideX, sideY] = footprintSides(v, spread, d, hit.normal, hit.distance);
@@ -757,10 +781,10 @@ void RenderScene::Impl::castPrimary(const View& v, const float* px, const float*
     rtcIntersect8(const_cast<int*>(valid), scene.get(), &context, &packet.rh);
 }
 
-void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
-                                   const std::array<glm::dvec3, kPacket>& directions,
-                                   const int* valid, RTCIntersectContext& context,
-                                   std::array<glm::dvec3, kPacket>& colours) const {
+FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeLanes(
+    const View& v, const std::array<SurfaceHit, kPacket>& hits,
+    const std::array<glm::dvec3, kPacket>& directions, const int* valid,
+    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const {
     // Shadow rays toward the sun from every lit surface.
     alignas(32) int shadowValid[kPacket];
     RayPacket shadow;
@@ -809,11 +833,10 @@ void RenderScene::Impl::shadeLanes(const View& v, const std::array<SurfaceHit, k
     }
 }
 
-void RenderScene::Impl::shadeUnderwater(const std::array<SurfaceHit, kPacket>& hits,
-                                        const std::array<glm::dvec3, kPacket>& directions,
-                                        const int* valid,
-                                        const std::array<double, kPacket>& visibility,
-                                        std::array<glm::dvec3, kPacket>& colours) const {
+FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeUnderwater(
+    const std::array<SurfaceHit, kPacket>& hits, const std::array<glm::dvec3, kPacket>& directions,
+    const int* valid, const std::array<double, kPacket>& visibility,
+    std::array<glm::dvec3, kPacket>& colours) const {
     using namespace fastmath;
     // The caustics' light on every lane's hit, the packet at once.
     std::array<double, kPacket> x{}, z{}, footprint{};
@@ -1119,10 +1142,12 @@ inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, boo
 
 }  // namespace
 
-void RenderScene::Impl::markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
-                                       const std::vector<std::uint8_t>& srgb,
-                                       const std::vector<float>& inverseDepth,
-                                       std::vector<std::uint8_t>& marks, int y0, int y1) const {
+FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& image,
+                                                           const AdaptiveSampling& rules,
+                                                           const std::vector<std::uint8_t>& srgb,
+                                                           const std::vector<float>& inverseDepth,
+                                                           std::vector<std::uint8_t>& marks, int y0,
+                                                           int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
     // The seafloor's patterns are filtered over each sample's footprint (README "Sampling"):
@@ -1644,8 +1669,18 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
 
     RenderStats stats;
     if (adaptive) {
-        std::vector<std::uint8_t> marks(pixels, 0), srgb(pixels * 3);
-        std::vector<float> inverseDepth(pixels);
+        // Scratch kept from frame to frame on each calling thread (a video renders hundreds
+        // of frames of one size): every byte of it is written below before it is read.
+        // (References: the lambdas below run on other threads, whose own thread_local copies
+        // these are not.)
+        thread_local std::vector<std::uint8_t> marksScratch, srgbScratch;
+        thread_local std::vector<float> inverseDepthScratch;
+        std::vector<std::uint8_t>& marks = marksScratch;
+        std::vector<std::uint8_t>& srgb = srgbScratch;
+        std::vector<float>& inverseDepth = inverseDepthScratch;
+        marks.resize(pixels);
+        srgb.resize(pixels * 3);
+        inverseDepth.resize(pixels);
         const AdaptiveSampling& rules = options.adaptive;
         auto convert = [&](int y0, int y1) {
             toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * options.width * 3]);
