@@ -256,9 +256,16 @@ struct RenderScene::Impl {
 
     // A refinement sample's way to its pixel's centre: the step there (in pixels, x to the
     // right, y down) and the depth at which the first pass's centre sample hit.
+    // `memo`: the pixel's texture colour read so far at its centre, and the mesh it was read
+    // on; a pixel's later samples on that mesh reuse it (they would read the same box).
+    struct TextureMemo {
+        const TriangleMesh* mesh = nullptr;
+        glm::dvec4 colour{1.0};
+    };
     struct PixelCentre {
         glm::vec2 step{0.0f};
         float depth = 0.0f;
+        TextureMemo* memo = nullptr;
     };
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
     // with textures and patterns filtered over the footprint of a ray spreading `spread`
@@ -631,6 +638,7 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                 const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
                 const double det = g11 * g22 - g12 * g12;
                 glm::vec2 uv = w * t0 + u * t1 + v * t2, uvX{0.0f}, uvY{0.0f};
+                bool centred = false, memoised = false;
                 if (det > 0.0) {
                     const glm::dvec2 d1 = t1 - t0, d2 = t2 - t0;
                     const auto barycentric = [&](const glm::dvec3& side) {
@@ -648,8 +656,12 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                         const glm::dvec3 offCentre =
                             double(toCentre->step.x) * sideX - double(toCentre->step.y) * sideY;
                         const double centreDistance = glm::length(s.position + offCentre - origin);
-                        if (std::abs(centreDistance - double(toCentre->depth)) <
-                            0.02 * centreDistance) {
+                        const bool onCentre = std::abs(centreDistance - double(toCentre->depth)) <
+                                              0.02 * centreDistance;
+                        if (onCentre && toCentre->memo && toCentre->memo->mesh == &mesh) {
+                            memoised = true;  // an earlier sample of the pixel read it
+                        } else if (onCentre) {
+                            centred = true;
                             const glm::dvec2 c = glm::dvec2(u, v) + double(toCentre->step.x) * bx -
                                                  double(toCentre->step.y) * by;
                             uv = glm::vec2(glm::dvec2(t0) + c.x * d1 + c.y * d2);
@@ -660,7 +672,13 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                         }
                     }
                 }
-                color *= glm::dvec4(texture.sample(uv, uvX, uvY));
+                if (memoised) {
+                    color *= toCentre->memo->colour;
+                } else {
+                    const glm::dvec4 texel(texture.sample(uv, uvX, uvY));
+                    if (centred && toCentre->memo) *toCentre->memo = {&mesh, texel};
+                    color *= texel;
+                }
             }
         }
         albedo = glm::dvec3(color);
@@ -1267,6 +1285,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         Srgb8 low{}, high{};  // the range of the samples so far, as 8-bit sRGB
         unsigned ids = 0;     // bit i: a sample saw object id i
         int count = 1;
+        TextureMemo memo;
     };
     bool any = false;
     for (int y = y0; y < y1 && !any; ++y) {
@@ -1319,11 +1338,11 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 // Unused lanes repeat the last item's ray, so the packet stays coherent.
                 const long used = std::min(item, items - 1);
                 owner[lane] = list[std::size_t(used / perPixel)];
-                const PixelSamples& s = pixels[std::size_t(owner[lane])];
+                PixelSamples& s = pixels[std::size_t(owner[lane])];
                 const glm::vec2 offset = sampleOffset(first + int(used % perPixel));
                 px[lane] = float(s.x) + offset.x;
                 py[lane] = float(s.y) + offset.y;
-                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel]};
+                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel], &s.memo};
             }
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};

@@ -127,12 +127,19 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
     const float share =
         std::max(std::sqrt(area), std::min(lengthA / float(tapsA), lengthB / float(tapsB)));
     const glm::vec2 stepA = sideA / float(tapsA), stepB = sideB / float(tapsB);
+    // Every share has the same width: one level of detail for all taps (as sample(uv, texels)).
+    const int top = levels() - 1;
+    const float lod = share > 1.0f ? std::min(std::log2(share), float(top)) : 0.0f;
+    const int lower = std::min(int(lod), top);
+    const float t = lod - float(lower);
+    const bool blend = lower < top && t > 0.0f;
     glm::vec4 sum(0.0f);
     for (int j = 0; j < tapsB; ++j) {
         for (int i = 0; i < tapsA; ++i) {
-            sum += sample(uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
-                              (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB,
-                          share);
+            const glm::vec2 at = uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
+                                 (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB;
+            const glm::vec4 a = bilinear(lower, at);
+            sum += blend ? glm::mix(a, bilinear(lower + 1, at), t) : a;
         }
     }
     return sum / float(tapsA * tapsB);

@@ -35,9 +35,10 @@ public:
     // side (a checker's edges all are). So the parallelogram is split into shares, kTapsAcross
     // across its shorter side and as many along the longer one as keep them about square (up
     // to kMaxTaps), each read trilinearly at its own width; their mean is the average. Where
-    // the whole parallelogram is within a texel it is Texture::sample.
+    // the whole parallelogram is within a texel it is Texture::sample. (Three across gave the
+    // textured test model 0.6 dB more for 40% more time on a textured frame's first pass.)
     glm::vec4 sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) const;
-    static constexpr int kTapsAcross = 3;
+    static constexpr int kTapsAcross = 2;
     static constexpr int kMaxTaps = 16;
 
 private:
