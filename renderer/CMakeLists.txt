@@ -8,3 +8,6 @@ flypath_module(renderer
 # Shading calls sqrt and friends for every sample: without errno (which nothing here reads) they
 # are single instructions instead of a call guarded by a branch. The results are the same.
 target_compile_options(flypath_renderer PRIVATE -fno-math-errno)
+# No a * b + c fused into one rounding, even where an instruction set has FMA: the AVX2 and the
+# baseline builds of the shading functions (src/fast_math.h) give the same bits.
+target_compile_options(flypath_renderer PRIVATE -ffp-contract=off)

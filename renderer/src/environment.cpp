@@ -500,12 +500,12 @@ FLYPATH_INLINE_LANES void Environment::Tile::bilinear(fastmath::i8 level, fastma
             corners[4 * r + 3][g] = d;
         }
     }
-    const auto component = [&](int k) {
+    const auto component = [&](int k) FLYPATH_INLINE_LAMBDA {
         f8 lanes;
         std::memcpy(&lanes, corners[k], sizeof lanes);
         return lanes;
     };
-    const auto lerp = [](f8 a, f8 b, f8 t) { return a + (b - a) * t; };
+    const auto lerp = [](f8 a, f8 b, f8 t) FLYPATH_INLINE_LAMBDA { return a + (b - a) * t; };
     outX = lerp(lerp(component(0), component(2), tx), lerp(component(4), component(6), tx), ty);
     outY = lerp(lerp(component(1), component(3), tx), lerp(component(5), component(7), tx), ty);
 }
@@ -710,7 +710,7 @@ FLYPATH_SIMD_CLONES void Environment::sand(const SandQuery* queries, int count, 
     // keeps the ripples whole. (The sinc itself gave the same PSNR against 64 samples, at the
     // price of two sines and cosines.)
     // (Clamped where the wave is long gone, so that the squares below stay finite.)
-    const auto half = [&](f8 x, f8 z) {
+    const auto half = [&](f8 x, f8 z) FLYPATH_INLINE_LAMBDA {
         return min(max(splat(0.5f * k) * (rc * x + rs * z), splat(-4096.0f)), splat(4096.0f));
     };
     const f8 halfA = half(load8(q[5]), load8(q[6])), halfB = half(load8(q[7]), load8(q[8]));

@@ -7,32 +7,34 @@
 #include <cstdint>
 #include <cstring>
 
-// The eight-lane helpers are inline: no vector crosses a call boundary, whatever GCC's note on
-// the AVX calling convention says.
+// The eight-lane helpers are always inlined: no vector crosses a call boundary, whatever GCC's
+// note on the AVX calling convention says.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 // The shading path's packet functions are compiled twice, for AVX2 and for baseline x86-64,
 // and the loader picks the one the CPU runs (GCC's target_clones): the eight-lane helpers below
-// become one instruction an operation instead of two. Neither build uses FMA (-std=c++20 does
-// not contract a * b + c, and AVX2 alone does not enable it), so both give the same bits.
-// Only functions whose arguments are pointers, references and scalars are cloned: an eight-lane
-// vector is passed differently with AVX, so the helpers that take them are inlined into the
-// clones (FLYPATH_INLINE_LANES). -DFLYPATH_NO_SIMD_CLONES builds the baseline alone (to check
-// that both give the same bytes).
+// become one instruction an operation instead of two. Neither build uses FMA (AVX2 alone does
+// not enable it, and the renderer is compiled with -ffp-contract=off besides), so both give the
+// same bits. Only functions whose arguments are pointers, references and scalars are cloned:
+// an eight-lane vector is passed differently with AVX, so every helper or lambda that takes or
+// returns one is always inlined (FLYPATH_INLINE_LANES, FLYPATH_INLINE_LAMBDA) and no vector
+// crosses a call. Without optimisation (a Debug build) there are no clones.
+// -DFLYPATH_NO_SIMD_CLONES builds the baseline alone (to check that both give the same bytes).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
-    !defined(FLYPATH_NO_SIMD_CLONES)
+    defined(__OPTIMIZE__) && !defined(FLYPATH_NO_SIMD_CLONES)
 #define FLYPATH_SIMD_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define FLYPATH_SIMD_CLONES
 #endif
 #define FLYPATH_INLINE_LANES __attribute__((always_inline)) inline
+#define FLYPATH_INLINE_LAMBDA __attribute__((always_inline))
 
 namespace flypath::fastmath {
 
 // exp of four floats at once, relative error under 3e-6 (arguments clamped to [-87, 88]):
 // 2^t with t = x log2(e) split into the nearest integer n and f in [-1/2, 1/2]; 2^f by its
 // Taylor series to the 6th power, 2^n into the exponent bits.
-inline __m128 exp4(__m128 x) {
+FLYPATH_INLINE_LANES __m128 exp4(__m128 x) {
     x = _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(-87.0f)), _mm_set1_ps(88.0f));
     const __m128 t = _mm_mul_ps(x, _mm_set1_ps(1.44269504088896341f));
     const __m128i n = _mm_cvtps_epi32(t);  // round to nearest (the default MXCSR mode)
@@ -54,47 +56,47 @@ inline __m128 exp4(__m128 x) {
 using f8 = float __attribute__((vector_size(32), aligned(32)));
 using i8 = std::int32_t __attribute__((vector_size(32), aligned(32)));
 
-inline f8 splat(float v) { return f8{v, v, v, v, v, v, v, v}; }
-inline i8 splati(std::int32_t v) { return i8{v, v, v, v, v, v, v, v}; }
-inline f8 load8(const float* p) {
+FLYPATH_INLINE_LANES f8 splat(float v) { return f8{v, v, v, v, v, v, v, v}; }
+FLYPATH_INLINE_LANES i8 splati(std::int32_t v) { return i8{v, v, v, v, v, v, v, v}; }
+FLYPATH_INLINE_LANES f8 load8(const float* p) {
     f8 v;
     std::memcpy(&v, p, sizeof v);
     return v;
 }
-inline i8 load8i(const std::int32_t* p) {
+FLYPATH_INLINE_LANES i8 load8i(const std::int32_t* p) {
     i8 v;
     std::memcpy(&v, p, sizeof v);
     return v;
 }
-inline f8 select(i8 mask, f8 a, f8 b) {
+FLYPATH_INLINE_LANES f8 select(i8 mask, f8 a, f8 b) {
     const i8 bits = (mask & i8(a)) | (~mask & i8(b));
     return f8(bits);
 }
-inline f8 min(f8 a, f8 b) { return select(a < b, a, b); }
-inline f8 max(f8 a, f8 b) { return select(a > b, a, b); }
-inline f8 abs(f8 a) { return f8(i8(a) & splati(0x7FFFFFFF)); }
+FLYPATH_INLINE_LANES f8 min(f8 a, f8 b) { return select(a < b, a, b); }
+FLYPATH_INLINE_LANES f8 max(f8 a, f8 b) { return select(a > b, a, b); }
+FLYPATH_INLINE_LANES f8 abs(f8 a) { return f8(i8(a) & splati(0x7FFFFFFF)); }
 // Applies an SSE function of four floats to both halves of eight lanes, in place.
-inline void onHalves(f8& a, __m128 (*op)(__m128)) {
+FLYPATH_INLINE_LANES void onHalves(f8& a, __m128 (*op)(__m128)) {
     __m128 half[2];
     std::memcpy(half, &a, sizeof a);
     half[0] = op(half[0]);
     half[1] = op(half[1]);
     std::memcpy(&a, half, sizeof a);
 }
-inline f8 sqrt(f8 a) {
+FLYPATH_INLINE_LANES f8 sqrt(f8 a) {
     onHalves(a, [](__m128 h) { return _mm_sqrt_ps(h); });
     return a;
 }
 // floor, as ints, for |x| < 2^31.
-inline i8 floorToInt(f8 x) {
+FLYPATH_INLINE_LANES i8 floorToInt(f8 x) {
     const i8 truncated = __builtin_convertvector(x, i8);
     return truncated + (__builtin_convertvector(truncated, f8) > x);  // true is -1
 }
-inline f8 toFloat(i8 i) { return __builtin_convertvector(i, f8); }
+FLYPATH_INLINE_LANES f8 toFloat(i8 i) { return __builtin_convertvector(i, f8); }
 
 // cos(x) within 2e-7 + 1e-7 |x| ulp-wise for |x| < 8192 (Cephes' cosf: reduction by pi/2 in
 // three parts, minimax polynomials on [-pi/4, pi/4]).
-inline f8 cos(f8 x) {
+FLYPATH_INLINE_LANES f8 cos(f8 x) {
     const f8 q = x * splat(0.636619772367581343f);
     const i8 j = floorToInt(q + splat(0.5f));
     const f8 jf = toFloat(j);
@@ -114,14 +116,14 @@ inline f8 cos(f8 x) {
 }
 
 // exp of eight lanes (exp4 on each half).
-inline f8 exp(f8 x) {
+FLYPATH_INLINE_LANES f8 exp(f8 x) {
     onHalves(x, exp4);
     return x;
 }
 
 // log2(x) within 1e-6 for finite x > 0 (Embree's and OIIO's approach: the exponent from the
 // bits; log2 of the mantissa m in [sqrt(1/2), sqrt(2)) as 2 atanh(s) / ln 2, s = (m-1)/(m+1)).
-inline f8 log2(f8 x) {
+FLYPATH_INLINE_LANES f8 log2(f8 x) {
     i8 bits = i8(x);
     i8 exponent = ((bits >> 23) & 0xFF) - 127;
     bits = (bits & 0x007FFFFF) | 0x3F800000;  // m in [1, 2)

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -100,8 +101,9 @@ glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
 
 // Sample offsets inside a pixel, in the order the samples are taken: the first pass's sample 0
 // (which also fills the AOVs) is the pixel centre; adaptive sampling adds samples 1-3, then
-// 4-11 (README "Sampling"). Every prefix that adaptive sampling or a fixed count stops at (1, 4,
-// 6, 8, 10, 12 and any even number beyond) averages to the pixel's centre: a set whose mean is off
+// 4-11 (README "Sampling"). The first 1, 4, 6, 8, 10 or 12 samples, or any even number beyond,
+// average to the pixel's centre (adaptive sampling stops at 1, 4 and its spp; other odd counts
+// are a little off): a set whose mean is off
 // the centre shifts every edge it measures (the R2 sequence that was here, started at the
 // centre, has its first 12 points' mean 0.1 pixel off, which cost refined edges more than
 // their noise). Samples 1-3 are a ring around the centre, 4-11 four pairs mirrored through it,
@@ -265,6 +267,7 @@ struct RenderScene::Impl {
     struct PixelCentre {
         glm::vec2 step{0.0f};
         float depth = 0.0f;
+        ObjectId id = kIdNothing;  // what the centre ray saw
         TextureMemo* memo = nullptr;
     };
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
@@ -656,14 +659,21 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                         const glm::dvec3 offCentre =
                             double(toCentre->step.x) * sideX - double(toCentre->step.y) * sideY;
                         const double centreDistance = glm::length(s.position + offCentre - origin);
-                        const bool onCentre = std::abs(centreDistance - double(toCentre->depth)) <
-                                              0.02 * centreDistance;
+                        const bool onCentre = toCentre->id == info.id &&
+                                              std::abs(centreDistance - double(toCentre->depth)) <
+                                                  0.02 * centreDistance;
+                        // The centre in this triangle's barycentrics: outside it (by more than
+                        // a little), on another triangle, whose uv may be another part of the
+                        // texture (a seam).
+                        const glm::dvec2 c = glm::dvec2(u, v) + double(toCentre->step.x) * bx -
+                                             double(toCentre->step.y) * by;
+                        constexpr double kSlack = 0.25;
+                        const bool inside =
+                            c.x > -kSlack && c.y > -kSlack && c.x + c.y < 1.0 + kSlack;
                         if (onCentre && toCentre->memo && toCentre->memo->mesh == &mesh) {
                             memoised = true;  // an earlier sample of the pixel read it
-                        } else if (onCentre) {
+                        } else if (onCentre && inside) {
                             centred = true;
-                            const glm::dvec2 c = glm::dvec2(u, v) + double(toCentre->step.x) * bx -
-                                                 double(toCentre->step.y) * by;
                             uv = glm::vec2(glm::dvec2(t0) + c.x * d1 + c.y * d2);
                         } else {
                             const double share = spread / camera.pixelAngle;
@@ -1342,7 +1352,8 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 const glm::vec2 offset = sampleOffset(first + int(used % perPixel));
                 px[lane] = float(s.x) + offset.x;
                 py[lane] = float(s.y) + offset.y;
-                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel], &s.memo};
+                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel],
+                                  ObjectId(out.id[s.pixel]), &s.memo};
             }
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};
@@ -1687,11 +1698,12 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
     });
 
     RenderStats stats;
-    if (adaptive) {
+    const auto adaptivePass = [&] {
         // Scratch kept from frame to frame on each calling thread (a video renders hundreds
         // of frames of one size): every byte of it is written below before it is read.
         // (References: the lambdas below run on other threads, whose own thread_local copies
-        // these are not.)
+        // these are not. The pass runs isolated, below, so that this thread, while it waits
+        // for the pool, never takes up another render's task that would use them too.)
         thread_local std::vector<std::uint8_t> marksScratch, srgbScratch;
         thread_local std::vector<float> inverseDepthScratch;
         std::vector<std::uint8_t>& marks = marksScratch;
@@ -1725,6 +1737,11 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         forTiles([&](int x0, int y0, int x1, int y1) {
             return impl_->refineTile(v, options, rules, x0, y0, x1, y1, marks, out);
         });
+    };
+    if (adaptive && options.parallel) {
+        tbb::this_task_arena::isolate(adaptivePass);
+    } else if (adaptive) {
+        adaptivePass();
     }
     stats.samples = samples.load();
     return stats;

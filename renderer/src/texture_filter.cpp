@@ -112,7 +112,10 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
     const glm::vec2 size{float(width()), float(height())};
     const glm::vec2 a = sideA * size, b = sideB * size;  // in texels
     const float lengthA = std::sqrt(glm::dot(a, a)), lengthB = std::sqrt(glm::dot(b, b));
-    if (!(std::max(lengthA, lengthB) > 1.0f)) return base_->sample(uv);  // also NaN
+    // NaN or infinite sides: the one lookup of their sum (Texture::sample for NaN, the coarsest
+    // level for infinity).
+    if (!std::isfinite(lengthA) || !std::isfinite(lengthB)) return sample(uv, lengthA + lengthB);
+    if (!(std::max(lengthA, lengthB) > 1.0f)) return base_->sample(uv);
     // kTapsAcross taps across the shorter side, as many along the longer one as keep the
     // shares about square (up to kMaxTaps).
     const float shortest = std::max(std::min(lengthA, lengthB), 1e-6f);
@@ -121,11 +124,12 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
                               float(kMaxTaps)));
     };
     const int tapsA = taps(lengthA), tapsB = taps(lengthB);
-    // A share's width: the square root of its area, but never below its shorter side (a
-    // parallelogram flattened to a line still covers its length).
+    // A share's width: the square root of its area, but never below its longer side (a
+    // parallelogram flattened to a line still covers its length, and beyond kMaxTaps a share
+    // along the longer side is longer than it is wide: its taps must not alias).
     const float area = std::abs(a.x * b.y - a.y * b.x) / float(tapsA * tapsB);
     const float share =
-        std::max(std::sqrt(area), std::min(lengthA / float(tapsA), lengthB / float(tapsB)));
+        std::max(std::sqrt(area), std::max(lengthA / float(tapsA), lengthB / float(tapsB)));
     const glm::vec2 stepA = sideA / float(tapsA), stepB = sideB / float(tapsB);
     // Every share has the same width: one level of detail for all taps (as sample(uv, texels)).
     const int top = levels() - 1;
@@ -138,8 +142,8 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
         for (int i = 0; i < tapsA; ++i) {
             const glm::vec2 at = uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
                                  (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB;
-            const glm::vec4 a = bilinear(lower, at);
-            sum += blend ? glm::mix(a, bilinear(lower + 1, at), t) : a;
+            const glm::vec4 finer = bilinear(lower, at);
+            sum += blend ? glm::mix(finer, bilinear(lower + 1, at), t) : finer;
         }
     }
     return sum / float(tapsA * tapsB);

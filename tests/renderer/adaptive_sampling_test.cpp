@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <glm/gtc/constants.hpp>
+#include <limits>
 
 #include "flypath/assets/scene_file.h"
 #include "flypath/pipeline/scene_loader.h"
@@ -155,7 +156,7 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, defaultFrame(), adaptive);
     ImageBuffers four;
     scene.render(pose, fixedFrame(4), four);
-    // Measured 45.9 dB at this size (37.8 with one trilinear lookup a sample, the R2 pattern
+    // Measured 46.0 dB at this size (37.8 with one trilinear lookup a sample, the R2 pattern
     // and refinement samples that read their own share of the texture): the 48 dB is
     // not reached on so hard a texture (sharp checker edges everywhere, a horizon at a grazing
     // angle; BENCHMARKS.md "Final frames"); this guards what is.
@@ -235,6 +236,17 @@ TEST(MipTexture, ParallelogramFootprintsReadTheBoxAverage) {
     const glm::vec2 uv{0.37f, 0.61f};
     EXPECT_EQ(mips.sample(uv, glm::vec2(0.5f / 256, 0.0f), glm::vec2(0.0f, 0.5f / 256)),
               texture.sample(uv));
+    // A footprint flattened to a line across four squares reads their average, not a texel.
+    const glm::vec4 line =
+        mips.sample({0.5f, 0.53f}, glm::vec2(64.0f / 256, 0.0f), glm::vec2(0.0f));
+    EXPECT_NEAR(line.r, boxAverage({0.5f, 0.53f}, glm::vec2(64.0f / 256, 0.0f), glm::vec2(0.0f)).r,
+                0.02);
+    // NaN sides read the texel, infinite ones the whole texture's mean; both finite.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    EXPECT_EQ(mips.sample(uv, glm::vec2(0.1f, 0.0f), glm::vec2(nan)), texture.sample(uv));
+    const glm::vec4 whole = mips.sample(uv, glm::vec2(inf, 0.0f), glm::vec2(0.0f, 0.1f));
+    EXPECT_NEAR(whole.r, 0.5f * (0.8f + 0.05f), 1e-4);
 }
 
 TEST(SamplePattern, EveryPrefixARenderStopsAtIsCentredAndMeasuresEdges) {
