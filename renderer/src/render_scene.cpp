@@ -103,14 +103,13 @@ glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
 // (which also fills the AOVs) is the pixel centre; adaptive sampling adds samples 1-3, then
 // 4-11 (README "Sampling"). The first 1, 4, 6, 8, 10 or 12 samples, or any even number beyond,
 // average to the pixel's centre (adaptive sampling stops at 1, 4 and its spp; other odd counts
-// are a little off): a set whose mean is off
-// the centre shifts every edge it measures (the R2 sequence that was here, started at the
-// centre, has its first 12 points' mean 0.1 pixel off, which cost refined edges more than
-// their noise). Samples 1-3 are a ring around the centre, 4-11 four pairs mirrored through it,
-// both placed to minimise the error in the area a straight edge covers (each sample filtering
-// its 1 / sqrt(n) share of the pixel): for 4 samples 0.031 of the pixel against R2's 0.110,
-// for 12 samples 0.015 against 0.060 (BENCHMARKS.md "Final frames"). From 12 on the R2
-// sequence's points come in pairs mirrored through the centre.
+// are a little off): a set whose mean is off the centre shifts every edge it measures (the R2
+// sequence that was here, started at the centre, has its first 12 points' mean 0.1 pixel off,
+// which cost refined edges more than their noise). Samples 1-3 are a ring around the centre, 4-11
+// four pairs mirrored through it, both placed to minimise the error in the area a straight edge
+// covers (each sample filtering its 1 / sqrt(n) share of the pixel): for 4 samples 0.031 of the
+// pixel against R2's 0.110, for 12 samples 0.015 against 0.060 (BENCHMARKS.md "Final frames"). From
+// 12 on the R2 sequence's points come in pairs mirrored through the centre.
 glm::vec2 computeSampleOffset(int sample) {
     static constexpr float kFirst[12][2] = {
         {0.5000f, 0.5000f}, {0.7571f, 0.8064f}, {0.1061f, 0.5695f}, {0.6368f, 0.1241f},
@@ -146,7 +145,6 @@ glm::vec2 pixelSampleOffset(int sample) {
 }
 
 namespace {
-glm::vec2 sampleOffset(int sample) { return pixelSampleOffset(sample); }
 
 // How much the --model orbit (radius 1.9-2.3 bounding radii) must widen for the subject to fit
 // whole in the frame: seen from the nearest point of the orbit's ellipse at its largest radius
@@ -983,7 +981,7 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    const glm::vec2 offset = sampleOffset(0);
+    const glm::vec2 offset = pixelSampleOffset(0);
     std::uint64_t samples = 0;
     int count = 0;
     for (int ys = y0; ys < y1; ys += kPacketHeight) {
@@ -1076,7 +1074,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
             }
             std::array<glm::dvec3, kPacket> accumulated{};
             for (int sample = 0; sample < spp; ++sample) {
-                const glm::vec2 offset = sampleOffset(sample);
+                const glm::vec2 offset = pixelSampleOffset(sample);
                 float px[kPacket], py[kPacket];
                 for (int lane = 0; lane < kPacket; ++lane) {
                     px[lane] = float(xs + lane % kPacketWidth) + offset.x;
@@ -1349,7 +1347,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 const long used = std::min(item, items - 1);
                 owner[lane] = list[std::size_t(used / perPixel)];
                 PixelSamples& s = pixels[std::size_t(owner[lane])];
-                const glm::vec2 offset = sampleOffset(first + int(used % perPixel));
+                const glm::vec2 offset = pixelSampleOffset(first + int(used % perPixel));
                 px[lane] = float(s.x) + offset.x;
                 py[lane] = float(s.y) + offset.y;
                 toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel],

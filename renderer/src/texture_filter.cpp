@@ -95,16 +95,22 @@ glm::vec4 MipTexture::bilinear(int level, glm::vec2 uv) const {
     return glm::mix(upper, lower, fy);
 }
 
-glm::vec4 MipTexture::sample(glm::vec2 uv, float texels) const {
-    if (!base_) return glm::vec4(1.0f);
-    if (!(texels > 1.0f)) return base_->sample(uv);  // also NaN
+MipTexture::Lod MipTexture::lodOf(float texels) const {
     const int top = levels() - 1;
+    if (!(texels > 1.0f)) return {};  // also NaN: level 0
     const float lod = std::min(std::log2(texels), float(top));
     const int lower = std::min(int(lod), top);
-    const float t = lod - float(lower);
-    const glm::vec4 a = bilinear(lower, uv);
-    if (lower == top || t <= 0.0f) return a;
-    return glm::mix(a, bilinear(lower + 1, uv), t);
+    return {lower, lower < top ? lod - float(lower) : 0.0f};
+}
+
+glm::vec4 MipTexture::trilinear(const Lod& lod, glm::vec2 uv) const {
+    const glm::vec4 finer = bilinear(lod.lower, uv);
+    return lod.t > 0.0f ? glm::mix(finer, bilinear(lod.lower + 1, uv), lod.t) : finer;
+}
+
+glm::vec4 MipTexture::sample(glm::vec2 uv, float texels) const {
+    if (!base_) return glm::vec4(1.0f);
+    return trilinear(lodOf(texels), uv);
 }
 
 glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) const {
@@ -131,19 +137,13 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
     const float share =
         std::max(std::sqrt(area), std::max(lengthA / float(tapsA), lengthB / float(tapsB)));
     const glm::vec2 stepA = sideA / float(tapsA), stepB = sideB / float(tapsB);
-    // Every share has the same width: one level of detail for all taps (as sample(uv, texels)).
-    const int top = levels() - 1;
-    const float lod = share > 1.0f ? std::min(std::log2(share), float(top)) : 0.0f;
-    const int lower = std::min(int(lod), top);
-    const float t = lod - float(lower);
-    const bool blend = lower < top && t > 0.0f;
+    // Every share has the same width: one level of detail for all taps.
+    const Lod lod = lodOf(share);
     glm::vec4 sum(0.0f);
     for (int j = 0; j < tapsB; ++j) {
         for (int i = 0; i < tapsA; ++i) {
-            const glm::vec2 at = uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
-                                 (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB;
-            const glm::vec4 finer = bilinear(lower, at);
-            sum += blend ? glm::mix(finer, bilinear(lower + 1, at), t) : finer;
+            sum += trilinear(lod, uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
+                                      (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB);
         }
     }
     return sum / float(tapsA * tapsB);

@@ -48,6 +48,14 @@ private:
         std::vector<glm::vec4> texels;
     };
     glm::vec4 bilinear(int level, glm::vec2 uv) const;
+    // The two levels around log2(texels) (level 0 up to one texel, the top one beyond) and
+    // the weight of the coarser one.
+    struct Lod {
+        int lower = 0;
+        float t = 0.0f;
+    };
+    Lod lodOf(float texels) const;
+    glm::vec4 trilinear(const Lod& lod, glm::vec2 uv) const;
 
     const Texture* base_ = nullptr;
     std::vector<Level> levels_;  // levels 1..

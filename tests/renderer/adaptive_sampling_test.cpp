@@ -165,6 +165,30 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     EXPECT_GT(psnr, psnr8(four, reference) + 5.0);
 }
 
+TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
+    // Refined pixels read a textured surface once at their centre and reuse it (README
+    // "Sampling"): in the same order whatever thread renders the tile.
+    SceneSettings settings;
+    settings.environment = EnvironmentType::Studio;
+    auto built = RenderScene::fromModel(texturedModel(), settings);
+    ASSERT_TRUE(built.ok()) << built.error().message;
+    CameraPose pose;
+    pose.position = {0.0, 5.0, 14.0};
+    pose.direction = glm::normalize(glm::dvec3(0.0, -2.0, -14.0));
+    pose.fovDeg = 50.0;
+    RenderOptions options = defaultFrame();
+    options.width = 161;  // not a multiple of the tile size
+    options.height = 97;
+    ImageBuffers one, two, serial;
+    tbb::task_arena(1).execute([&] { built->render(pose, options, one); });
+    tbb::task_arena(2).execute([&] { built->render(pose, options, two); });
+    options.parallel = false;
+    const RenderStats stats = built->render(pose, options, serial);
+    EXPECT_GT(stats.refinedPixels, 0u);
+    EXPECT_EQ(one.color, two.color);
+    EXPECT_EQ(one.color, serial.color);
+}
+
 TEST(MipTexture, LevelsAverageTheTextureAndSmallFootprintsAreBilinear) {
     const Texture texture = checker(48, 6);  // not a power of two
     const MipTexture mips(texture);
