@@ -92,6 +92,13 @@ struct SurfaceHit {
     double footprint = 0.0;
     float slant = 1.0f;  // |n.d|, at least 1e-3: surfaces() divides the footprint by its root
     bool sand = false;   // albedo and shading normal still to come from the seafloor's sand
+    // A refinement sample's texture, not yet read (surface() with deferTexture): the albedo is
+    // the colour without it, and the pixel reads it once for all its samples on this surface
+    // (refineTile). `uv` where the sample hit, `uvX`/`uvY` the uv a step of one pixel to the
+    // right / up the image moves on the surface's plane.
+    const MipTexture* texture = nullptr;
+    const TriangleMesh* mesh = nullptr;
+    glm::vec2 uv{0.0f}, uvX{0.0f}, uvY{0.0f};
 };
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
@@ -254,54 +261,42 @@ struct RenderScene::Impl {
     };
     View view(const CameraPose& pose, const RenderOptions& options) const;
 
-    // A refinement sample's way to its pixel's centre: the step there (in pixels, x to the
-    // right, y down) and the depth at which the first pass's centre sample hit.
-    // `memo`: the pixel's texture colour read so far at its centre, and the mesh it was read
-    // on; a pixel's later samples on that mesh reuse it (they would read the same box).
-    struct TextureMemo {
-        const TriangleMesh* mesh = nullptr;
-        glm::dvec4 colour{1.0};
-    };
-    struct PixelCentre {
-        glm::vec2 step{0.0f};
-        float depth = 0.0f;
-        ObjectId id = kIdNothing;  // what the centre ray saw
-        TextureMemo* memo = nullptr;
-    };
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
     // with textures and patterns filtered over the footprint of a ray spreading `spread`
-    // radians. With `toCentre`, textures are read as multisampling reads them: over the whole
-    // pixel's footprint, centred where the pixel's centre falls on the sample's surface, so that
-    // every sample of a pixel on one textured surface reads the same filtered colour and the
-    // samples measure only which surfaces the pixel covers (where the centre ray saw another
-    // surface, the sample's own share, around the sample).
+    // radians. With deferTexture, a texture is not read but left in the hit (SurfaceHit::
+    // texture) with its footprint over the whole pixel, for refineTile to read once for all
+    // of a pixel's samples on that surface.
     void surface(const View& camera, const RTCRayHit8& rh, int lane, bool withMaterial,
-                 double spread, const PixelCentre* toCentre, SurfaceHit& out) const;
-    // The same for every valid lane of a packet (toCentre: one step a lane, or none); the
-    // seafloor's sand is shaded for all its lanes at once.
+                 double spread, bool deferTexture, SurfaceHit& out) const;
+    // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
+    // lanes at once.
     void surfaces(const View& v, const RTCRayHit8& rh, const int* valid, bool withMaterial,
                   double spread, std::array<SurfaceHit, kPacket>& hits,
-                  const PixelCentre* toCentre = nullptr) const;
+                  bool deferTexture = false) const;
     glm::dvec3 background(const glm::dvec3& direction) const;
     // The colour of one lane's sample in the studio (`visibility`: 0 in the sun's shadow, else
     // 1); shadeUnderwater shades a packet's lanes in the underwater environment.
-    glm::dvec3 shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction,
-                           double visibility) const;
+    // `gain`, when asked for: what the colour is of the albedo (colour = albedo * gain + the
+    // rest; 0 off the surfaces), for a deferred texture's colour to be applied afterwards.
+    glm::dvec3 shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction, double visibility,
+                           glm::dvec3* gain = nullptr) const;
     // Primary rays through the image points (px[l], py[l]) of the valid lanes.
     void castPrimary(const View& v, const float* px, const float* py, const int* valid,
                      RTCIntersectContext& context, RayHitPacket& packet,
                      std::array<glm::dvec3, kPacket>& directions) const;
-    // Shadow rays and shading of the valid lanes' hits.
+    // Shadow rays and shading of the valid lanes' hits (`gains` as shadeStudio's).
     void shadeLanes(const View& v, const std::array<SurfaceHit, kPacket>& hits,
                     const std::array<glm::dvec3, kPacket>& directions, const int* valid,
-                    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const;
+                    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours,
+                    std::array<glm::dvec3, kPacket>* gains = nullptr) const;
     // The colours of a packet's valid lanes in the underwater environment, all at once: sun
     // light through the water with its caustics and the shadow's softening with depth, the
     // ambient light, the bubbles' rims, and the fog towards the background.
     void shadeUnderwater(const std::array<SurfaceHit, kPacket>& hits,
                          const std::array<glm::dvec3, kPacket>& directions, const int* valid,
                          const std::array<double, kPacket>& visibility,
-                         std::array<glm::dvec3, kPacket>& colours) const;
+                         std::array<glm::dvec3, kPacket>& colours,
+                         std::array<glm::dvec3, kPacket>* gains = nullptr) const;
     // Writes the depth, id and eye-space normal of a pixel's first sample.
     static void writeAovs(const View& v, const SurfaceHit& hit, std::size_t pixel,
                           ImageBuffers& out);
@@ -313,14 +308,22 @@ struct RenderScene::Impl {
     std::uint64_t aovTile(const View& v, int width, int x0, int y0, int x1, int y1,
                           const PacketMask* mask, ImageBuffers& out) const;
     // The pixels [x0, x1) x [y0, y1) of one tile, options.spp samples each; with a mask, only
-    // its marked packets. Returns the primary rays traced.
+    // its marked packets. Returns the primary rays traced. With `untextured` (one sample a
+    // pixel: adaptive sampling's first pass), also each pixel's colour with its texture's
+    // average in place of the texture, as 8-bit sRGB (3 bytes a pixel, the whole image's
+    // rows): what is left of the image's detail once the texture filter has taken its own.
     std::uint64_t renderTile(const View& v, const RenderOptions& options, int x0, int y0, int x1,
-                             int y1, const PacketMask* mask, ImageBuffers& out) const;
+                             int y1, const PacketMask* mask, ImageBuffers& out,
+                             std::uint8_t* untextured = nullptr) const;
     // Adaptive sampling, after one sample a pixel: marks the pixels of rows [y0, y1) that
     // differ from a neighbour (object id, depth, colour).
-    // `srgb`: the image as 8-bit sRGB, `inverseDepth`: 1 / depth (0 on open water).
+    // `srgb`: the image as 8-bit sRGB, `inverseDepth`: 1 / depth (0 on open water); `detail`:
+    // the image whose colour must bend through a pixel to refine it (srgb, or on a textured
+    // model renderTile's `untextured`: more samples in a pixel on one textured surface read
+    // the same filtered texture, so the texture's own detail asks for none).
     void markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
                         const std::vector<std::uint8_t>& srgb,
+                        const std::vector<std::uint8_t>& detail,
                         const std::vector<float>& inverseDepth, std::vector<std::uint8_t>& marks,
                         int y0, int y1) const;
     // More samples in the marked pixels of one tile: a second stage for all of them, the rest
@@ -557,11 +560,12 @@ inline std::pair<glm::dvec3, glm::dvec3> footprintSides(const RenderScene::Impl:
 }  // namespace
 
 void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int lane,
-                                bool withMaterial, double spread, const PixelCentre* toCentre,
+                                bool withMaterial, double spread, bool deferTexture,
                                 SurfaceHit& s) const {
     // Every field a reader may look at is written here: `s` is reused from lane to lane, and
     // zeroing the whole struct for every sample cost more than the rest of this function.
     s.sand = false;
+    s.texture = nullptr;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = geometryOf(rh.hit.instID[0][lane], geomId);
     if (geomId == RTC_INVALID_GEOMETRY_ID || !found) {
@@ -634,12 +638,12 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                 const glm::dvec3 plane = glm::cross(e1, e2);
                 const double planeLength = glm::length(plane);
                 const auto [sideX, sideY] =
-                    footprintSides(camera, toCentre ? camera.pixelAngle : spread, direction,
+                    footprintSides(camera, deferTexture ? camera.pixelAngle : spread, direction,
                                    planeLength > 0.0 ? plane / planeLength : s.normal, s.distance);
                 const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2);
                 const double det = g11 * g22 - g12 * g12;
-                glm::vec2 uv = w * t0 + u * t1 + v * t2, uvX{0.0f}, uvY{0.0f};
-                bool centred = false, memoised = false;
+                const glm::vec2 uv = w * t0 + u * t1 + v * t2;
+                glm::vec2 uvX{0.0f}, uvY{0.0f};
                 if (det > 0.0) {
                     const glm::dvec2 d1 = t1 - t0, d2 = t2 - t0;
                     const auto barycentric = [&](const glm::dvec3& side) {
@@ -649,43 +653,15 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                     const glm::dvec2 bx = barycentric(sideX), by = barycentric(sideY);
                     uvX = glm::vec2(bx.x * d1 + bx.y * d2);
                     uvY = glm::vec2(by.x * d1 + by.y * d2);
-                    if (toCentre) {
-                        // The pixel's centre on the triangle's plane (sideY points up the
-                        // image, the step's y down), where the centre ray saw this surface (at
-                        // the depth the first pass found there): a surface seen in part of the
-                        // pixel only is read where the sample is, over its share.
-                        const glm::dvec3 offCentre =
-                            double(toCentre->step.x) * sideX - double(toCentre->step.y) * sideY;
-                        const double centreDistance = glm::length(s.position + offCentre - origin);
-                        const bool onCentre = toCentre->id == info.id &&
-                                              std::abs(centreDistance - double(toCentre->depth)) <
-                                                  0.02 * centreDistance;
-                        // The centre in this triangle's barycentrics: outside it (by more than
-                        // a little), on another triangle, whose uv may be another part of the
-                        // texture (a seam).
-                        const glm::dvec2 c = glm::dvec2(u, v) + double(toCentre->step.x) * bx -
-                                             double(toCentre->step.y) * by;
-                        constexpr double kSlack = 0.25;
-                        const bool inside =
-                            c.x > -kSlack && c.y > -kSlack && c.x + c.y < 1.0 + kSlack;
-                        if (onCentre && toCentre->memo && toCentre->memo->mesh == &mesh) {
-                            memoised = true;  // an earlier sample of the pixel read it
-                        } else if (onCentre && inside) {
-                            centred = true;
-                            uv = glm::vec2(glm::dvec2(t0) + c.x * d1 + c.y * d2);
-                        } else {
-                            const double share = spread / camera.pixelAngle;
-                            uvX *= float(share);
-                            uvY *= float(share);
-                        }
-                    }
                 }
-                if (memoised) {
-                    color *= toCentre->memo->colour;
+                if (deferTexture && det > 0.0) {
+                    s.texture = &texture;
+                    s.mesh = &mesh;
+                    s.uv = uv;
+                    s.uvX = uvX;
+                    s.uvY = uvY;
                 } else {
-                    const glm::dvec4 texel(texture.sample(uv, uvX, uvY));
-                    if (centred && toCentre->memo) *toCentre->memo = {&mesh, texel};
-                    color *= texel;
+                    color *= glm::dvec4(texture.sample(uv, uvX, uvY));
                 }
             }
         }
@@ -698,12 +674,9 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::surfaces(const View& v, const RTCRay
                                                      const int* valid, bool withMaterial,
                                                      double spread,
                                                      std::array<SurfaceHit, kPacket>& hits,
-                                                     const PixelCentre* toCentre) const {
+                                                     bool deferTexture) const {
     for (int lane = 0; lane < kPacket; ++lane) {
-        if (valid[lane]) {
-            surface(v, rh, lane, withMaterial, spread, toCentre ? &toCentre[lane] : nullptr,
-                    hits[lane]);
-        }
+        if (valid[lane]) surface(v, rh, lane, withMaterial, spread, deferTexture, hits[lane]);
     }
     if (!withMaterial) return;
     {
@@ -758,7 +731,8 @@ glm::dvec3 RenderScene::Impl::background(const glm::dvec3& direction) const {
 }
 
 glm::dvec3 RenderScene::Impl::shadeStudio(const SurfaceHit& hit, const glm::dvec3& direction,
-                                          double visibility) const {
+                                          double visibility, glm::dvec3* gain) const {
+    if (gain) *gain = glm::dvec3(0.0);
     if (!hit.hit) return background(direction);
     // Thin plates are seen from both sides: light the side of the surface that faces the
     // viewer (as shadeLanes and shadeUnderwater do).
@@ -768,6 +742,7 @@ glm::dvec3 RenderScene::Impl::shadeStudio(const SurfaceHit& hit, const glm::dvec
     const glm::dvec3 ambient =
         studio.ambient * glm::mix(studio.groundColor, studio.skyColor, 0.5 + 0.5 * n.y);
     const double direct = studio.sunIntensity * std::max(0.0, glm::dot(n, sun)) * visibility;
+    if (gain) *gain = ambient + glm::dvec3(direct);
     return hit.albedo * (ambient + glm::dvec3(direct));
 }
 
@@ -810,7 +785,8 @@ void RenderScene::Impl::castPrimary(const View& v, const float* px, const float*
 FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeLanes(
     const View& v, const std::array<SurfaceHit, kPacket>& hits,
     const std::array<glm::dvec3, kPacket>& directions, const int* valid,
-    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours) const {
+    RTCIntersectContext& context, std::array<glm::dvec3, kPacket>& colours,
+    std::array<glm::dvec3, kPacket>* gains) const {
     // Shadow rays toward the sun from every lit surface.
     alignas(32) int shadowValid[kPacket];
     RayPacket shadow;
@@ -850,19 +826,20 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeLanes(
         visibility[std::size_t(lane)] = shadowValid[lane] && shadow.r.tfar[lane] < 0.0f ? 0.0 : 1.0;
     }
     if (environment.underwater()) {
-        shadeUnderwater(hits, directions, valid, visibility, colours);
+        shadeUnderwater(hits, directions, valid, visibility, colours, gains);
         return;
     }
     for (int lane = 0; lane < kPacket; ++lane) {
         if (!valid[lane]) continue;
-        colours[lane] = shadeStudio(hits[lane], directions[lane], visibility[std::size_t(lane)]);
+        colours[lane] = shadeStudio(hits[lane], directions[lane], visibility[std::size_t(lane)],
+                                    gains ? &(*gains)[std::size_t(lane)] : nullptr);
     }
 }
 
 FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeUnderwater(
     const std::array<SurfaceHit, kPacket>& hits, const std::array<glm::dvec3, kPacket>& directions,
     const int* valid, const std::array<double, kPacket>& visibility,
-    std::array<glm::dvec3, kPacket>& colours) const {
+    std::array<glm::dvec3, kPacket>& colours, std::array<glm::dvec3, kPacket>* gains) const {
     using namespace fastmath;
     // The caustics' light on every lane's hit, the packet at once.
     std::array<double, kPacket> x{}, z{}, footprint{};
@@ -936,11 +913,12 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeUnderwater(
     const f8 glow = upper * fastmath::sqrt(upper);
     const double sunTint[3] = {1.0, 0.97, 0.90}, rimTint[3] = {0.5, 0.6, 0.6},
                  glowTint[3] = {0.10, 0.22, 0.22};
-    f8 out[3];
+    f8 out[3], gain[3];
     for (int c = 0; c < 3; ++c) {
         const f8 throughWater = fastmath::exp(-depth * splat(float(water.absorption[c])));
-        f8 color = load8(in[kAr + c]) * (ambient * splat(float(water.waterColor[c] * 1.6 + 0.12)) +
-                                         direct * throughWater * splat(float(sunTint[c])));
+        const f8 lit = ambient * splat(float(water.waterColor[c] * 1.6 + 0.12)) +
+                       direct * throughWater * splat(float(sunTint[c]));
+        f8 color = load8(in[kAr + c]) * lit;
         color += f8(i8(splat(float(rimTint[c])) * rim * rim) & load8i(bubbleMask));
         const f8 transmittance =
             fastmath::exp(-distance * splat(float(water.fogDensity + water.absorption[c])));
@@ -950,9 +928,16 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::shadeUnderwater(
         out[c] =
             select(load8i(hitMask),
                    color * transmittance + background * (splat(1.0f) - transmittance), background);
+        gain[c] = f8(i8(lit * transmittance) & load8i(hitMask));
     }
     for (int lane = 0; lane < kPacket; ++lane) {
         if (valid[lane]) colours[lane] = {out[0][lane], out[1][lane], out[2][lane]};
+    }
+    if (gains) {
+        for (int lane = 0; lane < kPacket; ++lane) {
+            if (valid[lane])
+                (*gains)[std::size_t(lane)] = {gain[0][lane], gain[1][lane], gain[2][lane]};
+        }
     }
 }
 
@@ -1033,7 +1018,7 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
         for (int lane = 0; lane < kPacket; ++lane) {
             if (!t.valid[lane]) continue;
             const int x = t.xs + lane % kPacketWidth, y = t.ys + lane / kPacketWidth;
-            surface(v, t.packet.rh, lane, false, v.pixelAngle, nullptr, hit);
+            surface(v, t.packet.rh, lane, false, v.pixelAngle, false, hit);
             writeAovs(v, hit, std::size_t(y) * width + x, out);
         }
     }
@@ -1042,7 +1027,7 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
 
 std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& options, int x0,
                                             int y0, int x1, int y1, const PacketMask* mask,
-                                            ImageBuffers& out) const {
+                                            ImageBuffers& out, std::uint8_t* untextured) const {
     const bool shadeColor = options.shade && !options.castOnly;
     if (!shadeColor && !options.castOnly) {
         return aovTile(v, options.width, x0, y0, x1, y1, mask, out);
@@ -1101,7 +1086,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                     continue;
                 }
-                surfaces(v, packet.rh, valid, shadeColor, spread, hits);
+                surfaces(v, packet.rh, valid, shadeColor, spread, hits, untextured != nullptr);
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
@@ -1109,8 +1094,28 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                 }
                 if (!shadeColor) continue;
-                std::array<glm::dvec3, kPacket> colours{};
-                shadeLanes(v, hits, directions, valid, shadowContext, colours);
+                std::array<glm::dvec3, kPacket> colours{}, gains{};
+                shadeLanes(v, hits, directions, valid, shadowContext, colours,
+                           untextured ? &gains : nullptr);
+                if (untextured) {
+                    // The textures left in the hits (one sample: over the whole pixel).
+                    for (int lane = 0; lane < kPacket; ++lane) {
+                        if (!valid[lane]) continue;
+                        const SurfaceHit& h = hits[lane];
+                        glm::dvec3 flat = colours[lane];
+                        if (h.hit && h.texture) {
+                            const glm::dvec3 weight = h.albedo * gains[lane];
+                            const glm::dvec3 rest = colours[lane] - weight;
+                            colours[lane] =
+                                rest + weight * glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY));
+                            flat = rest + weight * glm::dvec3(h.texture->mean());
+                        }
+                        std::uint8_t* f = &untextured[3 * pixels[lane]];
+                        f[0] = linearToSrgb8Fast(float(flat.r));
+                        f[1] = linearToSrgb8Fast(float(flat.g));
+                        f[2] = linearToSrgb8Fast(float(flat.b));
+                    }
+                }
                 for (int lane = 0; lane < kPacket; ++lane) accumulated[lane] += colours[lane];
             }
             if (!shadeColor) continue;
@@ -1140,6 +1145,13 @@ Srgb8 toSrgb8(float r, float g, float b) {
 // Adaptive sampling: an object or depth edge refines a pixel only where its two sides differ
 // by more than this many 8-bit steps in a channel.
 constexpr int kEdgeContrast = 2;
+// A pixel whose colour bends by more than kStrongBend times the limit is marked 2: it takes
+// all its samples whatever its second stage's say, for a strong edge near its centre that
+// those few samples may all miss (a shadow's edge through a corner of the pixel). Measured
+// (BENCHMARKS.md "Final frames"): 0.4-1.2 dB on the built-in scene's keyframes for 3% more
+// rays, 0.7 dB on the textured test model; 3 gained 0.15 dB more, 6 0.2 dB less; a second
+// rule for object and depth edges of more than 32 (or 16) steps changed nothing.
+constexpr int kStrongBend = 4;
 
 int difference(const Srgb8& a, const Srgb8& b) {
     return std::max({std::abs(int(a.c[0]) - int(b.c[0])), std::abs(int(a.c[1]) - int(b.c[1])),
@@ -1168,14 +1180,13 @@ inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, boo
 
 }  // namespace
 
-FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& image,
-                                                           const AdaptiveSampling& rules,
-                                                           const std::vector<std::uint8_t>& srgb,
-                                                           const std::vector<float>& inverseDepth,
-                                                           std::vector<std::uint8_t>& marks, int y0,
-                                                           int y1) const {
+FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(
+    const ImageBuffers& image, const AdaptiveSampling& rules, const std::vector<std::uint8_t>& srgb,
+    const std::vector<std::uint8_t>& detail, const std::vector<float>& inverseDepth,
+    std::vector<std::uint8_t>& marks, int y0, int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
+    const auto* details = reinterpret_cast<const Srgb8*>(detail.data());
     // The seafloor's patterns are filtered over each sample's footprint (README "Sampling"):
     // where they bend, the centre sample already reads the pixel's average.
     const auto curvatureLimit = [&](std::size_t p) {
@@ -1183,7 +1194,7 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& i
     };
     const float ratio = rules.depthRatio;
     // The whole test for pixel (x, y), its neighbours clamped at the image's border.
-    const auto refine = [&](int x, int y) {
+    const auto refine = [&](int x, int y) -> std::uint8_t {
         const std::size_t row = std::size_t(y) * w;
         const std::size_t up = std::size_t(std::max(y - 1, 0)) * w;
         const std::size_t down = std::size_t(std::min(y + 1, h - 1)) * w;
@@ -1197,12 +1208,12 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& i
         // Colour that does not change linearly through the pixel (an edge, a thin line,
         // detail): a smooth gradient, however steep, is sampled well by its centre.
         const int limit = curvatureLimit(p);
+        const Srgb8& dp = details[p];
         for (int k = 0; k < 4; ++k) {
-            const Srgb8 &ca = colours[as[k]], &cb = colours[bs[k]];
+            const Srgb8 &ca = details[as[k]], &cb = details[bs[k]];
             for (int c = 0; c < 3; ++c) {
-                if (std::abs(2 * int(cp.c[c]) - int(ca.c[c]) - int(cb.c[c])) > limit) {
-                    return true;
-                }
+                const int bend = std::abs(2 * int(dp.c[c]) - int(ca.c[c]) - int(cb.c[c]));
+                if (bend > limit) return bend > kStrongBend * limit ? 2 : 1;
             }
         }
         const float ip = inverseDepth[p];
@@ -1217,13 +1228,13 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& i
             if (!contrastA && !contrastB) continue;
             // Object edges: the subject's silhouette, seaweed, bubbles, rocks.
             if ((contrastA && image.id[a] != idp) || (contrastB && image.id[b] != idp)) {
-                return true;
+                return 1;
             }
             if (depthEdge(ip, inverseDepth[a], inverseDepth[b], ratio, contrastA, contrastB)) {
-                return true;
+                return 1;
             }
         }
-        return false;
+        return 0;
     };
     // Inside the border, two passes over a row that the compiler can vectorize find the
     // pixels whose colour bends (which are refined) and those that might be at an object or
@@ -1234,10 +1245,10 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& i
     for (int y = y0; y < y1; ++y) {
         std::uint8_t* mark = &marks[std::size_t(y) * w];
         if (y == 0 || y == h - 1 || w < 3) {
-            for (int x = 0; x < w; ++x) mark[x] = refine(x, y) ? 1 : 0;
+            for (int x = 0; x < w; ++x) mark[x] = refine(x, y);
             continue;
         }
-        const std::uint8_t* c = &srgb[std::size_t(y) * w * 3];
+        const std::uint8_t* c = &detail[std::size_t(y) * w * 3];
         const std::uint8_t* cu = c - std::size_t(3) * w;
         const std::uint8_t* cd = c + std::size_t(3) * w;
         for (int j = 3; j < 3 * (w - 1); ++j) {
@@ -1267,19 +1278,79 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(const ImageBuffers& i
                                 depthEdge(ip, dd[x - 1], du[x + 1], ratio, true, true);
             candidates[std::size_t(x)] = objects | depths;
         }
-        mark[0] = refine(0, y) ? 1 : 0;
-        mark[w - 1] = refine(w - 1, y) ? 1 : 0;
+        mark[0] = refine(0, y);
+        mark[w - 1] = refine(w - 1, y);
         for (int x = 1; x < w - 1; ++x) {
             const std::size_t j = std::size_t(3) * x;
             const int bend = std::max(std::max(bends[j], bends[j + 1]), bends[j + 2]);
             if (bend > curvatureLimit(std::size_t(y) * w + x)) {
-                mark[x] = 1;
+                mark[x] = bend > kStrongBend * curvatureLimit(std::size_t(y) * w + x) ? 2 : 1;
             } else {
-                mark[x] = candidates[std::size_t(x)] && refine(x, y) ? 1 : 0;
+                mark[x] = candidates[std::size_t(x)] ? refine(x, y) : std::uint8_t(0);
             }
         }
     }
 }
+
+namespace {
+
+// A pixel's refinement samples on one textured surface (README "Sampling"): its texture is
+// read once, after all of them, over the part of the pixel they cover (as a box with their
+// centroid and spread), and multiplies what they summed of the albedo's gain. So a surface
+// seen in part of a pixel (a silhouette, a floor's far edge) reads the texture where it is
+// seen, not over the whole pixel, and every sample on it reads the same filtered colour.
+struct TexturedPart {
+    const TriangleMesh* mesh;
+    const MipTexture* texture;
+    glm::vec2 offset;        // the first sample's offset in the pixel, from its top left
+    glm::vec2 uv, uvX, uvY;  // its uv, and the uv one pixel to the right / up the image moves
+    glm::dvec3 estimate;     // the texture over the whole pixel around that sample
+    glm::dvec3 weight;       // the samples' albedo x gain: what the texture's colour multiplies
+    glm::dvec2 sum;          // of the samples' offsets
+    glm::dvec3 moments;      // of the offsets: xx, xy, yy
+    int count;
+
+    // Where the texture at `o` is predicted from the first sample.
+    glm::vec2 uvAt(glm::vec2 o) const {
+        return uv + (o.x - offset.x) * uvX - (o.y - offset.y) * uvY;
+    }
+    // The texture's colour over the covered part of a pixel of `samples` samples.
+    glm::dvec3 resolve(int samples) const;
+};
+constexpr int kTexturedParts = 4;
+
+glm::dvec3 TexturedPart::resolve(int samples) const {
+    const double k = double(count), covered = k / double(samples);
+    const glm::dvec2 mean = sum / k;
+    // The box with the samples' spread (a box of sides a, b has variances a^2 / 12, b^2 / 12
+    // along them) and the area they cover: the whole pixel where they all are on it.
+    glm::dvec2 axisA{1.0, 0.0}, axisB{0.0, 1.0};
+    double lengthA = 1.0, lengthB = 1.0;
+    if (count < samples) {
+        const double xx = std::max(0.0, moments.x / k - mean.x * mean.x);
+        const double xy = moments.y / k - mean.x * mean.y;
+        const double yy = std::max(0.0, moments.z / k - mean.y * mean.y);
+        const double half = 0.5 * (xx + yy);
+        const double root = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+        const double larger = half + root;
+        if (std::abs(xy) > 1e-12) {
+            axisA = glm::normalize(glm::dvec2(xy, larger - xx));
+        } else if (yy > xx) {
+            axisA = {0.0, 1.0};
+        }
+        axisB = {-axisA.y, axisA.x};
+        lengthA = std::clamp(std::sqrt(12.0 * larger), std::sqrt(covered), 1.0);
+        lengthB = covered / lengthA;
+    }
+    const glm::vec2 centre = uvAt(glm::vec2(mean));
+    const auto inUv = [&](const glm::dvec2& side) {
+        return float(side.x) * uvX - float(side.y) * uvY;
+    };
+    const glm::dvec4 texel(texture->sample(centre, inUv(lengthA * axisA), inUv(lengthB * axisB)));
+    return weight * glm::dvec3(texel);
+}
+
+}  // namespace
 
 std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& options,
                                             const AdaptiveSampling& rules, int x0, int y0, int x1,
@@ -1290,10 +1361,11 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         std::size_t pixel = 0;
         int x = 0, y = 0;
         glm::dvec3 sum{0.0};
-        Srgb8 low{}, high{};  // the range of the samples so far, as 8-bit sRGB
-        unsigned ids = 0;     // bit i: a sample saw object id i
-        int count = 1;
-        TextureMemo memo;
+        Srgb8 low{{255, 255, 255}}, high{};  // the range of the samples so far, as 8-bit sRGB
+        unsigned ids = 0;                    // bit i: a sample saw object id i
+        int count = 0;
+        int parts = 0;
+        TexturedPart part[kTexturedParts];  // set as they are found
     };
     bool any = false;
     for (int y = y0; y < y1 && !any; ++y) {
@@ -1301,6 +1373,10 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         for (int x = x0; x < x1; ++x) any |= row[x] != 0;
     }
     if (!any) return 0;
+    // On a textured model a pixel's centre is traced again (the first pass read its texture
+    // over the whole pixel, where it may cover part of it); elsewhere the first pass's sample
+    // is the first of the pixel's.
+    const bool retrace = !mips.empty();
     std::array<PixelSamples, kTilePixels> pixels;
     int marked = 0;
     for (int y = y0; y < y1; ++y) {
@@ -1311,10 +1387,12 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             s.pixel = p;
             s.x = x;
             s.y = y;
+            if (retrace) continue;
             const float* c = &out.color[4 * p];
             s.sum = glm::dvec3(c[0], c[1], c[2]);
             s.low = s.high = toSrgb8(c[0], c[1], c[2]);
             s.ids = 1u << (out.id[p] & 31u);
+            s.count = 1;
         }
     }
     if (marked == 0) return 0;
@@ -1326,6 +1404,54 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
     rtcInitIntersectContext(&shadowContext);
     std::uint64_t traced = 0;
 
+    // A sample on a textured surface: its part of the pixel's colour that the texture does not
+    // multiply goes into the sum, the rest into the surface's TexturedPart; returns the
+    // sample's colour as judged now (with the texture over the whole pixel around the part's
+    // first sample). A surface whose uv does not continue from a part's (a seam, another
+    // chart of the texture) is a part of its own; beyond kTexturedParts, a sample reads the
+    // texture over its own share of the pixel (`share` of its side).
+    const auto textured = [](PixelSamples& s, const SurfaceHit& h, glm::vec2 offset,
+                             const glm::dvec3& gain, const glm::dvec3& colour, float share) {
+        const glm::dvec3 weight = h.albedo * gain;
+        const glm::dvec3 rest = colour - weight;
+        const float reach = 0.25f * std::max(std::max(std::abs(h.uvX.x), std::abs(h.uvX.y)),
+                                             std::max(std::abs(h.uvY.x), std::abs(h.uvY.y)));
+        TexturedPart* found = nullptr;
+        for (int i = 0; i < s.parts && !found; ++i) {
+            TexturedPart& p = s.part[i];
+            if (p.mesh != h.mesh || p.texture != h.texture) continue;
+            const glm::vec2 miss = glm::abs(h.uv - p.uvAt(offset));
+            if (std::max(miss.x, miss.y) <= reach) found = &p;
+        }
+        if (!found && s.parts < kTexturedParts) {
+            found = &s.part[s.parts++];
+            *found = {h.mesh,
+                      h.texture,
+                      offset,
+                      h.uv,
+                      h.uvX,
+                      h.uvY,
+                      glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY)),
+                      glm::dvec3(0.0),
+                      glm::dvec2(0.0),
+                      glm::dvec3(0.0),
+                      0};
+        }
+        if (!found) {
+            const glm::dvec3 own =
+                rest + weight * glm::dvec3(h.texture->sample(h.uv, share * h.uvX, share * h.uvY));
+            s.sum += own;
+            return own;
+        }
+        const glm::dvec2 o(offset);
+        found->weight += weight;
+        found->sum += o;
+        found->moments += glm::dvec3(o.x * o.x, o.x * o.y, o.y * o.y);
+        ++found->count;
+        s.sum += rest;
+        return rest + weight * found->estimate;
+    };
+
     // Samples [first, last) of the listed pixels, eight (pixel, sample) pairs a packet, in
     // pixel order then sample order, so every pixel's sum adds its samples in the same order.
     std::array<int, kTilePixels> list{};
@@ -1334,12 +1460,13 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         const long items = long(listed) * perPixel;
         // Texture footprints as in renderTile, for a pixel of `last` samples.
         const double spread = v.pixelAngle / std::sqrt(double(last));
+        const float share = float(1.0 / std::sqrt(double(last)));
         std::array<SurfaceHit, kPacket> hits;  // reused by every packet (surface() sets them)
         for (long begin = 0; begin < items; begin += kPacket) {
             float px[kPacket], py[kPacket];
+            glm::vec2 offsets[kPacket];
             alignas(32) int valid[kPacket];
             int owner[kPacket];
-            PixelCentre toCentre[kPacket];
             for (int lane = 0; lane < kPacket; ++lane) {
                 const long item = begin + lane;
                 valid[lane] = item < items ? -1 : 0;
@@ -1347,29 +1474,32 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 const long used = std::min(item, items - 1);
                 owner[lane] = list[std::size_t(used / perPixel)];
                 PixelSamples& s = pixels[std::size_t(owner[lane])];
-                const glm::vec2 offset = pixelSampleOffset(first + int(used % perPixel));
-                px[lane] = float(s.x) + offset.x;
-                py[lane] = float(s.y) + offset.y;
-                toCentre[lane] = {glm::vec2(0.5f) - offset, out.depth[s.pixel],
-                                  ObjectId(out.id[s.pixel]), &s.memo};
+                offsets[lane] = pixelSampleOffset(first + int(used % perPixel));
+                px[lane] = float(s.x) + offsets[lane].x;
+                py[lane] = float(s.y) + offsets[lane].y;
             }
             RayHitPacket packet;
             std::array<glm::dvec3, kPacket> directions{};
             castPrimary(v, px, py, valid, primaryContext, packet, directions);
-            surfaces(v, packet.rh, valid, true, spread, hits, toCentre);
-            std::array<glm::dvec3, kPacket> colours{};
-            shadeLanes(v, hits, directions, valid, shadowContext, colours);
+            surfaces(v, packet.rh, valid, true, spread, hits, true);
+            std::array<glm::dvec3, kPacket> colours{}, gains{};
+            shadeLanes(v, hits, directions, valid, shadowContext, colours, &gains);
             for (int lane = 0; lane < kPacket; ++lane) {
                 if (!valid[lane]) continue;
                 PixelSamples& s = pixels[std::size_t(owner[lane])];
-                s.sum += colours[lane];
-                const Srgb8 c =
-                    toSrgb8(float(colours[lane].r), float(colours[lane].g), float(colours[lane].b));
+                const SurfaceHit& h = hits[lane];
+                glm::dvec3 judged = colours[lane];
+                if (h.hit && h.texture) {
+                    judged = textured(s, h, offsets[lane], gains[lane], colours[lane], share);
+                } else {
+                    s.sum += colours[lane];
+                }
+                const Srgb8 c = toSrgb8(float(judged.r), float(judged.g), float(judged.b));
                 for (int k = 0; k < 3; ++k) {
                     s.low.c[k] = std::min(s.low.c[k], c.c[k]);
                     s.high.c[k] = std::max(s.high.c[k], c.c[k]);
                 }
-                s.ids |= 1u << (hits[lane].id & 31u);
+                s.ids |= 1u << (h.id & 31u);
                 ++s.count;
                 ++traced;
             }
@@ -1380,7 +1510,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
     // Second stage: a few samples in every marked pixel.
     const int second = std::min(spp, rules.secondStageSamples);
     for (int i = 0; i < marked; ++i) list[std::size_t(i)] = i;
-    if (second > 1) trace(marked, 1, second);
+    if (retrace || second > 1) trace(marked, retrace ? 0 : 1, second);
     // Third stage: the rest, where those samples disagree (an edge or detail inside the pixel).
     if (spp > second) {
         int listed = 0;
@@ -1390,14 +1520,15 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
             const int spread = difference(s.high, s.low);
             const int limit =
                 (s.ids & (1u << kIdSubject)) ? rules.subjectSpread : rules.sampleSpread;
-            if ((mixed && spread > rules.mixedSpread) || spread > limit) {
+            if ((mixed && spread > rules.mixedSpread) || spread > limit || marks[s.pixel] > 1) {
                 list[std::size_t(listed++)] = i;
             }
         }
         if (listed > 0) trace(listed, second, spp);
     }
     for (int i = 0; i < marked; ++i) {
-        const PixelSamples& s = pixels[std::size_t(i)];
+        PixelSamples& s = pixels[std::size_t(i)];
+        for (int k = 0; k < s.parts; ++k) s.sum += s.part[k].resolve(s.count);
         const glm::dvec3 c = s.sum / double(s.count);
         out.color[4 * s.pixel + 0] = float(c.r);
         out.color[4 * s.pixel + 1] = float(c.g);
@@ -1691,9 +1822,13 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
             run(0, tilesX * tilesY);
         }
     };
-    forTiles([&](int x0, int y0, int x1, int y1) {
-        return impl_->renderTile(v, first, x0, y0, x1, y1, masked ? &mask : nullptr, out);
-    });
+    const auto firstPass = [&](std::uint8_t* untextured) {
+        forTiles([&](int x0, int y0, int x1, int y1) {
+            return impl_->renderTile(v, first, x0, y0, x1, y1, masked ? &mask : nullptr, out,
+                                     untextured);
+        });
+    };
+    if (!adaptive) firstPass(nullptr);
 
     RenderStats stats;
     const auto adaptivePass = [&] {
@@ -1702,7 +1837,7 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         // (References: the lambdas below run on other threads, whose own thread_local copies
         // these are not. The pass runs isolated, below, so that this thread, while it waits
         // for the pool, never takes up another render's task that would use them too.)
-        thread_local std::vector<std::uint8_t> marksScratch, srgbScratch;
+        thread_local std::vector<std::uint8_t> marksScratch, srgbScratch, untexturedScratch;
         thread_local std::vector<float> inverseDepthScratch;
         std::vector<std::uint8_t>& marks = marksScratch;
         std::vector<std::uint8_t>& srgb = srgbScratch;
@@ -1710,6 +1845,12 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         marks.resize(pixels);
         srgb.resize(pixels * 3);
         inverseDepth.resize(pixels);
+        // On a textured model, the first pass also finds the image's detail without the
+        // textures' own (markRefinement).
+        const bool textured = !impl_->mips.empty();
+        if (textured) untexturedScratch.resize(pixels * 3);
+        firstPass(textured ? untexturedScratch.data() : nullptr);
+        const std::vector<std::uint8_t>& detail = textured ? untexturedScratch : srgb;
         const AdaptiveSampling& rules = options.adaptive;
         auto convert = [&](int y0, int y1) {
             toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * options.width * 3]);
@@ -1724,14 +1865,14 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
                 [&](const tbb::blocked_range<int>& r) { convert(r.begin(), r.end()); });
             tbb::parallel_for(tbb::blocked_range<int>(0, options.height),
                               [&](const tbb::blocked_range<int>& r) {
-                                  impl_->markRefinement(out, rules, srgb, inverseDepth, marks,
-                                                        r.begin(), r.end());
+                                  impl_->markRefinement(out, rules, srgb, detail, inverseDepth,
+                                                        marks, r.begin(), r.end());
                               });
         } else {
             convert(0, options.height);
-            impl_->markRefinement(out, rules, srgb, inverseDepth, marks, 0, options.height);
+            impl_->markRefinement(out, rules, srgb, detail, inverseDepth, marks, 0, options.height);
         }
-        for (std::uint8_t m : marks) stats.refinedPixels += m;
+        for (std::uint8_t m : marks) stats.refinedPixels += m != 0 ? 1 : 0;
         forTiles([&](int x0, int y0, int x1, int y1) {
             return impl_->refineTile(v, options, rules, x0, y0, x1, y1, marks, out);
         });

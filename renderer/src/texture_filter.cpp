@@ -95,6 +95,40 @@ glm::vec4 MipTexture::bilinear(int level, glm::vec2 uv) const {
     return glm::mix(upper, lower, fy);
 }
 
+glm::vec4 MipTexture::mean() const {
+    if (!base_) return glm::vec4(1.0f);
+    if (levels_.empty()) return base_->sample({0.5f, 0.5f});  // a 1 x 1 texture
+    return levels_.back().texels.front();
+}
+
+MipTexture::Texels MipTexture::texels(int level) const {
+    if (level == 0) return {base_->rgba.data(), base_->width, base_->height};
+    const Level& l = levels_[std::size_t(level - 1)];
+    return {&l.texels.front().x, l.width, l.height};
+}
+
+glm::vec4 MipTexture::bilinearWrapped(const Texels& level, glm::vec2 uv) {
+    // Texel centres at (i + 0.5) / size, as Texture::sample; uv in [0, 1] puts x in
+    // [-0.5, width - 0.5], so the left texel is -1 (the last, wrapped) to width - 1.
+    const float x = uv.x * float(level.width) - 0.5f, y = uv.y * float(level.height) - 0.5f;
+    const float x0 = std::floor(x), y0 = std::floor(y);
+    const float fx = x - x0, fy = y - y0;
+    const int w = level.width, h = level.height;
+    int left = int(x0), top = int(y0);
+    int right = left + 1, bottom = top + 1;
+    left = left < 0 ? w - 1 : std::min(left, w - 1);
+    right = right >= w ? right - w : right;
+    top = top < 0 ? h - 1 : std::min(top, h - 1);
+    bottom = bottom >= h ? bottom - h : bottom;
+    const auto texel = [&](int column, int row) {
+        const float* t = level.rgba + (std::size_t(row) * std::size_t(w) + std::size_t(column)) * 4;
+        return glm::vec4(t[0], t[1], t[2], t[3]);
+    };
+    const glm::vec4 upper = glm::mix(texel(left, top), texel(right, top), fx);
+    const glm::vec4 lower = glm::mix(texel(left, bottom), texel(right, bottom), fx);
+    return glm::mix(upper, lower, fy);
+}
+
 MipTexture::Lod MipTexture::lodOf(float texels) const {
     const int top = levels() - 1;
     if (!(texels > 1.0f)) return {};  // also NaN: level 0
@@ -139,11 +173,17 @@ glm::vec4 MipTexture::sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) con
     const glm::vec2 stepA = sideA / float(tapsA), stepB = sideB / float(tapsB);
     // Every share has the same width: one level of detail for all taps.
     const Lod lod = lodOf(share);
+    const Texels finer = texels(lod.lower);
+    const Texels coarser = lod.t > 0.0f ? texels(lod.lower + 1) : finer;
+    const glm::vec2 centre(float(wrapUnit(uv.x)), float(wrapUnit(uv.y)));
     glm::vec4 sum(0.0f);
     for (int j = 0; j < tapsB; ++j) {
         for (int i = 0; i < tapsA; ++i) {
-            sum += trilinear(lod, uv + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
-                                      (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB);
+            glm::vec2 tap = centre + (float(i) + 0.5f - 0.5f * float(tapsA)) * stepA +
+                            (float(j) + 0.5f - 0.5f * float(tapsB)) * stepB;
+            tap -= glm::floor(tap);
+            const glm::vec4 near = bilinearWrapped(finer, tap);
+            sum += lod.t > 0.0f ? glm::mix(near, bilinearWrapped(coarser, tap), lod.t) : near;
         }
     }
     return sum / float(tapsA * tapsB);

@@ -22,6 +22,8 @@ public:
     int width() const { return base_ ? base_->width : 0; }
     int height() const { return base_ ? base_->height : 0; }
     int levels() const { return int(levels_.size()) + (base_ ? 1 : 0); }
+    // The whole texture's average (its coarsest level); white when empty.
+    glm::vec4 mean() const;
 
     // The colour at uv (repeat wrapping) over a footprint `texels` level-0 texels wide:
     // bilinear on level 0 up to one texel, trilinear between the two levels around
@@ -35,10 +37,11 @@ public:
     // side (a checker's edges all are). So the parallelogram is split into shares, kTapsAcross
     // across its shorter side and as many along the longer one as keep them about square (up
     // to kMaxTaps), each read trilinearly at its own width; their mean is the average. Where
-    // the whole parallelogram is within a texel it is Texture::sample. (Three across gave the
-    // textured test model 0.6 dB more for 40% more time on a textured frame's first pass.)
+    // the whole parallelogram is within a texel it is Texture::sample. (On the textured test
+    // model, against 64 samples a pixel: two across 47.5 dB, three 48.5, four 48.8; a
+    // textured 1280x720 frame 180, 250 and 340 ms; BENCHMARKS.md "Final frames".)
     glm::vec4 sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) const;
-    static constexpr int kTapsAcross = 2;
+    static constexpr int kTapsAcross = 3;
     static constexpr int kMaxTaps = 16;
 
 private:
@@ -48,6 +51,17 @@ private:
         std::vector<glm::vec4> texels;
     };
     glm::vec4 bilinear(int level, glm::vec2 uv) const;
+    // A level's texels, 4 floats each (level 0: the texture's own).
+    struct Texels {
+        const float* rgba = nullptr;
+        int width = 0;
+        int height = 0;
+    };
+    Texels texels(int level) const;
+    // The bilinear lookup of the parallelogram's taps: uv already in [0, 1], in single
+    // precision and without a division (Texture::sample wraps any coordinate exactly; a tap
+    // is its centre's wrapped coordinate plus less than the footprint).
+    static glm::vec4 bilinearWrapped(const Texels& level, glm::vec2 uv);
     // The two levels around log2(texels) (level 0 up to one texel, the top one beyond) and
     // the weight of the coarser one.
     struct Lod {

@@ -64,9 +64,10 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     scene_->render(keyframe(), fixedFrame(4), four);
     const double pixels = double(kWidth) * kHeight;
     const double psnr = psnr8(adaptive, reference);
-    // Measured 50.5 dB at 640x360 (47.7 with the R2 sample pattern, whose prefixes are off the
-    // pixel's centre; more edges a pixel than at 1280x720: BENCHMARKS.md "Final frames").
-    EXPECT_GE(psnr, 49.5) << psnr;
+    // Measured 51.9 dB at 640x360 (50.5 without the strong bends that take all samples, 47.7
+    // with the R2 sample pattern, whose prefixes are off the pixel's centre; more edges a pixel
+    // than at 1280x720: BENCHMARKS.md "Final frames").
+    EXPECT_GE(psnr, 51.0) << psnr;
     // Better than four samples everywhere, for fewer rays.
     EXPECT_GT(psnr, psnr8(four, reference));
     EXPECT_LT(double(stats.samples), 4.0 * pixels);
@@ -156,18 +157,56 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, defaultFrame(), adaptive);
     ImageBuffers four;
     scene.render(pose, fixedFrame(4), four);
-    // Measured 46.0 dB at this size (37.8 with one trilinear lookup a sample, the R2 pattern
-    // and refinement samples that read their own share of the texture): the 48 dB is
-    // not reached on so hard a texture (sharp checker edges everywhere, a horizon at a grazing
-    // angle; BENCHMARKS.md "Final frames"); this guards what is.
+    // Measured 48.5 dB at this size: sharp checker edges everywhere, a horizon at a grazing
+    // angle (BENCHMARKS.md "Final frames": 37.8 with one trilinear lookup a sample, the R2
+    // pattern and refinement samples that read their own share of the texture; 46.0 with
+    // refinement samples reading the whole pixel's texture, two shares across).
     const double psnr = psnr8(adaptive, reference);
-    EXPECT_GE(psnr, 45.4) << psnr;
+    EXPECT_GE(psnr, 48.0) << psnr;
     EXPECT_GT(psnr, psnr8(four, reference) + 5.0);
 }
 
+TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
+    // Looking straight down on the checker floor, away from the sphere and its shadow: every
+    // pixel's colour bends (the checker's edges), but more samples on one textured surface
+    // would read the same filtered texture, so none is refined (README "Sampling").
+    SceneSettings settings;
+    settings.environment = EnvironmentType::Studio;
+    auto built = RenderScene::fromModel(texturedModel(), settings);
+    ASSERT_TRUE(built.ok()) << built.error().message;
+    CameraPose pose;
+    pose.position = {14.0, 6.0, 14.0};
+    pose.direction = {0.0, -1.0, 0.0};
+    pose.up = {0.0, 0.0, -1.0};
+    pose.fovDeg = 50.0;
+    RenderOptions options = defaultFrame();
+    options.width = 160;
+    options.height = 90;
+    ImageBuffers image;
+    const RenderStats stats = built->render(pose, options, image);
+    const double pixels = double(options.width) * options.height;
+    EXPECT_EQ(stats.refinedPixels, 0u);
+    EXPECT_EQ(double(stats.samples), pixels);
+    // The same floor untextured, in the same light: also no pixel refined, and the textured
+    // image is no flat colour (its checker is seen).
+    Model plain = texturedModel();
+    plain.materials[0].baseColorTexture = -1;
+    auto flat = RenderScene::fromModel(std::move(plain), settings);
+    ASSERT_TRUE(flat.ok());
+    ImageBuffers untextured;
+    EXPECT_EQ(flat->render(pose, options, untextured).refinedPixels, 0u);
+    float low = 1.0f, high = 0.0f;
+    for (std::size_t i = 0; i < image.color.size(); i += 4) {
+        low = std::min(low, image.color[i]);
+        high = std::max(high, image.color[i]);
+    }
+    EXPECT_GT(high - low, 0.3f);
+}
+
 TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
-    // Refined pixels read a textured surface once at their centre and reuse it (README
-    // "Sampling"): in the same order whatever thread renders the tile.
+    // Refined pixels read each textured surface once, over the part of the pixel their
+    // samples on it cover (README "Sampling"): in the same order whatever thread renders the
+    // tile.
     SceneSettings settings;
     settings.environment = EnvironmentType::Studio;
     auto built = RenderScene::fromModel(texturedModel(), settings);
@@ -253,8 +292,8 @@ TEST(MipTexture, ParallelogramFootprintsReadTheBoxAverage) {
     const double contrast = 0.8 - 0.05;  // the checker's red channel, light minus dark
     const double rmsShares = std::sqrt(shares / cases) / contrast;
     const double rmsSingle = std::sqrt(single / cases) / contrast;
-    // Measured 0.0051 and 0.11 of the contrast (0.0027 with three shares across).
-    EXPECT_LT(rmsShares, 0.01) << rmsShares;
+    // Measured 0.0027 and 0.11 of the contrast (0.0051 with two shares across).
+    EXPECT_LT(rmsShares, 0.005) << rmsShares;
     EXPECT_LT(rmsShares, 0.1 * rmsSingle) << rmsShares << " " << rmsSingle;
     // Within a texel it is the texture's own lookup.
     const glm::vec2 uv{0.37f, 0.61f};

@@ -25,9 +25,10 @@ RayIsa widestRayIsa();  // the widest this CPU runs, at most avx2
 // The sub-pixel sample pattern RenderOptions::spp draws from (the centre, then points placed
 // so that every prefix a render stops at averages to the centre; render_scene.cpp), and the
 // same with adaptive sampling; frame manifests record it, so that frames of another pattern
-// (the R2 sequence, "r2", before) are not resumed.
+// (the R2 sequence, "r2", before) or other adaptive rules ("centred-adaptive": textures read
+// over the whole pixel by every refinement sample) are not resumed.
 inline constexpr const char* kSamplePattern = "centred";
-inline constexpr const char* kAdaptiveSamplePattern = "centred-adaptive";
+inline constexpr const char* kAdaptiveSamplePattern = "centred-adaptive-2";
 // Sample `sample`'s offset inside its pixel, in [0, 1)^2 from the pixel's top left corner.
 glm::vec2 pixelSampleOffset(int sample);
 
@@ -35,12 +36,14 @@ glm::vec2 pixelSampleOffset(int sample);
 // a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
 // seaweed, bubbles), in depth or in colour gets `secondStageSamples` in all, and where those
 // samples disagree (they see different objects and their colours differ, or their colours
-// spread far) the rest up to RenderOptions::spp. Samples are the first ones of the same
-// pattern a fixed render uses, averaged with equal weights; a refinement sample reads a texture
-// over the whole pixel, centred on the pixel's centre (as multisampling does), so that the
-// samples measure which surfaces the pixel covers and the texture filter does the rest. Only the
-// first pass's finished image and a pixel's own samples decide, so the result is the same for any
-// thread count.
+// spread far) or its colour bent far, the rest up to RenderOptions::spp. On a textured model
+// the colour's bend is judged without the textures' own detail (their average in their place),
+// which more samples would not change. Samples are the first ones of the same pattern a fixed
+// render uses, averaged with equal weights; a refined pixel reads each textured surface once,
+// over the part of the pixel its samples on it cover, so that the samples measure which
+// surfaces the pixel covers and the texture filter does the rest. Only the first pass's
+// finished image and a pixel's own samples decide, so the result is the same for any thread
+// count.
 struct AdaptiveSampling {
     bool enabled = false;
     // Colours are compared as the 8-bit sRGB values they are written as, by their largest
