@@ -101,6 +101,16 @@ struct SurfaceHit {
     glm::vec2 uv{0.0f}, uvX{0.0f}, uvY{0.0f};
 };
 
+// On a textured model, the first pass tags each pixel with the surface its centre saw (0: none;
+// kSurfaceBits: the geometry, wrapped, so that two neighbours on different meshes or materials
+// almost always differ) and whether that surface's texture was read there (kTexturedBit).
+constexpr std::uint8_t kSurfaceBits = 0x7f;
+constexpr std::uint8_t kTexturedBit = 0x80;
+std::uint8_t surfaceTag(unsigned geomId, unsigned instId, bool textured) {
+    const unsigned surface = 1u + (geomId + 37u * instId) % 127u;
+    return std::uint8_t(surface | (textured ? kTexturedBit : 0u));
+}
+
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
     const double el = glm::radians(elevationDeg), az = glm::radians(azimuthDeg);
     return {std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)};
@@ -264,8 +274,9 @@ struct RenderScene::Impl {
     // The surface seen by a lane; the material (albedo, shading normal) only when asked for,
     // with textures and patterns filtered over the footprint of a ray spreading `spread`
     // radians. With deferTexture, a texture is not read but left in the hit (SurfaceHit::
-    // texture) with its footprint over the whole pixel, for refineTile to read once for all
-    // of a pixel's samples on that surface.
+    // texture) with its footprint over the whole pixel, for the caller to read (refineTile:
+    // once for all of a pixel's samples on that surface); on a triangle without a footprint
+    // (degenerate, or infinite at a grazing angle) it is read at once, as without.
     void surface(const View& camera, const RTCRayHit8& rh, int lane, bool withMaterial,
                  double spread, bool deferTexture, SurfaceHit& out) const;
     // The same for every valid lane of a packet; the seafloor's sand is shaded for all its
@@ -309,28 +320,33 @@ struct RenderScene::Impl {
                           const PacketMask* mask, ImageBuffers& out) const;
     // The pixels [x0, x1) x [y0, y1) of one tile, options.spp samples each; with a mask, only
     // its marked packets. Returns the primary rays traced. With `untextured` (one sample a
-    // pixel: adaptive sampling's first pass), also each pixel's colour with its texture's
-    // average in place of the texture, as 8-bit sRGB (3 bytes a pixel, the whole image's
-    // rows): what is left of the image's detail once the texture filter has taken its own.
+    // pixel: adaptive sampling's first pass on a textured model), also each pixel's colour
+    // with its texture's average in place of the texture, as 8-bit sRGB (3 bytes a pixel, the
+    // whole image's rows): what is left of the image's detail once the texture filter has
+    // taken its own; and in `tags` (a byte a pixel) its surfaceTag.
     std::uint64_t renderTile(const View& v, const RenderOptions& options, int x0, int y0, int x1,
                              int y1, const PacketMask* mask, ImageBuffers& out,
-                             std::uint8_t* untextured = nullptr) const;
+                             std::uint8_t* untextured = nullptr,
+                             std::uint8_t* tags = nullptr) const;
     // Adaptive sampling, after one sample a pixel: marks the pixels of rows [y0, y1) that
-    // differ from a neighbour (object id, depth, colour).
+    // differ from a neighbour (object id, depth, colour): 1, or 2 where the colour bends so
+    // far that the pixel takes all its samples (kStrongBend), else 0.
     // `srgb`: the image as 8-bit sRGB, `inverseDepth`: 1 / depth (0 on open water); `detail`:
     // the image whose colour must bend through a pixel to refine it (srgb, or on a textured
     // model renderTile's `untextured`: more samples in a pixel on one textured surface read
     // the same filtered texture, so the texture's own detail asks for none).
     void markRefinement(const ImageBuffers& image, const AdaptiveSampling& rules,
                         const std::vector<std::uint8_t>& srgb,
-                        const std::vector<std::uint8_t>& detail,
+                        const std::vector<std::uint8_t>& detail, const std::uint8_t* tags,
                         const std::vector<float>& inverseDepth, std::vector<std::uint8_t>& marks,
                         int y0, int y1) const;
     // More samples in the marked pixels of one tile: a second stage for all of them, the rest
-    // up to options.spp where the second stage's samples disagree. Returns the rays traced.
+    // up to options.spp where the second stage's samples disagree or the mark is 2. `tags`:
+    // renderTile's, on a textured model. Returns the rays traced.
     std::uint64_t refineTile(const View& v, const RenderOptions& options,
                              const AdaptiveSampling& rules, int x0, int y0, int x1, int y1,
-                             const std::vector<std::uint8_t>& marks, ImageBuffers& out) const;
+                             const std::vector<std::uint8_t>& marks, const std::uint8_t* tags,
+                             ImageBuffers& out) const;
     // The mip pyramids of the subject's textures (indexed as Model::textures).
     std::vector<MipTexture> mips;
 };
@@ -654,7 +670,9 @@ void RenderScene::Impl::surface(const View& camera, const RTCRayHit8& rh, int la
                     uvX = glm::vec2(bx.x * d1 + bx.y * d2);
                     uvY = glm::vec2(by.x * d1 + by.y * d2);
                 }
-                if (deferTexture && det > 0.0) {
+                const bool finite = std::isfinite(uvX.x) && std::isfinite(uvX.y) &&
+                                    std::isfinite(uvY.x) && std::isfinite(uvY.y);
+                if (deferTexture && det > 0.0 && finite) {
                     s.texture = &texture;
                     s.mesh = &mesh;
                     s.uv = uv;
@@ -1027,7 +1045,8 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
 
 std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& options, int x0,
                                             int y0, int x1, int y1, const PacketMask* mask,
-                                            ImageBuffers& out, std::uint8_t* untextured) const {
+                                            ImageBuffers& out, std::uint8_t* untextured,
+                                            std::uint8_t* tags) const {
     const bool shadeColor = options.shade && !options.castOnly;
     if (!shadeColor && !options.castOnly) {
         return aovTile(v, options.width, x0, y0, x1, y1, mask, out);
@@ -1110,6 +1129,10 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                                 rest + weight * glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY));
                             flat = rest + weight * glm::dvec3(h.texture->mean());
                         }
+                        tags[pixels[lane]] =
+                            h.hit ? surfaceTag(packet.rh.hit.geomID[lane],
+                                               packet.rh.hit.instID[0][lane], h.texture != nullptr)
+                                  : std::uint8_t(0);
                         std::uint8_t* f = &untextured[3 * pixels[lane]];
                         f[0] = linearToSrgb8Fast(float(flat.r));
                         f[1] = linearToSrgb8Fast(float(flat.g));
@@ -1182,8 +1205,9 @@ inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, boo
 
 FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(
     const ImageBuffers& image, const AdaptiveSampling& rules, const std::vector<std::uint8_t>& srgb,
-    const std::vector<std::uint8_t>& detail, const std::vector<float>& inverseDepth,
-    std::vector<std::uint8_t>& marks, int y0, int y1) const {
+    const std::vector<std::uint8_t>& detail, const std::uint8_t* tags,
+    const std::vector<float>& inverseDepth, std::vector<std::uint8_t>& marks, int y0,
+    int y1) const {
     const int w = image.width, h = image.height;
     const auto* colours = reinterpret_cast<const Srgb8*>(srgb.data());
     const auto* details = reinterpret_cast<const Srgb8*>(detail.data());
@@ -1206,16 +1230,26 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(
         const std::size_t bs[4] = {row + right, down + x, down + right, up + right};
         const Srgb8& cp = colours[p];
         // Colour that does not change linearly through the pixel (an edge, a thin line,
-        // detail): a smooth gradient, however steep, is sampled well by its centre.
-        const int limit = curvatureLimit(p);
-        const Srgb8& dp = details[p];
-        for (int k = 0; k < 4; ++k) {
-            const Srgb8 &ca = details[as[k]], &cb = details[bs[k]];
-            for (int c = 0; c < 3; ++c) {
-                const int bend = std::abs(2 * int(dp.c[c]) - int(ca.c[c]) - int(cb.c[c]));
-                if (bend > limit) return bend > kStrongBend * limit ? 2 : 1;
+        // detail): a smooth gradient, however steep, is sampled well by its centre. Where a
+        // neighbour shows another surface of the model (another mesh or material: no edge
+        // of object or depth), the textures' own colours count too.
+        bool otherSurface = false;
+        if (tags) {
+            for (int k = 0; k < 4; ++k) {
+                otherSurface |= ((tags[as[k]] ^ tags[p]) & kSurfaceBits) != 0;
+                otherSurface |= ((tags[bs[k]] ^ tags[p]) & kSurfaceBits) != 0;
             }
         }
+        const Srgb8* bent = otherSurface ? colours : details;
+        const int limit = curvatureLimit(p);
+        int bend = 0;
+        for (int k = 0; k < 4; ++k) {
+            const Srgb8 &cq = bent[p], &ca = bent[as[k]], &cb = bent[bs[k]];
+            for (int c = 0; c < 3; ++c) {
+                bend = std::max(bend, std::abs(2 * int(cq.c[c]) - int(ca.c[c]) - int(cb.c[c])));
+            }
+        }
+        if (bend > limit) return bend > kStrongBend * limit ? 2 : 1;
         const float ip = inverseDepth[p];
         const std::uint8_t idp = image.id[p];
         for (int k = 0; k < 4; ++k) {
@@ -1276,7 +1310,16 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(
                                 depthEdge(ip, du[x], dd[x], ratio, true, true) |
                                 depthEdge(ip, du[x - 1], dd[x + 1], ratio, true, true) |
                                 depthEdge(ip, dd[x - 1], du[x + 1], ratio, true, true);
-            candidates[std::size_t(x)] = objects | depths;
+            bool surfaces = false;
+            if (tags) {
+                const std::uint8_t* t = &tags[std::size_t(y) * w + x];
+                const std::ptrdiff_t row = w;
+                const std::ptrdiff_t around[8] = {-1,       1,        -row,    row,
+                                                  -row - 1, -row + 1, row - 1, row + 1};
+                const std::uint8_t tp = t[0] & kSurfaceBits;
+                for (const std::ptrdiff_t o : around) surfaces |= (t[o] & kSurfaceBits) != tp;
+            }
+            candidates[std::size_t(x)] = objects | depths | surfaces;
         }
         mark[0] = refine(0, y);
         mark[w - 1] = refine(w - 1, y);
@@ -1355,7 +1398,7 @@ glm::dvec3 TexturedPart::resolve(int samples) const {
 std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& options,
                                             const AdaptiveSampling& rules, int x0, int y0, int x1,
                                             int y1, const std::vector<std::uint8_t>& marks,
-                                            ImageBuffers& out) const {
+                                            const std::uint8_t* tags, ImageBuffers& out) const {
     constexpr int kTilePixels = kTileWidth * kTileHeight;
     struct PixelSamples {
         std::size_t pixel = 0;
@@ -1373,21 +1416,25 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         for (int x = x0; x < x1; ++x) any |= row[x] != 0;
     }
     if (!any) return 0;
-    // On a textured model a pixel's centre is traced again (the first pass read its texture
-    // over the whole pixel, where it may cover part of it); elsewhere the first pass's sample
-    // is the first of the pixel's.
-    const bool retrace = !mips.empty();
+    // A pixel whose centre read a texture (tags) has its centre traced again: the first pass
+    // read the texture over the whole pixel, of which the surface may cover a part. Elsewhere
+    // the first pass's sample is the first of the pixel's.
     std::array<PixelSamples, kTilePixels> pixels;
-    int marked = 0;
+    std::array<int, kTilePixels> list{};
+    int marked = 0, retraced = 0;
     for (int y = y0; y < y1; ++y) {
         for (int x = x0; x < x1; ++x) {
             const std::size_t p = std::size_t(y) * options.width + x;
             if (!marks[p]) continue;
-            PixelSamples& s = pixels[std::size_t(marked++)];
+            PixelSamples& s = pixels[std::size_t(marked)];
             s.pixel = p;
             s.x = x;
             s.y = y;
-            if (retrace) continue;
+            if (tags && (tags[p] & kTexturedBit)) {
+                list[std::size_t(retraced++)] = marked++;
+                continue;
+            }
+            ++marked;
             const float* c = &out.color[4 * p];
             s.sum = glm::dvec3(c[0], c[1], c[2]);
             s.low = s.high = toSrgb8(c[0], c[1], c[2]);
@@ -1414,8 +1461,12 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                              const glm::dvec3& gain, const glm::dvec3& colour, float share) {
         const glm::dvec3 weight = h.albedo * gain;
         const glm::dvec3 rest = colour - weight;
-        const float reach = 0.25f * std::max(std::max(std::abs(h.uvX.x), std::abs(h.uvX.y)),
-                                             std::max(std::abs(h.uvY.x), std::abs(h.uvY.y)));
+        // A quarter of the uv a pixel spans, and never below half a texel (a texture seen
+        // magnified, or a triangle whose uv are all one point).
+        const float reach =
+            std::max(0.25f * std::max(std::max(std::abs(h.uvX.x), std::abs(h.uvX.y)),
+                                      std::max(std::abs(h.uvY.x), std::abs(h.uvY.y))),
+                     0.5f / float(std::max(h.texture->width(), h.texture->height())));
         TexturedPart* found = nullptr;
         for (int i = 0; i < s.parts && !found; ++i) {
             TexturedPart& p = s.part[i];
@@ -1454,13 +1505,12 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
 
     // Samples [first, last) of the listed pixels, eight (pixel, sample) pairs a packet, in
     // pixel order then sample order, so every pixel's sum adds its samples in the same order.
-    std::array<int, kTilePixels> list{};
-    auto trace = [&](int listed, int first, int last) {
+    auto trace = [&](int listed, int first, int last, int ofSamples) {
         const int perPixel = last - first;
         const long items = long(listed) * perPixel;
-        // Texture footprints as in renderTile, for a pixel of `last` samples.
-        const double spread = v.pixelAngle / std::sqrt(double(last));
-        const float share = float(1.0 / std::sqrt(double(last)));
+        // Texture footprints as in renderTile, for a pixel of `ofSamples` samples.
+        const double spread = v.pixelAngle / std::sqrt(double(ofSamples));
+        const float share = float(1.0 / std::sqrt(double(ofSamples)));
         std::array<SurfaceHit, kPacket> hits;  // reused by every packet (surface() sets them)
         for (long begin = 0; begin < items; begin += kPacket) {
             float px[kPacket], py[kPacket];
@@ -1507,10 +1557,11 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
     };
 
     const int spp = std::max(1, options.spp);
-    // Second stage: a few samples in every marked pixel.
-    const int second = std::min(spp, rules.secondStageSamples);
+    // Second stage: a few samples in every marked pixel (the centres to trace again first).
+    const int second = std::clamp(rules.secondStageSamples, 1, spp);
+    if (retraced > 0) trace(retraced, 0, 1, second);
     for (int i = 0; i < marked; ++i) list[std::size_t(i)] = i;
-    if (retrace || second > 1) trace(marked, retrace ? 0 : 1, second);
+    if (second > 1) trace(marked, 1, second, second);
     // Third stage: the rest, where those samples disagree (an edge or detail inside the pixel).
     if (spp > second) {
         int listed = 0;
@@ -1524,7 +1575,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 list[std::size_t(listed++)] = i;
             }
         }
-        if (listed > 0) trace(listed, second, spp);
+        if (listed > 0) trace(listed, second, spp, spp);
     }
     for (int i = 0; i < marked; ++i) {
         PixelSamples& s = pixels[std::size_t(i)];
@@ -1822,13 +1873,13 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
             run(0, tilesX * tilesY);
         }
     };
-    const auto firstPass = [&](std::uint8_t* untextured) {
+    const auto firstPass = [&](std::uint8_t* untextured, std::uint8_t* tags) {
         forTiles([&](int x0, int y0, int x1, int y1) {
             return impl_->renderTile(v, first, x0, y0, x1, y1, masked ? &mask : nullptr, out,
-                                     untextured);
+                                     untextured, tags);
         });
     };
-    if (!adaptive) firstPass(nullptr);
+    if (!adaptive) firstPass(nullptr, nullptr);
 
     RenderStats stats;
     const auto adaptivePass = [&] {
@@ -1837,7 +1888,8 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         // (References: the lambdas below run on other threads, whose own thread_local copies
         // these are not. The pass runs isolated, below, so that this thread, while it waits
         // for the pool, never takes up another render's task that would use them too.)
-        thread_local std::vector<std::uint8_t> marksScratch, srgbScratch, untexturedScratch;
+        thread_local std::vector<std::uint8_t> marksScratch, srgbScratch, untexturedScratch,
+            tagsScratch;
         thread_local std::vector<float> inverseDepthScratch;
         std::vector<std::uint8_t>& marks = marksScratch;
         std::vector<std::uint8_t>& srgb = srgbScratch;
@@ -1848,9 +1900,14 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
         // On a textured model, the first pass also finds the image's detail without the
         // textures' own (markRefinement).
         const bool textured = !impl_->mips.empty();
-        if (textured) untexturedScratch.resize(pixels * 3);
-        firstPass(textured ? untexturedScratch.data() : nullptr);
+        if (textured) {
+            untexturedScratch.resize(pixels * 3);
+            tagsScratch.resize(pixels);
+        }
+        firstPass(textured ? untexturedScratch.data() : nullptr,
+                  textured ? tagsScratch.data() : nullptr);
         const std::vector<std::uint8_t>& detail = textured ? untexturedScratch : srgb;
+        const std::uint8_t* tags = textured ? tagsScratch.data() : nullptr;
         const AdaptiveSampling& rules = options.adaptive;
         auto convert = [&](int y0, int y1) {
             toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * options.width * 3]);
@@ -1865,16 +1922,17 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
                 [&](const tbb::blocked_range<int>& r) { convert(r.begin(), r.end()); });
             tbb::parallel_for(tbb::blocked_range<int>(0, options.height),
                               [&](const tbb::blocked_range<int>& r) {
-                                  impl_->markRefinement(out, rules, srgb, detail, inverseDepth,
-                                                        marks, r.begin(), r.end());
+                                  impl_->markRefinement(out, rules, srgb, detail, tags,
+                                                        inverseDepth, marks, r.begin(), r.end());
                               });
         } else {
             convert(0, options.height);
-            impl_->markRefinement(out, rules, srgb, detail, inverseDepth, marks, 0, options.height);
+            impl_->markRefinement(out, rules, srgb, detail, tags, inverseDepth, marks, 0,
+                                  options.height);
         }
         for (std::uint8_t m : marks) stats.refinedPixels += m != 0 ? 1 : 0;
         forTiles([&](int x0, int y0, int x1, int y1) {
-            return impl_->refineTile(v, options, rules, x0, y0, x1, y1, marks, out);
+            return impl_->refineTile(v, options, rules, x0, y0, x1, y1, marks, tags, out);
         });
     };
     if (adaptive && options.parallel) {

@@ -101,6 +101,9 @@ glm::vec4 MipTexture::mean() const {
     return levels_.back().texels.front();
 }
 
+// A level's texels are read as consecutive floats, four a texel.
+static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "glm::vec4 is four packed floats");
+
 MipTexture::Texels MipTexture::texels(int level) const {
     if (level == 0) return {base_->rgba.data(), base_->width, base_->height};
     const Level& l = levels_[std::size_t(level - 1)];

@@ -135,7 +135,7 @@ TEST_F(RenderCommand, TheManifestRecordsThePixelSettings) {
     EXPECT_EQ(manifest["frames"], 6);
     EXPECT_EQ(manifest["size"], nlohmann::json({64, 36}));
     EXPECT_EQ(manifest["spp"], 1);
-    EXPECT_EQ(manifest["sampling"], "centred-adaptive-2");  // the default sampling
+    EXPECT_EQ(manifest["sampling"], "centred-adaptive");  // the default sampling
     EXPECT_EQ(manifest["frame_format"], "png");
     EXPECT_EQ(manifest["fps"], 6.0);
     EXPECT_EQ(manifest["seconds"], 1.0);
@@ -161,7 +161,7 @@ TEST_F(RenderCommand, OtherSettingsIntoTheSameFolderAreRefusedNamingTheDifferenc
     const std::vector<Case> cases = {
         {{"--size", "32x18"}, "size 64x36 (this render: 32x18)"},
         {{"--spp", "2"}, "spp 1 (this render: 2)"},
-        {{"--sampling", "fixed"}, "sampling centred-adaptive-2 (this render: centred)"},
+        {{"--sampling", "fixed"}, "sampling centred-adaptive (this render: centred)"},
         {{"--fps", "12"}, "fps 6 (this render: 12)"},
         {{"--seconds", "2"}, "seconds 1 (this render: 2)"},
         {{"--format", "exr"}, "format png (this render: exr)"}};

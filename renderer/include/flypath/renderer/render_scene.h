@@ -25,10 +25,9 @@ RayIsa widestRayIsa();  // the widest this CPU runs, at most avx2
 // The sub-pixel sample pattern RenderOptions::spp draws from (the centre, then points placed
 // so that every prefix a render stops at averages to the centre; render_scene.cpp), and the
 // same with adaptive sampling; frame manifests record it, so that frames of another pattern
-// (the R2 sequence, "r2", before) or other adaptive rules ("centred-adaptive": textures read
-// over the whole pixel by every refinement sample) are not resumed.
+// (the R2 sequence, "r2", before) are not resumed (nor frames of another flypath version).
 inline constexpr const char* kSamplePattern = "centred";
-inline constexpr const char* kAdaptiveSamplePattern = "centred-adaptive-2";
+inline constexpr const char* kAdaptiveSamplePattern = "centred-adaptive";
 // Sample `sample`'s offset inside its pixel, in [0, 1)^2 from the pixel's top left corner.
 glm::vec2 pixelSampleOffset(int sample);
 
