@@ -1113,7 +1113,8 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                 }
                 if (!shadeColor) continue;
-                std::array<glm::dvec3, kPacket> colours{}, gains{};
+                std::array<glm::dvec3, kPacket> colours{};
+                std::array<glm::dvec3, kPacket> gains;  // written for the valid lanes, when asked
                 shadeLanes(v, hits, directions, valid, shadowContext, colours,
                            untextured ? &gains : nullptr);
                 if (untextured) {
