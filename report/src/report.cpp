@@ -362,10 +362,13 @@ std::string topViewImage(const RenderScene& scene, const PathFile& path, const T
     pose.direction = {0.0, -1.0, 0.0};
     pose.up = {0.0, 0.0, -1.0};  // image right = +x, image down = +z: the SVG's axes
     pose.fovDeg = kFovDeg;
-    RenderOptions options;
-    options.width = frame.width;
-    options.height = frame.height;
-    options.spp = 2;
+    // Anti-aliased as a still is (README "Sampling"), up to 8 samples where the seafloor's
+    // rocks, the subject and the seaweed have edges.
+    RenderSettings settings;
+    settings.width = frame.width;
+    settings.height = frame.height;
+    settings.spp = 8;
+    const RenderOptions options = frameRenderOptions(settings);
     ImageBuffers image;
     built->render(pose, options, image);
     return dataUri(image.width, image.height, toRgb8(image));
