@@ -1043,6 +1043,135 @@ std::uint64_t RenderScene::Impl::aovTile(const View& v, int width, int x0, int y
     return samples;
 }
 
+namespace {
+
+// A pixel's samples on one textured surface (a refined pixel's, or a fixed render's of more
+// than one sample a pixel; README "Sampling"): its texture is
+// read once, after all of them, over the part of the pixel they cover (as a box with their
+// centroid and spread), and multiplies what they summed of the albedo's gain. So a surface
+// seen in part of a pixel (a silhouette, a floor's far edge) reads the texture where it is
+// seen, not over the whole pixel, and every sample on it reads the same filtered colour.
+struct TexturedPart {
+    const TriangleMesh* mesh;
+    const MipTexture* texture;
+    glm::vec2 offset;        // the first sample's offset in the pixel, from its top left
+    glm::vec2 uv, uvX, uvY;  // its uv, and the uv one pixel to the right / up the image moves
+    glm::dvec3 estimate;     // the texture over the whole pixel around that sample
+    glm::dvec3 weight;       // the samples' albedo x gain: what the texture's colour multiplies
+    glm::dvec2 sum;          // of the samples' offsets
+    glm::dvec3 moments;      // of the offsets: xx, xy, yy
+    int count;
+
+    // Where the texture at `o` is predicted from the first sample.
+    glm::vec2 uvAt(glm::vec2 o) const {
+        return uv + (o.x - offset.x) * uvX - (o.y - offset.y) * uvY;
+    }
+    // The texture's colour over the covered part of a pixel of `samples` samples.
+    glm::dvec3 resolve(int samples) const;
+};
+constexpr int kTexturedParts = 4;
+
+glm::dvec3 TexturedPart::resolve(int samples) const {
+    const double k = double(count), covered = k / double(samples);
+    const glm::dvec2 mean = sum / k;
+    // The box with the samples' spread (a box of sides a, b has variances a^2 / 12, b^2 / 12
+    // along them) and the area they cover: the whole pixel where they all are on it.
+    glm::dvec2 axisA{1.0, 0.0}, axisB{0.0, 1.0};
+    double lengthA = 1.0, lengthB = 1.0;
+    if (count < samples) {
+        const double xx = std::max(0.0, moments.x / k - mean.x * mean.x);
+        const double xy = moments.y / k - mean.x * mean.y;
+        const double yy = std::max(0.0, moments.z / k - mean.y * mean.y);
+        const double half = 0.5 * (xx + yy);
+        const double root = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
+        const double larger = half + root;
+        if (std::abs(xy) > 1e-12) {
+            axisA = glm::normalize(glm::dvec2(xy, larger - xx));
+        } else if (yy > xx) {
+            axisA = {0.0, 1.0};
+        }
+        axisB = {-axisA.y, axisA.x};
+        lengthA = std::clamp(std::sqrt(12.0 * larger), std::sqrt(covered), 1.0);
+        lengthB = covered / lengthA;
+    }
+    const glm::vec2 centre = uvAt(glm::vec2(mean));
+    const auto inUv = [&](const glm::dvec2& side) {
+        return float(side.x) * uvX - float(side.y) * uvY;
+    };
+    const glm::dvec4 texel(texture->sample(centre, inUv(lengthA * axisA), inUv(lengthB * axisB)));
+    return weight * glm::dvec3(texel);
+}
+
+// A pixel's textured parts so far.
+struct TexturedParts {
+    int count = 0;
+    TexturedPart part[kTexturedParts];  // set as they are found
+
+    // Sample `h` of the pixel, on a textured surface whose texture it left unread, at `offset`
+    // in the pixel, with the shading's `gain` and `colour`: returns what goes into the pixel's
+    // sum now (what the texture does not multiply; the rest is the part's). With `judge`, also
+    // the sample's colour as judged now (with the texture over the whole pixel around the
+    // part's first sample). A surface whose uv does not continue from a part's (a seam,
+    // another chart of the texture) is a part of its own; beyond kTexturedParts, a sample
+    // reads the texture over its own share of the pixel (`share` of its side), at once.
+    glm::dvec3 add(const SurfaceHit& h, glm::vec2 offset, const glm::dvec3& gain,
+                   const glm::dvec3& colour, float share, bool judge, glm::dvec3* judged);
+    // The colour the parts add to a pixel of `samples` samples.
+    glm::dvec3 resolve(int samples) const {
+        glm::dvec3 sum(0.0);
+        for (int k = 0; k < count; ++k) sum += part[k].resolve(samples);
+        return sum;
+    }
+};
+
+glm::dvec3 TexturedParts::add(const SurfaceHit& h, glm::vec2 offset, const glm::dvec3& gain,
+                              const glm::dvec3& colour, float share, bool judge,
+                              glm::dvec3* judged) {
+    const glm::dvec3 weight = h.albedo * gain;
+    const glm::dvec3 rest = colour - weight;
+    // A quarter of the uv a pixel spans, and never below half a texel (a texture seen
+    // magnified, or a triangle whose uv are all one point).
+    const float reach = std::max(0.25f * std::max(std::max(std::abs(h.uvX.x), std::abs(h.uvX.y)),
+                                                  std::max(std::abs(h.uvY.x), std::abs(h.uvY.y))),
+                                 0.5f / float(std::max(h.texture->width(), h.texture->height())));
+    TexturedPart* found = nullptr;
+    for (int i = 0; i < count && !found; ++i) {
+        TexturedPart& p = part[i];
+        if (p.mesh != h.mesh || p.texture != h.texture) continue;
+        const glm::vec2 miss = glm::abs(h.uv - p.uvAt(offset));
+        if (std::max(miss.x, miss.y) <= reach) found = &p;
+    }
+    if (!found && count < kTexturedParts) {
+        found = &part[count++];
+        *found = {h.mesh,
+                  h.texture,
+                  offset,
+                  h.uv,
+                  h.uvX,
+                  h.uvY,
+                  judge ? glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY)) : glm::dvec3(1.0),
+                  glm::dvec3(0.0),
+                  glm::dvec2(0.0),
+                  glm::dvec3(0.0),
+                  0};
+    }
+    if (!found) {
+        const glm::dvec3 own =
+            rest + weight * glm::dvec3(h.texture->sample(h.uv, share * h.uvX, share * h.uvY));
+        if (judged) *judged = own;
+        return own;
+    }
+    const glm::dvec2 o(offset);
+    found->weight += weight;
+    found->sum += o;
+    found->moments += glm::dvec3(o.x * o.x, o.x * o.y, o.y * o.y);
+    ++found->count;
+    if (judged) *judged = rest + weight * found->estimate;
+    return rest;
+}
+
+}  // namespace
+
 std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& options, int x0,
                                             int y0, int x1, int y1, const PacketMask* mask,
                                             ImageBuffers& out, std::uint8_t* untextured,
@@ -1052,6 +1181,10 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
         return aovTile(v, options.width, x0, y0, x1, y1, mask, out);
     }
     const int spp = shadeColor ? std::max(1, options.spp) : 1;
+    // Several samples a pixel on a textured model: each textured surface read once a pixel,
+    // over the part its samples cover (TexturedParts), unless the textures are supersampled.
+    const bool inParts = shadeColor && spp > 1 && !mips.empty() && !options.supersampleTextures;
+    std::array<TexturedParts, kPacket> parts;
     RTCIntersectContext primaryContext;
     rtcInitIntersectContext(&primaryContext);
     primaryContext.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -1077,6 +1210,9 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                 samples += inside ? std::uint64_t(spp) : 0;
             }
             std::array<glm::dvec3, kPacket> accumulated{};
+            if (inParts) {
+                for (TexturedParts& p : parts) p.count = 0;
+            }
             for (int sample = 0; sample < spp; ++sample) {
                 const glm::vec2 offset = pixelSampleOffset(sample);
                 float px[kPacket], py[kPacket];
@@ -1105,7 +1241,8 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     }
                     continue;
                 }
-                surfaces(v, packet.rh, valid, shadeColor, spread, hits, untextured != nullptr);
+                surfaces(v, packet.rh, valid, shadeColor, spread, hits,
+                         untextured != nullptr || inParts);
 
                 if (sample == 0) {
                     for (int lane = 0; lane < kPacket; ++lane) {
@@ -1116,7 +1253,16 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                 std::array<glm::dvec3, kPacket> colours{};
                 std::array<glm::dvec3, kPacket> gains;  // written for the valid lanes, when asked
                 shadeLanes(v, hits, directions, valid, shadowContext, colours,
-                           untextured ? &gains : nullptr);
+                           untextured || inParts ? &gains : nullptr);
+                if (inParts) {
+                    const float share = float(1.0 / std::sqrt(double(spp)));
+                    for (int lane = 0; lane < kPacket; ++lane) {
+                        const SurfaceHit& h = hits[lane];
+                        if (!valid[lane] || !h.hit || !h.texture) continue;
+                        colours[lane] = parts[lane].add(h, offset, gains[lane], colours[lane],
+                                                        share, false, nullptr);
+                    }
+                }
                 if (untextured) {
                     // The textures left in the hits (one sample: over the whole pixel).
                     for (int lane = 0; lane < kPacket; ++lane) {
@@ -1146,6 +1292,7 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
             for (int lane = 0; lane < kPacket; ++lane) {
                 if (!valid[lane]) continue;
                 const std::size_t pixel = pixels[lane];
+                if (inParts) accumulated[lane] += parts[lane].resolve(spp);
                 const glm::dvec3 c = accumulated[lane] / double(spp);
                 out.color[4 * pixel + 0] = float(c.r);
                 out.color[4 * pixel + 1] = float(c.g);
@@ -1336,66 +1483,6 @@ FLYPATH_SIMD_CLONES void RenderScene::Impl::markRefinement(
     }
 }
 
-namespace {
-
-// A pixel's refinement samples on one textured surface (README "Sampling"): its texture is
-// read once, after all of them, over the part of the pixel they cover (as a box with their
-// centroid and spread), and multiplies what they summed of the albedo's gain. So a surface
-// seen in part of a pixel (a silhouette, a floor's far edge) reads the texture where it is
-// seen, not over the whole pixel, and every sample on it reads the same filtered colour.
-struct TexturedPart {
-    const TriangleMesh* mesh;
-    const MipTexture* texture;
-    glm::vec2 offset;        // the first sample's offset in the pixel, from its top left
-    glm::vec2 uv, uvX, uvY;  // its uv, and the uv one pixel to the right / up the image moves
-    glm::dvec3 estimate;     // the texture over the whole pixel around that sample
-    glm::dvec3 weight;       // the samples' albedo x gain: what the texture's colour multiplies
-    glm::dvec2 sum;          // of the samples' offsets
-    glm::dvec3 moments;      // of the offsets: xx, xy, yy
-    int count;
-
-    // Where the texture at `o` is predicted from the first sample.
-    glm::vec2 uvAt(glm::vec2 o) const {
-        return uv + (o.x - offset.x) * uvX - (o.y - offset.y) * uvY;
-    }
-    // The texture's colour over the covered part of a pixel of `samples` samples.
-    glm::dvec3 resolve(int samples) const;
-};
-constexpr int kTexturedParts = 4;
-
-glm::dvec3 TexturedPart::resolve(int samples) const {
-    const double k = double(count), covered = k / double(samples);
-    const glm::dvec2 mean = sum / k;
-    // The box with the samples' spread (a box of sides a, b has variances a^2 / 12, b^2 / 12
-    // along them) and the area they cover: the whole pixel where they all are on it.
-    glm::dvec2 axisA{1.0, 0.0}, axisB{0.0, 1.0};
-    double lengthA = 1.0, lengthB = 1.0;
-    if (count < samples) {
-        const double xx = std::max(0.0, moments.x / k - mean.x * mean.x);
-        const double xy = moments.y / k - mean.x * mean.y;
-        const double yy = std::max(0.0, moments.z / k - mean.y * mean.y);
-        const double half = 0.5 * (xx + yy);
-        const double root = std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);
-        const double larger = half + root;
-        if (std::abs(xy) > 1e-12) {
-            axisA = glm::normalize(glm::dvec2(xy, larger - xx));
-        } else if (yy > xx) {
-            axisA = {0.0, 1.0};
-        }
-        axisB = {-axisA.y, axisA.x};
-        lengthA = std::clamp(std::sqrt(12.0 * larger), std::sqrt(covered), 1.0);
-        lengthB = covered / lengthA;
-    }
-    const glm::vec2 centre = uvAt(glm::vec2(mean));
-    const auto inUv = [&](const glm::dvec2& side) {
-        return float(side.x) * uvX - float(side.y) * uvY;
-    };
-    const glm::dvec4 texel(texture->sample(centre, inUv(lengthA * axisA), inUv(lengthB * axisB)));
-    return weight * glm::dvec3(texel);
-}
-
-}  // namespace
-
 std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& options,
                                             const AdaptiveSampling& rules, int x0, int y0, int x1,
                                             int y1, const std::vector<std::uint8_t>& marks,
@@ -1408,8 +1495,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
         Srgb8 low{{255, 255, 255}}, high{};  // the range of the samples so far, as 8-bit sRGB
         unsigned ids = 0;                    // bit i: a sample saw object id i
         int count = 0;
-        int parts = 0;
-        TexturedPart part[kTexturedParts];  // set as they are found
+        TexturedParts textured;
     };
     bool any = false;
     for (int y = y0; y < y1 && !any; ++y) {
@@ -1452,58 +1538,6 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
     rtcInitIntersectContext(&shadowContext);
     std::uint64_t traced = 0;
 
-    // A sample on a textured surface: its part of the pixel's colour that the texture does not
-    // multiply goes into the sum, the rest into the surface's TexturedPart; returns the
-    // sample's colour as judged now (with the texture over the whole pixel around the part's
-    // first sample). A surface whose uv does not continue from a part's (a seam, another
-    // chart of the texture) is a part of its own; beyond kTexturedParts, a sample reads the
-    // texture over its own share of the pixel (`share` of its side).
-    const auto textured = [](PixelSamples& s, const SurfaceHit& h, glm::vec2 offset,
-                             const glm::dvec3& gain, const glm::dvec3& colour, float share) {
-        const glm::dvec3 weight = h.albedo * gain;
-        const glm::dvec3 rest = colour - weight;
-        // A quarter of the uv a pixel spans, and never below half a texel (a texture seen
-        // magnified, or a triangle whose uv are all one point).
-        const float reach =
-            std::max(0.25f * std::max(std::max(std::abs(h.uvX.x), std::abs(h.uvX.y)),
-                                      std::max(std::abs(h.uvY.x), std::abs(h.uvY.y))),
-                     0.5f / float(std::max(h.texture->width(), h.texture->height())));
-        TexturedPart* found = nullptr;
-        for (int i = 0; i < s.parts && !found; ++i) {
-            TexturedPart& p = s.part[i];
-            if (p.mesh != h.mesh || p.texture != h.texture) continue;
-            const glm::vec2 miss = glm::abs(h.uv - p.uvAt(offset));
-            if (std::max(miss.x, miss.y) <= reach) found = &p;
-        }
-        if (!found && s.parts < kTexturedParts) {
-            found = &s.part[s.parts++];
-            *found = {h.mesh,
-                      h.texture,
-                      offset,
-                      h.uv,
-                      h.uvX,
-                      h.uvY,
-                      glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY)),
-                      glm::dvec3(0.0),
-                      glm::dvec2(0.0),
-                      glm::dvec3(0.0),
-                      0};
-        }
-        if (!found) {
-            const glm::dvec3 own =
-                rest + weight * glm::dvec3(h.texture->sample(h.uv, share * h.uvX, share * h.uvY));
-            s.sum += own;
-            return own;
-        }
-        const glm::dvec2 o(offset);
-        found->weight += weight;
-        found->sum += o;
-        found->moments += glm::dvec3(o.x * o.x, o.x * o.y, o.y * o.y);
-        ++found->count;
-        s.sum += rest;
-        return rest + weight * found->estimate;
-    };
-
     // Samples [first, last) of the listed pixels, eight (pixel, sample) pairs a packet, in
     // pixel order then sample order, so every pixel's sum adds its samples in the same order.
     auto trace = [&](int listed, int first, int last, int ofSamples) {
@@ -1541,7 +1575,8 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 const SurfaceHit& h = hits[lane];
                 glm::dvec3 judged = colours[lane];
                 if (h.hit && h.texture) {
-                    judged = textured(s, h, offsets[lane], gains[lane], colours[lane], share);
+                    s.sum += s.textured.add(h, offsets[lane], gains[lane], colours[lane], share,
+                                            true, &judged);
                 } else {
                     s.sum += colours[lane];
                 }
@@ -1580,7 +1615,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
     }
     for (int i = 0; i < marked; ++i) {
         PixelSamples& s = pixels[std::size_t(i)];
-        for (int k = 0; k < s.parts; ++k) s.sum += s.part[k].resolve(s.count);
+        s.sum += s.textured.resolve(s.count);
         const glm::dvec3 c = s.sum / double(s.count);
         out.color[4 * s.pixel + 0] = float(c.r);
         out.color[4 * s.pixel + 1] = float(c.g);

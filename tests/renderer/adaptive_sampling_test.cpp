@@ -152,18 +152,30 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     pose.position = {0.0, 5.0, 14.0};
     pose.direction = glm::normalize(glm::dvec3(0.0, -2.0, -14.0));
     pose.fovDeg = 50.0;
+    // The reference supersamples the texture too (each of its 64 samples reads its own share
+    // of the pixel): the texture filter's own error counts against the default still.
+    RenderOptions supersampled = fixedFrame(64);
+    supersampled.supersampleTextures = true;
     ImageBuffers reference, adaptive;
-    scene.render(pose, fixedFrame(64), reference);
+    scene.render(pose, supersampled, reference);
     scene.render(pose, defaultFrame(), adaptive);
-    ImageBuffers four;
+    ImageBuffers one, four, sixtyFour;
+    scene.render(pose, fixedFrame(1), one);
     scene.render(pose, fixedFrame(4), four);
+    scene.render(pose, fixedFrame(64), sixtyFour);
     // Measured 48.5 dB at this size: sharp checker edges everywhere, a horizon at a grazing
     // angle (BENCHMARKS.md "Final frames": 37.8 with one trilinear lookup a sample, the R2
     // pattern and refinement samples that read their own share of the texture; 46.0 with
     // refinement samples reading the whole pixel's texture, two shares across).
     const double psnr = psnr8(adaptive, reference);
     EXPECT_GE(psnr, 48.0) << psnr;
-    EXPECT_GT(psnr, psnr8(four, reference) + 5.0);
+    // A fixed render reads the texture once per surface a pixel, as refined pixels do: more
+    // samples are better (measured 40.4, 46.2 dB for 1 and 4; 36.6 for 4 supersampling the
+    // texture, whose shares do not tile the pixel), the default still better than 4 samples,
+    // and 57.0 dB from a fixed 64-sample render (what differs is only where edges cross).
+    EXPECT_GT(psnr8(four, reference), psnr8(one, reference) + 4.0);
+    EXPECT_GT(psnr, psnr8(four, reference) + 1.0);
+    EXPECT_GE(psnr8(adaptive, sixtyFour), 55.0) << psnr8(adaptive, sixtyFour);
 }
 
 TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
@@ -248,6 +260,7 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
     RenderOptions fixed = options;
     fixed.adaptive.enabled = false;
     fixed.spp = 64;
+    fixed.supersampleTextures = true;
     built->render(pose, fixed, reference);
     // Measured 50.3 dB (41.2 with the seam's pixels unrefined, each reading one side's
     // texture over the whole pixel).
@@ -277,6 +290,14 @@ TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
     EXPECT_GT(stats.refinedPixels, 0u);
     EXPECT_EQ(one.color, two.color);
     EXPECT_EQ(one.color, serial.color);
+    // A fixed render's textured parts too.
+    RenderOptions fixed = fixedFrame(6);
+    fixed.width = 161;
+    fixed.height = 97;
+    ImageBuffers fixedOne, fixedTwo;
+    tbb::task_arena(1).execute([&] { built->render(pose, fixed, fixedOne); });
+    tbb::task_arena(2).execute([&] { built->render(pose, fixed, fixedTwo); });
+    EXPECT_EQ(fixedOne.color, fixedTwo.color);
 }
 
 TEST(MipTexture, LevelsAverageTheTextureAndSmallFootprintsAreBilinear) {

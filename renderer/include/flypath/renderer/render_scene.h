@@ -78,6 +78,13 @@ struct RenderOptions {
     // pixel gets.
     int spp = 1;
     AdaptiveSampling adaptive;
+    // A fixed render of more than one sample reads each textured surface once a pixel, over
+    // the part of the pixel its samples cover, as refined pixels do (README "Sampling"). With
+    // supersampleTextures, each sample reads the texture over its own 1 / sqrt(spp) share of
+    // the pixel instead: the texture supersampled too, which converges to the texture's box
+    // average over the pixel as spp grows whatever the texture filter's own error (what the
+    // quality tests compare against), but does not tile the pixel at a few samples.
+    bool supersampleTextures = false;
     bool shade = true;     // colour with shadows, caustics and water; false: id/normal/depth only
     bool parallel = true;  // tiles on the TBB pool; false for callers that parallelize over views
     // Primary rays only: depth and id, no normals, nothing shaded. The ray-cast ceiling that
