@@ -110,7 +110,10 @@ MipTexture::Texels MipTexture::texels(int level) const {
     return {&l.texels.front().x, l.width, l.height};
 }
 
-glm::vec4 MipTexture::bilinearWrapped(const Texels& level, glm::vec2 uv) {
+// Always inlined into the parallelogram's loop: as a call, returning its vec4 through memory,
+// it was half of a textured frame (perf), and inlined the frame takes a fifth less time.
+__attribute__((always_inline)) inline glm::vec4 MipTexture::bilinearWrapped(const Texels& level,
+                                                                            glm::vec2 uv) {
     // Texel centres at (i + 0.5) / size, as Texture::sample; uv in [0, 1] puts x in
     // [-0.5, width - 0.5], so the left texel is -1 (the last, wrapped) to width - 1.
     const float x = uv.x * float(level.width) - 0.5f, y = uv.y * float(level.height) - 0.5f;
