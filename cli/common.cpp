@@ -411,4 +411,29 @@ void writeReportFile(const RenderScene& scene, const PathFile& path,
     orFail(writeReport(scene, path, html, options));
 }
 
+CreatedOutputs::~CreatedOutputs() {
+    if (kept_) return;
+    std::error_code ec;
+    for (const std::filesystem::path& f : files_) std::filesystem::remove(f, ec);
+    for (auto it = folders_.rbegin(); it != folders_.rend(); ++it) {
+        if (std::filesystem::is_empty(*it, ec) && !ec) std::filesystem::remove(*it, ec);
+    }
+}
+
+void CreatedOutputs::folder(const std::filesystem::path& path) {
+    std::vector<std::filesystem::path> missing;
+    std::error_code ec;
+    for (std::filesystem::path p = path; !p.empty() && !std::filesystem::exists(p, ec);
+         p = p.parent_path()) {
+        missing.push_back(p);
+        if (p == p.parent_path()) break;
+    }
+    std::filesystem::create_directories(path, ec);
+    if (ec || !std::filesystem::is_directory(path)) {
+        fail(Error::badInput(path.string() + ": cannot create the output folder (" +
+                             (ec ? ec.message() : std::string("not a folder")) + ")"));
+    }
+    folders_.insert(folders_.end(), missing.rbegin(), missing.rend());
+}
+
 }  // namespace flypath::cli

@@ -103,6 +103,28 @@ std::pair<int, int> parseShard(const std::string& text);
 // files. Root ignores permission bits, so the last check creates and removes a probe file.
 void checkOutputFile(const std::filesystem::path& file, const std::vector<std::string>& extensions);
 
+// What a command created before its first result: the folders it made (made here, with
+// `folder`) and files it wrote that mean nothing alone (a frame folder's manifest). Unless
+// kept, they are removed when it ends (files first, then the folders it made, when empty): bad
+// input found after the folders were made (a broken model) leaves nothing behind.
+class CreatedOutputs {
+public:
+    CreatedOutputs() = default;
+    CreatedOutputs(const CreatedOutputs&) = delete;
+    CreatedOutputs& operator=(const CreatedOutputs&) = delete;
+    ~CreatedOutputs();
+    // Creates `path` and the folders above it that are missing, recording those it made;
+    // fails (exit 2) naming the folder when it cannot.
+    void folder(const std::filesystem::path& path);
+    void file(const std::filesystem::path& path) { files_.push_back(path); }
+    void keep() { kept_ = true; }
+
+private:
+    std::vector<std::filesystem::path> folders_;  // outermost first
+    std::vector<std::filesystem::path> files_;
+    bool kept_ = false;
+};
+
 // The message for a command line CLI11 rejected. CLI11 reports a missing required option before
 // an unknown command or option, but the unknown word is the real mistake, so it is named first.
 std::string parseErrorMessage(const CLI::App& root, const CLI::ParseError& error);

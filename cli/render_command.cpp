@@ -115,14 +115,13 @@ int runRender(const RenderCommandOptions& options) {
     }
 
     const std::filesystem::path folder = options.output;
-    std::error_code ec;
-    std::filesystem::create_directories(folder, ec);
-    if (ec || !std::filesystem::is_directory(folder)) {
-        fail(Error::badInput(folder.string() + ": cannot create the output folder (" +
-                             ec.message() + ")"));
-    }
+    // The folder, and a manifest this render writes, go again if the scene does not load.
+    CreatedOutputs created;
+    created.folder(folder);
     checkOutputFile(folder / "frame", {});
+    const bool claimed = std::filesystem::exists(folder / kManifestName);
     const FrameManifest manifest = claimFrameFolder(folder, wanted);
+    if (!claimed) created.file(folder / kManifestName);
     const TemporarySweep sweep = sweepTemporaries(folder, options.clean);
     if (!options.global.quiet && sweep.removed > 0) {
         std::fprintf(stderr, "render: removed %ld temporary files of %s\n", sweep.removed,
@@ -135,6 +134,7 @@ int runRender(const RenderCommandOptions& options) {
 
     RenderScene scene = buildScene(settingsForPath(path), options.allowExternalFiles,
                                    options.global.quiet, true, parseRayIsa(manifest.isa));
+    created.keep();
     renderFrameFiles(scene, path, settings, frames, folder, options.format, frameText(manifest),
                      options.global.quiet);
 

@@ -34,17 +34,14 @@ constexpr double kPreviewSeconds = 5.0;
 int runRun(const RunOptions& options) {
     ThreadLimit threads(options.global.threads);
     const std::filesystem::path out(options.out);
-    std::error_code ec;
-    std::filesystem::create_directories(out / "keyframes", ec);
-    if (ec) {
-        fail(Error::badInput(out.string() + ": cannot create the output folder (" + ec.message() +
-                             ")"));
-    }
+    CreatedOutputs created;  // removed again if the scene does not load
+    created.folder(out / "keyframes");
     orFail(checkWritableFolder(out / "path.json"));
 
     const SceneSettings settings = resolveSceneSettings(options.scene);
     RenderScene scene =
         buildScene(settings, options.scene.allowExternalFiles, options.global.quiet);
+    created.keep();
     const PathFile path = planToFile(scene, referenceFor(settings), options.plan, threads.threads(),
                                      options.global.quiet);
     orFail(writePathFile(out / "path.json", path));

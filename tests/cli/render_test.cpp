@@ -352,6 +352,35 @@ protected:
     TempDir in;
 };
 
+TEST(RenderBrokenModel, LeavesNoFolderOrManifest) {
+    // The model breaks between plan and render: found only once the folder is claimed; the
+    // folder the render made and the manifest it wrote go again (README "Commands").
+    TempDir work;
+    std::filesystem::copy_file(wreckModel(), work / "wreck.glb");
+    const auto sceneFile = writeSmallScene(work.path());
+    nlohmann::json scene = readJson(sceneFile);
+    scene["subject"]["model"] = "wreck.glb";
+    writeText(sceneFile, scene.dump(2));
+    const auto path = planInto(sceneFile, work.path());
+    ASSERT_FALSE(path.empty());
+    writeText(work / "wreck.glb", "not a model");
+    expectBadInput(
+        runFlypath(
+            args({"render", path.string(), "-o", (work / "new" / "frames").string()}, kSixFrames)),
+        "wreck.glb");
+    EXPECT_FALSE(std::filesystem::exists(work / "new"));
+    std::filesystem::create_directory(work / "existing");
+    expectBadInput(
+        runFlypath(args({"render", path.string(), "-o", (work / "existing").string()}, kSixFrames)),
+        "wreck.glb");
+    EXPECT_TRUE(folderEntries(work / "existing").empty());
+    // run too: the output folder it made goes.
+    expectBadInput(runFlypath({"run", "--model", (work / "wreck.glb").string(), "--out",
+                               (work / "run").string(), "--quiet"}),
+                   "wreck.glb");
+    EXPECT_FALSE(std::filesystem::exists(work / "run"));
+}
+
 TEST_F(RenderBadInput, PathFileThatIsNotJson) {
     writeText(in / "notjson.json", "frames please");
     expectRejected(renderFile(in / "notjson.json"), "notjson.json");

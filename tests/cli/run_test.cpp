@@ -91,6 +91,7 @@ TEST(RunBadInput, RejectedBeforeAnyOutput) {
     expectBadInput(runFlypath({"run", scene, "--out", work / "plain_file", "--quiet"}),
                    "plain_file");
     EXPECT_FALSE(std::filesystem::exists(work / "a"));
+    EXPECT_FALSE(std::filesystem::exists(work / "b"));  // made, then removed with nothing in it
 }
 
 }  // namespace
