@@ -1109,13 +1109,13 @@ struct TexturedParts {
 
     // Sample `h` of the pixel, on a textured surface whose texture it left unread, at `offset`
     // in the pixel, with the shading's `gain` and `colour`: returns what goes into the pixel's
-    // sum now (what the texture does not multiply; the rest is the part's). With `judge`, also
+    // sum now (what the texture does not multiply; the rest is the part's). With `judged`, also
     // the sample's colour as judged now (with the texture over the whole pixel around the
     // part's first sample). A surface whose uv does not continue from a part's (a seam,
     // another chart of the texture) is a part of its own; beyond kTexturedParts, a sample
     // reads the texture over its own share of the pixel (`share` of its side), at once.
     glm::dvec3 add(const SurfaceHit& h, glm::vec2 offset, const glm::dvec3& gain,
-                   const glm::dvec3& colour, float share, bool judge, glm::dvec3* judged);
+                   const glm::dvec3& colour, float share, glm::dvec3* judged);
     // The colour the parts add to a pixel of `samples` samples.
     glm::dvec3 resolve(int samples) const {
         glm::dvec3 sum(0.0);
@@ -1125,8 +1125,7 @@ struct TexturedParts {
 };
 
 glm::dvec3 TexturedParts::add(const SurfaceHit& h, glm::vec2 offset, const glm::dvec3& gain,
-                              const glm::dvec3& colour, float share, bool judge,
-                              glm::dvec3* judged) {
+                              const glm::dvec3& colour, float share, glm::dvec3* judged) {
     const glm::dvec3 weight = h.albedo * gain;
     const glm::dvec3 rest = colour - weight;
     // A quarter of the uv a pixel spans, and never below half a texel (a texture seen
@@ -1149,7 +1148,7 @@ glm::dvec3 TexturedParts::add(const SurfaceHit& h, glm::vec2 offset, const glm::
                   h.uv,
                   h.uvX,
                   h.uvY,
-                  judge ? glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY)) : glm::dvec3(1.0),
+                  judged ? glm::dvec3(h.texture->sample(h.uv, h.uvX, h.uvY)) : glm::dvec3(1.0),
                   glm::dvec3(0.0),
                   glm::dvec2(0.0),
                   glm::dvec3(0.0),
@@ -1259,8 +1258,8 @@ std::uint64_t RenderScene::Impl::renderTile(const View& v, const RenderOptions& 
                     for (int lane = 0; lane < kPacket; ++lane) {
                         const SurfaceHit& h = hits[lane];
                         if (!valid[lane] || !h.hit || !h.texture) continue;
-                        colours[lane] = parts[lane].add(h, offset, gains[lane], colours[lane],
-                                                        share, false, nullptr);
+                        colours[lane] =
+                            parts[lane].add(h, offset, gains[lane], colours[lane], share, nullptr);
                     }
                 }
                 if (untextured) {
@@ -1576,7 +1575,7 @@ std::uint64_t RenderScene::Impl::refineTile(const View& v, const RenderOptions& 
                 glm::dvec3 judged = colours[lane];
                 if (h.hit && h.texture) {
                     s.sum += s.textured.add(h, offsets[lane], gains[lane], colours[lane], share,
-                                            true, &judged);
+                                            &judged);
                 } else {
                     s.sum += colours[lane];
                 }

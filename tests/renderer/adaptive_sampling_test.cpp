@@ -142,16 +142,37 @@ Model texturedModel() {
     return model;
 }
 
-TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
+// A model in the studio (no seafloor, no water).
+Expected<RenderScene> inStudio(Model model) {
     SceneSettings settings;
     settings.environment = EnvironmentType::Studio;
-    auto built = RenderScene::fromModel(texturedModel(), settings);
-    ASSERT_TRUE(built.ok()) << built.error().message;
-    const RenderScene& scene = *built;
+    return RenderScene::fromModel(std::move(model), settings);
+}
+
+// The textured model's sphere on its floor, from in front and above.
+CameraPose sphereView() {
     CameraPose pose;
     pose.position = {0.0, 5.0, 14.0};
     pose.direction = glm::normalize(glm::dvec3(0.0, -2.0, -14.0));
     pose.fovDeg = 50.0;
+    return pose;
+}
+
+// Straight down on the textured model's floor, away from the sphere and its shadow.
+CameraPose floorFromAbove() {
+    CameraPose pose;
+    pose.position = {14.0, 6.0, 14.0};
+    pose.direction = {0.0, -1.0, 0.0};
+    pose.up = {0.0, 0.0, -1.0};
+    pose.fovDeg = 50.0;
+    return pose;
+}
+
+TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
+    auto built = inStudio(texturedModel());
+    ASSERT_TRUE(built.ok()) << built.error().message;
+    const RenderScene& scene = *built;
+    const CameraPose pose = sphereView();
     // The reference supersamples the texture too (each of its 64 samples reads its own share
     // of the pixel): the texture filter's own error counts against the default still.
     RenderOptions supersampled = fixedFrame(64);
@@ -182,15 +203,9 @@ TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
     // Looking straight down on the checker floor, away from the sphere and its shadow: every
     // pixel's colour bends (the checker's edges), but more samples on one textured surface
     // would read the same filtered texture, so none is refined (README "Sampling").
-    SceneSettings settings;
-    settings.environment = EnvironmentType::Studio;
-    auto built = RenderScene::fromModel(texturedModel(), settings);
+    auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
-    CameraPose pose;
-    pose.position = {14.0, 6.0, 14.0};
-    pose.direction = {0.0, -1.0, 0.0};
-    pose.up = {0.0, 0.0, -1.0};
-    pose.fovDeg = 50.0;
+    const CameraPose pose = floorFromAbove();
     RenderOptions options = defaultFrame();
     options.width = 160;
     options.height = 90;
@@ -203,7 +218,7 @@ TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
     // image is no flat colour (its checker is seen).
     Model plain = texturedModel();
     plain.materials[0].baseColorTexture = -1;
-    auto flat = RenderScene::fromModel(std::move(plain), settings);
+    auto flat = inStudio(std::move(plain));
     ASSERT_TRUE(flat.ok());
     ImageBuffers untextured;
     EXPECT_EQ(flat->render(pose, options, untextured).refinedPixels, 0u);
@@ -240,15 +255,9 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
     };
     model.meshes.push_back(half(-20.0f, 14.03f, 0));
     model.meshes.push_back(half(14.03f, 20.0f, 1));
-    SceneSettings settings;
-    settings.environment = EnvironmentType::Studio;
-    auto built = RenderScene::fromModel(std::move(model), settings);
+    auto built = inStudio(std::move(model));
     ASSERT_TRUE(built.ok()) << built.error().message;
-    CameraPose pose;
-    pose.position = {14.0, 6.0, 14.0};
-    pose.direction = {0.0, -1.0, 0.0};
-    pose.up = {0.0, 0.0, -1.0};
-    pose.fovDeg = 50.0;
+    const CameraPose pose = floorFromAbove();
     RenderOptions options = defaultFrame();
     options.width = 160;
     options.height = 90;
@@ -271,14 +280,9 @@ TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
     // Refined pixels read each textured surface once, over the part of the pixel their
     // samples on it cover (README "Sampling"): in the same order whatever thread renders the
     // tile.
-    SceneSettings settings;
-    settings.environment = EnvironmentType::Studio;
-    auto built = RenderScene::fromModel(texturedModel(), settings);
+    auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
-    CameraPose pose;
-    pose.position = {0.0, 5.0, 14.0};
-    pose.direction = glm::normalize(glm::dvec3(0.0, -2.0, -14.0));
-    pose.fovDeg = 50.0;
+    const CameraPose pose = sphereView();
     RenderOptions options = defaultFrame();
     options.width = 161;  // not a multiple of the tile size
     options.height = 97;
