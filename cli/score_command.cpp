@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "flypath/assets/image_io.h"
 #include "flypath/pipeline/evaluate.h"
 #include "flypath/scoring/evaluation.h"
 #include "flypath/scoring/overlay.h"
@@ -89,7 +90,8 @@ int runScore(const ScoreOptions& options) {
         ImageBuffers shaded;
         scene.render(poseFromConfig(config, resolved.orbit, resolved.camera.fovDeg), render,
                      shaded);
-        orFail(writeOverlay(options.overlay, shaded, scores, evaluator.scoring()));
+        const Rgb8Image overlay = drawOverlay(shaded, scores, evaluator.scoring());
+        orFail(writePngRgb8(options.overlay, overlay.width, overlay.height, overlay.rgb.data()));
     }
     std::cout << out.dump() << "\n";
     return kExitSuccess;

@@ -102,7 +102,7 @@ std::vector<ScoredView> scoreViews(const RenderScene& scene, Criterion criterion
         view.evaluation = evaluations[i];
         view.width = shaded.width;
         view.height = shaded.height;
-        view.overlay = drawOverlay(shaded, evaluations[i].scores, evaluator.scoring());
+        view.overlay = drawOverlay(shaded, evaluations[i].scores, evaluator.scoring()).rgb;
         views.push_back(std::move(view));
     }
     return views;

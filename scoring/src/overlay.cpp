@@ -6,8 +6,6 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "flypath/assets/image_io.h"
-
 namespace flypath {
 
 namespace {
@@ -126,26 +124,20 @@ void drawLegend(const ViewScores& scores, cv::Mat& canvas) {
 
 }  // namespace
 
-std::vector<std::uint8_t> drawOverlay(const ImageBuffers& view, const ViewScores& scores,
-                                      const ScoringSettings& settings) {
-    if (view.width <= 0 || view.height <= 0) return {};
-    std::vector<std::uint8_t> rgb(view.pixelCount() * 3);
-    cv::Mat canvas(view.height, view.width, CV_8UC3, rgb.data());
+Rgb8Image drawOverlay(const ImageBuffers& view, const ViewScores& scores,
+                      const ScoringSettings& settings) {
+    Rgb8Image image;
+    if (view.width <= 0 || view.height <= 0) return image;
+    image.width = view.width;
+    image.height = view.height;
+    image.rgb.resize(view.pixelCount() * 3);
+    cv::Mat canvas(view.height, view.width, CV_8UC3, image.rgb.data());
     drawBackground(view, canvas);
     tintFacingPixels(view, settings.normalThreshold, canvas);
     drawThirdsLines(canvas);
     if (scores.subjectSeen) drawSubjectBox(scores.bbox, canvas);
     drawLegend(scores, canvas);
-    return rgb;
-}
-
-Status writeOverlay(const std::filesystem::path& file, const ImageBuffers& view,
-                    const ViewScores& scores, const ScoringSettings& settings) {
-    const std::vector<std::uint8_t> rgb = drawOverlay(view, scores, settings);
-    if (rgb.empty()) {
-        return Error::runtime(file.string() + ": cannot draw an overlay of an empty view");
-    }
-    return writePngRgb8(file, view.width, view.height, rgb.data());
+    return image;
 }
 
 }  // namespace flypath

@@ -3,12 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <cmath>
-#include <fstream>
 
-#include "flypath/assets/image_io.h"
 #include "support/synthetic_view.h"
-#include "support/test_support.h"
 
 namespace flypath {
 namespace {
@@ -54,7 +50,10 @@ protected:
         ASSERT_TRUE(scores.subjectSeen);
         ASSERT_EQ(scores.bbox.x, 120);
         ASSERT_EQ(scores.bbox.y, 40);
-        rgb = drawOverlay(view, scores, settings);
+        const Rgb8Image overlay = drawOverlay(view, scores, settings);
+        ASSERT_EQ(overlay.width, kWidth);
+        ASSERT_EQ(overlay.height, kHeight);
+        rgb = overlay.rgb;
         ASSERT_EQ(rgb.size(), std::size_t(kWidth) * kHeight * 3);
     }
 
@@ -112,7 +111,7 @@ TEST(OverlayWithoutColor, DrawsFromNormalsAndIds) {
     const ImageBuffers view = sampleView(/*withColor=*/false);
     const ScoringSettings settings;
     const ViewScores scores = scoreView(view, settings);
-    const std::vector<std::uint8_t> rgb = drawOverlay(view, scores, settings);
+    const std::vector<std::uint8_t> rgb = drawOverlay(view, scores, settings).rgb;
     ASSERT_EQ(rgb.size(), std::size_t(kWidth) * kHeight * 3);
     const Rgb background = pixelAt(rgb, 250, 20);
     const Rgb subject = pixelAt(rgb, 165, 100);
@@ -127,45 +126,17 @@ TEST(OverlayWithoutSubject, DrawsNoBox) {
     const ScoringSettings settings;
     const ViewScores scores = scoreView(view, settings);
     ASSERT_FALSE(scores.subjectSeen);
-    const std::vector<std::uint8_t> rgb = drawOverlay(view, scores, settings);
+    const std::vector<std::uint8_t> rgb = drawOverlay(view, scores, settings).rgb;
     EXPECT_NE(pixelAt(rgb, 0, 0), kBox);
     EXPECT_NE(pixelAt(rgb, 0, 0), kBoxTop);
     EXPECT_EQ(pixelAt(rgb, 5, kHeight / 3), kThirdsLine);
 }
 
-TEST(OverlayFile, WritesAPng) {
-    const testing::TempDir dir;
-    const ImageBuffers view = sampleView();
-    const ScoringSettings settings;
-    const ViewScores scores = scoreView(view, settings);
-    const auto file = dir / "overlay.png";
-    const Status status = writeOverlay(file, view, scores, settings);
-    ASSERT_TRUE(status.ok()) << status.error().message;
-    std::ifstream in(file, std::ios::binary);
-    char signature[8] = {};
-    in.read(signature, 8);
-    EXPECT_EQ(std::string(signature + 1, 3), "PNG");
-
-    const Expected<ImageBuffers> back = readPngAsColor(file);
-    ASSERT_TRUE(back.ok()) << back.error().message;
-    EXPECT_EQ(back->width, kWidth);
-    EXPECT_EQ(back->height, kHeight);
-    const std::size_t i = std::size_t(kHeight / 3) * kWidth + 250;
-    ASSERT_EQ(back->color.size(), 4 * back->pixelCount());
-    // readPngAsColor hands back the 8-bit values scaled to [0, 1]; accept them linearized too,
-    // as the header leaves that open.
-    for (int c = 0; c < 3; ++c) {
-        const float value = back->color[4 * i + c];
-        const bool scaled = std::lround(value * 255.0f) == kThirdsLine[c];
-        const bool linearized = linearToSrgb8(value) == kThirdsLine[c];
-        EXPECT_TRUE(scaled || linearized) << "channel " << c << ": " << value;
-    }
-}
-
-TEST(OverlayFile, EmptyViewIsAnError) {
-    const testing::TempDir dir;
-    const Status status = writeOverlay(dir / "empty.png", ImageBuffers{}, ViewScores{}, {});
-    EXPECT_FALSE(status.ok());
+TEST(OverlayOfAnEmptyView, IsEmpty) {
+    const Rgb8Image overlay = drawOverlay(ImageBuffers{}, ViewScores{}, {});
+    EXPECT_TRUE(overlay.empty());
+    EXPECT_EQ(overlay.width, 0);
+    EXPECT_EQ(overlay.height, 0);
 }
 
 }  // namespace

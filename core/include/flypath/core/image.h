@@ -27,6 +27,16 @@ struct ImageBuffers {
     std::size_t pixelCount() const { return std::size_t(width) * std::size_t(height); }
 };
 
+// An 8-bit sRGB RGB picture drawn for people (a score overlay), rows from the top: what a PNG
+// holds, with no float buffers to convert.
+struct Rgb8Image {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgb;  // width * height * 3
+
+    bool empty() const { return rgb.empty(); }
+};
+
 // sRGB transfer, exact and shared by every 8-bit writer.
 std::uint8_t linearToSrgb8(float linear);
 // The same value from a table of the 255 thresholds between 8-bit steps, without a pow: what
