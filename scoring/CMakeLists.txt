@@ -3,5 +3,5 @@
 flypath_module(scoring
   SOURCES src/scores.cpp src/overlay.cpp
   PUBLIC flypath::core
-  PRIVATE flypath::assets ${OpenCV_LIBS} TBB::tbb)
+  PRIVATE ${OpenCV_LIBS} TBB::tbb)
 target_include_directories(flypath_scoring SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -14,8 +14,6 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "flypath/assets/image_io.h"
-
 namespace flypath {
 
 ScoringSettings ScoringSettings::from(const EvaluationSettings& evaluation) {
