@@ -10,7 +10,6 @@ add_library(flypath_cli STATIC
   frame_folder.cpp
   encode_command.cpp
   video.cpp
-  gltf_camera.cpp
   export_gltf_command.cpp
   run_command.cpp
   score_command.cpp
@@ -24,7 +23,7 @@ target_compile_definitions(flypath_cli PRIVATE FLYPATH_VERSION="${PROJECT_VERSIO
 target_include_directories(flypath_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The cli headers take CLI11 and TBB's global_control (thread limits) as they are.
 target_link_libraries(flypath_cli PUBLIC flypath::report CLI11::CLI11 TBB::tbb
-                      PRIVATE flypath::warnings nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF fmt::fmt)
+                      PRIVATE flypath::warnings nlohmann_json::nlohmann_json fmt::fmt)
 
 add_executable(flypath main.cpp)
 # libtinygltf first: libdraco (which assets and libassimp link) exports the tinygltf it bundles,

@@ -3,8 +3,8 @@
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/planner/spline.h"
-#include "gltf_camera.h"
+#include "flypath/assets/gltf_camera.h"
+#include "flypath/pipeline/playback.h"
 #include "keyframe_ref.h"
 
 namespace flypath::cli {
@@ -23,7 +23,7 @@ int runExport(const ExportOptions& options) {
     ThreadLimit threads(options.global.threads);
     const PathFile path = orFail(readPathFile(options.path));
     checkOutputFile(options.output, {".gltf", ".glb"});
-    FrameSettings frames;
+    RenderSettings frames;
     frames.width = path.render.width;
     frames.height = path.render.height;
     frames.fps = options.fps.value_or(path.render.fps);
@@ -39,12 +39,13 @@ int runExport(const ExportOptions& options) {
                              " frames, more than the limit of " + std::to_string(kMaxFrames) +
                              " (a fixed limit)"));
     }
+    const CameraAnimation animation = cameraAnimation(path, frames);
     if (options.withModel) {
         const RenderScene scene =
             buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
-        orFail(writeCameraGltf(options.output, path, frames, &scene.subject()));
+        orFail(writeCameraGltf(options.output, animation, &scene.subject()));
     } else {
-        orFail(writeCameraGltf(options.output, path, frames, nullptr));
+        orFail(writeCameraGltf(options.output, animation, nullptr));
     }
     return kExitSuccess;
 }

@@ -6,10 +6,10 @@
 
 #include "commands.h"
 #include "common.h"
+#include "flypath/assets/gltf_camera.h"
 #include "flypath/assets/image_io.h"
 #include "flypath/core/atomic_file.h"
 #include "flypath/report/report.h"
-#include "gltf_camera.h"
 #include "keyframe_ref.h"
 #include "plan_job.h"
 #include "render_job.h"
@@ -66,7 +66,7 @@ int runRun(const RunOptions& options) {
     }
 
     renderVideo(scene, path, frames, out / "flythrough.mp4", options.global.quiet);
-    orFail(writeCameraGltf(out / "camera.gltf", path, frames, nullptr));
+    orFail(writeCameraGltf(out / "camera.gltf", cameraAnimation(path, frames), nullptr));
     orFail(scene.setTime(0.0));  // the report shows the keyframes as the planner scored them
     ReportOptions report;
     report.quiet = options.global.quiet;

@@ -22,4 +22,13 @@ std::vector<CameraPose> framePoses(const PathFile& path, const RenderSettings& s
     return poses;
 }
 
+CameraAnimation cameraAnimation(const PathFile& path, const RenderSettings& settings) {
+    CameraAnimation animation;
+    animation.poses = framePoses(path, settings);
+    animation.fps = settings.fps;
+    animation.fovDeg = path.fovDeg;
+    animation.aspectRatio = double(settings.width) / double(settings.height);
+    return animation;
+}
+
 }  // namespace flypath

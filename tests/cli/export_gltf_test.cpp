@@ -1,10 +1,8 @@
 // flypath export-gltf, end to end: the camera and its animation read back with tinygltf and
 // checked against the playback spline, --with-model loading back through the loader, bad input.
 #include <gtest/gtest.h>
-#include <tiny_gltf.h>
 
 #include <cmath>
-#include <cstring>
 #include <glm/gtc/quaternion.hpp>
 #include <memory>
 
@@ -12,42 +10,17 @@
 #include "flypath/assets/gltf_loader.h"
 #include "flypath/assets/path_file.h"
 #include "flypath/planner/spline.h"
+#include "support/gltf_reading.h"
 
 namespace flypath {
 namespace {
 
 using namespace cli_testing;
-
-// The values of a float accessor, tightly packed or strided.
-std::vector<float> accessorFloats(const tinygltf::Model& model, int index) {
-    const tinygltf::Accessor& accessor = model.accessors.at(std::size_t(index));
-    EXPECT_EQ(accessor.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
-    const tinygltf::BufferView& view = model.bufferViews.at(std::size_t(accessor.bufferView));
-    const tinygltf::Buffer& buffer = model.buffers.at(std::size_t(view.buffer));
-    const std::size_t components = std::size_t(tinygltf::GetNumComponentsInType(accessor.type));
-    const std::size_t stride = view.byteStride ? view.byteStride : components * sizeof(float);
-    std::vector<float> values(accessor.count * components);
-    for (std::size_t i = 0; i < accessor.count; ++i) {
-        std::memcpy(&values[i * components],
-                    buffer.data.data() + view.byteOffset + accessor.byteOffset + i * stride,
-                    components * sizeof(float));
-    }
-    return values;
-}
+using testing::accessorFloats;
+using testing::loadWrittenGltf;
 
 class ExportGltfCommand : public PlannedSmallScene {
 protected:
-    static tinygltf::Model load(const std::filesystem::path& file) {
-        tinygltf::TinyGLTF loader;
-        tinygltf::Model model;
-        std::string error, warning;
-        const bool ok = file.extension() == ".glb"
-                            ? loader.LoadBinaryFromFile(&model, &error, &warning, file.string())
-                            : loader.LoadASCIIFromFile(&model, &error, &warning, file.string());
-        EXPECT_TRUE(ok) << file << ": " << error;
-        return model;
-    }
-
     // The camera node's animation against the spline through path.json's keyframes.
     static void expectCameraMatchesThePath(const tinygltf::Model& model, double fps,
                                            double seconds) {
@@ -117,7 +90,8 @@ TEST_F(ExportGltfCommand, GltfCameraFollowsTheSpline) {
     const auto file = out / "camera.gltf";
     const CommandResult result = runFlypath({"export-gltf", path, "-o", file, "--quiet"});
     ASSERT_EQ(result.exitCode, 0) << describe(result);
-    expectCameraMatchesThePath(load(file), 5.0, 1.0);  // the small scene's render section
+    expectCameraMatchesThePath(loadWrittenGltf(file), 5.0,
+                               1.0);  // the small scene's render section
     EXPECT_EQ(folderEntries(out.path()), std::vector<std::string>{"camera.gltf"});
 }
 
@@ -126,7 +100,7 @@ TEST_F(ExportGltfCommand, GlbCameraAtAnotherRate) {
     const CommandResult result =
         runFlypath({"export-gltf", path, "-o", file, "--fps", "12", "--seconds", "2", "--quiet"});
     ASSERT_EQ(result.exitCode, 0) << describe(result);
-    expectCameraMatchesThePath(load(file), 12.0, 2.0);
+    expectCameraMatchesThePath(loadWrittenGltf(file), 12.0, 2.0);
 }
 
 TEST_F(ExportGltfCommand, WithModelLoadsBackAsAScene) {
@@ -136,7 +110,7 @@ TEST_F(ExportGltfCommand, WithModelLoadsBackAsAScene) {
         const CommandResult result =
             runFlypath({"export-gltf", path, "-o", file, "--with-model", "--quiet"});
         ASSERT_EQ(result.exitCode, 0) << describe(result);
-        expectCameraMatchesThePath(load(file), 5.0, 1.0);
+        expectCameraMatchesThePath(loadWrittenGltf(file), 5.0, 1.0);
         const auto model = loadGltf(file);
         ASSERT_TRUE(model) << model.error().message;
         std::size_t triangles = 0;

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "flypath/assets/gltf_camera.h"
 #include "flypath/assets/path_file.h"
 #include "flypath/core/camera.h"
 #include "flypath/core/settings.h"
@@ -17,5 +18,7 @@ CameraPose keyframePose(const PathFile& path, std::size_t k);
 CameraSpline splineFor(const PathFile& path);
 // One pose per frame at settings.fps for settings.seconds; frame f is at u = f / (count - 1).
 std::vector<CameraPose> framePoses(const PathFile& path, const RenderSettings& settings);
+// The frames' poses as a camera animation, with the path's field of view and the frames' aspect.
+CameraAnimation cameraAnimation(const PathFile& path, const RenderSettings& settings);
 
 }  // namespace flypath

@@ -1,14 +1,15 @@
-#include "gltf_camera.h"
+#include "flypath/assets/gltf_camera.h"
 
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <glm/gtc/quaternion.hpp>
 
 #include "flypath/core/atomic_file.h"
 
-namespace flypath::cli {
+namespace flypath {
 
 namespace {
 
@@ -102,84 +103,101 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
     }
 }
 
-}  // namespace
+// The animation's keys as glTF stores them: times, translations, and rotations as x, y, z, w.
+struct CameraKeys {
+    std::vector<float> times;
+    std::vector<glm::vec3> translations;
+    std::vector<glm::vec4> rotations;
+};
 
-Status writeCameraGltf(const std::filesystem::path& file, const PathFile& path,
-                       const FrameSettings& frames, const Model* subject) {
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".gltf" && ext != ".glb") {
-        return Error::badInput(file.string() + ": expected a .gltf or .glb file name");
+CameraKeys cameraKeys(const CameraAnimation& animation) {
+    const std::vector<CameraPose>& poses = animation.poses;
+    CameraKeys keys;
+    keys.times.resize(poses.size());
+    keys.translations.resize(poses.size());
+    keys.rotations.resize(poses.size());
+    glm::quat previous;
+    for (std::size_t f = 0; f < poses.size(); ++f) {
+        keys.times[f] = float(double(f) / animation.fps);
+        keys.translations[f] = glm::vec3(poses[f].position);
+        glm::quat rotation = cameraRotation(poses[f]);
+        // Neighbouring keys on the same hemisphere, so LINEAR interpolation takes the short way.
+        if (f > 0 && glm::dot(rotation, previous) < 0.0f) rotation = -rotation;
+        keys.rotations[f] = {rotation.x, rotation.y, rotation.z, rotation.w};
+        previous = rotation;
     }
-    if (Status status = checkWritableFolder(file); !status) return status;
+    return keys;
+}
 
-    const std::vector<CameraPose> poses = framePoses(path, frames);
-    tinygltf::Model gltf;
-    gltf.asset.version = "2.0";
-    gltf.asset.generator = "flypath";
-    BufferBuilder buffers(gltf);
-    tinygltf::Scene scene;
-    scene.name = "flypath fly-through";
-
+// The camera, its node (node 0, placed at the first key) and the animation that moves it.
+void addAnimatedCamera(tinygltf::Model& gltf, BufferBuilder& buffers,
+                       const CameraAnimation& animation, tinygltf::Scene& scene) {
     tinygltf::Camera camera;
     camera.type = "perspective";
     camera.name = "flypath camera";
-    camera.perspective.yfov = glm::radians(path.fovDeg);
-    camera.perspective.aspectRatio = double(frames.width) / double(frames.height);
+    camera.perspective.yfov = glm::radians(animation.fovDeg);
+    camera.perspective.aspectRatio = animation.aspectRatio;
     camera.perspective.znear = 0.05;
     camera.perspective.zfar = 2000.0;
     gltf.cameras.push_back(camera);
 
-    std::vector<float> times(poses.size());
-    std::vector<glm::vec3> translations(poses.size());
-    std::vector<glm::quat> rotationsGlm(poses.size());
-    for (std::size_t f = 0; f < poses.size(); ++f) {
-        times[f] = float(double(f) / frames.fps);
-        translations[f] = glm::vec3(poses[f].position);
-        rotationsGlm[f] = cameraRotation(poses[f]);
-        // Neighbouring keys on the same hemisphere, so LINEAR interpolation takes the short way.
-        if (f > 0 && glm::dot(rotationsGlm[f], rotationsGlm[f - 1]) < 0.0f) {
-            rotationsGlm[f] = -rotationsGlm[f];
-        }
-    }
-    // glTF stores quaternions as x, y, z, w.
-    std::vector<glm::vec4> rotations(poses.size());
-    for (std::size_t f = 0; f < poses.size(); ++f) {
-        rotations[f] = {rotationsGlm[f].x, rotationsGlm[f].y, rotationsGlm[f].z, rotationsGlm[f].w};
-    }
-
+    const CameraKeys keys = cameraKeys(animation);
     tinygltf::Node cameraNode;
     cameraNode.name = "flypath camera";
     cameraNode.camera = 0;
-    cameraNode.translation = {translations[0].x, translations[0].y, translations[0].z};
-    cameraNode.rotation = {rotations[0].x, rotations[0].y, rotations[0].z, rotations[0].w};
+    const glm::vec3& position = keys.translations[0];
+    const glm::vec4& rotation = keys.rotations[0];
+    cameraNode.translation = {position.x, position.y, position.z};
+    cameraNode.rotation = {rotation.x, rotation.y, rotation.z, rotation.w};
     gltf.nodes.push_back(cameraNode);
     scene.nodes.push_back(0);
 
-    const int input = buffers.add(times, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT, 0,
-                                  {times.front()}, {times.back()});
+    const int input = buffers.add(keys.times, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                  0, {keys.times.front()}, {keys.times.back()});
     const int translationOutput =
-        buffers.add(translations, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT, 0);
+        buffers.add(keys.translations, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT, 0);
     const int rotationOutput =
-        buffers.add(rotations, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT, 0);
-    tinygltf::Animation animation;
-    animation.name = "flypath fly-through";
+        buffers.add(keys.rotations, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT, 0);
+    tinygltf::Animation clip;
+    clip.name = "flypath fly-through";
     for (const auto& [output, property] :
          {std::pair{translationOutput, "translation"}, std::pair{rotationOutput, "rotation"}}) {
         tinygltf::AnimationSampler sampler;
         sampler.input = input;
         sampler.output = output;
         sampler.interpolation = "LINEAR";
-        animation.samplers.push_back(sampler);
+        clip.samplers.push_back(sampler);
         tinygltf::AnimationChannel channel;
-        channel.sampler = int(animation.samplers.size() - 1);
+        channel.sampler = int(clip.samplers.size() - 1);
         channel.target_node = 0;
         channel.target_path = property;
-        animation.channels.push_back(channel);
+        clip.channels.push_back(channel);
     }
-    gltf.animations.push_back(animation);
+    gltf.animations.push_back(clip);
+}
 
+}  // namespace
+
+Status writeCameraGltf(const std::filesystem::path& file, const CameraAnimation& animation,
+                       const Model* subject) {
+    std::string ext = file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    if (ext != ".gltf" && ext != ".glb") {
+        return Error::badInput(file.string() + ": expected a .gltf or .glb file name");
+    }
+    if (animation.poses.empty()) {
+        return Error::badInput(file.string() + ": a camera animation needs a pose");
+    }
+    if (Status status = checkWritableFolder(file); !status) return status;
+
+    tinygltf::Model gltf;
+    gltf.asset.version = "2.0";
+    gltf.asset.generator = "flypath";
+    BufferBuilder buffers(gltf);
+    tinygltf::Scene scene;
+    scene.name = "flypath fly-through";
+    addAnimatedCamera(gltf, buffers, animation, scene);
     if (subject) addSubject(gltf, buffers, *subject, scene);
     gltf.scenes.push_back(scene);
     gltf.defaultScene = 0;
@@ -195,4 +213,4 @@ Status writeCameraGltf(const std::filesystem::path& file, const PathFile& path,
     return commitTemporary(temporary, file);
 }
 
-}  // namespace flypath::cli
+}  // namespace flypath
