@@ -7,7 +7,7 @@ add_library(flypath_cli STATIC
   plan_command.cpp
   render_job.cpp
   render_command.cpp
-  frame_folder.cpp
+  encode_job.cpp
   encode_command.cpp
   video.cpp
   export_gltf_command.cpp

@@ -2,7 +2,7 @@
 // render over many machines") completed.
 #include "commands.h"
 #include "common.h"
-#include "frame_folder.h"
+#include "encode_job.h"
 
 namespace flypath::cli {
 

@@ -4,13 +4,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/core/atomic_file.h"
+#include "encode_job.h"
+#include "flypath/assets/frame_manifest.h"
 #include "flypath/core/sha256.h"
-#include "frame_folder.h"
-#include "interrupt.h"
+#include "flypath/pipeline/frame_folder.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
-#include "video.h"
 
 namespace flypath::cli {
 
@@ -119,9 +118,9 @@ int runRender(const RenderCommandOptions& options) {
     CreatedOutputs created;
     created.folder(folder);
     checkOutputFile(folder / "frame", {});
-    const bool claimed = std::filesystem::exists(folder / kManifestName);
-    const FrameManifest manifest = claimFrameFolder(folder, wanted);
-    if (!claimed) created.file(folder / kManifestName);
+    const FrameFolderClaim claim = orFail(claimFrameFolder(folder, wanted));
+    if (claim.wroteManifest) created.file(folder / kFrameManifestName);
+    const FrameManifest& manifest = claim.manifest;
     const TemporarySweep sweep = sweepTemporaries(folder, options.clean);
     if (!options.global.quiet && sweep.removed > 0) {
         std::fprintf(stderr, "render: removed %ld temporary files of %s\n", sweep.removed,

@@ -9,11 +9,9 @@
 #include <thread>
 
 #include "common.h"
+#include "flypath/assets/frame_manifest.h"
 #include "flypath/assets/image_io.h"
-#include "flypath/core/atomic_file.h"
-#include "frame_folder.h"
 #include "interrupt.h"
-#include "keyframe_ref.h"
 #include "video.h"
 
 namespace flypath::cli {
@@ -22,12 +20,6 @@ void renderFrame(RenderScene& scene, const CameraPose& pose, long frame,
                  const FrameSettings& settings, ImageBuffers& out) {
     orFail(scene.setTime(double(frame) / settings.fps));
     scene.render(pose, frameRenderOptions(settings), out);
-}
-
-std::string frameFileName(long frame, const std::string& format) {
-    char name[64];
-    std::snprintf(name, sizeof name, "frame_%05ld.%s", frame, format.c_str());
-    return name;
 }
 
 namespace {

@@ -33,6 +33,4 @@ void renderFrameFiles(RenderScene& scene, const PathFile& path, const FrameSetti
 void renderVideo(RenderScene& scene, const PathFile& path, const FrameSettings& settings,
                  const std::filesystem::path& video, bool quiet);
 
-std::string frameFileName(long frame, const std::string& format);
-
 }  // namespace flypath::cli
