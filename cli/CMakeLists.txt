@@ -4,6 +4,7 @@ add_library(flypath_cli STATIC
   common.cpp
   interrupt.cpp
   keyframe_ref.cpp
+  plan_job.cpp
   plan_command.cpp
   render_job.cpp
   render_command.cpp
