@@ -49,12 +49,13 @@ struct PathCommandOptions {
 // required) come first, then the command's own options, then --allow-external-files.
 template <class Options>
 Command makePathCommand(CLI::App& root, const std::string& name, const std::string& description,
-                        const std::string& pathHelp, const std::string& outputHelp,
-                        void (*addOptions)(CLI::App&, Options&), int (*run)(const Options&)) {
+                        const std::string& outputHelp,
+                        std::type_identity_t<std::function<void(CLI::App&, Options&)>> addOptions,
+                        int (*run)(const Options&)) {
     return makeCommand<Options>(
         root, name, description,
         [&](CLI::App& app, Options& options) {
-            app.add_option("path", options.path, pathHelp)->required();
+            app.add_option("path", options.path, "PATH.json from flypath plan or run")->required();
             app.add_option("-o,--output", options.output, outputHelp)->required();
             addOptions(app, options);
             addAllowExternalFiles(app, options.allowExternalFiles);

@@ -22,6 +22,7 @@
 #include "flypath/core/atomic_file.h"
 #include "flypath/core/settings.h"
 #include "flypath/pipeline/scene_loader.h"
+#include "flypath/planner/spline.h"
 
 namespace flypath::cli {
 
@@ -200,6 +201,17 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
         loadSummary(scene.stats().subjectTriangles, residentBefore, processMemoryBytes("VmHWM")));
     if (printModelWarnings) printWarnings(scene.warnings());
     return scene;
+}
+
+long checkedFrameCount(double fps, double seconds, const std::string& advice) {
+    constexpr long kMaxFrames = 1'000'000;
+    const long count = playbackFrameCount(fps, seconds);
+    if (count > kMaxFrames) {
+        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
+                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
+                             " (a fixed limit" + advice + ")"));
+    }
+    return count;
 }
 
 std::pair<int, int> parseShard(const std::string& text) {

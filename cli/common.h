@@ -85,15 +85,16 @@ SceneSettings resolveSceneSettings(const SceneOptions& options);
 // The subject's glTF limits, from FLYPATH_MAX_FILE_MB, FLYPATH_MAX_TRIANGLES,
 // FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
 GltfLoadOptions modelLimits();
-// Errors that hit one of those limits say which variable raises it.
-// Unless `quiet`, a progress line says how long the load took, how many subject triangles the
-// scene holds and the peak memory of the load, also per triangle ("load: done in 3.9s, ...",
-// README "Bring your own model"). The model's warnings go to stderr, even with --quiet (which
-// silences progress only); printModelWarnings is false for a scene built again from a model
-// already warned about. `isa`: the Embree kernels (default the widest this CPU runs, README
-// "Mixed CPUs").
+// Loads the scene with modelLimits(), an error naming the variable that raises a limit hit, and
+// a progress line of the load's time, triangles and peak memory (README "Bring your own model").
+// Model warnings print even with --quiet, unless printModelWarnings is false (a scene built again
+// from a model already warned about); `isa` defaults to the widest this CPU runs.
 RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
                        bool printModelWarnings = true, std::optional<RayIsa> isa = std::nullopt);
+
+// The frames of a playback at fps for seconds (playbackFrameCount), failing (exit 2) past a fixed
+// million, so a mistyped rate costs no days of rendering or all memory; `advice` ends the message.
+long checkedFrameCount(double fps, double seconds, const std::string& advice);
 
 // "I/K" with 0 <= I < K (--shard of render and study); fails (exit 2) otherwise.
 std::pair<int, int> parseShard(const std::string& text);

@@ -30,15 +30,8 @@ int runExport(const ExportOptions& options) {
     frames.seconds = options.seconds.value_or(path.render.seconds);
     if (!options.size.empty())
         std::tie(frames.width, frames.height) = parseSize(options.size, "--size");
-    // One animation key a frame, as render has frames: the same limit (the path's fps x seconds
-    // asked for 1e11 keys and ran out of memory before).
-    constexpr long kMaxFrames = 1'000'000;
-    const long count = playbackFrameCount(frames.fps, frames.seconds);
-    if (count > kMaxFrames) {
-        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
-                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
-                             " (a fixed limit)"));
-    }
+    // One animation key a frame, as render has frames: the same limit.
+    checkedFrameCount(frames.fps, frames.seconds, "");
     const CameraAnimation animation = cameraAnimation(path, frames);
     if (options.withModel) {
         const RenderScene scene =
@@ -63,9 +56,9 @@ void addExportOptions(CLI::App& app, ExportOptions& options) {
 }  // namespace
 
 Command addExportGltfCommand(CLI::App& root) {
-    return makePathCommand(
-        root, "export-gltf", "Write the planned camera as a glTF 2.0 animation (Blender, three.js)",
-        "PATH.json from flypath plan", "Output FILE.gltf or FILE.glb", addExportOptions, runExport);
+    return makePathCommand(root, "export-gltf",
+                           "Write the planned camera as a glTF 2.0 animation (Blender, three.js)",
+                           "Output FILE.gltf or FILE.glb", addExportOptions, runExport);
 }
 
 }  // namespace flypath::cli

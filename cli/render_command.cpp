@@ -30,8 +30,6 @@ struct RenderCommandOptions : PathCommandOptions {
     bool clean = false;
 };
 
-constexpr long kMaxFrames = 1'000'000;
-
 FrameRange parseFrames(const std::string& text, long count) {
     if (text.empty()) return {0, count};
     const auto colon = text.find(':');
@@ -70,12 +68,8 @@ int runRender(const RenderCommandOptions& options) {
     if (options.size.empty()) {
         checkImagePixels(settings.width, settings.height, options.path + ": render.size");
     }
-    const long count = playbackFrameCount(settings.fps, settings.seconds);
-    if (count > kMaxFrames) {
-        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
-                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
-                             " (a fixed limit; render a long film in parts)"));
-    }
+    const long count =
+        checkedFrameCount(settings.fps, settings.seconds, "; render a long film in parts");
     const FrameRange range = parseFrames(options.frames, count);
     const auto [shardIndex, shardCount] =
         options.shard.empty() ? std::pair{0, 1} : parseShard(options.shard);
@@ -180,8 +174,7 @@ void addRenderOptions(CLI::App& app, RenderCommandOptions& options) {
 
 Command addRenderCommand(CLI::App& root) {
     return makePathCommand(root, "render", "Render the fly-through of a planned path",
-                           "PATH.json from flypath plan", "Output folder for the frames",
-                           addRenderOptions, runRender);
+                           "Output folder for the frames", addRenderOptions, runRender);
 }
 
 }  // namespace flypath::cli

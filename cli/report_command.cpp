@@ -27,17 +27,17 @@ int runReport(const ReportCommandOptions& options) {
     return kExitSuccess;
 }
 
-void addReportOptions(CLI::App& app, ReportCommandOptions& options) {
-    app.add_flag("--no-top-image", options.noTopImage,
-                 "Draw the top view without the rendered scene under it (faster)");
-}
-
 }  // namespace
 
 Command addReportCommand(CLI::App& root) {
     return makePathCommand(
         root, "report", "Write an offline HTML page: top view, roadmap, scored keyframes, charts",
-        "PATH.json written by plan or run", "Output FILE.html", addReportOptions, runReport);
+        "Output FILE.html",
+        [](CLI::App& app, ReportCommandOptions& options) {
+            app.add_flag("--no-top-image", options.noTopImage,
+                         "Draw the top view without the rendered scene under it (faster)");
+        },
+        runReport);
 }
 
 }  // namespace flypath::cli
