@@ -23,10 +23,9 @@ namespace {
 
 // Fixed encoder threads keep the video identical whatever --threads is.
 constexpr const char* kEncoderThreads = "2";
-// x264's constant rate factor and preset: `veryfast` at 16 takes less than half the CPU time
-// of `medium` at 18 (which the encoder shares with the renderer) and is closer to the frames
-// (49.3 against 49.0 dB PSNR in YUV 4:2:0 on the built-in fly-through), for files about a
-// quarter larger (BENCHMARKS.md "Final frames").
+// x264's constant rate factor and preset: the encoder shares the CPU with the renderer, and a
+// fast preset at a lower factor keeps as close to the frames for less CPU time, in somewhat
+// larger files (BENCHMARKS.md "Final frames").
 constexpr const char* kQuality = "16";
 constexpr const char* kPreset = "veryfast";
 

@@ -1,8 +1,8 @@
 #pragma once
 // Large arrays (a model's vertices and triangles, a model file's bytes) in memory the kernel
-// backs with transparent huge pages where it can. First touches of fresh memory cost a page
-// fault per 4 KiB page; on virtual machines those faults are the larger part of loading a
-// model of millions of triangles (BENCHMARKS.md "Large models"). A 2 MiB page takes one.
+// backs with transparent huge pages where it can: a first touch costs a page fault per page, and
+// for models of millions of triangles 4 KiB pages make those faults much of the load time
+// (BENCHMARKS.md "Large models").
 #include <cstddef>
 #include <vector>
 

@@ -1,7 +1,6 @@
 #pragma once
 // Everything a scene JSON file names (README "The scene file", docs/scene_schema.md), with the
-// paper's values as defaults. Parsing and validation live in scene_file.cpp; the schema is
-// documented in README.md.
+// paper's values as defaults; assets reads and checks them (settings_schema.h).
 #include <array>
 #include <cstdint>
 #include <filesystem>

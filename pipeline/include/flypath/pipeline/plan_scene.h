@@ -13,9 +13,8 @@ struct PlanRequest {
     PlannerSettings planner;  // the scene's, with command-line overrides applied
     Criterion criterion = Criterion::Combo;
     int bestOf = 1;
-    // Per-frame thirds error over every playback frame, rendered at this (small) size: it is a
-    // report, and at 160x90 the 450 frames of a 15 s playback cost about 80 evaluations.
-    // Height 0: the render's aspect at framingWidth (heightForRenderAspect).
+    // Per-frame thirds error over every playback frame, rendered small because it is only
+    // reported. Height 0: the render's aspect at framingWidth (heightForRenderAspect).
     bool checkFraming = true;
     int framingWidth = 160;
     int framingHeight = 0;
