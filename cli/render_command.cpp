@@ -4,13 +4,12 @@
 
 #include "commands.h"
 #include "common.h"
-#include "flypath/core/atomic_file.h"
+#include "encode_job.h"
+#include "flypath/assets/frame_manifest.h"
 #include "flypath/core/sha256.h"
-#include "frame_folder.h"
-#include "interrupt.h"
+#include "flypath/pipeline/frame_folder.h"
 #include "keyframe_ref.h"
 #include "render_job.h"
-#include "video.h"
 
 namespace flypath::cli {
 
@@ -30,8 +29,6 @@ struct RenderCommandOptions : PathCommandOptions {
     std::string video;
     bool clean = false;
 };
-
-constexpr long kMaxFrames = 1'000'000;
 
 FrameRange parseFrames(const std::string& text, long count) {
     if (text.empty()) return {0, count};
@@ -71,12 +68,8 @@ int runRender(const RenderCommandOptions& options) {
     if (options.size.empty()) {
         checkImagePixels(settings.width, settings.height, options.path + ": render.size");
     }
-    const long count = playbackFrameCount(settings.fps, settings.seconds);
-    if (count > kMaxFrames) {
-        fail(Error::badInput("--fps x --seconds gives " + std::to_string(count) +
-                             " frames, more than the limit of " + std::to_string(kMaxFrames) +
-                             " (a fixed limit; render a long film in parts)"));
-    }
+    const long count =
+        checkedFrameCount(settings.fps, settings.seconds, "; render a long film in parts");
     const FrameRange range = parseFrames(options.frames, count);
     const auto [shardIndex, shardCount] =
         options.shard.empty() ? std::pair{0, 1} : parseShard(options.shard);
@@ -119,9 +112,9 @@ int runRender(const RenderCommandOptions& options) {
     CreatedOutputs created;
     created.folder(folder);
     checkOutputFile(folder / "frame", {});
-    const bool claimed = std::filesystem::exists(folder / kManifestName);
-    const FrameManifest manifest = claimFrameFolder(folder, wanted);
-    if (!claimed) created.file(folder / kManifestName);
+    const FrameFolderClaim claim = orFail(claimFrameFolder(folder, wanted));
+    if (claim.wroteManifest) created.file(folder / kFrameManifestName);
+    const FrameManifest& manifest = claim.manifest;
     const TemporarySweep sweep = sweepTemporaries(folder, options.clean);
     if (!options.global.quiet && sweep.removed > 0) {
         std::fprintf(stderr, "render: removed %ld temporary files of %s\n", sweep.removed,
@@ -181,8 +174,7 @@ void addRenderOptions(CLI::App& app, RenderCommandOptions& options) {
 
 Command addRenderCommand(CLI::App& root) {
     return makePathCommand(root, "render", "Render the fly-through of a planned path",
-                           "PATH.json from flypath plan", "Output folder for the frames",
-                           addRenderOptions, runRender);
+                           "Output folder for the frames", addRenderOptions, runRender);
 }
 
 }  // namespace flypath::cli
