@@ -18,6 +18,7 @@
 #include "flypath/core/atomic_file.h"
 #include "flypath/pipeline/evaluate.h"
 #include "flypath/pipeline/plan_scene.h"
+#include "flypath/planner/objectives.h"
 #include "flypath/planner/plan.h"
 #include "flypath/report/report.h"
 #include "flypath/report/study.h"
@@ -33,9 +34,6 @@ using OrderedJson = nlohmann::ordered_json;
 
 // ---------------------------------------------------------------------------------------------
 // The groups.
-
-const Criterion kCriteria[] = {Criterion::Thirds, Criterion::Normals, Criterion::Combo,
-                               Criterion::Flat, Criterion::Random};
 
 // The paper's path types study (section 4.1): the combo criterion with the path's settings
 // changed.
@@ -88,8 +86,8 @@ std::vector<StudyGroup> studyGroups(bool variations, const std::string& only) {
         for (const PathType& type : kPathTypes)
             all.push_back({type.name, Criterion::Combo, type.overrides, {}});
     } else {
-        for (Criterion criterion : kCriteria)
-            all.push_back({criterionName(criterion), criterion, "", {}});
+        for (const CriterionPlan& plan : criteria())
+            all.push_back({criterionName(plan.criterion), plan.criterion, "", {}});
     }
     if (only.empty()) return all;
     std::vector<StudyGroup> chosen;

@@ -1,6 +1,7 @@
-# The PRM (the paper's Algorithm 1, deterministic and parallel), the criteria and baselines, and
-# the playback spline. Sees scoring's types only: views are scored by a callback it is handed.
+# The objectives and criteria, the PRM (the paper's Algorithm 1, deterministic and parallel), the
+# baselines, and the playback spline. Sees scoring's types only: views are scored by a callback
+# it is handed.
 flypath_module(planner
-  SOURCES src/prm.cpp src/criteria.cpp src/spline.cpp
+  SOURCES src/objectives.cpp src/prm.cpp src/criteria.cpp src/spline.cpp
   PUBLIC flypath::core flypath::scoring
   PRIVATE TBB::tbb)

@@ -8,6 +8,7 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/scoring/evaluation.h"
 
 namespace flypath {
@@ -68,7 +69,8 @@ Evaluation ViewEvaluator::evaluateOne(const CameraConfig& config, ImageBuffers& 
                         return scene_.pointVisible(pose.position, settings.pointsOfInterest[i]);
                     });
     }
-    evaluation.quality = quality(evaluation.scores, criterion_, scoring_.coverageWeight);
+    evaluation.quality =
+        objectiveOf(criterion_).quality(evaluation.scores, scoring_.coverageWeight);
     return evaluation;
 }
 

@@ -3,6 +3,7 @@
 #include <string>
 #include <utility>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/planner/plan.h"
 #include "flypath/scoring/evaluation.h"
 
@@ -94,8 +95,14 @@ Expected<PlannedPath> planRandomWalk(const PlanningProblem& problem) {
 
 Expected<PlannedPath> planPath(const PlanningProblem& problem, const PlanCallbacks& callbacks,
                                const PrmOptions& options) {
-    if (problem.criterion == Criterion::Flat) return planFlat(problem);
-    if (problem.criterion == Criterion::Random) return planRandomWalk(problem);
+    switch (criterionPlan(problem.criterion).mode) {
+        case PlannerMode::Flat:
+            return planFlat(problem);
+        case PlannerMode::RandomWalk:
+            return planRandomWalk(problem);
+        case PlannerMode::Prm:
+            break;
+    }
 
     PrmPlanner planner(problem, options);
     if (callbacks.selection) planner.setSelectionObserver(callbacks.selection);

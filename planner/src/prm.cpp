@@ -6,23 +6,10 @@
 #include <glm/gtc/constants.hpp>
 #include <utility>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/scoring/evaluation.h"
 
 namespace flypath {
-
-double criterionValue(const CriterionValues& values, Criterion criterion) {
-    switch (criterion) {
-        case Criterion::Thirds:
-            return values.thirds;
-        case Criterion::Normals:
-            return values.normals;
-        case Criterion::Combo:
-        case Criterion::Flat:
-        case Criterion::Random:
-            break;
-    }
-    return values.combo;
-}
 
 const char* planStatusName(PlanStatus status) {
     switch (status) {
@@ -42,8 +29,9 @@ const char* planStatusName(PlanStatus status) {
 
 PrmPlanner::PrmPlanner(PlanningProblem problem, PrmOptions options)
     : problem_(std::move(problem)), options_(options) {
-    highWeight_ = highWeightQuality(problem_.planner, problem_.criterion);
-    threshold_ = criterionValue(problem_.planner.expansionStart, problem_.criterion);
+    const Objective& objective = objectiveOf(problem_.criterion);
+    highWeight_ = objective.highWeightQuality(problem_.planner);
+    threshold_ = problem_.planner.expansionStart.*objective.expansionStart;
 }
 
 void PrmPlanner::setSelectionObserver(std::function<void(const SelectionTrace&)> observer) {
@@ -325,9 +313,7 @@ bool fitLinear(const std::vector<std::array<double, 3>>& xs, const std::vector<d
 }  // namespace
 
 bool PrmPlanner::framingFit(int level, double& pitchSlope, std::vector<int>& members) const {
-    if (!options_.refineFraming ||
-        (problem_.criterion != Criterion::Thirds && problem_.criterion != Criterion::Combo))
-        return false;
+    if (!options_.refineFraming || !objectiveOf(problem_.criterion).refinesFraming) return false;
     members.clear();
     std::vector<std::array<double, 3>> xs;
     std::vector<double> offsets;

@@ -13,6 +13,7 @@
 #include "flypath/pipeline/plan_scene.h"
 #include "flypath/pipeline/playback.h"
 #include "flypath/pipeline/scene_loader.h"
+#include "flypath/planner/objectives.h"
 #include "flypath/planner/prm.h"
 #include "flypath/planner/spline.h"
 #include "flypath/scoring/evaluation.h"
@@ -638,25 +639,6 @@ std::string lineChart(const LineChart& chart) {
 // ---------------------------------------------------------------------------------------------
 // The page.
 
-const char* qualityDefinition(Criterion criterion) {
-    switch (criterion) {
-        case Criterion::Thirds:
-            return "thirds: quality = 1 &minus; thirds error (the rule of thirds alone)";
-        case Criterion::Normals:
-            return "normals: quality = normals fraction (surfaces facing the camera alone)";
-        case Criterion::Combo:
-            return "combo: quality = weight = (1 &minus; thirds error) + normals fraction "
-                   "(the paper's Eq. 2)";
-        case Criterion::Flat:
-            return "flat baseline: constant height and pitch (the best root's); the combo weight "
-                   "is reported but did not steer anything";
-        case Criterion::Random:
-            return "random baseline: a random walk with the same deltas; the combo weight is "
-                   "reported but did not steer anything";
-    }
-    return "";
-}
-
 std::string stat(const std::string& value, const std::string& label) {
     return "<div class=\"stat\"><b>" + value + "</b><span>" + label + "</span></div>";
 }
@@ -865,7 +847,7 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
     page << "<p class=\"lead\">The camera flies once along the orbit around the subject of <code>"
          << htmlEscape(sceneName(path)) << "</code>, through " << path.keyframes.size()
          << " keyframes chosen by the <b>" << criterionName(path.criterion) << "</b> criterion ("
-         << qualityDefinition(path.criterion) << "). It stays between height "
+         << criterionPlan(path.criterion).summary << "). It stays between height "
          << formatNumber(heightMin, 1) << " and " << formatNumber(heightMax, 1) << " and looks "
          << formatNumber(pitchMin, 0) << "&ndash;" << formatNumber(pitchMax, 0)
          << "&deg; below the horizon. The best view is keyframe " << best << " (quality "
@@ -965,10 +947,9 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
                            "keyframe", "quality", indices,
                            series([](const PathKeyframe& k) { return k.quality; })};
     qualityChart.colour = "#6a3d9a";
-    if (path.criterion == Criterion::Thirds || path.criterion == Criterion::Normals ||
-        path.criterion == Criterion::Combo) {
+    if (const CriterionPlan& plan = criterionPlan(path.criterion); plan.mode == PlannerMode::Prm) {
         qualityChart.haveThreshold = true;
-        qualityChart.threshold = highWeightQuality(path.planner, path.criterion);
+        qualityChart.threshold = plan.objective.highWeightQuality(path.planner);
         qualityChart.thresholdLabel = "high-weight list";
     }
     LineChart thirdsChart{"Thirds error (lower is better)", "keyframe", "thirds error", indices,

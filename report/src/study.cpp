@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/report/report.h"
 
 namespace flypath {
@@ -234,15 +235,11 @@ std::string studyHtml(const StudyRecord& record, const std::vector<StudyResult>&
     return page.str();
 }
 
-double criterionMeasure(const StudyResult& r) {
-    switch (r.group->criterion) {
-        case Criterion::Thirds:
-            return r.meanThirds;
-        case Criterion::Normals:
-            return r.meanNormals;
-        default:
-            return r.meanWeight;
-    }
+double criterionMeasure(const StudyResult& result) {
+    const Objective& objective = objectiveOf(result.group->criterion);
+    double sum = 0.0;
+    for (const ScoredView& view : result.views) sum += objective.measure(view.evaluation.scores);
+    return sum / double(std::max<std::size_t>(1, result.views.size()));
 }
 
 std::string studyRecordToJson(const StudyRecord& record) {

@@ -271,23 +271,4 @@ void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int 
         settings.framing ? framingShare(subject, width, height, settings.framingMargin) : 0.0;
 }
 
-double quality(const ViewScores& scores, Criterion criterion, double coverageWeight) {
-    double q = scores.weight;
-    switch (criterion) {
-        case Criterion::Thirds:
-            q = std::max(0.0, 1.0 - scores.thirdsError - scores.framingPenalty);
-            break;
-        case Criterion::Normals:
-            q = scores.normalsFraction;
-            break;
-        case Criterion::Combo:
-        case Criterion::Flat:
-        case Criterion::Random:
-            q = std::max(0.0, scores.weight - scores.framingPenalty);
-            break;
-    }
-    if (!scores.subjects.empty()) q *= 1.0 - coverageWeight * (1.0 - scores.coverage);
-    return q;
-}
-
 }  // namespace flypath

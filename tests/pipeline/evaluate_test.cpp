@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/scoring/evaluation.h"
 #include "support/test_support.h"
 
@@ -156,7 +157,7 @@ TEST(Evaluate, ScoresAreRecomputableFromTheBuffers) {
             EXPECT_EQ(scratch.width, 160);
             EXPECT_EQ(scratch.height, 120);
             expectSameScores(evaluation.scores, scoreView(scratch, evaluator.scoring()));
-            EXPECT_EQ(evaluation.quality, quality(evaluation.scores, criterion));
+            EXPECT_EQ(evaluation.quality, objectiveOf(criterion).quality(evaluation.scores));
         }
     }
 }

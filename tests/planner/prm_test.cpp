@@ -10,6 +10,7 @@
 #include <glm/gtc/constants.hpp>
 #include <map>
 
+#include "flypath/planner/objectives.h"
 #include "flypath/scoring/evaluation.h"
 #include "support/analytic_evaluation.h"
 
@@ -265,7 +266,7 @@ TEST(Prm, HighWeightListHoldsExactlyTheNodesAboveItsThreshold) {
         problem.criterion = criterion;
         PrmPlanner planner(problem);
         ASSERT_EQ(planner.solve(Termination{}), PlanStatus::Solved);
-        const double threshold = highWeightQuality(problem.planner, criterion);
+        const double threshold = objectiveOf(criterion).highWeightQuality(problem.planner);
         std::vector<int> expected;
         for (std::size_t i = 0; i < planner.roadmap().size(); ++i) {
             const RoadmapNode& node = planner.roadmap()[i];
@@ -525,7 +526,7 @@ Evaluation framingEvaluation(const CameraConfig& c, Criterion criterion) {
     e.scores.thirdsError = std::min(1.0, std::abs(offset));
     e.scores.normalsFraction = 0.3 - 0.002 * std::abs(c.pitchDeg - 20.0);
     e.scores.weight = (1.0 - e.scores.thirdsError) + e.scores.normalsFraction;
-    e.quality = e.valid ? quality(e.scores, criterion) : 0.0;
+    e.quality = e.valid ? objectiveOf(criterion).quality(e.scores) : 0.0;
     e.clearance = c.height;
     return e;
 }

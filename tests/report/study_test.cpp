@@ -98,6 +98,9 @@ TEST(StudyResults, TableAndPageShowEveryGroup) {
     results[0].best = bestPlan(record.groups[0]);
     results[0].path.keyframes.resize(12);
     results[0].meanThirds = 0.02;
+    results[0].views.resize(2);
+    results[0].views[0].evaluation.scores.thirdsError = 0.01;
+    results[0].views[1].evaluation.scores.thirdsError = 0.03;
     results[0].averageWeight = criterionMeasure(results[0]);
     results[0].plansOk = 2;
     results[1].group = &record.groups[1];

@@ -152,18 +152,6 @@ TEST(Scores, WeightIsOneMinusThirdsErrorPlusNormalsFraction) {
     EXPECT_EQ(scores.weight, (1.0 - scores.thirdsError) + scores.normalsFraction);
 }
 
-TEST(Scores, QualityByCriterion) {
-    ViewScores scores;
-    scores.thirdsError = 0.1;
-    scores.normalsFraction = 0.3;
-    scores.weight = 1.2;
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Thirds), 0.9);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Normals), 0.3);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Combo), 1.2);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Flat), 1.2);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Random), 1.2);
-}
-
 TEST(Scores, ContourPicksTheLargerOfTwoBlobs) {
     ImageBuffers view = emptyView();
     fillColor(view, {10, 10, 30, 30}, 1.0f, 1.0f, 1.0f);
@@ -323,7 +311,7 @@ TEST(Framing, ShareOfTheSubjectsBoxOutsideTheMarginOfTheFrame) {
     EXPECT_DOUBLE_EQ(framingShare({}, 100, 50, 0.1), 0.0);  // nothing in view
 }
 
-TEST(Framing, ThePenaltyComesOffTheThirdsAndComboQualities) {
+TEST(Framing, ApplyingSetsThePenaltyAndLeavesTheWeight) {
     ViewScores scores;
     scores.thirdsError = 0.1;
     scores.normalsFraction = 0.2;
@@ -335,18 +323,10 @@ TEST(Framing, ThePenaltyComesOffTheThirdsAndComboQualities) {
         return s;
     }());
     EXPECT_DOUBLE_EQ(scores.framingPenalty, 0.5);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Thirds), 0.4);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Combo), 0.6);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Flat), 0.6);
-    EXPECT_DOUBLE_EQ(quality(scores, Criterion::Normals), 0.2);  // no framing term
-    EXPECT_DOUBLE_EQ(scores.weight, 1.1);                        // the paper's Eq. 2 as it was
+    EXPECT_DOUBLE_EQ(scores.weight, 1.1);  // the paper's Eq. 2 as it was
     settings.framing = false;
     applyFraming(scores, {20, 35, 40, 55}, 100, 50, settings);
     EXPECT_EQ(scores.framingPenalty, 0.0);
-    EXPECT_EQ(quality(scores, Criterion::Combo), 1.1);
-    // Never below the hard fail's 0.
-    scores.framingPenalty = 1.0;
-    EXPECT_EQ(quality(scores, Criterion::Thirds), 0.0);
 }
 
 }  // namespace
@@ -381,9 +361,6 @@ TEST(SeveralSubjects, CoverageRewardsSeeingEverySubject) {
     EXPECT_NEAR(scores.coverage, (1.0 + 3.0 * 0.04) / 4.0, 1e-12);
     // The union's scores are the paper's: top of the union at row 40.
     EXPECT_NEAR(scores.thirdsError, std::abs(0.40 - 1.0 / 3.0), 1e-12);
-    const double base = quality(scores, Criterion::Combo);
-    EXPECT_NEAR(quality(scores, Criterion::Combo, 0.5),
-                base * (1.0 - 0.5 * (1.0 - scores.coverage)), 1e-12);
 }
 
 TEST(SeveralSubjects, OneSubjectKeepsThePapersScores) {
@@ -392,7 +369,6 @@ TEST(SeveralSubjects, OneSubjectKeepsThePapersScores) {
     const ViewScores scores = scoreView(view, ScoringSettings{});
     EXPECT_TRUE(scores.subjects.empty());
     EXPECT_EQ(scores.coverage, 1.0);
-    EXPECT_EQ(quality(scores, Criterion::Combo, 0.5), quality(scores, Criterion::Combo));
 }
 
 TEST(SeveralSubjects, PointsAreFramedNearAThirdsIntersectionWhenVisible) {

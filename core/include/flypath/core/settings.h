@@ -17,8 +17,9 @@
 
 namespace flypath {
 
-// How the subject is found in a view, what the planner maximizes (README "Commands", score) and
-// the world around the subject.
+// How the subject is found in a view, what the planner maximizes and how it searches (README
+// "Commands", plan: planner/objectives.h maps each criterion to an objective and a planner mode)
+// and the world around the subject.
 enum class Detector { Mask, Contour };
 enum class Criterion { Thirds, Normals, Combo, Flat, Random };
 enum class EnvironmentType { Underwater, Studio };
@@ -115,6 +116,7 @@ struct CameraSettings {
     double maxHeightRate = 0.0;  // scene units a second
 };
 
+// A setting with one value an objective (planner/objectives.h).
 struct CriterionValues {
     double thirds = 0.0;
     double normals = 0.0;
@@ -129,7 +131,8 @@ struct PlannerSettings {
     std::uint64_t seed = 7;
     long maxEvaluations = 50'000;
     // High-weight list membership: a thirds error at most highWeightThirdsError (the paper's 0.04),
-    // a normals fraction or combo weight at least these (highWeightQuality gives the quality).
+    // a normals fraction or combo weight at least these (Objective::highWeightQuality gives the
+    // quality).
     double highWeightThirdsError = 0.04;
     double highWeightNormals = 0.25;
     double highWeightCombo = 1.21;
@@ -140,18 +143,6 @@ struct PlannerSettings {
     double pitchLimitMinDeg = -10.0;  // clamp range for children (degrees below the horizon)
     double pitchLimitMaxDeg = 60.0;
 };
-
-// The quality a node needs to join the high-weight list under `criterion` (thirds: 1 - error).
-inline double highWeightQuality(const PlannerSettings& planner, Criterion criterion) {
-    switch (criterion) {
-        case Criterion::Thirds:
-            return 1.0 - planner.highWeightThirdsError;
-        case Criterion::Normals:
-            return planner.highWeightNormals;
-        default:
-            return planner.highWeightCombo;
-    }
-}
 
 struct EvaluationSettings {
     // The evaluation render's size. Height 0 (the default, when a scene file gives no

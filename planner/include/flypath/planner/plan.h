@@ -1,7 +1,7 @@
 #pragma once
-// A whole plan by criterion: the PRM for thirds/normals/combo, the paper's two baselines (flat,
-// random), and best-of-N. Still free of rendering: everything comes through the problem's
-// scorer, so tests run it on analytic scores.
+// A whole plan by criterion: the PRM or one of the paper's two baselines, as the criterion's
+// planner mode says (objectives.h), and best-of-N. Still free of rendering: everything comes
+// through the problem's scorer, so tests run it on analytic scores.
 #include <functional>
 #include <vector>
 

@@ -45,7 +45,8 @@ struct PlanningProblem {
     // The playback's duration, for the motion limits: a child may change pitch, yaw and height
     // by at most kRateShare of what the limit allows over one keyframe's share of it.
     double seconds = 15.0;
-    Criterion criterion = Criterion::Combo;  // picks the thresholds; quality comes from scorer
+    // Its objective's thresholds (objectives.h) steer the search; the quality comes from scorer.
+    Criterion criterion = Criterion::Combo;
     BatchScorer scorer;
     GroundHeight groundHeight = [](double, double) { return -1e300; };
 };
@@ -76,9 +77,6 @@ double pointDemandBonus(const ViewScores& scores, const std::vector<int>& framed
 // pitch stays within pitchWindow of `reference`, the yaw within yawWindow of it.
 CameraConfig aimAt(CameraConfig config, const glm::dvec3& point, const PlanningProblem& problem,
                    const CameraConfig& reference, double radiusWindow);
-
-// The value of a per-criterion setting (the baselines use combo's).
-double criterionValue(const CriterionValues& values, Criterion criterion);
 
 struct RoadmapNode {
     CameraConfig config;

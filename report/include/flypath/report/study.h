@@ -56,8 +56,8 @@ struct StudyResult {
 // The group's best successful plan by average quality; ties keep the lower seed. Null when
 // every plan failed.
 const StudyPlan* bestPlan(const StudyGroup& group);
-// The paper's "Avg Weight" of a result: the mean of its own criterion's measure (thirds error,
-// normals fraction, or weight for combo and the baselines).
+// The paper's "Avg Weight" of a result: the mean over its views of its criterion's objective's
+// measure (thirds error, normals fraction, or weight for combo and the baselines).
 double criterionMeasure(const StudyResult& result);
 
 // The paper's Table 2 columns (and three more), one row a group, in Markdown.

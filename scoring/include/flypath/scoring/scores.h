@@ -80,11 +80,6 @@ double framingShare(const ScreenRect& rect, int width, int height, double margin
 void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int height,
                   const ScoringSettings& settings);
 
-// The planner's quality of a node by criterion: thirds 1 - thirdsError - framingPenalty, normals
-// normalsFraction, combo (and the baselines, which report it) weight - framingPenalty; never
-// below 0. With several subjects it is multiplied by 1 - coverageWeight x (1 - coverage).
-double quality(const ViewScores& scores, Criterion criterion, double coverageWeight = 0.0);
-
 // Sets scores.points: each point's projection into the width x height view from `pose`, its
 // distance to the nearest thirds intersection and whether it is framed. `visible(i)` is the
 // occlusion test of point i (the renderer's ray test).
