@@ -2,6 +2,6 @@
 # baselines, and the playback spline. Sees scoring's types only: views are scored by a callback
 # it is handed.
 flypath_module(planner
-  SOURCES src/objectives.cpp src/prm.cpp src/criteria.cpp src/spline.cpp
+  SOURCES src/objectives.cpp src/prm.cpp src/plan.cpp src/spline.cpp
   PUBLIC flypath::core flypath::scoring
   PRIVATE TBB::tbb)

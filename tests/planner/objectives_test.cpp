@@ -88,7 +88,7 @@ TEST(Objectives, ThePapersThresholdsAsQualities) {
     EXPECT_EQ(planner.expansionStart.*objectiveOf(Criterion::Combo).expansionStart, 0.90);
 }
 
-TEST(Criteria, EveryNameHasOneRowThatParsesBack) {
+TEST(CriteriaTable, EveryNameHasOneRowThatParsesBack) {
     const auto names = enumNames(Criterion{});
     ASSERT_EQ(criteria().size(), names.size());
     std::set<std::string> seen;
@@ -104,7 +104,7 @@ TEST(Criteria, EveryNameHasOneRowThatParsesBack) {
     }
 }
 
-TEST(Criteria, TheBaselinesArePlannerModesThatReportTheComboQuality) {
+TEST(CriteriaTable, TheBaselinesArePlannerModesThatReportTheComboQuality) {
     EXPECT_EQ(criterionPlan(Criterion::Flat).mode, PlannerMode::Flat);
     EXPECT_EQ(criterionPlan(Criterion::Random).mode, PlannerMode::RandomWalk);
     EXPECT_EQ(&objectiveOf(Criterion::Flat), &objectiveOf(Criterion::Combo));

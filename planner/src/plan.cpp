@@ -1,10 +1,11 @@
-// Plans by criterion: the PRM criteria, the paper's two baselines and best-of-N.
+// A whole plan (plan.h): the PRM or a baseline by the criterion's planner mode, and best-of-N.
+#include "flypath/planner/plan.h"
+
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "flypath/planner/objectives.h"
-#include "flypath/planner/plan.h"
 #include "flypath/scoring/evaluation.h"
 
 namespace flypath {

@@ -1,9 +1,10 @@
 // Plans by criterion: the baselines and best-of-N, on an analytic scorer.
+#include "flypath/planner/plan.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "flypath/planner/plan.h"
 #include "flypath/scoring/evaluation.h"
 #include "support/analytic_evaluation.h"
 
