@@ -16,7 +16,6 @@ add_library(flypath_cli STATIC
   score_command.cpp
   still_command.cpp
   report_command.cpp
-  study.cpp
   study_command.cpp
 )
 add_library(flypath::cli ALIAS flypath_cli)

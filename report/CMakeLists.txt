@@ -1,5 +1,5 @@
-# The report and the study as pages: data in, HTML and SVG out. The style sheet is
-# report/report.css, built into the library as a string.
+# The report and the study as pages (data in, HTML and SVG out), and the study's planning and
+# shard merging. The style sheet is report/report.css, built into the library as a string.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/report.css FLYPATH_REPORT_CSS)
 set(css_header ${CMAKE_CURRENT_BINARY_DIR}/generated/report_css.h)
 file(CONFIGURE OUTPUT ${css_header} CONTENT
@@ -8,7 +8,7 @@ file(CONFIGURE OUTPUT ${css_header} CONTENT
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report.css)
 
 flypath_module(report
-  SOURCES src/report.cpp src/study.cpp
+  SOURCES src/report.cpp src/study.cpp src/study_plan.cpp src/study_merge.cpp
   PUBLIC flypath::pipeline
   PRIVATE nlohmann_json::nlohmann_json TBB::tbb fmt::fmt)
 target_include_directories(flypath_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
