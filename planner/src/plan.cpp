@@ -1,9 +1,11 @@
-// Plans by criterion: the PRM criteria, the paper's two baselines and best-of-N.
+// A whole plan (plan.h): the PRM or a baseline by the criterion's planner mode, and best-of-N.
+#include "flypath/planner/plan.h"
+
 #include <optional>
 #include <string>
 #include <utility>
 
-#include "flypath/planner/plan.h"
+#include "flypath/planner/objectives.h"
 #include "flypath/scoring/evaluation.h"
 
 namespace flypath {
@@ -94,8 +96,14 @@ Expected<PlannedPath> planRandomWalk(const PlanningProblem& problem) {
 
 Expected<PlannedPath> planPath(const PlanningProblem& problem, const PlanCallbacks& callbacks,
                                const PrmOptions& options) {
-    if (problem.criterion == Criterion::Flat) return planFlat(problem);
-    if (problem.criterion == Criterion::Random) return planRandomWalk(problem);
+    switch (criterionPlan(problem.criterion).mode) {
+        case PlannerMode::Flat:
+            return planFlat(problem);
+        case PlannerMode::RandomWalk:
+            return planRandomWalk(problem);
+        case PlannerMode::Prm:
+            break;
+    }
 
     PrmPlanner planner(problem, options);
     if (callbacks.selection) planner.setSelectionObserver(callbacks.selection);
