@@ -1,8 +1,10 @@
 # The Embree scene, ray packets, shading and the procedural environment. Reads no files: the
 # subject arrives as a Model (pipeline/scene_loader.h loads it through assets).
 flypath_module(renderer
-  SOURCES src/environment.cpp src/render_scene.cpp src/subject_hierarchy.cpp
-          src/texture_filter.cpp
+  SOURCES src/adaptive_sampling.cpp src/embree_scene.cpp src/environment.cpp
+          src/environment_studio.cpp src/environment_underwater.cpp src/render_scene.cpp
+          src/sample_pattern.cpp src/seafloor_patterns.cpp src/subject_hierarchy.cpp
+          src/surfaces.cpp src/texture_filter.cpp src/tile_loop.cpp
   PUBLIC flypath::core
   PRIVATE embree TBB::tbb)
 # Shading calls sqrt and friends for every sample: without errno (which nothing here reads) they

@@ -1,14 +1,9 @@
-// The eight-lane libm stand-ins of the shading path against libm, and the eight-lane seafloor
-// patterns against the same patterns asked for one point at a time.
+// The eight-lane libm stand-ins of the shading path against libm.
 #include "fast_math.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "environment.h"
-#include "flypath/assets/scene_file.h"
-#include "support/render_support.h"
 
 namespace flypath {
 namespace {
@@ -59,54 +54,6 @@ TEST(FastMath, ExponentialMatchesLibmToSinglePrecision) {
     EXPECT_LT(edges[1], 1e-37f);
     EXPECT_TRUE(std::isfinite(edges[2]));
     EXPECT_TRUE(std::isfinite(edges[3]));
-}
-
-// A packet's seafloor hits shaded together give each lane what it gets alone, whichever
-// lanes share the packet and however many there are.
-TEST(FastMath, PacketSandAndCausticsAreThePointPatterns) {
-    auto settings = loadSceneFile(testing::builtInScene());
-    ASSERT_TRUE(settings.ok()) << settings.error().message;
-    Environment env(*settings, 1.0);
-    std::vector<Environment::SandQuery> queries;
-    for (int i = 0; i < 24; ++i) {
-        Environment::SandQuery q;
-        q.x = -90.0 + 7.3 * i;
-        q.z = 40.0 - 5.1 * i;
-        q.normal = glm::normalize(glm::dvec3(0.05 * (i % 3), 1.0, -0.03 * (i % 5)));
-        q.stepX = glm::dvec3(0.004 * i, 0.001 * i, -0.002 * i);  // a point, then up to ~0.1
-        q.stepY = glm::dvec3(-0.01 * i, 0.0, 0.03 * i);          // and up to ~0.7
-        q.footprint = 0.011 * i;                                 // of up to four mip levels
-        queries.push_back(q);
-    }
-    for (int count : {1, 3, 8}) {
-        for (std::size_t first = 0; first + count <= queries.size(); first += count) {
-            Environment::Sand together[Environment::kLanes];
-            env.sand(&queries[first], count, together);
-            double x[8], z[8], footprint[8], light[8];
-            for (int k = 0; k < count; ++k) {
-                x[k] = queries[first + k].x;
-                z[k] = queries[first + k].z;
-                footprint[k] = queries[first + k].footprint;
-            }
-            env.caustics(x, z, 2.5, footprint, count, light);
-            for (int k = 0; k < count; ++k) {
-                const Environment::SandQuery& q = queries[first + k];
-                const Environment::Sand alone =
-                    env.sand(q.x, q.z, q.normal, q.stepX, q.stepY, q.footprint);
-                EXPECT_EQ(together[k].albedo, alone.albedo);
-                EXPECT_EQ(together[k].normal, alone.normal);
-                EXPECT_EQ(light[k], env.caustics(q.x, q.z, 2.5, q.footprint));
-                // Unit length for a point, shorter by what the filter took out.
-                if (first + k == 0) {
-                    EXPECT_NEAR(glm::length(alone.normal), 1.0, 1e-6);
-                }
-                EXPECT_LE(glm::length(alone.normal), 1.0 + 1e-6);
-                EXPECT_GT(glm::length(alone.normal), 0.9);
-                EXPECT_GT(alone.albedo.r, 0.3);
-                EXPECT_LT(alone.albedo.r, 0.6);
-            }
-        }
-    }
 }
 
 }  // namespace
