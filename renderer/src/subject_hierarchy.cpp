@@ -39,11 +39,11 @@ struct Cell {
 
 }  // namespace
 
-SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
-                                   const TriangleFilter& keep) {
-    Box bounds;
-    // The exact bounds of the triangles' vertices, in parallel (min and max do not depend on
-    // the order).
+namespace {
+
+// The exact bounds of the triangles' vertices, in parallel (min and max do not depend on the
+// order).
+Box triangleBounds(const std::vector<TriangleMesh>& meshes) {
     tbb::enumerable_thread_specific<Box> partial;
     for (const TriangleMesh& mesh : meshes) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
@@ -58,104 +58,136 @@ SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
                               }
                           });
     }
+    Box bounds;
     for (const Box& box : partial) bounds.extend(box);
-    if (bounds.empty()) return;
+    return bounds;
+}
 
-    const glm::vec3 extent = bounds.max - bounds.min;
-    const float longest = std::max({extent.x, extent.y, extent.z});
-    const float cellSize = longest > 0.0f ? longest / float(kGridCells) : 1.0f;
+// A grid of cubic cells over `bounds`, kGridCells along its longest side.
+struct Grid {
+    Box bounds;
+    float cellSize = 1.0f;
     std::array<int, 3> dims{};
-    for (int a = 0; a < 3; ++a) {
-        dims[a] = std::clamp(int(std::ceil(extent[a] / cellSize)), 1, kGridCells);
-    }
-    const std::size_t cellCount = std::size_t(dims[0]) * dims[1] * dims[2];
+    std::size_t cellCount = 0;
 
-    // Each thread bins into a grid of its own; merging by min and max gives the same boxes
-    // whatever the thread count and schedule.
+    Grid(const Box& box, int cellsAlongLongest) : bounds(box) {
+        const glm::vec3 extent = bounds.max - bounds.min;
+        const float longest = std::max({extent.x, extent.y, extent.z});
+        cellSize = longest > 0.0f ? longest / float(cellsAlongLongest) : 1.0f;
+        for (int a = 0; a < 3; ++a) {
+            dims[a] = std::clamp(int(std::ceil(extent[a] / cellSize)), 1, cellsAlongLongest);
+        }
+        cellCount = std::size_t(dims[0]) * dims[1] * dims[2];
+    }
+    std::size_t cellOf(const glm::vec3& p) const {
+        std::size_t cell = 0;
+        for (int axis = 2; axis >= 0; --axis) {
+            const int at =
+                std::clamp(int((p[axis] - bounds.min[axis]) / cellSize), 0, dims[axis] - 1);
+            cell = cell * std::size_t(dims[axis]) + std::size_t(at);
+        }
+        return cell;
+    }
+};
+
+// The union of the bounds of the kept triangles whose centroid falls in each cell. Each thread
+// bins into a grid of its own; merging by min and max gives the same boxes whatever the thread
+// count and schedule.
+std::vector<Box> binTriangles(const std::vector<TriangleMesh>& meshes,
+                              const SubjectHierarchy::TriangleFilter& keep, const Grid& grid) {
     tbb::enumerable_thread_specific<std::vector<Box>> grids(
-        [&] { return std::vector<Box>(cellCount); });
+        [&] { return std::vector<Box>(grid.cellCount); });
     for (const TriangleMesh& mesh : meshes) {
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
                           [&](const tbb::blocked_range<std::size_t>& r) {
-                              std::vector<Box>& grid = grids.local();
+                              std::vector<Box>& cells = grids.local();
                               for (std::size_t i = r.begin(); i != r.end(); ++i) {
                                   const glm::uvec3 t = mesh.triangles[i];
                                   const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y],
                                                   c = mesh.positions[t.z];
                                   if (keep && !keep(a, b, c)) continue;
-                                  const glm::vec3 centroid = (a + b + c) * (1.0f / 3.0f);
-                                  std::size_t cell = 0;
-                                  for (int axis = 2; axis >= 0; --axis) {
-                                      const int at = std::clamp(
-                                          int((centroid[axis] - bounds.min[axis]) / cellSize), 0,
-                                          dims[axis] - 1);
-                                      cell = cell * std::size_t(dims[axis]) + std::size_t(at);
-                                  }
-                                  Box& box = grid[cell];
+                                  Box& box = cells[grid.cellOf((a + b + c) * (1.0f / 3.0f))];
                                   box.min = glm::min(box.min, glm::min(a, glm::min(b, c)));
                                   box.max = glm::max(box.max, glm::max(a, glm::max(b, c)));
                               }
                           });
     }
-    std::vector<Box> merged(cellCount);
-    for (const std::vector<Box>& grid : grids) {
-        for (std::size_t i = 0; i < cellCount; ++i) merged[i].extend(grid[i]);
+    std::vector<Box> merged(grid.cellCount);
+    for (const std::vector<Box>& cells : grids) {
+        for (std::size_t i = 0; i < grid.cellCount; ++i) merged[i].extend(cells[i]);
     }
-    grids.clear();
+    return merged;
+}
 
+// The cells with triangles, their boxes a little wider than the triangles: single-precision
+// rays hit within rounding of them.
+std::vector<Cell> occupiedCells(const std::vector<Box>& merged, const Grid& grid) {
     std::vector<Cell> cells;
-    for (std::size_t i = 0; i < cellCount; ++i) {
+    const std::array<int, 3>& dims = grid.dims;
+    for (std::size_t i = 0; i < merged.size(); ++i) {
         if (merged[i].empty()) continue;
         Cell cell;
         cell.index = std::uint32_t(i);
         cell.at = {int(i % dims[0]), int(i / dims[0] % dims[1]), int(i / dims[0] / dims[1])};
-        // A little wider than the triangles: single-precision rays hit within rounding of them.
         const glm::vec3 scale = glm::max(glm::abs(merged[i].min), glm::abs(merged[i].max)) +
                                 (merged[i].max - merged[i].min);
         const glm::vec3 pad = scale * (8.0f * FLT_EPSILON);
         cell.box = {merged[i].min - pad, merged[i].max + pad};
         cells.push_back(cell);
     }
-    nodes_.reserve(2 * cells.size());
-    // Median splits on the cells' grid positions, along the widest axis: the tree depends only
-    // on the set of cells, so it is the same on any machine.
-    struct Builder {
-        std::vector<Node>& nodes;
-        Box build(Cell* begin, Cell* end) {
-            const std::size_t self = nodes.size();
-            nodes.emplace_back();
-            Box box;
-            if (end - begin == 1) {
-                box = begin->box;
-            } else {
-                std::array<int, 3> lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{-1, -1, -1};
-                for (const Cell* c = begin; c != end; ++c) {
-                    for (int a = 0; a < 3; ++a) {
-                        lo[a] = std::min(lo[a], c->at[a]);
-                        hi[a] = std::max(hi[a], c->at[a]);
-                    }
+    return cells;
+}
+
+// Median splits on the cells' grid positions, along the widest axis: the tree depends only on
+// the set of cells, so it is the same on any machine. Nodes are stored depth-first.
+template <class Node>
+struct TreeBuilder {
+    std::vector<Node>& nodes;
+    Box build(Cell* begin, Cell* end) {
+        const std::size_t self = nodes.size();
+        nodes.emplace_back();
+        Box box;
+        if (end - begin == 1) {
+            box = begin->box;
+        } else {
+            std::array<int, 3> lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{-1, -1, -1};
+            for (const Cell* c = begin; c != end; ++c) {
+                for (int a = 0; a < 3; ++a) {
+                    lo[a] = std::min(lo[a], c->at[a]);
+                    hi[a] = std::max(hi[a], c->at[a]);
                 }
-                int axis = 0;
-                for (int a = 1; a < 3; ++a) {
-                    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
-                }
-                Cell* middle = begin + (end - begin) / 2;
-                std::nth_element(begin, middle, end, [axis](const Cell& x, const Cell& y) {
-                    return x.at[axis] != y.at[axis] ? x.at[axis] < y.at[axis] : x.index < y.index;
-                });
-                box = build(begin, middle);
-                nodes[self].right = std::uint32_t(nodes.size());
-                box.extend(build(middle, end));
             }
-            for (int a = 0; a < 3; ++a) {
-                nodes[self].min[a] = box.min[a];
-                nodes[self].max[a] = box.max[a];
+            int axis = 0;
+            for (int a = 1; a < 3; ++a) {
+                if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
             }
-            return box;
+            Cell* middle = begin + (end - begin) / 2;
+            std::nth_element(begin, middle, end, [axis](const Cell& x, const Cell& y) {
+                return x.at[axis] != y.at[axis] ? x.at[axis] < y.at[axis] : x.index < y.index;
+            });
+            box = build(begin, middle);
+            nodes[self].right = std::uint32_t(nodes.size());
+            box.extend(build(middle, end));
         }
-    };
-    Builder{nodes_}.build(cells.data(), cells.data() + cells.size());
-    nearDistance_ = std::max(1e-3f * 0.5f * glm::length(extent), 1e-6f);
+        for (int a = 0; a < 3; ++a) {
+            nodes[self].min[a] = box.min[a];
+            nodes[self].max[a] = box.max[a];
+        }
+        return box;
+    }
+};
+
+}  // namespace
+
+SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
+                                   const TriangleFilter& keep) {
+    const Box bounds = triangleBounds(meshes);
+    if (bounds.empty()) return;
+    const Grid grid(bounds, kGridCells);
+    std::vector<Cell> cells = occupiedCells(binTriangles(meshes, keep, grid), grid);
+    nodes_.reserve(2 * cells.size());
+    TreeBuilder<Node>{nodes_}.build(cells.data(), cells.data() + cells.size());
+    nearDistance_ = std::max(1e-3f * 0.5f * glm::length(bounds.max - bounds.min), 1e-6f);
 }
 
 std::size_t SubjectHierarchy::leafCount() const {
