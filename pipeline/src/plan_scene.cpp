@@ -27,10 +27,11 @@ PlanRequest PlanRequest::from(const SceneSettings& settings) {
     return request;
 }
 
-Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& request,
-                              const PlanCallbacks& callbacks) {
+namespace {
+
+PlanningProblem planningProblem(const RenderScene& scene, const PlanRequest& request,
+                                const ViewEvaluator& evaluator) {
     const SceneSettings& settings = scene.settings();
-    const ViewEvaluator evaluator(scene, request.criterion);
     PlanningProblem problem;
     problem.orbit = settings.orbit;
     problem.camera = settings.camera;
@@ -46,11 +47,12 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     problem.pointWeight = settings.evaluation.pointWeight;
     problem.pointFramedDistance = settings.evaluation.pointFramedDistance;
     problem.seconds = request.playback.seconds;
+    return problem;
+}
 
-    Expected<PlannedPath> planned = planBestOf(problem, request.bestOf, callbacks, request.options);
-    if (!planned) return planned.error();
-    PlannedPath path = std::move(planned.value());
-
+Expected<RepairedPath> repairPlayback(const RenderScene& scene, const PlanRequest& request,
+                                      const PlannedPath& path) {
+    const SceneSettings& settings = scene.settings();
     const ClearanceQuery clearance = [&scene](const glm::dvec3& p) {
         return std::min(scene.clearance(p), p.y - scene.groundHeight(p.x, p.z));
     };
@@ -68,60 +70,79 @@ Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& reque
     for (const RoadmapNode& node : path.keyframes) configs.push_back(node.config);
     PlaybackSettings playback = request.playback;
     playback.centre = settings.orbit.centre;
-    Expected<RepairedPath> repaired = repairForPlayback(
-        std::move(configs), settings.orbit, settings.camera.fovDeg, playback, clearance, thirds);
-    if (!repaired) return repaired.error();
+    return repairForPlayback(std::move(configs), settings.orbit, settings.camera.fovDeg, playback,
+                             clearance, thirds);
+}
 
-    // Raised and eased keyframes are new cameras: evaluate them so path.json reports what is
-    // flown, with the points bonus their place on the path gives them.
-    std::vector<int> changed = repaired->raisedKeyframes;
-    changed.insert(changed.end(), repaired->easedKeyframes.begin(), repaired->easedKeyframes.end());
+// Raised and eased keyframes are new cameras: evaluate them so path.json reports what is flown,
+// with the points bonus their place on the path gives them.
+void evaluateMovedKeyframes(const RepairedPath& repaired, const ViewEvaluator& evaluator,
+                            const PlanningProblem& problem, PlannedPath& path) {
+    std::vector<int> changed = repaired.raisedKeyframes;
+    changed.insert(changed.end(), repaired.easedKeyframes.begin(), repaired.easedKeyframes.end());
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    if (!changed.empty()) {
-        std::vector<CameraConfig> moved;
-        for (int k : changed) moved.push_back(repaired->keyframes[static_cast<std::size_t>(k)]);
-        const std::vector<Evaluation> evaluations = evaluator.evaluate(moved);
-        path.evaluations += static_cast<long>(moved.size());
-        for (std::size_t i = 0; i < moved.size(); ++i) {
-            const auto k = static_cast<std::size_t>(changed[i]);
-            path.keyframes[k].config = moved[i];
-            path.keyframes[k].evaluation = evaluations[i];
-        }
-        if (!problem.points.empty()) {
-            std::vector<int> framed(problem.points.size(), 0);
-            for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
-                Evaluation& evaluation = path.keyframes[k].evaluation;
-                if (std::binary_search(changed.begin(), changed.end(), int(k)) && evaluation.valid)
-                    evaluation.quality += pointDemandBonus(evaluation.scores, framed, problem);
-                for (std::size_t p = 0; p < framed.size() && p < evaluation.scores.points.size();
-                     ++p)
-                    framed[p] += evaluation.scores.points[p].framed ? 1 : 0;
-            }
-        }
-        for (int k : changed) {
-            RoadmapNode& node = path.roadmap[static_cast<std::size_t>(path.pathNodes[k])];
-            node.config = path.keyframes[static_cast<std::size_t>(k)].config;
-            node.evaluation = path.keyframes[static_cast<std::size_t>(k)].evaluation;
+    if (changed.empty()) return;
+    std::vector<CameraConfig> moved;
+    for (int k : changed) moved.push_back(repaired.keyframes[static_cast<std::size_t>(k)]);
+    const std::vector<Evaluation> evaluations = evaluator.evaluate(moved);
+    path.evaluations += static_cast<long>(moved.size());
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+        const auto k = static_cast<std::size_t>(changed[i]);
+        path.keyframes[k].config = moved[i];
+        path.keyframes[k].evaluation = evaluations[i];
+    }
+    if (!problem.points.empty()) {
+        std::vector<int> framed(problem.points.size(), 0);
+        for (std::size_t k = 0; k < path.keyframes.size(); ++k) {
+            Evaluation& evaluation = path.keyframes[k].evaluation;
+            if (std::binary_search(changed.begin(), changed.end(), int(k)) && evaluation.valid)
+                evaluation.quality += pointDemandBonus(evaluation.scores, framed, problem);
+            for (std::size_t p = 0; p < framed.size() && p < evaluation.scores.points.size(); ++p)
+                framed[p] += evaluation.scores.points[p].framed ? 1 : 0;
         }
     }
+    for (int k : changed) {
+        RoadmapNode& node = path.roadmap[static_cast<std::size_t>(path.pathNodes[k])];
+        node.config = path.keyframes[static_cast<std::size_t>(k)].config;
+        node.evaluation = path.keyframes[static_cast<std::size_t>(k)].evaluation;
+    }
+}
 
+PathPlayback pathPlayback(const RepairedPath& repaired, const PlanRequest& request) {
+    const PlaybackReport& report = repaired.report;
+    PathPlayback playback;
+    playback.minClearance = report.minClearance;
+    playback.framesChecked = report.framesChecked;
+    playback.worstFrame = report.worstFrame;
+    playback.framingChecked = report.framingChecked;
+    playback.thirdsErrorMin = report.thirdsErrorMin;
+    playback.thirdsErrorMax = report.thirdsErrorMax;
+    playback.fps = request.playback.fps;
+    playback.seconds = request.playback.seconds;
+    playback.raisedKeyframes = repaired.raisedKeyframes;
+    playback.easedKeyframes = repaired.easedKeyframes;
+    playback.maxPitchRateDegS = report.rates.pitchDegS;
+    playback.maxYawRateDegS = report.rates.yawDegS;
+    playback.maxHeightRate = report.rates.height;
+    return playback;
+}
+
+}  // namespace
+
+Expected<ScenePlan> planScene(const RenderScene& scene, const PlanRequest& request,
+                              const PlanCallbacks& callbacks) {
+    const ViewEvaluator evaluator(scene, request.criterion);
+    const PlanningProblem problem = planningProblem(scene, request, evaluator);
+    Expected<PlannedPath> planned = planBestOf(problem, request.bestOf, callbacks, request.options);
+    if (!planned) return planned.error();
+    PlannedPath path = std::move(planned.value());
+    const Expected<RepairedPath> repaired = repairPlayback(scene, request, path);
+    if (!repaired) return repaired.error();
+    evaluateMovedKeyframes(*repaired, evaluator, problem, path);
     ScenePlan result;
     result.path = std::move(path);
-    const PlaybackReport& report = repaired->report;
-    result.playback.minClearance = report.minClearance;
-    result.playback.framesChecked = report.framesChecked;
-    result.playback.worstFrame = report.worstFrame;
-    result.playback.framingChecked = report.framingChecked;
-    result.playback.thirdsErrorMin = report.thirdsErrorMin;
-    result.playback.thirdsErrorMax = report.thirdsErrorMax;
-    result.playback.fps = request.playback.fps;
-    result.playback.seconds = request.playback.seconds;
-    result.playback.raisedKeyframes = repaired->raisedKeyframes;
-    result.playback.easedKeyframes = repaired->easedKeyframes;
-    result.playback.maxPitchRateDegS = report.rates.pitchDegS;
-    result.playback.maxYawRateDegS = report.rates.yawDegS;
-    result.playback.maxHeightRate = report.rates.height;
+    result.playback = pathPlayback(*repaired, request);
     return result;
 }
 
