@@ -8,7 +8,8 @@ file(CONFIGURE OUTPUT ${css_header} CONTENT
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report.css)
 
 flypath_module(report
-  SOURCES src/report.cpp src/study.cpp src/study_plan.cpp src/study_merge.cpp
+  SOURCES src/html.cpp src/scored_views.cpp src/charts.cpp src/top_view.cpp src/keyframe_card.cpp
+          src/sections.cpp src/report.cpp src/study.cpp src/study_plan.cpp src/study_merge.cpp
   PUBLIC flypath::pipeline
   PRIVATE nlohmann_json::nlohmann_json TBB::tbb fmt::fmt)
 target_include_directories(flypath_report PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

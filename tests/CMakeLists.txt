@@ -12,6 +12,7 @@ function(flypath_module_tests module)
   add_executable(${target} ${sources} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_support.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                              ${CMAKE_SOURCE_DIR}/renderer/src ${CMAKE_SOURCE_DIR}/assets/src
+                             ${CMAKE_SOURCE_DIR}/report/src
                              ${CMAKE_SOURCE_DIR}/fuzz)
   target_include_directories(${target} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   # libtinygltf first (cli/CMakeLists.txt says why).

@@ -148,6 +148,59 @@ std::string studyTable(const StudyRecord& record, const std::vector<StudyResult>
     return table.str();
 }
 
+namespace {
+
+// The best paths table's row of one group.
+std::string tableRow(const StudyResult& r) {
+    std::ostringstream page;
+    page << "<tr><td><a href=\"#" << htmlEscape(r.group->name) << "\">" << htmlEscape(r.group->name)
+         << "</a></td>";
+    if (!r.best) {
+        page << "<td colspan=\"9\">all plans failed</td></tr>\n";
+        return page.str();
+    }
+    page << "<td class=\"num\">" << r.path.keyframes.size() << "</td><td class=\"num\">"
+         << formatNumber(r.averageWeight, 4) << "</td><td class=\"num\">" << r.best->roadmapNodes
+         << "</td><td class=\"num\">" << formatNumber(r.best->seconds, 2)
+         << "</td><td class=\"num\">" << formatNumber(r.meanThirds, 4) << "</td><td class=\"num\">"
+         << formatNumber(r.meanNormals, 4) << "</td><td class=\"num\">"
+         << formatNumber(r.meanWeight, 4) << "</td><td class=\"num\">" << r.best->seed
+         << "</td><td>"
+         << htmlEscape(r.group->overrides.empty() ? "scene defaults" : r.group->overrides)
+         << "</td></tr>\n";
+    return page.str();
+}
+
+// A group's section: its contact sheet, its path and how to plan it again.
+std::string groupSection(const StudyResult& r) {
+    std::ostringstream page;
+    page << "<section id=\"" << htmlEscape(r.group->name) << "\">\n<h2>"
+         << htmlEscape(r.group->name) << "</h2>\n";
+    if (!r.best) {
+        page << "<p>Every plan failed; the first error: "
+             << htmlEscape(r.group->plans.empty() ? "no plans" : r.group->plans.front().error)
+             << "</p>\n</section>\n";
+        return page.str();
+    }
+    page << "<p class=\"caption\">Best of " << r.plansOk << " plans: seed " << r.best->seed
+         << ", average quality " << formatNumber(r.best->averageQuality, 4)
+         << ". The keyframes in flight order (left to right, top to bottom) as the planner "
+            "scored them: yellow thirds lines, green subject box with its magenta top edge, "
+            "blue tint on surfaces facing the camera.</p>\n"
+         << "<img style=\"max-width:100%\" alt=\"keyframes of the best "
+         << htmlEscape(r.group->name) << " path\" src=\"" << htmlEscape(r.group->name)
+         << ".png\">\n"
+         << "<p class=\"caption\">The path: <a href=\"" << htmlEscape(r.group->name)
+         << "/path.json\">" << htmlEscape(r.group->name)
+         << "/path.json</a>. Plan it again, or see it in detail:</p>\n<pre>"
+         << htmlEscape(planCommandLine(r.path, r.group->name + "/path.json")) << "\nflypath report "
+         << htmlEscape(r.group->name) << "/path.json -o " << htmlEscape(r.group->name)
+         << "/report.html</pre>\n</section>\n";
+    return page.str();
+}
+
+}  // namespace
+
 std::string studyHtml(const StudyRecord& record, const std::vector<StudyResult>& results,
                       const std::string& table) {
     std::ostringstream page;
@@ -170,24 +223,7 @@ std::string studyHtml(const StudyRecord& record, const std::vector<StudyResult>&
             "roadmap size</th><th class=\"num\">seconds</th><th class=\"num\">mean thirds "
             "error</th><th class=\"num\">mean normals fraction</th><th class=\"num\">mean "
             "weight</th><th class=\"num\">best seed</th><th>settings</th></tr>\n";
-    for (const StudyResult& r : results) {
-        page << "<tr><td><a href=\"#" << htmlEscape(r.group->name) << "\">"
-             << htmlEscape(r.group->name) << "</a></td>";
-        if (!r.best) {
-            page << "<td colspan=\"9\">all plans failed</td></tr>\n";
-            continue;
-        }
-        page << "<td class=\"num\">" << r.path.keyframes.size() << "</td><td class=\"num\">"
-             << formatNumber(r.averageWeight, 4) << "</td><td class=\"num\">"
-             << r.best->roadmapNodes << "</td><td class=\"num\">"
-             << formatNumber(r.best->seconds, 2) << "</td><td class=\"num\">"
-             << formatNumber(r.meanThirds, 4) << "</td><td class=\"num\">"
-             << formatNumber(r.meanNormals, 4) << "</td><td class=\"num\">"
-             << formatNumber(r.meanWeight, 4) << "</td><td class=\"num\">" << r.best->seed
-             << "</td><td>"
-             << htmlEscape(r.group->overrides.empty() ? "scene defaults" : r.group->overrides)
-             << "</td></tr>\n";
-    }
+    for (const StudyResult& r : results) page << tableRow(r);
     page << "</table>\n<p class=\"caption\">avg weight is the paper's column: the mean of the "
             "criterion's own measure over the kept path's keyframes (thirds: thirds error, lower "
             "is better; normals: normals fraction; combo and the flat and random baselines: "
@@ -207,30 +243,7 @@ std::string studyHtml(const StudyRecord& record, const std::vector<StudyResult>&
                 "Mean weight", results, [](const StudyResult& r) { return r.meanWeight; },
                 "#6a3d9a")
          << "</div>\n<h3>Markdown</h3>\n<pre>" << htmlEscape(table) << "</pre>\n</section>\n";
-    for (const StudyResult& r : results) {
-        page << "<section id=\"" << htmlEscape(r.group->name) << "\">\n<h2>"
-             << htmlEscape(r.group->name) << "</h2>\n";
-        if (!r.best) {
-            page << "<p>Every plan failed; the first error: "
-                 << htmlEscape(r.group->plans.empty() ? "no plans" : r.group->plans.front().error)
-                 << "</p>\n</section>\n";
-            continue;
-        }
-        page << "<p class=\"caption\">Best of " << r.plansOk << " plans: seed " << r.best->seed
-             << ", average quality " << formatNumber(r.best->averageQuality, 4)
-             << ". The keyframes in flight order (left to right, top to bottom) as the planner "
-                "scored them: yellow thirds lines, green subject box with its magenta top edge, "
-                "blue tint on surfaces facing the camera.</p>\n"
-             << "<img style=\"max-width:100%\" alt=\"keyframes of the best "
-             << htmlEscape(r.group->name) << " path\" src=\"" << htmlEscape(r.group->name)
-             << ".png\">\n"
-             << "<p class=\"caption\">The path: <a href=\"" << htmlEscape(r.group->name)
-             << "/path.json\">" << htmlEscape(r.group->name)
-             << "/path.json</a>. Plan it again, or see it in detail:</p>\n<pre>"
-             << htmlEscape(planCommandLine(r.path, r.group->name + "/path.json"))
-             << "\nflypath report " << htmlEscape(r.group->name) << "/path.json -o "
-             << htmlEscape(r.group->name) << "/report.html</pre>\n</section>\n";
-    }
+    for (const StudyResult& r : results) page << groupSection(r);
     page << "</main>\n</body>\n</html>\n";
     return page.str();
 }

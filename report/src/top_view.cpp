@@ -1,0 +1,250 @@
+// The top view: its frame, the render from above, and each layer drawn over it.
+#include "top_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <glm/gtc/constants.hpp>
+#include <sstream>
+#include <vector>
+
+#include "flypath/assets/image_io.h"
+#include "flypath/pipeline/playback.h"
+#include "flypath/pipeline/scene_loader.h"
+#include "flypath/planner/spline.h"
+#include "flypath/report/html.h"
+#include "report_failure.h"
+
+namespace flypath::report_page {
+
+namespace {
+
+struct TopViewFrame {
+    double minX = 0, minZ = 0, spanX = 1, spanZ = 1;
+    int width = 960, height = 720;
+    double sx(double x) const { return (x - minX) / spanX * width; }
+    double sy(double z) const { return (z - minZ) / spanZ * height; }
+};
+
+TopViewFrame topViewFrame(const PathFile& path, const Bounds& subject) {
+    const OrbitSettings& orbit = path.orbit;
+    double minX = orbit.centre.x - orbit.radiusMax, maxX = orbit.centre.x + orbit.radiusMax;
+    double minZ = orbit.centre.z - orbit.zScale * orbit.radiusMax;
+    double maxZ = orbit.centre.z + orbit.zScale * orbit.radiusMax;
+    if (!subject.empty()) {
+        minX = std::min(minX, double(subject.min.x));
+        maxX = std::max(maxX, double(subject.max.x));
+        minZ = std::min(minZ, double(subject.min.z));
+        maxZ = std::max(maxZ, double(subject.max.z));
+    }
+    for (const PathKeyframe& key : path.keyframes) {
+        minX = std::min(minX, key.pose.position.x);
+        maxX = std::max(maxX, key.pose.position.x);
+        minZ = std::min(minZ, key.pose.position.z);
+        maxZ = std::max(maxZ, key.pose.position.z);
+    }
+    const double pad = 0.1 * std::max(maxX - minX, maxZ - minZ);
+    TopViewFrame frame;
+    frame.minX = minX - pad;
+    frame.minZ = minZ - pad;
+    frame.spanX = std::max(1e-6, maxX - minX + 2 * pad);
+    frame.spanZ = std::max(1e-6, maxZ - minZ + 2 * pad);
+    frame.width = 960;
+    frame.height = std::clamp(int(std::lround(960 * frame.spanZ / frame.spanX)), 240, 1400);
+    frame.spanZ = frame.spanX * frame.height / frame.width;  // square pixels
+    frame.minZ = 0.5 * (minZ + maxZ) - 0.5 * frame.spanZ;
+    return frame;
+}
+
+// The scene from straight above, without water haze or caustics (as the paper's Figure 1),
+// framed so that the plane through the orbit centre maps exactly onto the SVG coordinates.
+std::string topViewImage(const RenderScene& scene, const PathFile& path, const TopViewFrame& frame,
+                         bool quiet) {
+    SceneSettings clear = scene.settings();
+    clear.underwater.fogDensity = 0.0;
+    clear.underwater.causticsStrength = 0.0;
+    clear.underwater.absorption = glm::dvec3(0.0);
+    Expected<RenderScene> built = loadRenderScene(clear);
+    if (!built) {
+        if (!quiet)
+            std::fprintf(stderr, "report: no top view image (%s)\n", built.error().message.c_str());
+        return {};
+    }
+    constexpr double kFovDeg = 20.0;  // narrow: little parallax between seafloor and cameras
+    const double halfZ = 0.5 * frame.spanZ;
+    const double distance = halfZ / std::tan(glm::radians(0.5 * kFovDeg));
+    CameraPose pose;
+    pose.position = {frame.minX + 0.5 * frame.spanX, path.orbit.centre.y + distance,
+                     frame.minZ + 0.5 * frame.spanZ};
+    pose.direction = {0.0, -1.0, 0.0};
+    pose.up = {0.0, 0.0, -1.0};  // image right = +x, image down = +z: the SVG's axes
+    pose.fovDeg = kFovDeg;
+    // Anti-aliased as a still is (README "Sampling"), up to 8 samples where the seafloor's
+    // rocks, the subject and the seaweed have edges.
+    RenderSettings settings;
+    settings.width = frame.width;
+    settings.height = frame.height;
+    settings.spp = 8;
+    const RenderOptions options = frameRenderOptions(settings);
+    ImageBuffers image;
+    built->render(pose, options, image);
+    return dataUri(image.width, image.height, toRgb8(image));
+}
+
+// The allowed band of the orbit: between radius_min and radius_max.
+std::string ellipsePoints(const TopViewFrame& frame, const OrbitSettings& orbit, double radius,
+                          bool reverse) {
+    std::ostringstream points;
+    const int steps = 180;
+    for (int i = 0; i <= steps; ++i) {
+        const int j = reverse ? steps - i : i;
+        const double angle = glm::radians(orbit.arcDeg * j / steps);
+        points << num(frame.sx(orbit.centre.x + radius * std::cos(angle))) << ","
+               << num(frame.sy(orbit.centre.z + orbit.zScale * radius * std::sin(angle))) << " ";
+    }
+    return points.str();
+}
+
+std::string orbitBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
+    std::ostringstream svg;
+    svg << "<polygon points=\"" << ellipsePoints(frame, orbit, orbit.radiusMax, false)
+        << ellipsePoints(frame, orbit, orbit.radiusMin, true)
+        << "\" fill=\"#ffffff\" fill-opacity=\"0.18\" fill-rule=\"evenodd\" stroke=\"none\"/>";
+    for (double radius : {orbit.radiusMin, orbit.radiusMax})
+        svg << "<polyline points=\"" << ellipsePoints(frame, orbit, radius, false)
+            << "\" fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.75\" stroke-width=\"1.2\" "
+               "stroke-dasharray=\"6 5\"/>";
+    return svg.str();
+}
+
+// The subject's bounding-box footprint; with several subjects each one's, named; the points of
+// interest as labelled diamonds; and the orbit centre.
+std::string subjectsAndPoints(const RenderScene& scene, const PathFile& path,
+                              const TopViewFrame& frame) {
+    const Bounds& subject = scene.subjectBounds();
+    std::ostringstream svg;
+    if (!subject.empty()) {
+        svg << "<rect x=\"" << num(frame.sx(subject.min.x)) << "\" y=\""
+            << num(frame.sy(subject.min.z)) << "\" width=\""
+            << num(frame.sx(subject.max.x) - frame.sx(subject.min.x)) << "\" height=\""
+            << num(frame.sy(subject.max.z) - frame.sy(subject.min.z))
+            << "\" fill=\"none\" stroke=\"#7CFC8A\" stroke-width=\"2\" stroke-dasharray=\"8 4\"/>";
+    }
+    const std::vector<Bounds>& each = scene.subjectBoundsEach();
+    if (each.size() > 1) {
+        for (std::size_t i = 0; i < each.size(); ++i) {
+            if (each[i].empty()) continue;
+            const std::string name = i < path.subjectNames.size() ? path.subjectNames[i] : "";
+            svg << "<rect x=\"" << num(frame.sx(each[i].min.x)) << "\" y=\""
+                << num(frame.sy(each[i].min.z)) << "\" width=\""
+                << num(frame.sx(each[i].max.x) - frame.sx(each[i].min.x)) << "\" height=\""
+                << num(frame.sy(each[i].max.z) - frame.sy(each[i].min.z))
+                << "\" fill=\"#7CFC8A\" fill-opacity=\"0.12\" stroke=\"#7CFC8A\" "
+                   "stroke-width=\"1.5\"/><text x=\""
+                << num(frame.sx(each[i].min.x)) << "\" y=\"" << num(frame.sy(each[i].min.z) - 4)
+                << "\" font-size=\"12\" fill=\"#ffffff\">" << htmlEscape(name) << "</text>";
+        }
+    }
+    for (const PathPoint& point : path.points) {
+        const double px = frame.sx(point.position.x), pz = frame.sy(point.position.z);
+        svg << "<path d=\"M" << num(px) << " " << num(pz - 7) << "l7 7l-7 7l-7 -7z\" "
+            << "fill=\"#ffd23f\" stroke=\"#1b1b1b\" stroke-width=\"1.2\"/><text x=\"" << num(px + 9)
+            << "\" y=\"" << num(pz + 4) << "\" font-size=\"12\" fill=\"#ffd23f\">"
+            << htmlEscape(point.name) << "</text>";
+    }
+    const double cx = frame.sx(path.orbit.centre.x), cz = frame.sy(path.orbit.centre.z);
+    svg << "<path d=\"M" << num(cx - 7) << " " << num(cz) << "h14M" << num(cx) << " " << num(cz - 7)
+        << "v14\" stroke=\"#ffffff\" stroke-width=\"2\"/>";
+    return svg.str();
+}
+
+// The flown spline, sampled finely, and the direction of travel halfway between the first two
+// keyframes.
+std::string flownSpline(const PathFile& path, const TopViewFrame& frame) {
+    std::ostringstream svg;
+    const CameraSpline spline = splineFor(path);
+    svg << "<polyline points=\"";
+    const int samples = 600;
+    for (int i = 0; i <= samples; ++i) {
+        const glm::dvec3 p = spline.poseAt(double(i) / samples).position;
+        svg << num(frame.sx(p.x)) << "," << num(frame.sy(p.z)) << " ";
+    }
+    svg << "\" fill=\"none\" stroke=\"#ff3d9a\" stroke-width=\"3\" stroke-linejoin=\"round\"/>";
+    if (path.keyframes.size() >= 2) {
+        const double u = 0.5 * (spline.keyframeParameter(0) + spline.keyframeParameter(1));
+        const glm::dvec3 a = spline.poseAt(u).position;
+        const glm::dvec3 b = spline.poseAt(std::min(1.0, u + 0.01)).position;
+        const double angle =
+            std::atan2(frame.sy(b.z) - frame.sy(a.z), frame.sx(b.x) - frame.sx(a.x));
+        svg << "<g transform=\"translate(" << num(frame.sx(a.x)) << " " << num(frame.sy(a.z))
+            << ") rotate(" << num(glm::degrees(angle))
+            << ")\"><path d=\"M-9 -8 L9 0 L-9 8 Z\" fill=\"#ff3d9a\" stroke=\"#ffffff\" "
+               "stroke-width=\"1.5\"/></g>";
+    }
+    return svg.str();
+}
+
+// Keyframes: where the camera is and which way it looks.
+std::string keyframeMarks(const PathFile& path, const TopViewFrame& frame,
+                          const QualityScale& scale) {
+    std::ostringstream svg;
+    for (const PathKeyframe& key : path.keyframes) {
+        const glm::dvec3 p = key.pose.position;
+        glm::dvec2 look{key.pose.direction.x, key.pose.direction.z};
+        if (glm::length(look) > 1e-9) look = glm::normalize(look);
+        const double x = frame.sx(p.x), y = frame.sy(p.z);
+        svg << "<line x1=\"" << num(x) << "\" y1=\"" << num(y) << "\" x2=\"" << num(x + 30 * look.x)
+            << "\" y2=\"" << num(y + 30 * look.y)
+            << "\" stroke=\"#ffffff\" stroke-width=\"2\" stroke-opacity=\"0.85\"/>";
+        svg << "<circle cx=\"" << num(x) << "\" cy=\"" << num(y) << "\" r=\"11\" fill=\""
+            << scale.colour(key.quality) << "\" stroke=\"#ffffff\" stroke-width=\"2\"/>";
+        svg << "<text x=\"" << num(x) << "\" y=\"" << num(y + 4)
+            << "\" font-size=\"11\" font-weight=\"700\" text-anchor=\"middle\" fill=\""
+            << (scale.fraction(key.quality) > 0.55 ? "#111111" : "#ffffff") << "\">" << key.index
+            << "</text>";
+    }
+    return svg.str();
+}
+
+// A scale bar of a round length near a fifth of the width, and the colour scale.
+std::string legend(const TopViewFrame& frame, const QualityScale& scale) {
+    std::ostringstream svg;
+    const double barLength = tickStep(frame.spanX / 5, 1);
+    const double barPixels = barLength / frame.spanX * frame.width;
+    svg << "<g transform=\"translate(16 " << frame.height - 18 << ")\">"
+        << "<rect x=\"-6\" y=\"-20\" width=\"" << num(barPixels + 80)
+        << "\" height=\"30\" rx=\"4\" fill=\"#000000\" fill-opacity=\"0.45\"/>"
+        << "<path d=\"M0 0h" << num(barPixels) << "\" stroke=\"#ffffff\" stroke-width=\"3\"/>"
+        << "<text x=\"" << num(barPixels + 6) << "\" y=\"4\" font-size=\"12\" fill=\"#ffffff\">"
+        << formatNumber(barLength, decimalsFor(barLength)) << " units</text></g>";
+    svg << "<g transform=\"translate(" << frame.width - 190 << " 18)\">"
+        << "<rect x=\"-10\" y=\"-14\" width=\"190\" height=\"50\" rx=\"4\" fill=\"#ffffff\" "
+           "fill-opacity=\"0.85\"/>"
+        << colourBar(scale, "topQuality", 5, 5) << "</g>";
+    return svg.str();
+}
+
+}  // namespace
+
+std::string topViewSvg(const RenderScene& scene, const PathFile& path, const QualityScale& scale,
+                       bool image, bool quiet) {
+    const TopViewFrame frame = topViewFrame(path, scene.subjectBounds());
+    std::ostringstream svg;
+    svg << "<svg viewBox=\"0 0 " << frame.width << " " << frame.height << "\" width=\""
+        << frame.width << "\" height=\"" << frame.height
+        << "\" role=\"img\" aria-label=\"Top view of the camera path\">";
+    svg << "<rect width=\"" << frame.width << "\" height=\"" << frame.height
+        << "\" fill=\"#2b4a52\"/>";
+    if (image) {
+        const std::string uri = topViewImage(scene, path, frame, quiet);
+        if (!uri.empty())
+            svg << "<image x=\"0\" y=\"0\" width=\"" << frame.width << "\" height=\""
+                << frame.height << "\" href=\"" << uri << "\"/>";
+    }
+    svg << orbitBand(frame, path.orbit) << subjectsAndPoints(scene, path, frame)
+        << flownSpline(path, frame) << keyframeMarks(path, frame, scale) << legend(frame, scale);
+    svg << "</svg>";
+    return svg.str();
+}
+
+}  // namespace flypath::report_page
