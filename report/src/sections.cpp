@@ -120,8 +120,9 @@ CaptionedCharts frameThirdsChart(const RenderScene& scene, const PathFile& path)
     const CameraSpline spline = splineFor(path);
     std::vector<CameraPose> poses = playbackPoses(spline, path.playback.fps, path.playback.seconds);
     for (CameraPose& pose : poses) pose.fovDeg = path.fovDeg;
-    // As `plan` checks: 160 pixels wide at the video's aspect.
-    const int frameWidth = 160, frameHeight = heightForRenderAspect(frameWidth, path.render);
+    // As `plan` checks: at the video's aspect.
+    const int frameWidth = kFramingCheckWidth;
+    const int frameHeight = heightForRenderAspect(frameWidth, path.render);
     const std::vector<double> errors =
         frameThirdsErrors(scene, path.criterion, poses, frameWidth, frameHeight);
     LineChart chart{"Thirds error of every video frame", "time (s)", "thirds error"};

@@ -17,7 +17,7 @@ struct PlanRequest {
     // report, and at 160x90 the 450 frames of a 15 s playback cost about 80 evaluations.
     // Height 0: the render's aspect at framingWidth (heightForRenderAspect).
     bool checkFraming = true;
-    int framingWidth = 160;
+    int framingWidth = kFramingCheckWidth;
     int framingHeight = 0;
     PrmOptions options;
     PlaybackSettings playback;  // fps/seconds/min_clearance/max_height from the scene by from()

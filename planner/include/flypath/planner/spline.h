@@ -53,6 +53,9 @@ std::vector<CameraPose> playbackPoses(const CameraSpline& spline, double fps, do
 using ClearanceQuery = std::function<double(const glm::dvec3& point)>;
 // Thirds error of each frame pose, in order (optional: the framing part of the check).
 using FrameThirdsScorer = std::function<std::vector<double>(const std::vector<CameraPose>&)>;
+// The width in pixels, at the render's aspect, of the frames the framing check scores (and the
+// report charts): small, since the check is a report over every played frame.
+inline constexpr int kFramingCheckWidth = 160;
 
 struct PlaybackSettings {
     double fps = 30.0;           // RenderSettings::fps
