@@ -419,10 +419,7 @@ bool PrmPlanner::aimFinal(int from, std::optional<CameraConfig>& aimed) {
 }
 
 int PrmPlanner::selectEven(SelectionRule& rule, std::optional<CameraConfig>& refined) {
-    // Level by level: a level is widened (the best node of the level before it expanded again)
-    // until it holds levelBreadth valid views, then its own best view is expanded. Each step
-    // along the orbit so keeps the best of several candidates near a good parent, and the
-    // roadmap grows linearly with the path length. The best node of a level is from the
+    // Level by level (PrmOptions::levelBreadth). The best node of a level is from the
     // high-weight list exactly when the level has a high-weight node.
     std::vector<int> levelSize(static_cast<std::size_t>(problem_.planner.nodes), 0);
     int deepest = 0;
@@ -485,12 +482,10 @@ int PrmPlanner::selectEven(SelectionRule& rule, std::optional<CameraConfig>& ref
 }
 
 int PrmPlanner::selectOdd(Rng& rng, SelectionRule& rule) {
-    // The paper redraws random nodes until one is above the threshold; drawing uniformly from
-    // the nodes above it is the same distribution and always ends. When none is above it, the
-    // threshold keeps decaying (a bounded number of times).
-    // Past the paper: these exploring expansions never grow the last level, whose first valid
-    // view ends the search; the path is completed by the even, best-first rule (unless no
-    // other node is expandable, as with nodes = 2).
+    // Drawing uniformly from the nodes above the threshold is the paper's redraw-until-above,
+    // in a loop that always ends. Past the paper, these exploring expansions never grow the
+    // last level, so the even, best-first rule completes the path (unless nothing else is
+    // expandable, as with nodes = 2).
     const int last = problem_.planner.nodes - 2;
     bool earlier = false;
     for (const RoadmapNode& node : roadmap_)

@@ -44,8 +44,8 @@ ScoringSettings ScoringSettings::from(const SceneSettings& scene) {
 namespace {
 
 // Linear float -> sRGB 8-bit, giving exactly what the renderer's linearToSrgb8 gives (so the
-// contour detector sees the pixels of the PNG a user would look at) at table speed: the exact
-// curve costs a pow per channel, three times the rest of the detector.
+// contour detector sees the pixels of the PNG a user would look at), from a table: the exact
+// curve's pow per channel would cost more than the rest of the detector.
 class SrgbEncoder {
 public:
     SrgbEncoder() {

@@ -132,20 +132,15 @@ struct PlanProgress {
 struct PrmOptions {
     // Even iterations work level by level along the orbit: the deepest level is widened (the
     // best node of the level before it expanded again) until it holds this many valid views,
-    // then its own best view is expanded. Each keyframe so keeps the best of several candidates
-    // near a good parent, and the roadmap grows linearly with the path length (uniform picks
-    // over the high-weight list, like the paper's loop, make it grow exponentially: a random
-    // tree's depth grows with the log of its size). 8 with the framing refinement below: on
-    // the built-in scene it plans better paths than 12 without it, in fewer evaluations.
+    // then its own best view is expanded. So each keyframe is the best of several candidates
+    // near a good parent, and the roadmap grows linearly with the path length, where uniform
+    // picks over the high-weight list (the paper's loop) grow it exponentially.
     int levelBreadth = 8;
-    // Framing refinement (thirds and combo criteria), past the paper: once a level is complete,
-    // the even selections of the next round re-aim its best views instead of expanding. The
-    // signed thirds offset (top/H - 1/3) of the level's views is fitted linearly in pitch,
-    // height and radius, and each of the level's refineCandidates best views gets a sibling
-    // (same parent, height and radius) at the pitch a Newton step puts on the thirds line,
-    // clamped to the parent's pitch delta. Random children find the line only to within their
-    // spread; the step finds it to about a pixel. Off, or when the fit has no pitch slope (no
-    // offsets, as with scorers that do not report them), selection is exactly as without it.
+    // Framing refinement, past the paper, for objectives that refine framing: once a level is
+    // complete, the next round's even selections give its refineCandidates best views a sibling
+    // at the pitch a Newton step on the level's linear fit of the signed thirds offset puts on
+    // the thirds line (within the parent's pitch delta), since random children find the line
+    // only to within their spread. Without a pitch slope to fit, selection is as without it.
     bool refineFraming = true;
     int refineCandidates = 3;
     // Bounds the "keep decaying until some node qualifies" loop of the odd rule.
