@@ -16,7 +16,7 @@ struct PlanRequest {
     // Per-frame thirds error over every playback frame, rendered small because it is only
     // reported. Height 0: the render's aspect at framingWidth (heightForRenderAspect).
     bool checkFraming = true;
-    int framingWidth = 160;
+    int framingWidth = kFramingCheckWidth;
     int framingHeight = 0;
     PrmOptions options;
     PlaybackSettings playback;  // fps/seconds/min_clearance/max_height from the scene by from()
