@@ -1,8 +1,8 @@
 // Fuzz target body: the path.json reader (pathFileFromJson); what it accepts must write back
-// (pathFileToJson) to a file it accepts again, and must be safe for what render, report and
-// export-gltf do with it: the playback spline through the keyframes, the frame count of the
-// path's render settings, and tiny renders from a keyframe and a frame, at the frame's time,
-// of a scene built once (a one-triangle model in the studio; the path's own scene is a file
+// (pathFileToJson) to a file it accepts again and that writes the same, and must be safe for what
+// render, report and export-gltf do with it: the playback spline through the keyframes, the frame
+// count of the path's render settings, and tiny renders from a keyframe and a frame, at the frame's
+// time, of a scene built once (a one-triangle model in the studio; the path's own scene is a file
 // the fuzzer cannot name).
 #include <algorithm>
 #include <cstdint>
@@ -50,8 +50,15 @@ void flypath::fuzzing::runPathFileInput(const std::uint8_t* data, std::size_t si
     const std::string text(reinterpret_cast<const char*>(data), size);
     const flypath::Expected<flypath::PathFile> path = flypath::pathFileFromJson(text, "path.json");
     if (!path) return;
-    if (!flypath::pathFileFromJson(flypath::pathFileToJson(*path), "rewritten.json")) {
-        throw FuzzFinding("a path file it read does not read back after writing");
+    const std::string written = flypath::pathFileToJson(*path);
+    const flypath::Expected<flypath::PathFile> again =
+        flypath::pathFileFromJson(written, "rewritten.json");
+    if (!again) {
+        throw FuzzFinding("a path file it read does not read back after writing (" +
+                          again.error().message + ")");
+    }
+    if (flypath::pathFileToJson(*again) != written) {
+        throw FuzzFinding("a path file it read, written and read back, writes differently");
     }
 
     std::vector<flypath::CameraPose> keys;

@@ -46,10 +46,13 @@ public:
     int components() const { return components_; }
     // Element `element`'s components (< count) into out[0 .. components()).
     void floats(std::size_t element, float* out) const {
-        const unsigned char* at = start_ + element * stride_;
         if (start_ == nullptr) {
             std::fill(out, out + components_, 0.0f);
-        } else if (componentType_ == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+            return;
+        }
+        // Past the null check: an offset from null (no bufferView) is undefined behaviour.
+        const unsigned char* at = start_ + element * stride_;
+        if (componentType_ == TINYGLTF_COMPONENT_TYPE_FLOAT) {
             std::memcpy(out, at, sizeof(float) * std::size_t(components_));
         } else {
             for (int c = 0; c < components_; ++c) out[c] = convert(at + c * componentSize_);

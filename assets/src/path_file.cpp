@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 constexpr const char* kFormat = "flypath-path";
 // Version 2 added yaw_deg, each keyframe's subjects and points_of_interest, the playback's
 // measured rates and eased keyframes; version 1 files read with their defaults.
-constexpr int kVersion = 2;
+constexpr int kVersion = kPathFileVersion;
 
 OrderedJson vec3(const glm::dvec3& v) { return OrderedJson::array({v.x, v.y, v.z}); }
 
@@ -133,10 +133,15 @@ void eachObject(const Json& parent, const std::string& key, const std::string& w
     }
 }
 
-// Absent: the defaults. Present: read and checked as a scene file's sections are.
+// Absent: the defaults. Present: read and checked as a scene file's sections are. Either way
+// the evaluation size ends resolved, as a plan writes it: the default height 0 ("the render's
+// aspect") is no size the reader accepts, so a file without it wrote one it could not read.
 void readSettings(const Json& root, PathFile& file) {
     auto it = root.find("settings");
-    if (it == root.end()) return;
+    if (it == root.end()) {
+        resolveEvaluationSize(file.evaluation, file.render);
+        return;
+    }
     // Files from before the framing term have no evaluation.framing: they were planned without.
     if (const auto evaluation = it->find("evaluation");
         evaluation != it->end() && evaluation->is_object() && !evaluation->contains("framing"))
@@ -147,6 +152,7 @@ void readSettings(const Json& root, PathFile& file) {
         [&](schema::Reader& planner) { planner.integer("best_of", file.bestOf, 1, kMaxBestOf); });
     settings.finish();
     schema::checkAcrossSections(file.orbit, file.camera, file.planner, "settings.");
+    resolveEvaluationSize(file.evaluation, file.render);
 }
 
 SceneReference readScene(const Json& value) {

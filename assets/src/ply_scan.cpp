@@ -246,6 +246,12 @@ private:
         return value;
     }
 
+    // A negative two's complement value of `bytes` bytes (its sign bit set), in decimal.
+    static std::string signedText(std::uint64_t value, int bytes) {
+        const std::uint64_t magnitude = (~value + 1) & (~std::uint64_t{0} >> (64 - 8 * bytes));
+        return "-" + std::to_string(magnitude);
+    }
+
     Status walkBinary() {
         std::size_t at = body_;
         for (const Element& element : elements_) {
@@ -295,8 +301,9 @@ private:
                             const std::uint64_t index =
                                 readUnsigned(at + k * p.value.bytes, p.value, negativeIndex);
                             if (negativeIndex || index >= summary_.vertices) {
-                                return indexOutOfRange(
-                                    row, negativeIndex ? -1.0 : static_cast<double>(index));
+                                return indexOutOfRange(row, negativeIndex
+                                                                ? signedText(index, p.value.bytes)
+                                                                : std::to_string(index));
                             }
                         }
                     }
@@ -350,11 +357,11 @@ private:
                                     (p.value.isFloat && !p.isList ? "a number" : "an integer"));
     }
 
-    Error indexOutOfRange(std::uint64_t row, double index) const {
-        return fail(fileLabel_,
-                    "PLY element face row " + std::to_string(row) + " refers to vertex " +
-                        std::to_string(static_cast<long long>(index)) + ", but there are " +
-                        std::to_string(summary_.vertices) + " vertices");
+    // `index` as the file holds it: an ASCII index may be any size (2e20 has no integer type).
+    Error indexOutOfRange(std::uint64_t row, const std::string& index) const {
+        return fail(fileLabel_, "PLY element face row " + std::to_string(row) +
+                                    " refers to vertex " + index + ", but there are " +
+                                    std::to_string(summary_.vertices) + " vertices");
     }
 
     Status walkAscii() {
@@ -390,7 +397,7 @@ private:
                         const std::optional<double> value = numberOf(tokenAt(), p.value);
                         if (!value) return notANumber(element, row, p, tokenAt());
                         if (faceIndices && (*value < 0 || *value >= double(summary_.vertices))) {
-                            return indexOutOfRange(row, *value);
+                            return indexOutOfRange(row, tokenAt());
                         }
                     }
                     if (faceIndices) {

@@ -344,3 +344,47 @@ TEST(PathFileVersion2, VersionOneFilesStillLoad) {
 
 }  // namespace
 }  // namespace flypath
+
+namespace flypath {
+namespace {
+
+// A path file of every version the reader takes, written back, is a file it reads and that
+// writes the same again: what an old or minimal file leaves out reads as values the writer
+// and reader agree on. (A version 1 file without settings kept the evaluation height 0, "the
+// render's aspect", and wrote it; the reader refuses a height of 0: fuzz_path_file's seed.)
+TEST(PathFile, EveryVersionItReadsWritesBackToAFileItReads) {
+    const nlohmann::json minimal = nlohmann::json::parse(R"({
+        "format": "flypath-path", "version": 1, "scene": "/tmp/scene.json",
+        "criterion": "combo", "seed": 7, "camera": {"fov_deg": 50, "aspect": 1.3333},
+        "keyframes": [
+          {"index": 0, "angle_deg": 0, "radius": 27, "height": 8, "pitch_deg": 20,
+           "position": [27, 8, 0], "direction": [-1, -0.3, 0], "up": [0, 1, 0],
+           "thirds_error": 0.01, "normals_fraction": 0.2, "weight": 1.2, "quality": 1.2},
+          {"index": 1, "angle_deg": 90, "radius": 27, "height": 8, "pitch_deg": 20,
+           "position": [22, 8, 3], "direction": [-1, -0.3, 0.1], "up": [0, 1, 0],
+           "thirds_error": 0.01, "normals_fraction": 0.2, "weight": 1.2, "quality": 1.2}],
+        "average_quality": 1.2, "roadmap": {"nodes": 2, "evaluations": 2},
+        "playback": {"min_clearance": 3.2, "frames_checked": 450}})");
+    const nlohmann::json full = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    for (int version = 1; version <= kPathFileVersion; ++version) {
+        for (nlohmann::json file : {minimal, full}) {
+            file["version"] = version;
+            SCOPED_TRACE("version " + std::to_string(version) +
+                         (file.contains("settings") ? ", every field" : ", required fields"));
+            const Expected<PathFile> read = pathFileFromJson(file.dump(), "path.json");
+            ASSERT_TRUE(read) << read.error().message;
+            const std::string written = pathFileToJson(*read);
+            const Expected<PathFile> again = pathFileFromJson(written, "again.json");
+            ASSERT_TRUE(again) << again.error().message;
+            EXPECT_EQ(pathFileToJson(*again), written);
+            // No settings: the defaults, the evaluation size resolved as a plan resolves it.
+            if (!file.contains("settings")) {
+                EXPECT_EQ(read->evaluation.width, 320);
+                EXPECT_EQ(read->evaluation.height, 180);
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace flypath

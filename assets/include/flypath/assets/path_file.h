@@ -13,6 +13,9 @@
 
 namespace flypath {
 
+// The version pathFileToJson writes; the reader takes every version from 1 to this.
+inline constexpr int kPathFileVersion = 2;
+
 // What was planned: a scene file, or (--model) a model in an environment. Paths absolute.
 struct SceneReference {
     std::filesystem::path sceneFile;
