@@ -4,7 +4,8 @@
 flypath_module(assets
   SOURCES src/gltf_loader.cpp src/gltf_validate.cpp src/gltf_materials.cpp src/gltf_schema.cpp
           src/gltf_compression.cpp src/mesh_placement.cpp src/file_sandbox.cpp
-          src/model_loader.cpp src/assimp_loader.cpp src/ply_scan.cpp src/scene_file.cpp
+          src/model_loader.cpp src/assimp_loader.cpp src/assimp_import.cpp
+          src/isolated_process.cpp src/ply_scan.cpp src/scene_file.cpp
           src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
   PUBLIC flypath::core
   PRIVATE OpenImageIO::OpenImageIO TBB::tbb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt stb

@@ -103,6 +103,9 @@ void flypath::fuzzing::runModelInput(const std::uint8_t* data, std::size_t size,
     options.maxTextureDimension = 1024;
     options.maxNodes = 10'000;
     options.maxNodeDepth = 64;
+    // Assimp in this process, where the sanitizers and libFuzzer see what it does; the program
+    // runs it in a child process (GltfLoadOptions::isolateImporters), which would hide that.
+    options.isolateImporters = false;
     Expected<Model> model = loadModel(file, options);
     if (!model) return;
     useModel(*model);

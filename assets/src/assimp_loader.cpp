@@ -1,26 +1,21 @@
 // OBJ (with its MTL materials and textures) and PLY (with vertex colours) through Assimp, onto
 // the same Model the glTF loader builds, under the same limits: the file is read by us (size
 // limit), its counts are checked before Assimp allocates for them (ply_scan.h for PLY, the face
-// lines for OBJ), every further file Assimp opens (the MTL) goes through a sandboxing IOSystem,
-// and textures are read and decoded by us like glTF images.
+// lines for OBJ), Assimp runs in a child process (assimp_import.h, isolated_process.h) where
+// every further file it opens (the MTL) goes through a sandbox, and textures are read and
+// decoded by us like glTF images.
 #include "assimp_loader.h"
 
-#include <assimp/MemoryIOWrapper.h>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-
 #include <algorithm>
-#include <assimp/IOStream.hpp>
-#include <assimp/IOSystem.hpp>
-#include <assimp/Importer.hpp>
-#include <cstring>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
 
+#include "assimp_import.h"
 #include "file_sandbox.h"
 #include "gltf_materials.h"
+#include "isolated_process.h"
 #include "mesh_placement.h"
 #include "ply_scan.h"
 
@@ -32,56 +27,6 @@ namespace fs = std::filesystem;
 Error fail(const std::string& fileLabel, const std::string& what) {
     return Error::badInput(fileLabel + ": " + what);
 }
-
-std::string oneLine(std::string text) {
-    std::replace(text.begin(), text.end(), '\n', ' ');
-    while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.pop_back();
-    return text;
-}
-
-// The name Assimp gives the buffer of ReadFileFromMemory; it also looks for "<name>.mtl".
-constexpr const char* kMemoryFileName = "$$$___magic___$$$";
-
-// Every file Assimp opens besides the model itself: read whole (at most maxFileBytes) from the
-// model's folder, or refused with the reason kept for the error message.
-class SandboxIOSystem : public Assimp::IOSystem {
-public:
-    SandboxIOSystem(const files::Sandbox& sandbox, std::uint64_t maxFileBytes)
-        : sandbox_(sandbox), maxFileBytes_(maxFileBytes) {}
-
-    std::map<std::string, std::string> refusals;  // as Assimp named the file -> why
-
-    bool Exists(const char* file) const override {
-        return file != nullptr && !sandbox_.refusal(file).has_value();
-    }
-    char getOsSeparator() const override { return '/'; }
-
-    Assimp::IOStream* Open(const char* file, const char* mode) override {
-        if (file == nullptr) return nullptr;
-        if (mode == nullptr || std::strpbrk(mode, "wa+") != nullptr) {
-            refusals[file] = "would be written (flypath never writes files while loading)";
-            return nullptr;
-        }
-        if (auto reason = sandbox_.refusal(file)) {
-            refusals[file] = *reason;
-            return nullptr;
-        }
-        std::vector<unsigned char> bytes;
-        if (auto reason = files::readWholeFile(sandbox_.resolve(file), maxFileBytes_, bytes)) {
-            refusals[file] = *reason;
-            return nullptr;
-        }
-        auto* buffer = new std::uint8_t[std::max<std::size_t>(bytes.size(), 1)];
-        if (!bytes.empty()) std::memcpy(buffer, bytes.data(), bytes.size());
-        return new Assimp::MemoryIOStream(buffer, bytes.size(), true);
-    }
-
-    void Close(Assimp::IOStream* stream) override { delete stream; }
-
-private:
-    const files::Sandbox& sandbox_;
-    std::uint64_t maxFileBytes_;
-};
 
 // The triangles an OBJ's face lines triangulate to, counted before Assimp reads them.
 std::uint64_t objTriangles(const std::vector<unsigned char>& bytes) {
@@ -109,16 +54,20 @@ std::uint64_t objTriangles(const std::vector<unsigned char>& bytes) {
     return triangles;
 }
 
-glm::dmat4 toGlm(const aiMatrix4x4& m) {
-    // Assimp's matrices are row-major (a1..a4 is the first row); glm's are column-major.
-    return glm::dmat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4,
-                      m.b4, m.c4, m.d4);
+glm::dmat4 toGlm(const std::array<float, 16>& m) {
+    // Assimp's matrices are row-major (the first four values are the first row); glm's are
+    // column-major.
+    glm::dmat4 out;
+    for (int row = 0; row < 4; ++row) {
+        for (int column = 0; column < 4; ++column) out[column][row] = m[4 * row + column];
+    }
+    return out;
 }
 
 class Builder {
 public:
-    Builder(const aiScene& scene, const files::Sandbox& sandbox, const std::string& fileLabel,
-            const GltfLoadOptions& options, Model& model)
+    Builder(assimp::ImportedScene& scene, const files::Sandbox& sandbox,
+            const std::string& fileLabel, const GltfLoadOptions& options, Model& model)
         : scene_(scene),
           sandbox_(sandbox),
           fileLabel_(fileLabel),
@@ -127,20 +76,21 @@ public:
 
     Status run(const glm::dmat4& placement) {
         if (auto s = buildMaterials(); !s) return s;
-        std::vector<std::pair<const aiNode*, glm::dmat4>> stack;
-        if (scene_.mRootNode != nullptr) stack.emplace_back(scene_.mRootNode, placement);
-        std::set<unsigned> warned;
-        std::size_t visited = 0;
-        while (!stack.empty()) {
-            const auto [node, parent] = stack.back();
-            stack.pop_back();
-            const glm::dmat4 world = parent * toGlm(node->mTransformation);
-            for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-                if (auto s = addMesh(node->mMeshes[k], world, warned); !s) return s;
+        usesLeft_.assign(scene_.meshes.size(), 0);
+        for (const assimp::ImportedNode& node : scene_.nodes) {
+            for (const std::uint32_t mesh : node.meshes) {
+                if (mesh < usesLeft_.size()) ++usesLeft_[mesh];
             }
-            if (++visited > 1'000'000) break;  // Assimp builds small trees for OBJ and PLY
-            for (unsigned c = node->mNumChildren; c-- > 0;)
-                stack.emplace_back(node->mChildren[c], world);
+        }
+        std::vector<glm::dmat4> worlds;
+        worlds.reserve(scene_.nodes.size());
+        std::set<unsigned> warned;
+        for (const assimp::ImportedNode& node : scene_.nodes) {
+            const glm::dmat4& parent = node.parent < 0 ? placement : worlds[node.parent];
+            worlds.push_back(parent * toGlm(node.transform));
+            for (const std::uint32_t mesh : node.meshes) {
+                if (auto s = addMesh(mesh, worlds.back(), warned); !s) return s;
+            }
         }
         if (model_.meshes.empty()) {
             return fail(fileLabel_, std::string("has no triangles") +
@@ -156,34 +106,23 @@ private:
     void warn(const std::string& what) { model_.warnings.push_back(fileLabel_ + ": " + what); }
 
     Status buildMaterials() {
-        materialOf_.assign(scene_.mNumMaterials, -1);
-        for (unsigned i = 0; i < scene_.mNumMaterials; ++i) {
-            const aiMaterial* source = scene_.mMaterials[i];
-            aiString name;
-            source->Get(AI_MATKEY_NAME, name);
-            // Assimp's stand-in for faces without a material: flypath's default material.
-            if (std::string(name.C_Str()) == AI_DEFAULT_MATERIAL_NAME) continue;
+        materialOf_.assign(scene_.materials.size(), -1);
+        for (std::size_t i = 0; i < scene_.materials.size(); ++i) {
+            const assimp::ImportedMaterial& source = scene_.materials[i];
+            if (assimp::isStandInMaterial(source.name)) continue;  // flypath's default material
             Material material;
-            aiColor4D diffuse(1.0f, 1.0f, 1.0f, 1.0f);
-            if (source->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse) == AI_SUCCESS) {
-                material.baseColorFactor = glm::vec4(diffuse.r, diffuse.g, diffuse.b, 1.0f);
-            }
-            float opacity = 1.0f;
-            if (source->Get(AI_MATKEY_OPACITY, opacity) == AI_SUCCESS) {
-                material.baseColorFactor.a = opacity;
-            }
+            if (source.diffuse) material.baseColorFactor = glm::vec4(glm::vec3(*source.diffuse), 1);
+            if (source.opacity) material.baseColorFactor.a = *source.opacity;
             for (int c = 0; c < 4; ++c) {
                 const float v = material.baseColorFactor[c];
                 if (!(v >= 0.0f && v <= 1.0f)) {
-                    warn("material \"" + std::string(name.C_Str()) +
-                         "\" has a colour outside 0..1; clamped");
+                    warn("material \"" + source.name + "\" has a colour outside 0..1; clamped");
                     material.baseColorFactor[c] =
                         std::clamp(std::isfinite(v) ? v : 1.0f, 0.0f, 1.0f);
                 }
             }
-            aiString texturePath;
-            if (source->GetTexture(aiTextureType_DIFFUSE, 0, &texturePath) == AI_SUCCESS) {
-                Expected<int> texture = textureFor(texturePath.C_Str(), name.C_Str());
+            if (source.diffuseTexture) {
+                Expected<int> texture = textureFor(*source.diffuseTexture, source.name);
                 if (!texture) return texture.error();
                 material.baseColorTexture = *texture;
             }
@@ -222,71 +161,44 @@ private:
         return texture;
     }
 
-    Status addMesh(unsigned index, const glm::dmat4& worldFromMesh, std::set<unsigned>& warned) {
-        if (index >= scene_.mNumMeshes) return fail(fileLabel_, "Assimp returned a broken scene");
-        const aiMesh& source = *scene_.mMeshes[index];
-        const std::string where =
-            "mesh " + std::to_string(index) +
-            (source.mName.length > 0 ? " (\"" + std::string(source.mName.C_Str()) + "\")" : "");
-        if (!(source.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+    Status addMesh(std::uint32_t index, const glm::dmat4& worldFromMesh,
+                   std::set<unsigned>& warned) {
+        if (index >= scene_.meshes.size()) {
+            return fail(fileLabel_, "Assimp returned a broken scene");
+        }
+        assimp::ImportedMesh& source = scene_.meshes[index];
+        const std::string where = "mesh " + std::to_string(index) +
+                                  (source.name.empty() ? "" : " (\"" + source.name + "\")");
+        if (!source.hasTriangles) {
             ++skippedPrimitives_;
             if (warned.insert(index).second) {
                 warn(where + " holds points or lines, which flypath does not support; skipped");
             }
             return {};
         }
-        mesh::Geometry geometry;
-        const unsigned vertices = source.mNumVertices;
-        geometry.positions.reserve(std::size_t(vertices) + 1);  // mesh::place keeps a spare
-        for (unsigned v = 0; v < vertices; ++v) {
-            const aiVector3D& p = source.mVertices[v];
-            geometry.positions.emplace_back(p.x, p.y, p.z);
-        }
-        if (source.HasNormals()) {
-            geometry.normals.reserve(vertices);
-            for (unsigned v = 0; v < vertices; ++v) {
-                const aiVector3D& n = source.mNormals[v];
-                geometry.normals.emplace_back(n.x, n.y, n.z);
-            }
-        }
-        if (source.HasTextureCoords(0)) {
-            geometry.uvs.reserve(vertices);
-            for (unsigned v = 0; v < vertices; ++v) {
-                const aiVector3D& t = source.mTextureCoords[0][v];
-                geometry.uvs.emplace_back(t.x, t.y);
-            }
-        }
-        if (source.HasVertexColors(0)) {
-            geometry.colors.reserve(vertices);
-            for (unsigned v = 0; v < vertices; ++v) {
-                const aiColor4D& c = source.mColors[0][v];
-                // 8-bit vertex colours are sRGB-encoded, as images are; flypath's are linear.
-                geometry.colors.emplace_back(gltf::srgbToLinear(std::clamp(c.r, 0.0f, 1.0f)),
-                                             gltf::srgbToLinear(std::clamp(c.g, 0.0f, 1.0f)),
-                                             gltf::srgbToLinear(std::clamp(c.b, 0.0f, 1.0f)),
-                                             std::clamp(c.a, 0.0f, 1.0f));
-            }
-        }
-        geometry.triangles.reserve(source.mNumFaces);
-        for (unsigned f = 0; f < source.mNumFaces; ++f) {
-            const aiFace& face = source.mFaces[f];
-            if (face.mNumIndices != 3) continue;  // points and lines sorted into this mesh
-            const glm::uvec3 t(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
-            if (t.x >= vertices || t.y >= vertices || t.z >= vertices) {
-                return fail(fileLabel_, where + " face " + std::to_string(f) +
+        const std::size_t vertices = source.positions.size();
+        const bool broken = (!source.normals.empty() && source.normals.size() != vertices) ||
+                            (!source.uvs.empty() && source.uvs.size() != vertices) ||
+                            (!source.colors.empty() && source.colors.size() != vertices);
+        if (broken) return fail(fileLabel_, "Assimp returned a broken scene (" + where + ")");
+        for (std::size_t t = 0; t < source.triangles.size(); ++t) {
+            const glm::uvec3& triangle = source.triangles[t];
+            if (triangle.x >= vertices || triangle.y >= vertices || triangle.z >= vertices) {
+                return fail(fileLabel_, where + " triangle " + std::to_string(t) +
                                             " refers to a vertex past its " +
                                             std::to_string(vertices));
             }
-            geometry.triangles.push_back(t);
         }
-        if (geometry.triangles.empty()) return {};
+        if (source.triangles.empty()) return {};
+        // A node may show a mesh more than once: only the last use takes its arrays.
+        mesh::Geometry geometry = geometryOf(source, --usesLeft_[index] == 0);
         triangles_ += geometry.triangles.size();
         if (triangles_ > options_.maxTriangles) {
             return fail(fileLabel_, "has more triangles than the limit maxTriangles (" +
                                         std::to_string(options_.maxTriangles) + ")");
         }
         geometry.material =
-            source.mMaterialIndex < materialOf_.size() ? materialOf_[source.mMaterialIndex] : -1;
+            source.material < materialOf_.size() ? materialOf_[source.material] : -1;
         Expected<TriangleMesh> placed = mesh::place(std::move(geometry), worldFromMesh, fileLabel_,
                                                     "the placement moves " + where);
         if (!placed) return placed.error();
@@ -294,16 +206,98 @@ private:
         return {};
     }
 
-    const aiScene& scene_;
+    template <class T>
+    static std::vector<T> take(std::vector<T>& from, bool move) {
+        return move ? std::move(from) : std::vector<T>(from);
+    }
+
+    // The mesh's arrays as mesh::place takes them: moved on its last use, else copied.
+    static mesh::Geometry geometryOf(assimp::ImportedMesh& source, bool move) {
+        mesh::Geometry geometry;
+        geometry.positions = take(source.positions, move);
+        geometry.positions.reserve(geometry.positions.size() + 1);  // mesh::place keeps a spare
+        geometry.normals = take(source.normals, move);
+        geometry.uvs = take(source.uvs, move);
+        geometry.triangles = take(source.triangles, move);
+        geometry.colors.reserve(source.colors.size());
+        for (const glm::vec4& c : source.colors) {
+            // 8-bit vertex colours are sRGB-encoded, as images are; flypath's are linear.
+            geometry.colors.emplace_back(gltf::srgbToLinear(std::clamp(c.r, 0.0f, 1.0f)),
+                                         gltf::srgbToLinear(std::clamp(c.g, 0.0f, 1.0f)),
+                                         gltf::srgbToLinear(std::clamp(c.b, 0.0f, 1.0f)),
+                                         std::clamp(c.a, 0.0f, 1.0f));
+        }
+        return geometry;
+    }
+
+    assimp::ImportedScene& scene_;
     const files::Sandbox& sandbox_;
     const std::string& fileLabel_;
     const GltfLoadOptions& options_;
     Model& model_;
     std::vector<int> materialOf_;
     std::map<std::string, int> textureOfPath_;
+    std::vector<std::size_t> usesLeft_;  // per mesh, the nodes still to show it
     std::uint64_t triangles_ = 0;
     int skippedPrimitives_ = 0;
 };
+
+// Assimp on the file's bytes: in a child process (isolated_process.h) unless the options keep it
+// here (the fuzz targets, whose sanitizers must see what happens inside).
+Expected<assimp::ImportedScene> runAssimp(const std::vector<unsigned char>& bytes,
+                                          ModelFormat format, const fs::path& file,
+                                          const files::Sandbox& sandbox,
+                                          const GltfLoadOptions& options) {
+    const assimp::Format which =
+        format == ModelFormat::Obj ? assimp::Format::Obj : assimp::Format::Ply;
+    const std::string name = file.stem().string() + (format == ModelFormat::Obj ? ".obj" : ".ply");
+    if (!options.isolateImporters) {
+        return assimp::importScene(bytes, which, name, sandbox, options.maxFileBytes);
+    }
+    isolation::Limits limits;
+    limits.cpuSeconds = options.importSeconds;
+    limits.memoryBytes = options.importMemoryBytes;
+    Expected<std::vector<unsigned char>> result = isolation::runInChildProcess(
+        [&] {
+            return assimp::encode(
+                assimp::importScene(bytes, which, name, sandbox, options.maxFileBytes));
+        },
+        limits);
+    const std::string importer = std::string("the ") +
+                                 (format == ModelFormat::Obj ? "OBJ" : "PLY") +
+                                 " importer (Assimp) failed on this file: ";
+    if (!result) {
+        Error error = result.error();
+        error.message = file.string() + ": " + importer + error.message;
+        return error;
+    }
+    std::optional<assimp::ImportedScene> scene = assimp::decode(result.value());
+    if (!scene) return fail(file.string(), importer + "it returned an incomplete result");
+    return std::move(*scene);
+}
+
+// Warnings for the material libraries Assimp could not read, one a library. When the OBJ's own
+// is missing, Assimp tries the one named after the model ("<stem>.mtl"): that attempt is no
+// library the file names, so it is reported only as what was used instead.
+void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs::path& file,
+                        Model& model) {
+    const std::string fallback = file.stem().string() + ".mtl";
+    bool fallbackRead = false;
+    bool otherRefused = false;
+    for (const assimp::OpenedFile& library : opened) {
+        fallbackRead = fallbackRead || (library.name == fallback && library.refusal.empty());
+        otherRefused = otherRefused || (library.name != fallback && !library.refusal.empty());
+    }
+    std::set<std::string> reported;
+    for (const assimp::OpenedFile& library : opened) {
+        if (library.refusal.empty() || (library.name == fallback && otherRefused)) continue;
+        if (!reported.insert(library.name).second) continue;
+        model.warnings.push_back(
+            file.string() + ": material library \"" + library.name + "\" " + library.refusal +
+            (fallbackRead ? "; using \"" + fallback + "\", named after the model, instead"
+                          : "; using the default material"));
+    }
+}
 
 }  // namespace
 
@@ -332,29 +326,21 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
-        Assimp::Importer importer;
-        auto* io = new SandboxIOSystem(sandbox, options.maxFileBytes);
-        importer.SetIOHandler(io);  // the importer owns and deletes it
-        const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType |
-                               aiProcess_JoinIdenticalVertices | aiProcess_FlipUVs |
-                               aiProcess_ValidateDataStructure;
-        const aiScene* scene = importer.ReadFileFromMemory(
-            bytes.data(), bytes.size(), flags, format == ModelFormat::Obj ? "obj" : "ply");
-        for (const auto& [name, reason] : io->refusals) {
-            if (reason.find("not allowed") != std::string::npos) {
-                return fail(fileLabel, "material library \"" + name + "\" " + reason);
+        Expected<assimp::ImportedScene> scene = runAssimp(bytes, format, file, sandbox, options);
+        if (!scene) return scene.error();
+        bytes = {};
+        for (const assimp::OpenedFile& library : scene->opened) {
+            if (library.refusal.find("not allowed") != std::string::npos) {
+                return fail(fileLabel,
+                            "material library \"" + library.name + "\" " + library.refusal);
             }
         }
-        if (scene == nullptr) {
+        if (!scene->loaded) {
             return fail(fileLabel, std::string("is not a valid ") + formatName + " file (" +
-                                       oneLine(importer.GetErrorString()) + ")");
+                                       scene->importerError + ")");
         }
         Model model;
-        for (const auto& [name, reason] : io->refusals) {
-            if (name.find(kMemoryFileName) != std::string::npos) continue;  // Assimp's guess
-            model.warnings.push_back(fileLabel + ": material library \"" + name + "\" " + reason +
-                                     "; using the default material");
-        }
+        warnAboutLibraries(scene->opened, file, model);
         Builder builder(*scene, sandbox, fileLabel, options, model);
         if (auto s = builder.run(glm::dmat4(placement)); !s) return s.error();
         return model;

@@ -1,5 +1,5 @@
 // Every stored fuzz finding of the model and scene targets (tests/data/fuzz/gltf_text,
-// gltf_binary, ply, scene_file), replayed through the fuzz target's body exactly as libFuzzer
+// gltf_binary, obj, ply, scene_file), replayed through the fuzz target's body exactly as libFuzzer
 // ran it: a clean error or success, never a crash, a sanitizer report or a broken invariant.
 // Then what each finding now reports.
 #include <gtest/gtest.h>
@@ -35,6 +35,7 @@ protected:
 class GltfTextFuzzRegression : public FuzzRegression {};
 class GltfBinaryFuzzRegression : public FuzzRegression {};
 class SceneFileFuzzRegression : public FuzzRegression {};
+class ObjFuzzRegression : public FuzzRegression {};
 class PlyFuzzRegression : public FuzzRegression {};
 
 TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
@@ -43,6 +44,10 @@ TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
 
 TEST_P(GltfBinaryFuzzRegression, ReplaysCleanly) {
     replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".glb"); });
+}
+
+TEST_P(ObjFuzzRegression, ReplaysCleanly) {
+    replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".obj"); });
 }
 
 TEST_P(PlyFuzzRegression, ReplaysCleanly) {
@@ -59,6 +64,8 @@ INSTANTIATE_TEST_SUITE_P(Stored, GltfTextFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("gltf_text")), paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, GltfBinaryFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("gltf_binary")), paramName);
+INSTANTIATE_TEST_SUITE_P(Stored, ObjFuzzRegression, ::testing::ValuesIn(testing::fuzzInputs("obj")),
+                         paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, PlyFuzzRegression, ::testing::ValuesIn(testing::fuzzInputs("ply")),
                          paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, SceneFileFuzzRegression,
@@ -97,6 +104,70 @@ TEST(FuzzFindings, PlyFilesAssimpWouldLeakOnAreRefusedBeforeAssimp) {
         EXPECT_NE(loaded.error().message.find(message), std::string::npos)
             << loaded.error().message;
     }
+}
+
+Expected<Model> loadInProcess(const std::filesystem::path& model) {
+    GltfLoadOptions options;
+    options.isolateImporters = false;  // a crash in Assimp would end the test
+    return loadModel(model, options);
+}
+
+// Assimp's MTL reader dereferenced a null material for a texture statement (map_Kd, bump, ...)
+// before the library's first newmtl (SIGSEGV, fuzz_obj). The OBJ reached it through its own
+// bytes: its library was missing, Assimp tried "<model name>.mtl", and the in-memory name it
+// gave the model served the OBJ again. Now the model is read by its file's name, and every
+// library starts with a material of flypath's (left out of the model).
+TEST(FuzzFindings, TextureStatementsBeforeTheFirstMaterialNoLongerCrashAssimp) {
+    const testing::TempDir dir;
+    const auto stored =
+        storedInput(dir, "obj", "map_kd_before_newmtl_assimp_segv.obj", "crash.obj");
+    for (const bool isolated : {false, true}) {
+        const Expected<Model> loaded = isolated ? loadModel(stored) : loadInProcess(stored);
+        ASSERT_TRUE(loaded) << loaded.error().message;
+        EXPECT_EQ(loaded->triangleCount(), 1u);
+        EXPECT_TRUE(loaded->materials.empty());
+        ASSERT_FALSE(loaded->warnings.empty());
+        EXPECT_NE(loaded->warnings[0].find("material library \"model.mtl\" was not found; using "
+                                           "the default material"),
+                  std::string::npos)
+            << loaded->warnings[0];
+    }
+    // The same statements in a library on disk, before and after its first material.
+    testing::writeText(dir / "stray.mtl",
+                       "# made by hand\nmap_Kd stray.png\nbump b.png\nrefl r.png\ndisp d.png\n"
+                       "newmtl red\nKd 1 0 0\nmap_Kd nowhere.png\n");
+    testing::writeText(dir / "stray.obj",
+                       "mtllib stray.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const Expected<Model> stray = loadInProcess(dir / "stray.obj");
+    ASSERT_TRUE(stray) << stray.error().message;
+    ASSERT_EQ(stray->materials.size(), 1u);
+    EXPECT_EQ(stray->materials[0].baseColorFactor, glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(stray->meshes.at(0).material, 0);
+    // A missing library: Assimp reads the one named after the model, and says so.
+    testing::writeText(dir / "fallback.mtl", "newmtl red\nKd 1 0 0\n");
+    testing::writeText(dir / "fallback.obj",
+                       "mtllib absent.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const Expected<Model> fallback = loadInProcess(dir / "fallback.obj");
+    ASSERT_TRUE(fallback) << fallback.error().message;
+    ASSERT_EQ(fallback->materials.size(), 1u);
+    ASSERT_EQ(fallback->warnings.size(), 1u);
+    EXPECT_NE(fallback->warnings[0].find("\"absent.mtl\" was not found; using \"fallback.mtl\", "
+                                         "named after the model, instead"),
+              std::string::npos)
+        << fallback->warnings[0];
+}
+
+// An ASCII PLY face index too large for any integer (2.18e20) was converted to long long for
+// the error message (UBSan, fuzz_ply): the message now quotes the index as the file has it.
+TEST(FuzzFindings, AHugePlyFaceIndexIsQuotedAsWritten) {
+    const testing::TempDir dir;
+    const Expected<Model> loaded =
+        loadModel(storedInput(dir, "ply", "face_index_2e20.ply", "model.ply"));
+    ASSERT_FALSE(loaded);
+    EXPECT_NE(loaded.error().message.find("PLY element face row 0 refers to vertex "
+                                          "218447000000000000000, but there are 3 vertices"),
+              std::string::npos)
+        << loaded.error().message;
 }
 
 // Vertices of ~1e30 (text bytes read as floats) made the bounding sphere infinite in float and

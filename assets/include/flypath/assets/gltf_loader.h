@@ -18,6 +18,13 @@ struct GltfLoadOptions {
     int maxTextureDimension = 16384;
     std::uint64_t maxNodes = 100'000;
     int maxNodeDepth = 256;
+    // The importers flypath does not own (Assimp, for OBJ and PLY) run in a child process, so
+    // that a crash, a hang or a runaway allocation in one is an error naming the file, not the
+    // end of the program. The child may use importSeconds of CPU time (and four times that of
+    // wall-clock time) and importMemoryBytes of memory (0: the machine's physical memory).
+    bool isolateImporters = true;
+    double importSeconds = 600.0;
+    std::uint64_t importMemoryBytes = 0;
 };
 
 // Loads every mesh of the default scene (or of all root nodes when there is none), applies the
