@@ -110,8 +110,9 @@ constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'
 constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
 constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};
 constexpr ModelLimit kNodeDepth{"FLYPATH_MAX_NODE_DEPTH", "maxNodeDepth", 256, 100'000};
-constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide, &kNodes,
-                                              &kNodeDepth};
+constexpr ModelLimit kImportSeconds{"FLYPATH_IMPORT_SECONDS", "importSeconds", 600, 86'400};
+constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide,
+                                              &kNodes,         &kNodeDepth, &kImportSeconds};
 
 std::uint64_t limitFromEnvironment(const ModelLimit& limit) {
     const char* text = std::getenv(limit.variable);
@@ -178,6 +179,7 @@ GltfLoadOptions modelLimits() {
     limits.maxTextureDimension = int(limitFromEnvironment(kTextureSide));
     limits.maxNodes = limitFromEnvironment(kNodes);
     limits.maxNodeDepth = int(limitFromEnvironment(kNodeDepth));
+    limits.importSeconds = double(limitFromEnvironment(kImportSeconds));
     return limits;
 }
 

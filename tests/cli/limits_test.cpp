@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -127,6 +128,34 @@ TEST(Limits, NodeDepthNamesTheLimitAndItsVariable) {
     expectLimitError(scoreModel(writeTexturedModel(dir.path())),
                      "nested 2 levels deep, more than the limit maxNodeDepth (1)",
                      "FLYPATH_MAX_NODE_DEPTH");
+}
+
+// Assimp's polygon triangulation takes time quadratic in the corners (a face may have 32767):
+// two faces of 30,000 corners take it many seconds. The importer's child process is stopped at
+// its CPU-time limit (or at four times that in wall-clock time, on a busy machine), an error
+// naming the file and the limit.
+TEST(Limits, TheImporterTimeNamesTheLimitAndItsVariable) {
+    TempDir dir;
+    std::string obj;
+    const int corners = 30'000;
+    for (int i = 0; i < corners; ++i) {
+        const double angle = 6.283185307179586 * i / corners;
+        obj +=
+            "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) + " 0\n";
+    }
+    for (int face = 0; face < 2; ++face) {
+        obj += "f";
+        for (int i = 1; i <= corners; ++i) obj += " " + std::to_string(i);
+        obj += "\n";
+    }
+    std::ofstream(dir / "polygon.obj") << obj;
+    ScopedEnvironment limit("FLYPATH_IMPORT_SECONDS", "1");
+    const CommandResult result = scoreModel(dir / "polygon.obj");
+    expectLimitError(result, "the limit importSeconds (1)", "FLYPATH_IMPORT_SECONDS");
+    EXPECT_NE(result.err.find((dir / "polygon.obj").string() +
+                              ": the OBJ importer (Assimp) failed on this file: "),
+              std::string::npos)
+        << result.err;
 }
 
 TEST(Limits, MalformedLimitVariableIsBadInput) {
