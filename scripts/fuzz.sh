@@ -1,14 +1,23 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan into build-fuzz/, writes the
-# seed corpora (scripts/fuzz_seeds.py) and runs every target for SECONDS each (default 60).
-# Crashes are written to build-fuzz/crashes/TARGET/ and make the script exit 1.
+# seed corpora (scripts/fuzz_seeds.py) and runs every target for SECONDS each (default 60) on
+# its seeds, the findings kept in tests/data/fuzz/TARGET/ and what earlier runs learned
+# (build-fuzz/corpus/TARGET/). Crashes are written to build-fuzz/crashes/TARGET/ and make the
+# script exit 1.
 #   scripts/fuzz.sh [SECONDS]
+#   scripts/fuzz.sh --ci [SECONDS]   CI's short run (.ci/run): SECONDS (default 25) each, from the
+#                                    seeds and kept findings only (nothing learned before)
 # Needs clang-14 and libclang-rt-14-dev: FLYPATH_FUZZ=1 scripts/setup.sh installs them.
 # FLYPATH_BINARY (default build/flypath, skipped when missing) plans the path.json seed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
-seconds=${1:-60}
+ci=0
+if [ "${1:-}" = --ci ]; then
+  ci=1
+  shift
+fi
+seconds=${1:-$([ "$ci" = 1 ] && echo 25 || echo 60)}
 build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
 targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_scene_file fuzz_path_file fuzz_cli_args)
@@ -20,7 +29,10 @@ if ! command -v clang++-14 >/dev/null ||
   exit 1
 fi
 if [ ! -f "$build/build.ninja" ]; then
+  # -O1 with line tables, as ASan recommends (and as the sanitize preset builds): about half the
+  # build time of -O2 -g, which CI pays on every run.
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DCMAKE_CXX_COMPILER=clang++-14 \
     -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link" \
     -DFLYPATH_SANITIZE=ON -DFLYPATH_BUILD_FUZZERS=ON \
@@ -39,13 +51,28 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_s
 failed=()
 for target in "${targets[@]}"; do
   seeds=$corpus/seeds/${target#fuzz_}
+  # Every finding so far (the unit tests replay them too), less those whose fix is pending
+  # (a NAME.skip file beside them).
+  kept=$corpus/kept/$target
+  rm -rf "$kept"
+  mkdir -p "$kept"
+  for input in tests/data/fuzz/"${target#fuzz_}"/*; do
+    if [ -f "$input" ] && [ "${input%.skip}" = "$input" ] && [ ! -e "$input.skip" ]; then
+      cp "$input" "$kept/"
+    fi
+  done
   work=$corpus/$target     # grows across runs: what the fuzzer learned is kept
+  if [ "$ci" = 1 ]; then
+    work=$corpus/ci/$target  # CI starts afresh each run
+    rm -rf "$work"
+  fi
   crashes=$build/crashes/$target
   mkdir -p "$work" "$crashes" "$seeds"
+  inputs=("$work" "$seeds" "$kept")  # libFuzzer adds what it learns to the first folder only
   echo "== $target: ${seconds}s" >&2
   # -rss_limit_mb: a run over this, or one allocation over it, is a finding (memory must
   # stay bounded by the limits). -timeout: an input taking longer is a hang.
-  if ! "$build/$target" "$work" "$seeds" -dict="$corpus/seeds/${target#fuzz_}.dict" \
+  if ! "$build/$target" "${inputs[@]}" -dict="$corpus/seeds/${target#fuzz_}.dict" \
       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -artifact_prefix="$crashes/" -print_final_stats=1 2>"$build/$target.log"; then
     failed+=("$target")

@@ -259,7 +259,9 @@ CLI_WORDS = ["plan", "render", "still", "score", "run", "export-gltf", "report",
 
 
 OBJ_WORDS = ["v ", "vt ", "vn ", "f ", "l ", "p ", "o ", "g ", "s ", "usemtl ", "mtllib ",
-             "newmtl ", "Kd ", "d ", "map_Kd ", "/", "//", "-1", "\n", "model.mtl", "../"]
+             "newmtl ", "Kd ", "d ", "map_Kd ", "/", "//", "-1", "\n", "model.mtl", "../",
+             "model.obj", "Ka ", "Ks ", "Ke ", "Ns ", "Ni ", "Tr ", "illum ", "map_Ka ", "map_d ",
+             "bump ", "refl ", "disp ", "norm ", "-clamp on ", "-bm ", "\xef\xbb\xbf"]
 PLY_WORDS = ["ply\n", "format ascii 1.0\n", "format binary_little_endian 1.0\n",
              "format binary_big_endian 1.0\n", "element vertex ", "element face ",
              "property float x\n", "property uchar red\n", "property list uchar int vertex_indices\n",
@@ -276,6 +278,11 @@ def obj_ply_seeds(out):
     write(os.path.join(out, "obj"), "quad.obj", obj)
     write(os.path.join(out, "obj"), "colours.obj",
           "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\ng tri\ns 1\nf 1 2 3\n")
+    # The target writes its input as model.obj, so this one is its own material library:
+    # Assimp's MTL reader is fuzzed through it.
+    write(os.path.join(out, "obj"), "own_library.obj",
+          "mtllib model.obj\nnewmtl red\nKd 1 0 0\nd 0.5\nmap_Kd -clamp on model.obj\n"
+          "bump model.obj\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n")
     vertices = [(0, 0, 0, 255, 0, 0), (1, 0, 0, 0, 255, 0), (1, 1, 0, 0, 0, 255),
                 (0, 1, 0, 9, 9, 9)]
     header = ("ply\nformat %s 1.0\ncomment flypath fuzz seed\nelement vertex 4\n"
