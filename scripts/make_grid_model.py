@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Writes a .glb holding one bumpy grid of about TRIANGLES triangles (default 1,000,000), for
-measuring memory and time on large models (BENCHMARKS.md "Memory").
+"""Writes a .glb (or, when OUT ends in .obj, an OBJ with texture coordinates and normals)
+holding one bumpy grid of about TRIANGLES triangles (default 1,000,000), for measuring memory
+and time on large models (BENCHMARKS.md "Memory", "Fuzzing").
 
-usage: make_grid_model.py OUT.glb [TRIANGLES]
+usage: make_grid_model.py OUT.glb|OUT.obj [TRIANGLES]
 """
 import array
 import json
 import math
+import os
 import struct
 import sys
 
@@ -26,6 +28,9 @@ def main():
         for i in range(side):
             a = j * n + i
             indices.extend((a, a + n, a + 1, a + 1, a + n, a + n + 1))
+    if out.endswith(".obj"):
+        write_obj(out, positions, indices, n)
+        return
     pos_bytes, idx_bytes = positions.tobytes(), indices.tobytes()
     data = pos_bytes + idx_bytes
     doc = {
@@ -46,6 +51,26 @@ def main():
     with open(out, "wb") as f:
         f.write(struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
     print("%s: %d triangles, %d bytes" % (out, len(indices) // 3, 12 + len(body)))
+
+
+def write_obj(out, positions, indices, n):
+    """The grid as OBJ: a vertex, texture coordinate and normal per grid point, faces v/vt/vn."""
+    with open(out, "w") as f:
+        f.write("# scripts/make_grid_model.py\no grid\n")
+        for k in range(0, len(positions), 3):
+            f.write("v %.6g %.6g %.6g\n" % (positions[k], positions[k + 1], positions[k + 2]))
+        for k in range(len(positions) // 3):
+            f.write("vt %.6g %.6g\n" % ((k % n) / (n - 1), (k // n) / (n - 1)))
+        for k in range(0, len(positions), 3):
+            x, z = positions[k], positions[k + 2]
+            # The surface y = 1 + 0.5 sin(x) cos(z): its normal is (-dy/dx, 1, -dy/dz), normalized.
+            nx, nz = -0.5 * math.cos(x) * math.cos(z), 0.5 * math.sin(x) * math.sin(z)
+            length = math.sqrt(nx * nx + 1 + nz * nz)
+            f.write("vn %.5f %.5f %.5f\n" % (nx / length, 1 / length, nz / length))
+        for k in range(0, len(indices), 3):
+            a, b, c = indices[k] + 1, indices[k + 1] + 1, indices[k + 2] + 1
+            f.write("f %d/%d/%d %d/%d/%d %d/%d/%d\n" % (a, a, a, b, b, b, c, c, c))
+    print("%s: %d triangles, %d bytes" % (out, len(indices) // 3, os.path.getsize(out)))
 
 
 if __name__ == "__main__":
