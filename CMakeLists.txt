@@ -38,11 +38,6 @@ add_library(flypath_warnings INTERFACE)
 add_library(flypath::warnings ALIAS flypath_warnings)
 target_compile_options(flypath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wno-missing-field-initializers)
-# GCC 12 reports std::string concatenations inlined from libstdc++ as overlapping copies
-# (GCC bug 105329), which -Werror in CI would turn into failures.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(flypath_warnings INTERFACE -Wno-restrict)
-endif()
 
 add_library(flypath_options INTERFACE)
 add_library(flypath::options ALIAS flypath_options)
