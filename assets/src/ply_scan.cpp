@@ -249,7 +249,9 @@ private:
     // A negative two's complement value of `bytes` bytes (its sign bit set), in decimal.
     static std::string signedText(std::uint64_t value, int bytes) {
         const std::uint64_t magnitude = (~value + 1) & (~std::uint64_t{0} >> (64 - 8 * bytes));
-        return "-" + std::to_string(magnitude);
+        std::string text = std::to_string(magnitude);
+        text.insert(text.begin(), '-');
+        return text;
     }
 
     Status walkBinary() {

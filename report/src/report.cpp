@@ -1,6 +1,8 @@
 // The report page: its sections (sections.h) in order, written atomically.
 #include "flypath/report/report.h"
 
+#include <fmt/format.h>
+
 #include <sstream>
 
 #include "flypath/core/atomic_file.h"
@@ -54,8 +56,9 @@ Status writeReportPage(const RenderScene& scene, const PathFile& path,
 std::string planCommandLine(const PathFile& path, const std::string& output) {
     std::string command = "flypath plan";
     if (path.scene.isModel()) {
-        command += " --model " + shellQuote(path.scene.model.string()) + " --environment " +
-                   enumName(path.scene.environment);
+        command +=
+            fmt::format(" --model {} --environment {}", shellQuote(path.scene.model.string()),
+                        enumName(path.scene.environment));
     } else {
         command += " " + shellQuote(path.scene.sceneFile.string());
     }
