@@ -66,7 +66,7 @@ function(flypath_module name)
   set_target_properties(flypath_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# One library per module, each depending only on the ones above it (README "Architecture").
+# One library per module, each depending only on the ones above it (docs/architecture.md "Modules").
 add_subdirectory(core)
 add_subdirectory(assets)
 add_subdirectory(renderer)

@@ -1,5 +1,5 @@
-// Large models (BENCHMARKS.md "Large models"): BM_LoadModel (file to a RenderScene: glTF load,
-// environment, Embree BVH) and BM_Plan/closed (one `flypath plan --model` of a generated
+// Large models (BENCHMARKS.md "Loading large models"): BM_LoadModel (file to a RenderScene: glTF
+// load, environment, Embree BVH) and BM_Plan/closed (one `flypath plan --model` of a generated
 // closed model), on the built-in scene and on the bumpy torus of closed_model.h at 120k, 1.9M
 // and 7.7M triangles, written as .glb into a temporary folder at run time.
 #include <benchmark/benchmark.h>

@@ -99,7 +99,8 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
 
 namespace {
 
-// The model limits users can raise (README "Limits"): variable, loader option it sets, unit.
+// The model limits users can raise (docs/limits.md "Input limits"): variable, loader option it
+// sets, unit.
 struct ModelLimit {
     const char* variable;
     const char* option;  // as the loader's messages name it: "the limit maxTriangles (...)"

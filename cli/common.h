@@ -83,12 +83,13 @@ void addAllowExternalFiles(CLI::App& command, bool& allow);
 // The settings the options name: the scene file (built-in by default) or --model.
 SceneSettings resolveSceneSettings(const SceneOptions& options);
 // The subject's glTF limits, from FLYPATH_MAX_FILE_MB, FLYPATH_MAX_TRIANGLES,
-// FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (README "Limits").
+// FLYPATH_MAX_TEXTURE, FLYPATH_MAX_NODES and FLYPATH_MAX_NODE_DEPTH (docs/limits.md "Input
+// limits").
 GltfLoadOptions modelLimits();
 // Loads the scene with modelLimits(), an error naming the variable that raises a limit hit, and
-// a progress line of the load's time, triangles and peak memory (README "Bring your own model").
-// Model warnings print even with --quiet, unless printModelWarnings is false (a scene built again
-// from a model already warned about); `isa` defaults to the widest this CPU runs.
+// a progress line of the load's time, triangles and peak memory (docs/own_model.md "Bring your own
+// model"). Model warnings print even with --quiet, unless printModelWarnings is false (a scene
+// built again from a model already warned about); `isa` defaults to the widest this CPU runs.
 RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, bool quiet,
                        bool printModelWarnings = true, std::optional<RayIsa> isa = std::nullopt);
 

@@ -1,5 +1,5 @@
-// flypath encode: the MP4 of a folder of frames that renders (often many, README "Splitting a
-// render over many machines") completed.
+// flypath encode: the MP4 of a folder of frames that renders (often many, docs/scale_out.md
+// "Splitting a render over many machines") completed.
 #include "commands.h"
 #include "common.h"
 #include "encode_job.h"

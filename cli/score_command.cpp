@@ -57,7 +57,7 @@ int runScore(const ScoreOptions& options) {
     out["clearance"] = evaluation.clearance;
     out["size"] = {resolved.evaluation.width, resolved.evaluation.height};
     out["camera"] = {config.angleDeg, config.radius, config.height, config.pitchDeg};
-    // Per subject (README "Several subjects"): one entry each; one subject is the whole.
+    // Per subject (docs/sites.md "Several subjects"): one entry each; one subject is the whole.
     nlohmann::ordered_json subjects = nlohmann::ordered_json::array();
     const double pixels = double(std::max<std::size_t>(1, view.pixelCount()));
     for (std::size_t i = 0; i < resolved.subjects.size(); ++i) {

@@ -3,7 +3,7 @@
 # Slurm job array (SLURM_ARRAY_TASK_ID), a Kubernetes Indexed Job (JOB_COMPLETION_INDEX) or
 # SHARD_INDEX. The frame count comes from the path file (and any --fps/--seconds given), the
 # folder's manifest keeps every task on the same settings, a re-run resumes, and the threads
-# follow SLURM_CPUS_PER_TASK. README "Splitting a render over many machines" has the recipes.
+# follow SLURM_CPUS_PER_TASK. docs/scale_out.md has the recipes.
 #
 #   scripts/render_shard.sh PATH.json OUT_DIR SHARDS [flypath render flags...]
 #

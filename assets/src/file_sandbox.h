@@ -1,7 +1,7 @@
 #pragma once
 // The files a model refers to (glTF buffers and images, OBJ material libraries and textures):
 // read whole under the size limit, and kept inside the model's folder unless external files
-// are allowed (README, "Bring your own model"). Private to the assets module.
+// are allowed (docs/own_model.md "Files outside the model's folder"). Private to the assets module.
 #include <cstdint>
 #include <filesystem>
 #include <optional>

@@ -260,7 +260,7 @@ std::vector<unsigned char> makeGlb(std::string text, const unsigned char* bin,
 
 // From this size on, the .glb's BIN chunk does not go through tinygltf, which would copy it
 // (a copy of a 200 MB chunk costs more than the parse on a virtual machine: BENCHMARKS.md
-// "Large models").
+// "Loading large models").
 constexpr std::uint64_t kHandOverBytes = 4u << 20;
 
 // How much of buffer 0 (the BIN chunk) tinygltf must see when the rest is handed over: the

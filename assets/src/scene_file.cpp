@@ -1,4 +1,4 @@
-// Scene JSON (schema in docs/scene_schema.md and README "The scene file"): parsing, validation and
+// Scene JSON (schema in docs/scene_schema.md): parsing, validation and
 // the built-in scene's location. The sections a plan depends on are described once in
 // settings_schema.h, which path.json shares. Every problem becomes one message naming the file and
 // the JSON path, e.g. "scene.json: orbit.radius_min: expected a number >= 0, got \"far\"".

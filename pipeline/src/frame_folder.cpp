@@ -53,7 +53,7 @@ Expected<FrameManifest> checkAgainst(const std::filesystem::path& folder,
         return Error::badInput(file + ": isa: the folder's frames use Embree's " + manifest.isa +
                                " kernels, which this CPU (" + rayIsaName(widestRayIsa()) +
                                ") cannot run; render it on CPUs that can, or start a new folder "
-                               "with --isa for the oldest CPU (README \"Mixed CPUs\")");
+                               "with --isa for the oldest CPU (docs/scale_out.md \"Mixed CPUs\")");
     }
     return manifest;
 }

@@ -38,9 +38,9 @@ constexpr int kEdgeContrast = 2;
 constexpr int kStrongBend = 4;
 
 // Whether a depth edge runs through pixel p between its neighbours a and b, in inverse depth
-// (0 on open water; README "Sampling"): inverse depth is linear across the image on a plane,
-// however slanted, so a plane at a grazing angle is no edge and a step in depth is one. Beside
-// open water, a neighbour's depth differs from p's by more than `ratio` of the nearer one.
+// (0 on open water; docs/rendering.md "Sampling"): inverse depth is linear across the image on a
+// plane, however slanted, so a plane at a grazing angle is no edge and a step in depth is one.
+// Beside open water, a neighbour's depth differs from p's by more than `ratio` of the nearer one.
 // `sideA`/`sideB` say which neighbours count (their colour differs from p's).
 inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, bool sideB) {
     const bool finiteA = ia > 0.0f, finiteB = ib > 0.0f;

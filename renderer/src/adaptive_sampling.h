@@ -1,5 +1,5 @@
 #pragma once
-// Adaptive anti-aliasing (README "Sampling"): one sample a pixel first, then more in the
+// Adaptive anti-aliasing (docs/rendering.md "Sampling"): one sample a pixel first, then more in the
 // pixels that differ from a neighbour, and the rest up to RenderOptions::spp where those
 // samples disagree. Every decision reads only the first pass's finished image or a pixel's own
 // samples, so the result is the same for any thread count and tile order.

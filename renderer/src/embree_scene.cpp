@@ -11,7 +11,7 @@ namespace flypath {
 namespace {
 
 // From this many subject triangles on, the static BVH is built for load time and memory rather
-// than for the last percent of ray speed (BENCHMARKS.md "Large models").
+// than for the last percent of ray speed (BENCHMARKS.md "Loading large models").
 constexpr std::size_t kLargeModelTriangles = 1'000'000;
 constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
 
@@ -120,7 +120,7 @@ void EmbreeScene::attachInstance(RTCScene instanced, RTCScene target) {
 
 Status EmbreeScene::createDevice(RayIsa isa) {
     // One ISA per render: kernels of different widths disagree on a few edge pixels. AVX-512 is
-    // never used, so machines with and without it agree (README "Mixed CPUs").
+    // never used, so machines with and without it agree (docs/scale_out.md "Mixed CPUs").
     if (!cpuSupports(isa)) {
         return Error::badInput(std::string("Embree: this CPU cannot run the ") + rayIsaName(isa) +
                                " kernels");
@@ -205,7 +205,8 @@ void EmbreeScene::attachAnimated(const Environment& environment, double t) {
 Status EmbreeScene::build(RayIsa isa, Model& subject, const Environment& environment, double t) {
     if (Status status = createDevice(isa); !status) return status;
     scene_ = embree::Scene(rtcNewScene(device_.get()));
-    // Large subjects get a quicker build without spatial splits (BENCHMARKS.md "Large models").
+    // Large subjects get a quicker build without spatial splits (BENCHMARKS.md "Loading large
+    // models").
     const bool large = subject.triangleCount() >= kLargeModelTriangles;
     buildStatic(subject, environment, large);
     if (!large) buildShadows(subject, environment);

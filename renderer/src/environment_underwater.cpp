@@ -476,8 +476,8 @@ FLYPATH_SIMD_CLONES void UnderwaterEnvironment::shadePacket(
     nz = select(back, -nz, nz);
     const f8 ndl = max(splat(0.0f), nx * splat(float(sun_.x)) + ny * splat(float(sun_.y)) +
                                         nz * splat(float(sun_.z)));
-    // Depth below the surface in reference units (README "Bring your own model"): light loses
-    // red first on its way down, and shadows soften with depth as light scatters.
+    // Depth below the surface in reference units (docs/own_model.md "Scale-free surroundings"):
+    // light loses red first on its way down, and shadows soften with depth as light scatters.
     const float inverseScale = float(1.0 / scale_);
     const f8 depth = max(
         splat(0.0f), splat(float(water.surfaceHeight)) - load8(in[L::kY]) * splat(inverseScale));

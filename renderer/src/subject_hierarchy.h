@@ -3,7 +3,7 @@
 // triangles binned by centroid into a grid of at most kGridCells cells a side, each cell's box
 // the union of its triangles' bounds, and a binary tree of those boxes built once with the
 // scene. A view walks the tree and marks the packets under the projected boxes
-// (RenderOptions::subjectOnly, README "Architecture").
+// (RenderOptions::subjectOnly, docs/architecture.md "Subject-only evaluations").
 #include <cstdint>
 #include <functional>
 #include <vector>

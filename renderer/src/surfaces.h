@@ -95,7 +95,8 @@ private:
 // A pixel's samples on one textured surface: its texture is read once, after all of them, over
 // the part of the pixel they cover (a box with their centroid and spread), and multiplies what
 // they summed of the albedo's gain; so a surface seen in part of a pixel (a silhouette) reads the
-// texture where it is seen, and every sample on it the same filtered colour (README "Sampling").
+// texture where it is seen, and every sample on it the same filtered colour (docs/rendering.md
+// "Sampling").
 struct TexturedPart {
     const TriangleMesh* mesh;
     const MipTexture* texture;

@@ -142,7 +142,7 @@ CaptionedCharts frameThirdsChart(const RenderScene& scene, const PathFile& path)
     return {lineChart(chart), page.str()};
 }
 
-// Motion along the played frames against the limits (README "Motion limits").
+// Motion along the played frames against the limits (docs/sites.md "Motion limits").
 CaptionedCharts rateCharts(const PathFile& path) {
     std::string charts;
     const CameraSpline spline = splineFor(path);

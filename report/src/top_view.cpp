@@ -79,8 +79,8 @@ std::string topViewImage(const RenderScene& scene, const PathFile& path, const T
     pose.direction = {0.0, -1.0, 0.0};
     pose.up = {0.0, 0.0, -1.0};  // image right = +x, image down = +z: the SVG's axes
     pose.fovDeg = kFovDeg;
-    // Anti-aliased as a still is (README "Sampling"), up to 8 samples where the seafloor's
-    // rocks, the subject and the seaweed have edges.
+    // Anti-aliased as a still is (docs/rendering.md "Sampling"), up to 8 samples where the
+    // seafloor's rocks, the subject and the seaweed have edges.
     RenderSettings settings;
     settings.width = frame.width;
     settings.height = frame.height;

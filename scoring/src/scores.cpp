@@ -1,4 +1,4 @@
-// Viewpoint scores (README "Commands", score). The renderer's buffers are read in place through
+// Viewpoint scores (docs/scoring.md "The scores"). The renderer's buffers are read in place through
 // cv::Mat headers; the only images this file makes are the contour detector's 8-bit ones, and those
 // live in thread_local buffers so that scoring a view allocates nothing once warmed up.
 #include "flypath/scoring/scores.h"

@@ -2,7 +2,7 @@
 // written here as plain glTF, Draco-compressed (draco::Encoder), meshopt-compressed
 // (meshopt_encode*), as triangle strips, as fans and strips, as PLY and as OBJ+MTL. Each loads,
 // and each shows the same subject: at one camera its subject pixels are within 2% of the
-// plain glTF's (README, "Bring your own model").
+// plain glTF's (docs/own_model.md "Formats").
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 #include <gtest/gtest.h>

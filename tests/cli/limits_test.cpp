@@ -1,5 +1,5 @@
 // Resource limits: each is an exit-2 error that names the limit and, where it can be raised,
-// the environment variable that raises it (README "Limits").
+// the environment variable that raises it (docs/limits.md "Input limits").
 #include <gtest/gtest.h>
 #include <stdlib.h>
 

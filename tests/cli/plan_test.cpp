@@ -1,5 +1,5 @@
-// flypath plan, end to end: every path.json field of README "The path file", thread independence,
-// the criteria and baselines, --best-of, --nodes, --batch, --model, and bad input.
+// flypath plan, end to end: every path.json field of docs/file_formats.md "The path file", thread
+// independence, the criteria and baselines, --best-of, --nodes, --batch, --model, and bad input.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
-// Renders that share one folder (README "Splitting a render over many machines"): a render
-// starting beside a running one must not delete or overwrite its files (the late task of a
+// Renders that share one folder (docs/scale_out.md "Splitting a render over many machines"): a
+// render starting beside a running one must not delete or overwrite its files (the late task of a
 // throttled job array, a requeued task), and tasks starting together agree on one manifest.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // flypath score, end to end: the JSON contract, and its values recomputed from the AOVs that
-// `still` writes for the same camera (README "Commands", score), the overlay and the contour
+// `still` writes for the same camera (docs/scoring.md "The scores"), the overlay and the contour
 // detector.
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ struct ExpectedScores {
     int bbox[4] = {0, 0, 0, 0};
 };
 
-// README "Commands" (score), from the id and eye-space normal channels: the mask detector's
+// docs/scoring.md "The scores", from the id and eye-space normal channels: the mask detector's
 // bounding box, thirds_error = |top/H - 1/3|, normals_fraction = subject pixels with n.z > 0.7 over
 // W*H.
 ExpectedScores scoresFromAovs(const ImageBuffers& image) {

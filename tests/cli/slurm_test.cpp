@@ -1,5 +1,5 @@
-// The README's Slurm recipe on a real Slurm: the test starts a private single-node cluster
-// (munged, slurmctld and slurmd in the foreground, a minimal slurm.conf: no accounting,
+// The Slurm recipe of docs/scale_out.md on a real Slurm: the test starts a private single-node
+// cluster (munged, slurmctld and slurmd in the foreground, a minimal slurm.conf: no accounting,
 // proctrack/linuxproc, task/none, its own ports, state and spool folders), submits a throttled
 // job array of scripts/render_shard.sh tasks (--array=0-5%2), encodes with an afterok
 // dependency, compares every frame with a one-process render byte for byte, and submits a shard
@@ -264,9 +264,9 @@ TEST(Slurm, AThrottledJobArrayRendersTheSameFramesAsOneProcess) {
     ASSERT_TRUE(slurm.up()) << slurm.why();
     std::printf("[ slurm    ] node up in %.2f s\n", slurm.startupSeconds());
 
-    // The README recipe: the script itself is the batch script (Slurm runs a copy of it from
-    // its spool folder), one CPU per task, a log per task. The script finds flypath through the
-    // job's command path; FLYPATH names it only when the build is not the source tree's build/.
+    // The recipe of docs/scale_out.md: the script itself is the batch script (Slurm runs a copy of
+    // it from its spool folder), one CPU per task, a log per task. The script finds flypath through
+    // the job's command path; FLYPATH names it only when the build is not the source tree's build/.
     const auto script = kSourceDir / "scripts" / "render_shard.sh";
     const bool defaultBuild = std::filesystem::equivalent(std::filesystem::path(FLYPATH_BINARY),
                                                           kSourceDir / "build" / "flypath");

@@ -1,5 +1,5 @@
-// The subject kept in frame (the framing term, README "Commands", score) and evaluations framed
-// as the video (evaluation size from the render's aspect), end to end on generated models
+// The subject kept in frame (the framing term, docs/scoring.md "The framing term") and evaluations
+// framed as the video (evaluation size from the render's aspect), end to end on generated models
 // brought as `--model` brings them.
 #include <gtest/gtest.h>
 

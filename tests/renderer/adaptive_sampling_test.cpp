@@ -202,7 +202,7 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
 TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
     // Looking straight down on the checker floor, away from the sphere and its shadow: every
     // pixel's colour bends (the checker's edges), but more samples on one textured surface
-    // would read the same filtered texture, so none is refined (README "Sampling").
+    // would read the same filtered texture, so none is refined (docs/rendering.md "Sampling").
     auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
     const CameraPose pose = floorFromAbove();
@@ -278,8 +278,8 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
 
 TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
     // Refined pixels read each textured surface once, over the part of the pixel their
-    // samples on it cover (README "Sampling"): in the same order whatever thread renders the
-    // tile.
+    // samples on it cover (docs/rendering.md "Sampling"): in the same order whatever thread renders
+    // the tile.
     auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
     const CameraPose pose = sphereView();

@@ -1,6 +1,6 @@
-// Scale-free environments (README "Bring your own model"): a model placed on the ground gets an
-// orbit and surroundings in proportion to its size, so the same model in other units, seen
-// from the same auto camera, renders the same picture.
+// Scale-free environments (docs/own_model.md "Scale-free surroundings"): a model placed on the
+// ground gets an orbit and surroundings in proportion to its size, so the same model in other
+// units, seen from the same auto camera, renders the same picture.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,8 @@
 #pragma once
-// The manifest of a folder of rendered frames, flypath-frames.json (README "Splitting a render
-// over many machines"): every setting that changes pixels. Every frame carries the manifest's id
-// in its header, so frames rendered with other settings are recognised and never mixed in.
+// The manifest of a folder of rendered frames, flypath-frames.json (docs/scale_out.md "Splitting a
+// render over many machines"): every setting that changes pixels. Every frame carries the
+// manifest's id in its header, so frames rendered with other settings are recognised and never
+// mixed in.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -24,7 +25,7 @@ struct FrameManifest {
     double seconds = 0.0;
     std::string pathSha256;  // of the path file's bytes
     std::string flypathVersion;
-    std::string isa;  // the Embree kernels (README "Mixed CPUs")
+    std::string isa;  // the Embree kernels (docs/scale_out.md "Mixed CPUs")
 };
 
 std::string frameManifestToJson(const FrameManifest& manifest);

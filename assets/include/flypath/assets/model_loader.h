@@ -1,5 +1,5 @@
 #pragma once
-// Loading a subject model in any format flypath reads (README, "Bring your own model"): glTF
+// Loading a subject model in any format flypath reads (docs/own_model.md "Formats"): glTF
 // 2.0 (.gltf, .glb; recognised by its content, whatever the file is called), OBJ with its MTL
 // materials and textures (.obj), and PLY with vertex colours (.ply). All go through the same
 // limits and URI sandbox (GltfLoadOptions) and report errors as "FILE: what is wrong".

@@ -1,7 +1,7 @@
 #pragma once
-// path.json (README "The path file"): everything render, still --keyframe, report and export-gltf
-// need, written atomically (temporary file + rename) and read back with errors naming the field.
-// Doubles are written with round-trip precision: read(write(x)) == x exactly.
+// path.json (docs/file_formats.md "The path file"): everything render, still --keyframe, report and
+// export-gltf need, written atomically (temporary file + rename) and read back with errors naming
+// the field. Doubles are written with round-trip precision: read(write(x)) == x exactly.
 #include <cstdint>
 #include <filesystem>
 #include <string>

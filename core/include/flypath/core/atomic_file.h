@@ -2,7 +2,7 @@
 // Files are written under a temporary name in the destination folder and renamed when
 // complete, so an interrupted write never leaves a truncated file under the final name.
 // Temporary names carry the writer's host and process id, so processes on many machines can
-// share one folder (README "Splitting a render over many machines").
+// share one folder (docs/scale_out.md "Splitting a render over many machines").
 #include <filesystem>
 #include <optional>
 #include <string>

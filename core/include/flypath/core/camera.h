@@ -1,5 +1,5 @@
 #pragma once
-// Camera configurations on the orbit (README "Commands", score) and the poses they give.
+// Camera configurations on the orbit (README "Commands", --camera) and the poses they give.
 #include <glm/glm.hpp>
 #include <optional>
 

@@ -2,7 +2,7 @@
 // Large arrays (a model's vertices and triangles, a model file's bytes) in memory the kernel
 // backs with transparent huge pages where it can: a first touch costs a page fault per page, and
 // for models of millions of triangles 4 KiB pages make those faults much of the load time
-// (BENCHMARKS.md "Large models").
+// (BENCHMARKS.md "Loading large models").
 #include <cstddef>
 #include <vector>
 

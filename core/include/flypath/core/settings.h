@@ -1,5 +1,5 @@
 #pragma once
-// Everything a scene JSON file names (README "The scene file", docs/scene_schema.md), with the
+// Everything a scene JSON file names (docs/scene_schema.md), with the
 // paper's values as defaults; assets reads and checks them (settings_schema.h).
 #include <array>
 #include <cstdint>
@@ -22,7 +22,7 @@ namespace flypath {
 enum class Detector { Mask, Contour };
 enum class Criterion { Thirds, Normals, Combo, Flat, Random };
 enum class EnvironmentType { Underwater, Studio };
-// How final frames are sampled (README "Sampling").
+// How final frames are sampled (docs/rendering.md "Sampling").
 enum class Sampling { Adaptive, Fixed };
 
 // Each enum's names as scene files, path.json and the command line spell them, in the order
@@ -79,11 +79,11 @@ struct SubjectSettings {
     glm::dvec3 rotationDeg{0.0};  // applied X, then Y, then Z
     double scale = 1.0;
     bool placeOnGround = false;  // --model: drop the model onto the ground, centred at x=z=0
-    // How much seeing this subject counts in the coverage term (README "Several subjects").
+    // How much seeing this subject counts in the coverage term (docs/sites.md "Several subjects").
     double weight = 1.0;
 };
 
-// A thing the planner should frame (README "Points of interest"): a world position, or the
+// A thing the planner should frame (docs/sites.md "Points of interest"): a world position, or the
 // origin of a named glTF node of one subject (placed with it).
 struct PointOfInterest {
     std::string name;
@@ -105,11 +105,11 @@ struct CameraSettings {
     double pitchMaxDeg = 45.0;
     double heightDelta = 2.5;
     double pitchDeltaDeg = 7.5;
-    // Free yaw (README "Free yaw"): the view may turn up to yawRangeDeg either side of the
+    // Free yaw (docs/sites.md "Free yaw"): the view may turn up to yawRangeDeg either side of the
     // orbit centre, a planner dimension with its own delta. 0 is the paper's look-at-centre.
     double yawRangeDeg = 0.0;
     double yawDeltaDeg = 5.0;
-    // Motion limits over the played frames (README "Motion limits"); 0 is no limit.
+    // Motion limits over the played frames (docs/sites.md "Motion limits"); 0 is no limit.
     double maxPitchRateDegS = 0.0;
     double maxYawRateDegS = 0.0;
     double maxHeightRate = 0.0;  // scene units a second
@@ -153,14 +153,14 @@ struct EvaluationSettings {
     int threshold = 60;  // contour detector: binary threshold on 0-255 gray
     double normalThreshold = 0.7;
     int spp = 1;
-    // Framing term (README "Commands", score): the thirds and combo qualities lose the share of
-    // the subject's projected bounding box that lies outside the frame shrunk by framingMargin
-    // (a fraction of the width and of the height on every side). Off reproduces the paper's
-    // scores.
+    // Framing term (docs/scoring.md "The framing term"): the thirds and combo qualities lose the
+    // share of the subject's projected bounding box that lies outside the frame shrunk by
+    // framingMargin (a fraction of the width and of the height on every side). Off reproduces the
+    // paper's scores.
     bool framing = true;
     double framingMargin = 0.03;
     // Several subjects: a subject counts as seen from this share of the frame's pixels, and
-    // coverageWeight is how much of the view's quality depends on seeing each (README
+    // coverageWeight is how much of the view's quality depends on seeing each (docs/sites.md
     // "Several subjects"). A point of interest is framed within pointFramedDistance of a
     // thirds intersection, and pointWeight is what framing a still-needed point adds.
     double subjectSeenFraction = 0.005;
@@ -175,7 +175,7 @@ struct RenderSettings {
     double fps = 30.0;
     double seconds = 15.0;
     // "adaptive": one sample a pixel, more (up to spp) only where the image needs them;
-    // "fixed": spp samples in every pixel (README "Sampling").
+    // "fixed": spp samples in every pixel (docs/rendering.md "Sampling").
     Sampling sampling = Sampling::Adaptive;
     int spp = 16;
 };

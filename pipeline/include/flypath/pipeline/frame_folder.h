@@ -1,7 +1,7 @@
 #pragma once
-// A folder of rendered frames that many processes fill together (README "Splitting a render
-// over many machines"): the first render writes its manifest, every later render and `encode`
-// check against it, and each frame file is judged by the manifest id in its header.
+// A folder of rendered frames that many processes fill together (docs/scale_out.md "Splitting a
+// render over many machines"): the first render writes its manifest, every later render and
+// `encode` check against it, and each frame file is judged by the manifest id in its header.
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// What the planner maximizes, as tables (README "Commands", plan). An objective is a view's
+// What the planner maximizes, as tables (docs/scoring.md "The planner"). An objective is a view's
 // quality computed from its scores, with its thresholds; a criterion, the name a user picks, is
 // an objective and a planner mode. A new criterion is one row of each table (objectives.cpp).
 #include <span>

@@ -1,8 +1,9 @@
 #pragma once
-// The paper's PRM (Algorithm 1; README "Commands", plan), deterministic and parallel, after OMPL's
-// shape: the planner is handed a sampler description (the settings), a clamp description (limits
-// and the ground height under the camera) and a batch scorer; `solve` returns a status and the
-// roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic scorer.
+// The paper's PRM (Algorithm 1; docs/scoring.md "The planner"), deterministic and parallel, after
+// OMPL's shape: the planner is handed a sampler description (the settings), a clamp description
+// (limits and the ground height under the camera) and a batch scorer; `solve` returns a status and
+// the roadmap can be read back afterwards. Nothing here renders: a test hands it an analytic
+// scorer.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -35,8 +36,8 @@ struct PlanningProblem {
     OrbitSettings orbit;
     CameraSettings camera;
     PlannerSettings planner;
-    // Points of interest (README "Points of interest"): children are sometimes aimed so that a
-    // point still needed on their path lands on a thirds intersection of a view of this aspect,
+    // Points of interest (docs/sites.md "Points of interest"): children are sometimes aimed so that
+    // a point still needed on their path lands on a thirds intersection of a view of this aspect,
     // and framing a needed point adds pointWeight to the node's quality (pointDemandBonus).
     std::vector<AimPoint> points;
     double aspect = 16.0 / 9.0;

@@ -15,7 +15,7 @@
 namespace flypath {
 
 // Embree's ray kernels by instruction set. Images differ in a few edge pixels between them, so
-// renders that must add up byte for byte use one (README "Mixed CPUs").
+// renders that must add up byte for byte use one (docs/scale_out.md "Mixed CPUs").
 enum class RayIsa { sse2, sse42, avx, avx2 };
 const char* rayIsaName(RayIsa isa);  // "sse2", "sse4.2", "avx", "avx2"
 std::optional<RayIsa> parseRayIsa(const std::string& name);
@@ -31,8 +31,8 @@ inline constexpr const char* kAdaptiveSamplePattern = "centred-adaptive";
 // Sample `sample`'s offset inside its pixel, in [0, 1)^2 from the pixel's top left corner.
 glm::vec2 pixelSampleOffset(int sample);
 
-// Adaptive anti-aliasing (README "Sampling"): every pixel gets one sample, at its centre;
-// a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
+// Adaptive anti-aliasing (docs/rendering.md "Sampling"): every pixel gets one sample, at its
+// centre; a pixel that differs from one of its 8 neighbours in object id (the subject's silhouette,
 // seaweed, bubbles), in depth or in colour gets `secondStageSamples` in all, and where those
 // samples disagree (they see different objects and their colours differ, or their colours
 // spread far) or its colour bent far, the rest up to RenderOptions::spp. On a textured model
@@ -79,8 +79,8 @@ struct RenderOptions {
     int spp = 1;
     AdaptiveSampling adaptive;
     // A fixed render of more than one sample reads each textured surface once a pixel, over
-    // the part of the pixel its samples cover, as refined pixels do (README "Sampling"). With
-    // supersampleTextures, each sample reads the texture over its own 1 / sqrt(spp) share of
+    // the part of the pixel its samples cover, as refined pixels do (docs/rendering.md "Sampling").
+    // With supersampleTextures, each sample reads the texture over its own 1 / sqrt(spp) share of
     // the pixel instead: the texture supersampled too, which converges to the texture's box
     // average over the pixel as spp grows whatever the texture filter's own error (what the
     // quality tests compare against), but does not tile the pixel at a few samples.
@@ -159,12 +159,12 @@ public:
 
     // Where the subject's box hierarchy (as RenderOptions::subjectOnly's, without the triangles
     // buried in the ground) projects in a width x height view from `pose`: its bounding
-    // rectangle in pixels, not clipped to the image (the framing term, README "Commands").
-    // Thread-safe.
+    // rectangle in pixels, not clipped to the image (the framing term, docs/scoring.md "The framing
+    // term"). Thread-safe.
     ScreenRect subjectScreenRect(const CameraPose& pose, int width, int height) const;
     // How much every length of the environment is stretched: 1 for scene files, the subject's
     // bounding radius over the built-in wreck's (13 units) for models placed on the ground
-    // (README "Bring your own model").
+    // (docs/own_model.md "Scale-free surroundings").
     double environmentScale() const;
 
     // Renders the view into `out` (resized as needed; buffers are reused). Deterministic: the

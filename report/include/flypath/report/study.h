@@ -1,7 +1,8 @@
 #pragma once
-// The study's data and pages (`flypath study`, README "The report and the study"): the per-seed
-// records a study or a shard of one writes (study.json), each group's best path re-scored, the
-// paper's Table 2 as Markdown, and study.html. Planning and finishing a study is study_plan.h's.
+// The study's data and pages (`flypath study`, docs/report.md "The report and the study"): the
+// per-seed records a study or a shard of one writes (study.json), each group's best path re-scored,
+// the paper's Table 2 as Markdown, and study.html. Planning and finishing a study is
+// study_plan.h's.
 #include <cstdint>
 #include <string>
 #include <vector>

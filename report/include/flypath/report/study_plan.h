@@ -1,5 +1,5 @@
 #pragma once
-// Planning a study (`flypath study`, README "The report and the study"): its groups (every
+// Planning a study (`flypath study`, docs/report.md "The report and the study"): its groups (every
 // criterion, or the paper's path types with the combo criterion), N seeds planned for each (or
 // one shard's share of them), and the finish: each group's best seed planned again into a
 // path.json, re-scored by all three measures, and tabulated as the paper's Table 2. A study run

@@ -1,5 +1,5 @@
 #pragma once
-// Viewpoint scores (README "Commands", score): rule of thirds, camera-facing normals, their
+// Viewpoint scores (docs/scoring.md "The scores"): rule of thirds, camera-facing normals, their
 // combination. Computed from the renderer's buffers; OpenCV stays private to this module.
 #include <optional>
 #include <string>
@@ -16,8 +16,8 @@ struct ScoringSettings {
     double normalThreshold = 0.7;  // eye-space n.z above this faces the camera
     bool framing = true;           // the framing term (EvaluationSettings::framing)
     double framingMargin = 0.03;   // of the width and height, on every side
-    // Several subjects (README "Several subjects"): each one's weight, the share of the frame
-    // from which it counts as seen, and how much of the quality rests on the coverage.
+    // Several subjects (docs/sites.md "Several subjects"): each one's weight, the share of the
+    // frame from which it counts as seen, and how much of the quality rests on the coverage.
     std::vector<double> subjectWeights{1.0};
     double subjectSeenFraction = 0.005;
     double coverageWeight = 0.5;
