@@ -78,7 +78,7 @@ TEST(IsolatedProcess, TheCpuTimeLimitStopsABusyChild) {
     EXPECT_EQ(failureOf(
                   []() -> Bytes {
                       volatile unsigned long spin = 0;
-                      for (;;) spin += 1;
+                      for (;;) spin = spin + 1;
                   },
                   limits),
               "it used more CPU time than the limit importSeconds (1) and was stopped");
