@@ -247,9 +247,9 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
 
     // Values Assimp would give up on half-way, and face indices past the vertices.
     ascii = plyAscii(mesh);
-    const std::size_t body = ascii.find("end_header\n");
-    ASSERT_NE(body, std::string::npos);
-    ascii[body + 11] = '\x17';
+    const std::size_t asciiHeader = ascii.find("end_header\n");
+    ASSERT_NE(asciiHeader, std::string::npos);
+    ascii[asciiHeader + 11] = '\x17';
     writeText(file, ascii);
     expectErrorMentions(loadError(file), file, {"element vertex row 0 property x", "not a number"});
     ascii = plyAscii(mesh);
