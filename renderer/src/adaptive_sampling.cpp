@@ -37,11 +37,10 @@ constexpr int kEdgeContrast = 2;
 // whatever its second stage's say: a strong edge near its centre that those few may all miss.
 constexpr int kStrongBend = 4;
 
-// Whether a depth edge runs through pixel p between its neighbours a and b, in inverse depth
-// (0 on open water; docs/rendering.md "Sampling"): inverse depth is linear across the image on a
-// plane, however slanted, so a plane at a grazing angle is no edge and a step in depth is one.
-// Beside open water, a neighbour's depth differs from p's by more than `ratio` of the nearer one.
-// `sideA`/`sideB` say which neighbours count (their colour differs from p's).
+// Whether a depth edge runs through pixel p between its neighbours a and b (`sideA`/`sideB`: the
+// ones that count), in inverse depth, 0 on open water: it is linear across the image on any
+// plane, so a plane at a grazing angle is no edge and a step in depth is one (docs/rendering.md
+// "Sampling").
 inline bool depthEdge(float ip, float ia, float ib, float ratio, bool sideA, bool sideB) {
     const bool finiteA = ia > 0.0f, finiteB = ib > 0.0f;
     const bool bend = std::abs(2.0f * ip - ia - ib) > ratio * ip;

@@ -11,15 +11,11 @@
 // note on the AVX calling convention says.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-// The shading path's packet functions are compiled twice, for AVX2 and for baseline x86-64,
-// and the loader picks the one the CPU runs (GCC's target_clones): the eight-lane helpers below
-// become one instruction an operation instead of two. Neither build uses FMA (AVX2 alone does
-// not enable it, and the renderer is compiled with -ffp-contract=off besides), so both give the
-// same bits. Only functions whose arguments are pointers, references and scalars are cloned:
-// an eight-lane vector is passed differently with AVX, so every helper or lambda that takes or
-// returns one is always inlined (FLYPATH_INLINE_LANES, FLYPATH_INLINE_LAMBDA) and no vector
-// crosses a call. Without optimisation (a Debug build) there are no clones.
-// -DFLYPATH_NO_SIMD_CLONES builds the baseline alone (to check that both give the same bytes).
+// The shading path's packet functions are compiled for AVX2 and for baseline x86-64 (GCC's
+// target_clones; none without optimisation or with -DFLYPATH_NO_SIMD_CLONES), without FMA, so
+// both give the same bits and the eight-lane helpers below are one instruction an operation.
+// An eight-lane vector is passed differently with AVX, so only functions of pointers,
+// references and scalars are cloned and every helper taking a vector is always inlined.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
     defined(__OPTIMIZE__) && !defined(FLYPATH_NO_SIMD_CLONES)
 #define FLYPATH_SIMD_CLONES __attribute__((target_clones("avx2", "default")))

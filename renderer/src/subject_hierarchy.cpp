@@ -294,10 +294,9 @@ struct SubjectHierarchy::NodeView {
     }
 };
 
-// Depth first from the root, left child first: `visit(const NodeView&, const ViewProjection&)`
-// returns what to do with the node shown. False when a visitor stopped the walk. The one traversal
-// of markPackets and screenRect, inlined into each: the visitor's captured state stays in
-// registers, as in a loop of its own.
+// Depth first from the root, left child first, `visit(const NodeView&, const ViewProjection&)`
+// saying what to do with each node shown; false when a visitor stopped the walk. Inlined into
+// markPackets and screenRect, so that the visitor's captured state stays in registers.
 template <class Visitor>
 [[gnu::always_inline]] inline bool SubjectHierarchy::walk(const CameraPose& pose, int width,
                                                           int height, Visitor&& visit) const {
@@ -339,9 +338,8 @@ bool SubjectHierarchy::markPackets(const CameraPose& pose, int width, int height
         if (node.allFront) {
             r = node.project(view);
         } else {
-            // Part of the box is nearer than the near plane (or behind the camera). Rays reach
-            // that part only close to the camera: inside nearBall of it. A leaf there makes the
-            // view trace everything.
+            // Part of the box is nearer than the near plane (or behind the camera), which rays
+            // reach only inside nearBall of the camera: a leaf there makes the view trace all.
             const glm::dvec3 nearest = glm::clamp(view.origin, node.lo, node.hi);
             if (glm::length(nearest - view.origin) <= view.nearBall) {
                 return node.canDescend ? Step::descend : Step::stop;

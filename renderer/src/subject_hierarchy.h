@@ -45,12 +45,10 @@ public:
     // the projection is unbounded.
     bool markPackets(const CameraPose& pose, int width, int height, PacketMask& mask) const;
 
-    // The bounding rectangle of the projections of the leaf boxes in a width x height image
-    // (not clipped to it): the subject's screen extent, for the framing term. Empty when the
-    // whole subject is behind the camera; unbounded when a leaf box reaches within a hair of
-    // the camera plane (the parts of a box behind the plane are clipped off first). Nodes whose
-    // projection lies inside the rectangle found so far are skipped, so a view visits few
-    // leaves.
+    // The bounding rectangle of the projections of the leaf boxes (clipped to the front of the
+    // camera plane) in a width x height image, not clipped to it: the subject's screen extent,
+    // for the framing term. Empty when the whole subject is behind the camera, unbounded when a
+    // leaf box reaches within a hair of the camera plane.
     ScreenRect screenRect(const CameraPose& pose, int width, int height) const;
 
     std::size_t nodeCount() const { return nodes_.size(); }

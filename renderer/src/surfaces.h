@@ -122,12 +122,11 @@ struct TexturedParts {
     int count = 0;
     TexturedPart part[kParts];  // set as they are found
 
-    // Sample `h` of the pixel, on a textured surface whose texture it left unread, at `offset`
-    // in the pixel, with the shading's `gain` and `colour`: returns what goes into the pixel's
-    // sum now (what the texture does not multiply; the rest is the part's). With `judged`, also
-    // the sample's colour as judged now (with the part's whole-pixel estimate). A surface whose
-    // uv does not continue from a part's (a seam) is a part of its own; beyond kParts, a sample
-    // reads the texture over its own share of the pixel (`share` of its side) at once.
+    // Sample `h` at `offset` in the pixel, its texture left unread, with the shading's `gain` and
+    // `colour`: returns what goes into the pixel's sum now (what the texture does not multiply)
+    // and, with `judged`, the colour as judged with the part's whole-pixel estimate. A surface
+    // whose uv does not continue from a part's (a seam) is a part of its own; beyond kParts, a
+    // sample reads the texture over its own `share` of the pixel's side at once.
     glm::dvec3 add(const SurfaceHit& h, glm::vec2 offset, const glm::dvec3& gain,
                    const glm::dvec3& colour, float share, glm::dvec3* judged);
     // The colour the parts add to a pixel of `samples` samples.

@@ -110,8 +110,8 @@ MipTexture::Texels MipTexture::texels(int level) const {
     return {&l.texels.front().x, l.width, l.height};
 }
 
-// Always inlined into the parallelogram's loop: as a call, returning its vec4 through memory,
-// it was half of a textured frame (perf), and inlined the frame takes a fifth less time.
+// Always inlined into the parallelogram's loop: as a call it returns its vec4 through memory,
+// on the textured frame's hottest path.
 __attribute__((always_inline)) inline glm::vec4 MipTexture::bilinearWrapped(const Texels& level,
                                                                             glm::vec2 uv) {
     // Texel centres at (i + 0.5) / size, as Texture::sample; uv in [0, 1] puts x in

@@ -31,15 +31,11 @@ public:
     glm::vec4 sample(glm::vec2 uv, float texels) const;
 
     // The texture's average over the parallelogram centred on uv with sides `sideA` and
-    // `sideB` (in uv units: what a pixel, or a sample's share of it, covers; from the ray
-    // differentials). A single trilinear lookup is no box: its level is aligned to a grid of
-    // 2^l texels, so that a footprint next to an edge on that grid reads nothing of the other
-    // side (a checker's edges all are). So the parallelogram is split into shares, kTapsAcross
-    // across its shorter side and as many along the longer one as keep them about square (up
-    // to kMaxTaps), each read trilinearly at its own width; their mean is the average. Where
-    // the whole parallelogram is within a texel it is Texture::sample. (On the textured test
-    // model, against 64 samples a pixel: two across 47.5 dB, three 48.5, four 48.8; a
-    // textured 1280x720 frame 180, 250 and 340 ms; BENCHMARKS.md "Final frames".)
+    // `sideB` (in uv units: what a pixel, or a sample's share of it, covers), as the mean of
+    // shares about square, kTapsAcross across and up to kMaxTaps in all, each read trilinearly
+    // at its own width: one trilinear lookup is aligned to a grid of 2^l texels, so a footprint
+    // beside an edge of that grid would read nothing of the other side (BENCHMARKS.md "Final
+    // frames" has the choice of kTapsAcross).
     glm::vec4 sample(glm::vec2 uv, glm::vec2 sideA, glm::vec2 sideB) const;
     static constexpr int kTapsAcross = 3;
     static constexpr int kMaxTaps = 16;
