@@ -256,6 +256,25 @@ FLYPATH_SIMD_CLONES void SeafloorPatterns::caustics(const double* x, const doubl
     for (int lane = 0; lane < count; ++lane) out[lane] = double(light[lane]);
 }
 
+// Grains: one hash per small cell, of mean 0, faded under a footprint of many cells by about the
+// share of it one cell covers (the weight that minimises one cell's expected error against the
+// footprint's average).
+FLYPATH_INLINE_LANES fastmath::f8 SeafloorPatterns::grainTerm(fastmath::f8 X, fastmath::f8 Z,
+                                                              fastmath::f8 footprint,
+                                                              int count) const {
+    using namespace fastmath;
+    const float inverseCell = float(1.0 / (0.3 * scale_));
+    const f8 cells = footprint * splat(inverseCell);
+    const f8 grain = splat(1.0f) / (splat(1.0f) + cells * cells);
+    const i8 cellX = floorToInt(X * splat(inverseCell)), cellZ = floorToInt(Z * splat(inverseCell));
+    alignas(32) float speckles[kLanes] = {};
+    for (int lane = 0; lane < count; ++lane) {
+        speckles[lane] = float(
+            procedural::unit(procedural::hash(seed_ ^ kSandSalt, cellX[lane], cellZ[lane])) - 0.5);
+    }
+    return splat(0.08f) * grain * load8(speckles);
+}
+
 FLYPATH_SIMD_CLONES void SeafloorPatterns::sand(const GroundPoint* queries, int count,
                                                 GroundMaterial* out) const {
     using namespace fastmath;
@@ -275,23 +294,9 @@ FLYPATH_SIMD_CLONES void SeafloorPatterns::sand(const GroundPoint* queries, int 
     sandTile_.sample(X * splat(inverseWorld), Z * splat(inverseWorld),
                      levelOfDetail(footprint * splat(inverseWorld * kSandTileSize)), patchX,
                      patchY);
-    // Grains: one hash per small cell, no interpolation. Their mean is 0: under a footprint of
-    // many cells the grain fades out (the weight that minimises the expected error of one
-    // cell's value against the footprint's average is about the share of the footprint one
-    // cell covers).
-    const float inverseCell = float(1.0 / (0.3 * scale_));
-    const f8 cells = footprint * splat(inverseCell);
-    const f8 grain = splat(1.0f) / (splat(1.0f) + cells * cells);
-    const i8 cellX = floorToInt(X * splat(inverseCell)), cellZ = floorToInt(Z * splat(inverseCell));
-    alignas(32) float speckles[kLanes] = {};
-    for (int lane = 0; lane < count; ++lane) {
-        speckles[lane] = float(
-            procedural::unit(procedural::hash(seed_ ^ kSandSalt, cellX[lane], cellZ[lane])) - 0.5);
-    }
-    const f8 mixing =
-        min(max(splat(0.55f) + splat(0.6f) * patchX + splat(0.08f) * grain * load8(speckles),
-                splat(0.0f)),
-            splat(1.0f));
+    const f8 mixing = min(
+        max(splat(0.55f) + splat(0.6f) * patchX + grainTerm(X, Z, footprint, count), splat(0.0f)),
+        splat(1.0f));
     constexpr float light[3] = {0.56f, 0.50f, 0.39f}, dark[3] = {0.36f, 0.33f, 0.27f};
     f8 albedo[3];
     for (int c = 0; c < 3; ++c) albedo[c] = splat(dark[c]) + splat(light[c] - dark[c]) * mixing;
@@ -303,14 +308,11 @@ FLYPATH_SIMD_CLONES void SeafloorPatterns::sand(const GroundPoint* queries, int 
     // Asymmetric ripples (steep lee side) read as sand rather than a sine wave: the slope
     // goes as c (1 + c / 2) = c + 1/4 + cos(2 phase) / 4 with c = cos(phase).
     const f8 c = fastmath::cos(phase);
-    // Averaged over the footprint's parallelogram, in which the phase grows by 2 halfA and
-    // 2 halfB along its two sides, a wave cos(phase) keeps sinc(halfA) sinc(halfB) of itself
-    // (the pixel's box, for a plane). Here a rational stand-in that agrees with it to second
-    // order (in the phase's variance over the box, (halfA^2 + halfB^2) / 3) and, unlike the
-    // sinc, has no lobes to alias; the second harmonic has four times the variance. A point
-    // keeps the ripples whole. (The sinc itself gave the same PSNR against 64 samples, at the
-    // price of two sines and cosines.)
-    // (Clamped where the wave is long gone, so that the squares below stay finite.)
+    // Averaged over the footprint's parallelogram (the phase grows by 2 halfA and 2 halfB along
+    // its sides), a wave cos(phase) keeps sinc(halfA) sinc(halfB) of itself; g1 is a rational
+    // stand-in that agrees with it to second order and has no lobes to alias (the second
+    // harmonic has four times the variance). Clamped where the wave is long gone, so that the
+    // squares below stay finite.
     const auto half = [&](f8 x, f8 z) FLYPATH_INLINE_LAMBDA {
         return min(max(splat(0.5f * k) * (rc * x + rs * z), splat(-4096.0f)), splat(4096.0f));
     };

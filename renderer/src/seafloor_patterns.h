@@ -50,6 +50,8 @@ private:
                       fastmath::f8& y) const;
     };
     void bakeTiles();
+    // The sand grains' share of a lane's colour mix.
+    fastmath::f8 grainTerm(fastmath::f8 X, fastmath::f8 Z, fastmath::f8 footprint, int count) const;
 
     UnderwaterSettings water_;
     std::uint64_t seed_;
