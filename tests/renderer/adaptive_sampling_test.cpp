@@ -64,9 +64,7 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
     scene_->render(keyframe(), fixedFrame(4), four);
     const double pixels = double(kWidth) * kHeight;
     const double psnr = psnr8(adaptive, reference);
-    // Measured 51.9 dB at 640x360 (50.5 without the strong bends that take all samples, 47.7
-    // with the R2 sample pattern, whose prefixes are off the pixel's centre; more edges a pixel
-    // than at 1280x720: BENCHMARKS.md "Final frames").
+    // Just under what it gives at 640x360 (BENCHMARKS.md "Final frames").
     EXPECT_GE(psnr, 51.0) << psnr;
     // Better than four samples everywhere, for fewer rays.
     EXPECT_GT(psnr, psnr8(four, reference));
@@ -184,16 +182,13 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, fixedFrame(1), one);
     scene.render(pose, fixedFrame(4), four);
     scene.render(pose, fixedFrame(64), sixtyFour);
-    // Measured 48.5 dB at this size: sharp checker edges everywhere, a horizon at a grazing
-    // angle (BENCHMARKS.md "Final frames": 37.8 with one trilinear lookup a sample, the R2
-    // pattern and refinement samples that read their own share of the texture; 46.0 with
-    // refinement samples reading the whole pixel's texture, two shares across).
+    // Sharp checker edges everywhere and a horizon at a grazing angle: just under what it gives
+    // at this size (BENCHMARKS.md "Final frames").
     const double psnr = psnr8(adaptive, reference);
     EXPECT_GE(psnr, 48.0) << psnr;
     // A fixed render reads the texture once per surface a pixel, as refined pixels do: more
-    // samples are better (measured 40.4, 46.2 dB for 1 and 4; 36.6 for 4 supersampling the
-    // texture, whose shares do not tile the pixel), the default still better than 4 samples,
-    // and 57.0 dB from a fixed 64-sample render (what differs is only where edges cross).
+    // samples are better, the default better still, and close to a fixed 64-sample render (what
+    // differs is only where edges cross).
     EXPECT_GT(psnr8(four, reference), psnr8(one, reference) + 4.0);
     EXPECT_GT(psnr, psnr8(four, reference) + 1.0);
     EXPECT_GE(psnr8(adaptive, sixtyFour), 55.0) << psnr8(adaptive, sixtyFour);
@@ -271,8 +266,8 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
     fixed.spp = 64;
     fixed.supersampleTextures = true;
     built->render(pose, fixed, reference);
-    // Measured 50.3 dB (41.2 with the seam's pixels unrefined, each reading one side's
-    // texture over the whole pixel).
+    // Just under what it gives; the seam's pixels unrefined, each reading one side's texture
+    // over the whole pixel, fall far below.
     EXPECT_GE(psnr8(image, reference), 49.0) << psnr8(image, reference);
 }
 
@@ -361,14 +356,14 @@ TEST(MipTexture, ParallelogramFootprintsReadTheBoxAverage) {
         const glm::vec2 a = width * slant * along, b = width * glm::vec2(-along.y, along.x);
         const float truth = boxAverage(uv, a, b).r;
         shares += std::pow(double(mips.sample(uv, a, b).r - truth), 2);
-        // One trilinear lookup over the same area, as before.
+        // One trilinear lookup over the same area.
         const float texels = 256.0f * std::sqrt(std::abs(a.x * b.y - a.y * b.x));
         single += std::pow(double(mips.sample(uv, texels).r - truth), 2);
     }
     const double contrast = 0.8 - 0.05;  // the checker's red channel, light minus dark
     const double rmsShares = std::sqrt(shares / cases) / contrast;
     const double rmsSingle = std::sqrt(single / cases) / contrast;
-    // Measured 0.0027 and 0.11 of the contrast (0.0051 with two shares across).
+    // About half the first bound, and far below one lookup.
     EXPECT_LT(rmsShares, 0.005) << rmsShares;
     EXPECT_LT(rmsShares, 0.1 * rmsSingle) << rmsShares << " " << rmsSingle;
     // Within a texel it is the texture's own lookup.
@@ -431,8 +426,7 @@ TEST(SamplePattern, EveryPrefixARenderStopsAtIsCentredAndMeasuresEdges) {
         state = saved;
         return std::sqrt(sum / edges);
     };
-    // Measured 0.103 and 0.046 of the pixel (the R2 sequence from the centre, the pattern
-    // before, gave 0.14 and 0.07 on such edges).
+    // Just above what the pattern gives, in fractions of the pixel.
     EXPECT_LT(rmsError(4), 0.12);
     EXPECT_LT(rmsError(12), 0.055);
 }

@@ -20,7 +20,7 @@ SceneSettings builtInSettings() {
 
 // The caustics, the sand's colour and its ripples over a footprint W wide are, within a few
 // percent, the mean of point samples over the W x W square: much closer to it than the one
-// point at the centre, which is what a pixel of one sample saw before they were filtered.
+// point at the centre.
 TEST(SeafloorPatterns, FilteredPatternsAreTheAverageOfTheirFootprint) {
     const SceneSettings settings = builtInSettings();
     const SeafloorPatterns patterns(settings.underwater, settings.seed, 1.0);
