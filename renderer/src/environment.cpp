@@ -5,6 +5,7 @@
 
 namespace flypath {
 
+// Each look's factory, in the look's own file.
 std::unique_ptr<Environment> makeUnderwaterEnvironment(const SceneSettings& settings, double scale);
 std::unique_ptr<Environment> makeStudioEnvironment(const SceneSettings& settings, double scale);
 
@@ -27,7 +28,7 @@ std::unique_ptr<Environment> makeEnvironment(const SceneSettings& settings, doub
     for (const Look& look : kLooks) {
         if (look.type == settings.environment) return look.make(settings, scale);
     }
-    return makeUnderwaterEnvironment(settings, scale);
+    return kLooks[0].make(settings, scale);  // settings.h's default, for an unlisted type
 }
 
 glm::dvec3 sunDirection(double elevationDeg, double azimuthDeg) {
