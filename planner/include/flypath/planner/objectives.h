@@ -1,7 +1,8 @@
 #pragma once
 // What the planner maximizes, as tables (docs/scoring.md "The planner"). An objective is a view's
 // quality computed from its scores, with its thresholds; a criterion, the name a user picks, is
-// an objective and a planner mode. A new criterion is one row of each table (objectives.cpp).
+// an objective and a planner mode. A new criterion is its name in settings.h's Criterion and a
+// row of each table (objectives.cpp); objectives_test.cpp checks every row.
 #include <span>
 
 #include "flypath/core/settings.h"
