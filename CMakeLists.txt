@@ -38,6 +38,11 @@ add_library(flypath_warnings INTERFACE)
 add_library(flypath::warnings ALIAS flypath_warnings)
 target_compile_options(flypath_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wno-missing-field-initializers)
+# GCC 12 reports -Wrestrict on std::string concatenation that cannot overlap (GCC bug 105329,
+# fixed in 13); with warnings as errors in CI it would fail on correct code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(flypath_warnings INTERFACE -Wno-restrict)
+endif()
 
 add_library(flypath_options INTERFACE)
 add_library(flypath::options ALIAS flypath_options)

@@ -6,19 +6,11 @@
 
 #include <cmath>
 
-#include "flypath/assets/scene_file.h"
-#include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
 #include "support/render_support.h"
 
 namespace flypath {
 namespace {
-
-SceneSettings builtInSettings() {
-    auto settings = loadSceneFile(testing::builtInScene());
-    EXPECT_TRUE(settings.ok()) << (settings.ok() ? "" : settings.error().message);
-    return settings.value();
-}
 
 Bounds wreckBounds() {
     Bounds b;
@@ -28,7 +20,7 @@ Bounds wreckBounds() {
 }
 
 TEST(UnderwaterEnvironment, PlacementIsIdenticalForTheSameSeedAndDiffersForAnother) {
-    SceneSettings settings = builtInSettings();
+    SceneSettings settings = testing::builtInSceneSettings();
     UnderwaterEnvironment a(settings, 1.0), b(settings, 1.0);
     a.populate(wreckBounds());
     b.populate(wreckBounds());
@@ -47,7 +39,7 @@ TEST(UnderwaterEnvironment, PlacementIsIdenticalForTheSameSeedAndDiffersForAnoth
 }
 
 TEST(UnderwaterEnvironment, HeightfieldInterpolatesItsOwnTriangles) {
-    UnderwaterEnvironment environment(builtInSettings(), 1.0);
+    UnderwaterEnvironment environment(testing::builtInSceneSettings(), 1.0);
     const Heightfield& ground = environment.ground();
     // At grid vertices the height is the stored one; between them it is linear on a triangle.
     const int i = ground.countX / 2, j = ground.countZ / 2;
@@ -58,7 +50,7 @@ TEST(UnderwaterEnvironment, HeightfieldInterpolatesItsOwnTriangles) {
 }
 
 TEST(UnderwaterEnvironment, SeaweedSwaysAndBubblesRiseWithTime) {
-    UnderwaterEnvironment environment(builtInSettings(), 1.0);
+    UnderwaterEnvironment environment(testing::builtInSceneSettings(), 1.0);
     environment.populate(wreckBounds());
     std::vector<glm::vec4> weed0, weed1, bubbles0, bubbles1;
     environment.seaweedVertices(0.0, weed0);
@@ -79,7 +71,7 @@ TEST(UnderwaterEnvironment, SeaweedSwaysAndBubblesRiseWithTime) {
 // The traced seaweed and bubble meshes wrap the curves and spheres they stand for, and keep
 // their topology from one t to the next (re-posing rewrites vertices only).
 TEST(UnderwaterEnvironment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEveryTime) {
-    UnderwaterEnvironment environment(builtInSettings(), 1.0);
+    UnderwaterEnvironment environment(testing::builtInSceneSettings(), 1.0);
     environment.populate(wreckBounds());
     for (double t : {0.0, 1.7}) {
         std::vector<glm::vec4> centre, spheres;

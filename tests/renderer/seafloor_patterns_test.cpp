@@ -12,17 +12,11 @@
 namespace flypath {
 namespace {
 
-SceneSettings builtInSettings() {
-    auto settings = loadSceneFile(testing::builtInScene());
-    EXPECT_TRUE(settings.ok()) << (settings.ok() ? "" : settings.error().message);
-    return settings.value();
-}
-
 // The caustics, the sand's colour and its ripples over a footprint W wide are, within a few
 // percent, the mean of point samples over the W x W square: much closer to it than the one
 // point at the centre.
 TEST(SeafloorPatterns, FilteredPatternsAreTheAverageOfTheirFootprint) {
-    const SceneSettings settings = builtInSettings();
+    const SceneSettings settings = testing::builtInSceneSettings();
     const SeafloorPatterns patterns(settings.underwater, settings.seed, 1.0);
     const glm::dvec3 up{0.0, 1.0, 0.0};
     constexpr double kWidth = 6.0;  // two caustic cells, 20 sand grains, 2.7 ripple waves

@@ -20,15 +20,17 @@
 
 namespace flypath::testing {
 
-// The built-in scene (scenes/shipwreck/scene.json), built; null, with a test failure, when it
-// cannot be.
-inline std::unique_ptr<RenderScene> builtInRenderScene() {
+// The built-in scene's settings (scenes/shipwreck/scene.json), with a test failure when they
+// do not load.
+inline SceneSettings builtInSceneSettings() {
     auto settings = loadSceneFile(builtInScene());
-    if (!settings.ok()) {
-        ADD_FAILURE() << settings.error().message;
-        return nullptr;
-    }
-    auto scene = loadRenderScene(settings.value());
+    EXPECT_TRUE(settings.ok()) << (settings.ok() ? "" : settings.error().message);
+    return settings.ok() ? settings.value() : SceneSettings{};
+}
+
+// The built-in scene, built; null, with a test failure, when it cannot be.
+inline std::unique_ptr<RenderScene> builtInRenderScene() {
+    auto scene = loadRenderScene(builtInSceneSettings());
     if (!scene.ok()) {
         ADD_FAILURE() << scene.error().message;
         return nullptr;
