@@ -243,7 +243,7 @@ PathFile readPathJson(const Json& root) {
     file.scene = readScene(require(root, "scene", ""));
     const std::string criterion = string(require(root, "criterion", ""), "criterion");
     const std::optional<Criterion> parsed = parseCriterion(criterion);
-    if (!parsed) throw FieldError{"criterion", "expected thirds, normals, combo, flat or random"};
+    if (!parsed) throw FieldError{"criterion", "expected " + enumChoices<Criterion>()};
     file.criterion = *parsed;
     file.seed = unsignedInteger(require(root, "seed", ""), "seed");
 

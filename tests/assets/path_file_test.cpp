@@ -175,7 +175,8 @@ TEST(PathFile, ErrorsNameTheField) {
     EXPECT_EQ(errorAfter([](auto& j) { j["camera"]["fov_deg"] = nullptr; }),
               "path.json: camera.fov_deg: expected a number");
     EXPECT_EQ(errorAfter([](auto& j) { j["criterion"] = "pretty"; }),
-              "path.json: criterion: expected thirds, normals, combo, flat or random");
+              "path.json: criterion: expected \"thirds\", \"normals\", \"combo\", \"flat\" or "
+              "\"random\"");
     EXPECT_EQ(errorAfter([](auto& j) { j["scene"] = 3; }),
               "path.json: scene: expected a scene path or {\"model\": ..., \"environment\": ...}");
     EXPECT_EQ(errorAfter([](auto& j) { j["roadmap"].erase("evaluations"); }),
