@@ -55,6 +55,7 @@ const RenderScene* builtInScene(std::string& error) {
 // same work.
 std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int count) {
     const OrbitSettings& orbit = settings.orbit;
+    const DistanceRange distances = distanceRange(orbit);
     const CameraSettings& camera = settings.camera;
     std::vector<CameraConfig> configs;
     for (int i = 0; i < count; ++i) {
@@ -62,7 +63,7 @@ std::vector<CameraConfig> sampleViewpoints(const SceneSettings& settings, int co
         const double b = std::fmod(i * 0.754877666246693, 1.0);
         const double c = std::fmod(i * 0.569840290998053, 1.0);
         configs.push_back({orbit.arcDeg * i / count,
-                           orbit.radiusMin + a * (orbit.radiusMax - orbit.radiusMin),
+                           distances.min + a * (distances.max - distances.min),
                            camera.heightMin + b * (camera.heightMax - camera.heightMin),
                            camera.pitchMinDeg + c * (camera.pitchMaxDeg - camera.pitchMinDeg)});
     }

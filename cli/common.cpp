@@ -288,12 +288,14 @@ CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& setti
                              ": expected ANGLE,RADIUS,HEIGHT,PITCH (numbers or auto)"));
     }
     const char* names[] = {"ANGLE", "RADIUS", "HEIGHT", "PITCH"};
-    const double middles[] = {0.5 * settings.orbit.arcDeg,
-                              0.5 * (settings.orbit.radiusMin + settings.orbit.radiusMax),
+    // On a footprint track ANGLE is the arc position (degrees of 360) and RADIUS the standoff.
+    const DistanceRange distances = distanceRange(settings.orbit);
+    const double middles[] = {0.5 * settings.orbit.arcDeg, 0.5 * (distances.min + distances.max),
                               0.5 * (settings.camera.heightMin + settings.camera.heightMax),
                               0.5 * (settings.camera.pitchMinDeg + settings.camera.pitchMaxDeg)};
     double values[4];
     for (int i = 0; i < 4; ++i) {
+        // A footprint track's standoffs are resolved with the scene: until then auto is 0.
         if (parts[i] == "auto") {
             values[i] = middles[i];
             continue;
@@ -316,7 +318,8 @@ CameraConfig parseCameraSpec(const std::string& text, const SceneSettings& setti
                                  " is larger than 1e10 in magnitude"));
         }
     }
-    if (values[1] <= 0.0) fail(Error::badInput("--camera " + text + ": RADIUS must be > 0"));
+    if (values[1] <= 0.0 && parts[1] != "auto")
+        fail(Error::badInput("--camera " + text + ": RADIUS must be > 0"));
     return {values[0], values[1], values[2], values[3]};
 }
 

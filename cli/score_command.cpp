@@ -100,7 +100,8 @@ int runScore(const ScoreOptions& options) {
 void addScoreOptions(CLI::App& app, ScoreOptions& options) {
     addSceneOptions(app, options.scene);
     app.add_option("--camera", options.camera,
-                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)")
+                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto; on a "
+                   "footprint track the arc position in degrees and the standoff)")
         ->required();
     app.add_option("--overlay", options.overlay,
                    "Also write FILE.png: the view with bounding box, thirds lines, facing pixels");

@@ -68,7 +68,8 @@ int runStill(const StillOptions& options) {
 void addStillOptions(CLI::App& app, StillOptions& options) {
     addSceneOptions(app, options.scene);
     app.add_option("--camera", options.camera,
-                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto)");
+                   "ANGLE,RADIUS,HEIGHT,PITCH (degrees, scene units; each may be auto; on a "
+                   "footprint track the arc position in degrees and the standoff)");
     app.add_option("--keyframe", options.keyframe, "PATH.json:K, keyframe K of a planned path");
     app.add_option("-o,--output", options.output, "Output FILE.png or FILE.exr")->required();
     app.add_option("--size", options.size, "Image size WxH")->capture_default_str();

@@ -18,8 +18,12 @@ using Json = nlohmann::json;
 
 constexpr const char* kFormat = "flypath-path";
 // Version 2 added yaw_deg, each keyframe's subjects and points_of_interest, the playback's
-// measured rates and eased keyframes; version 1 files read with their defaults.
+// measured rates and eased keyframes; version 1 files read with their defaults. Version 3 adds
+// the footprint track (settings.orbit.shape and its geometry, each keyframe's and roadmap
+// node's arc_position, standoff and aim); plans on the ellipse are written as version 2, as
+// they always were.
 constexpr int kVersion = kPathFileVersion;
+constexpr int kEllipseVersion = 2;
 
 OrderedJson vec3(const glm::dvec3& v) { return OrderedJson::array({v.x, v.y, v.z}); }
 
@@ -172,6 +176,39 @@ SceneReference readScene(const Json& value) {
     return scene;
 }
 
+// Where a keyframe or roadmap node is on its track: angle_deg and radius on the ellipse; on a
+// footprint track (version 3) standoff instead of radius, arc_position (angle_deg / 360) beside
+// or instead of angle_deg, and the aim point.
+void readTrackPlace(const Json& value, const std::string& at, CameraConfig& config,
+                    std::optional<glm::dvec3>& aim) {
+    if (value.contains("angle_deg") || !value.contains("arc_position")) {
+        config.angleDeg = number(require(value, "angle_deg", at), join(at, "angle_deg"));
+    } else {
+        config.angleDeg = 360.0 * number(value["arc_position"], join(at, "arc_position"));
+    }
+    if (value.contains("standoff")) {
+        config.radius = number(value["standoff"], join(at, "standoff"));
+    } else {
+        config.radius = number(require(value, "radius", at), join(at, "radius"));
+    }
+    if (auto found = value.find("aim"); found != value.end())
+        aim = vector3(*found, join(at, "aim"));
+}
+
+// The same written: `track` is the keyframe's or node's object so far.
+void writeTrackPlace(OrderedJson& track, const CameraConfig& config,
+                     const std::optional<glm::dvec3>& aim, bool footprint) {
+    if (!footprint) {
+        track["angle_deg"] = config.angleDeg;
+        track["radius"] = config.radius;
+        return;
+    }
+    track["arc_position"] = config.angleDeg / 360.0;
+    track["angle_deg"] = config.angleDeg;
+    track["standoff"] = config.radius;
+    if (aim) track["aim"] = vec3(*aim);
+}
+
 PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     const std::string at = "keyframes[" + std::to_string(i) + "]";
     object(value, at);
@@ -179,8 +216,7 @@ PathKeyframe readKeyframe(const Json& value, std::size_t i) {
     key.index = smallInteger(require(value, "index", at), join(at, "index"));
     if (key.index != static_cast<int>(i))
         throw FieldError{join(at, "index"), "expected " + std::to_string(i)};
-    key.config.angleDeg = number(require(value, "angle_deg", at), join(at, "angle_deg"));
-    key.config.radius = number(require(value, "radius", at), join(at, "radius"));
+    readTrackPlace(value, at, key.config, key.aim);
     key.config.height = number(require(value, "height", at), join(at, "height"));
     key.config.pitchDeg = number(require(value, "pitch_deg", at), join(at, "pitch_deg"));
     key.pose.position = vector3(require(value, "position", at), join(at, "position"));
@@ -273,8 +309,7 @@ PathFile readPathJson(const Json& root) {
             if (node.parent < -1 || node.parent >= static_cast<int>(i))
                 throw FieldError{join(at, "parent"), "expected -1 or an earlier node's index"};
             node.depth = smallInteger(require(entry, "depth", at), join(at, "depth"));
-            node.config.angleDeg = number(require(entry, "angle_deg", at), join(at, "angle_deg"));
-            node.config.radius = number(require(entry, "radius", at), join(at, "radius"));
+            readTrackPlace(entry, at, node.config, node.aim);
             node.config.height = number(require(entry, "height", at), join(at, "height"));
             node.config.pitchDeg = number(require(entry, "pitch_deg", at), join(at, "pitch_deg"));
             optional(entry, "yaw_deg", at, node.config.yawDeg, number);
@@ -324,6 +359,12 @@ PathFile readPathJson(const Json& root) {
         file.points.push_back(std::move(point));
     });
     readSettings(root, file);
+    if (file.orbit.shape == OrbitShape::Footprint) {
+        for (std::size_t i = 0; i < file.keyframes.size(); ++i)
+            if (!file.keyframes[i].aim)
+                throw FieldError{"keyframes[" + std::to_string(i) + "].aim",
+                                 "missing (a footprint track's keyframes name their aim)"};
+    }
     return file;
 }
 
@@ -332,7 +373,8 @@ PathFile readPathJson(const Json& root) {
 std::string pathFileToJson(const PathFile& file) {
     OrderedJson root;
     root["format"] = kFormat;
-    root["version"] = kVersion;
+    const bool footprint = file.orbit.shape == OrbitShape::Footprint;
+    root["version"] = footprint ? kVersion : kEllipseVersion;
     if (file.scene.isModel()) {
         root["scene"] = {{"model", file.scene.model.string()},
                          {"environment", enumName(file.scene.environment)}};
@@ -344,22 +386,22 @@ std::string pathFileToJson(const PathFile& file) {
     root["camera"] = {{"fov_deg", file.fovDeg}, {"aspect", file.aspect}};
     OrderedJson keyframes = OrderedJson::array();
     for (const PathKeyframe& key : file.keyframes) {
-        keyframes.push_back({{"index", key.index},
-                             {"angle_deg", key.config.angleDeg},
-                             {"radius", key.config.radius},
-                             {"height", key.config.height},
-                             {"pitch_deg", key.config.pitchDeg},
-                             {"yaw_deg", key.config.yawDeg},
-                             {"position", vec3(key.pose.position)},
-                             {"direction", vec3(key.pose.direction)},
-                             {"up", vec3(key.pose.up)},
-                             {"thirds_error", key.thirdsError},
-                             {"normals_fraction", key.normalsFraction},
-                             {"weight", key.weight},
-                             {"framing_penalty", key.framingPenalty},
-                             {"quality", key.quality},
-                             {"valid", key.valid},
-                             {"clearance", key.clearance}});
+        OrderedJson entry = {{"index", key.index}};
+        writeTrackPlace(entry, key.config, key.aim, footprint);
+        entry.update(OrderedJson{{"height", key.config.height},
+                                 {"pitch_deg", key.config.pitchDeg},
+                                 {"yaw_deg", key.config.yawDeg},
+                                 {"position", vec3(key.pose.position)},
+                                 {"direction", vec3(key.pose.direction)},
+                                 {"up", vec3(key.pose.up)},
+                                 {"thirds_error", key.thirdsError},
+                                 {"normals_fraction", key.normalsFraction},
+                                 {"weight", key.weight},
+                                 {"framing_penalty", key.framingPenalty},
+                                 {"quality", key.quality},
+                                 {"valid", key.valid},
+                                 {"clearance", key.clearance}});
+        keyframes.push_back(std::move(entry));
         OrderedJson subjects = OrderedJson::array();
         for (const PathSubjectScore& subject : key.subjects) {
             subjects.push_back({{"name", subject.name},
@@ -382,15 +424,14 @@ std::string pathFileToJson(const PathFile& file) {
     if (!file.roadmap.empty()) {
         OrderedJson tree = OrderedJson::array();
         for (const PathRoadmapNode& node : file.roadmap) {
-            tree.push_back({{"parent", node.parent},
-                            {"depth", node.depth},
-                            {"angle_deg", node.config.angleDeg},
-                            {"radius", node.config.radius},
-                            {"height", node.config.height},
-                            {"pitch_deg", node.config.pitchDeg},
-                            {"yaw_deg", node.config.yawDeg},
-                            {"quality", node.quality},
-                            {"valid", node.valid}});
+            OrderedJson entry = {{"parent", node.parent}, {"depth", node.depth}};
+            writeTrackPlace(entry, node.config, node.aim, footprint);
+            entry.update(OrderedJson{{"height", node.config.height},
+                                     {"pitch_deg", node.config.pitchDeg},
+                                     {"yaw_deg", node.config.yawDeg},
+                                     {"quality", node.quality},
+                                     {"valid", node.valid}});
+            tree.push_back(std::move(entry));
         }
         roadmap["tree"] = std::move(tree);
     }

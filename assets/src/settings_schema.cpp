@@ -60,8 +60,11 @@ const Json* Reader::find(const char* key) {
     return it == object_.end() ? nullptr : &*it;
 }
 
-void Reader::number(const char* key, double& out, const Range& range) {
-    if (const Json* value = find(key)) out = readNumber(*value, pathOf(key), range);
+void Reader::number(const char* key, double& out, const Range& range, bool* given) {
+    if (const Json* value = find(key)) {
+        out = readNumber(*value, pathOf(key), range);
+        if (given) *given = true;
+    }
 }
 
 void Reader::seed(const char* key, std::uint64_t& out) {
@@ -111,6 +114,28 @@ void Reader::vec2(const char* key, glm::dvec2& out, const Range& range) {
     double values[2] = {out.x, out.y};
     numbers(key, values, 2, range);
     out = {values[0], values[1]};
+}
+
+void Reader::points2(const char* key, std::vector<glm::dvec2>& out, std::size_t minCount,
+                     std::size_t maxCount) {
+    const Json* value = find(key);
+    if (!value) return;
+    const std::string path = pathOf(key);
+    if (!value->is_array() || value->size() < minCount || value->size() > maxCount) {
+        const std::string count =
+            minCount == maxCount ? std::to_string(minCount)
+                                 : std::to_string(minCount) + " to " + std::to_string(maxCount);
+        fail(path, "expected an array of " + count + " [x, z] points, got " + shown(*value));
+    }
+    out.clear();
+    for (std::size_t i = 0; i < value->size(); ++i) {
+        const Json& point = (*value)[i];
+        const std::string at = path + "[" + std::to_string(i) + "]";
+        if (!point.is_array() || point.size() != 2)
+            fail(at, "expected [x, z], got " + shown(point));
+        out.push_back({readNumber(point[0], at + "[0]", kAnyNumber),
+                       readNumber(point[1], at + "[1]", kAnyNumber)});
+    }
 }
 
 void Reader::size(int& width, int& height) {

@@ -33,6 +33,7 @@ constexpr int kMaxRootCandidates = 1'000'000;
 constexpr int kMaxBatch = 4096;
 constexpr long kMaxEvaluations = 1'000'000'000;
 constexpr int kMaxEnvironmentElements = 100'000;  // rocks, seaweed strands, bubbles
+constexpr std::size_t kMaxFootprintPoints = 100'000;
 constexpr double kMaxSeafloorCellsPerSide = 8192.0;
 constexpr double kMinCausticsScale = 0.001;  // its reciprocal scales world positions
 // Every number's magnitude: positions, lengths and intensities past it overflow the renderer
@@ -96,7 +97,9 @@ public:
         }
     }
 
-    void number(const char* key, double& out, const Range& range = kAnyNumber);
+    // `given`, when set, records whether the key was present.
+    void number(const char* key, double& out, const Range& range = kAnyNumber,
+                bool* given = nullptr);
     template <class Int>
     void integer(const char* key, Int& out, long long min, long long max) {
         if (const Json* value = find(key)) {
@@ -107,13 +110,24 @@ public:
     void boolean(const char* key, bool& out);
     void text(const char* key, std::string& out);
     template <class Enum>
-    void choice(const char* key, Enum& out) {
-        if (const Json* value = find(key)) out = readChoice<Enum>(*value, pathOf(key));
+    void choice(const char* key, Enum& out, bool* given = nullptr) {
+        if (const Json* value = find(key)) {
+            out = readChoice<Enum>(*value, pathOf(key));
+            if (given) *given = true;
+        }
     }
     // A position or a colour. `given`, when set, records whether the key was present.
     void vec3(const char* key, glm::dvec3& out, const Range& range = kAnyNumber,
               bool* given = nullptr);
     void vec2(const char* key, glm::dvec2& out, const Range& range = kAnyNumber);
+    // A list of [x, z] points, minCount to maxCount of them.
+    void points2(const char* key, std::vector<glm::dvec2>& out, std::size_t minCount,
+                 std::size_t maxCount);
+    // Keys the writer writes only when `written` (they mean nothing otherwise); always read.
+    template <class Describe>
+    void group(bool /*written*/, Describe&& describe) {
+        describe(*this);
+    }
     // An image size: "width" and "height", or the shorthand "size": [width, height].
     void size(int& width, int& height);
 
@@ -154,7 +168,9 @@ public:
         Writer child(object_[key] = OrderedJson::object());
         describe(child);
     }
-    void number(const char* key, double value, const Range& = kAnyNumber) { object_[key] = value; }
+    void number(const char* key, double value, const Range& = kAnyNumber, const bool* = nullptr) {
+        object_[key] = value;
+    }
     template <class Int>
     void integer(const char* key, Int value, long long, long long) {
         object_[key] = value;
@@ -163,7 +179,7 @@ public:
     void boolean(const char* key, bool value) { object_[key] = value; }
     void text(const char* key, const std::string& value) { object_[key] = value; }
     template <class Enum>
-    void choice(const char* key, Enum value) {
+    void choice(const char* key, Enum value, const bool* = nullptr) {
         object_[key] = enumName(value);
     }
     void vec3(const char* key, const glm::dvec3& v, const Range& = kAnyNumber,
@@ -172,6 +188,15 @@ public:
     }
     void vec2(const char* key, const glm::dvec2& v, const Range& = kAnyNumber) {
         object_[key] = OrderedJson::array({v.x, v.y});
+    }
+    void points2(const char* key, const std::vector<glm::dvec2>& points, std::size_t, std::size_t) {
+        OrderedJson list = OrderedJson::array();
+        for (const glm::dvec2& p : points) list.push_back(OrderedJson::array({p.x, p.y}));
+        object_[key] = std::move(list);
+    }
+    template <class Describe>
+    void group(bool written, Describe&& describe) {
+        if (written) describe(*this);
     }
     void size(int width, int height) {
         object_["width"] = width;
@@ -197,6 +222,23 @@ void describeOrbit(V& v, S& orbit) {
     v.number("max_height", orbit.maxHeight);
     v.number("min_clearance", orbit.minClearance, kNonNegative);
     v.order("radius_min", orbit.radiusMin, "radius_max", orbit.radiusMax);
+    // The footprint track's keys (docs/camera_track.md), written only on that track so that
+    // ellipse plans write what they always did.
+    v.group(orbit.shape == OrbitShape::Footprint, [&](auto& track) {
+        track.choice("shape", orbit.shape, &orbit.shapeGiven);
+        track.number("standoff_min", orbit.standoffMin, kNonNegative, &orbit.standoffMinGiven);
+        track.number("standoff_max", orbit.standoffMax, kPositive, &orbit.standoffMaxGiven);
+        track.number("standoff_delta", orbit.standoffDelta, kNonNegative,
+                     &orbit.standoffDeltaGiven);
+        track.require(!orbit.standoffMinGiven || !orbit.standoffMaxGiven ||
+                          orbit.standoffMin <= orbit.standoffMax,
+                      "standoff_max",
+                      formatNumber(orbit.standoffMax) + " is less than standoff_min " +
+                          formatNumber(orbit.standoffMin));
+        track.points2("footprint", orbit.footprint, 1, kMaxFootprintPoints);
+        track.points2("axis", orbit.axis, 2, 2);
+        track.number("aim_height", orbit.aimHeight, kAnyNumber, &orbit.aimHeightGiven);
+    });
 }
 
 template <class V, class S>

@@ -4,32 +4,43 @@
 #include <cmath>
 #include <glm/gtc/constants.hpp>
 
+#include "flypath/core/camera_track.h"
+
 namespace flypath {
 
+DistanceRange distanceRange(const OrbitSettings& orbit) {
+    if (orbit.shape == OrbitShape::Footprint)
+        return {orbit.standoffMin, orbit.standoffMax, orbit.standoffDelta};
+    return {orbit.radiusMin, orbit.radiusMax, orbit.radiusDelta};
+}
+
 glm::dvec3 orbitPosition(const CameraConfig& config, const OrbitSettings& orbit) {
-    const double angle = glm::radians(config.angleDeg);
-    return {orbit.centre.x + config.radius * std::cos(angle), config.height,
-            orbit.centre.z + orbit.zScale * config.radius * std::sin(angle)};
+    return makeTrack(orbit)->position(config);
 }
 
 CameraPose poseFromConfig(const CameraConfig& config, const OrbitSettings& orbit, double fovDeg) {
-    CameraPose pose;
-    pose.position = orbitPosition(config, orbit);
-    glm::dvec2 toCentre{orbit.centre.x - pose.position.x, orbit.centre.z - pose.position.z};
-    const double len = glm::length(toCentre);
-    // On the centre itself (radius 0) there is no yaw to derive: look along -x.
-    toCentre = len > 1e-12 ? toCentre / len : glm::dvec2(-1.0, 0.0);
-    if (config.yawDeg != 0.0) {
-        const double yaw = glm::radians(config.yawDeg);
+    return makeTrack(orbit)->pose(config, fovDeg);
+}
+
+glm::dvec3 aimPoint(const CameraConfig& config, const OrbitSettings& orbit) {
+    const std::unique_ptr<CameraTrack> track = makeTrack(orbit);
+    return track->aim(track->position(config));
+}
+
+glm::dvec3 viewDirection(const glm::dvec3& position, const glm::dvec3& target, double yawDeg,
+                         double pitchDeg) {
+    glm::dvec2 toTarget{target.x - position.x, target.z - position.z};
+    const double len = glm::length(toTarget);
+    // On the target itself (radius 0) there is no yaw to derive: look along -x.
+    toTarget = len > 1e-12 ? toTarget / len : glm::dvec2(-1.0, 0.0);
+    if (yawDeg != 0.0) {
+        const double yaw = glm::radians(yawDeg);
         // Counter-clockwise seen from above (+y): x' = x cos + z sin, z' = -x sin + z cos.
-        toCentre = {toCentre.x * std::cos(yaw) + toCentre.y * std::sin(yaw),
-                    -toCentre.x * std::sin(yaw) + toCentre.y * std::cos(yaw)};
+        toTarget = {toTarget.x * std::cos(yaw) + toTarget.y * std::sin(yaw),
+                    -toTarget.x * std::sin(yaw) + toTarget.y * std::cos(yaw)};
     }
-    const double pitch = glm::radians(config.pitchDeg);
-    pose.direction = {std::cos(pitch) * toCentre.x, -std::sin(pitch), std::cos(pitch) * toCentre.y};
-    pose.up = {0.0, 1.0, 0.0};
-    pose.fovDeg = fovDeg;
-    return pose;
+    const double pitch = glm::radians(pitchDeg);
+    return {std::cos(pitch) * toTarget.x, -std::sin(pitch), std::cos(pitch) * toTarget.y};
 }
 
 glm::dmat3 eyeFromWorld(const CameraPose& pose) {

@@ -29,12 +29,18 @@ constexpr EnumName<Sampling> kSamplingNames[] = {
     {Sampling::Fixed, "fixed"},
 };
 
+constexpr EnumName<OrbitShape> kOrbitShapeNames[] = {
+    {OrbitShape::Ellipse, "ellipse"},
+    {OrbitShape::Footprint, "footprint"},
+};
+
 }  // namespace
 
 std::span<const EnumName<Detector>> enumNames(Detector) { return kDetectorNames; }
 std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNames; }
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
 std::span<const EnumName<Sampling>> enumNames(Sampling) { return kSamplingNames; }
+std::span<const EnumName<OrbitShape>> enumNames(OrbitShape) { return kOrbitShapeNames; }
 
 int heightForRenderAspect(int width, const RenderSettings& render) {
     if (render.width <= 0 || render.height <= 0) return std::max(1, width * 3 / 4);

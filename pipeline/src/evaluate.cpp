@@ -59,9 +59,14 @@ Evaluation ViewEvaluator::evaluateOne(const CameraConfig& config, ImageBuffers& 
     scene_.render(pose, options, scratch);
     evaluation.scores = scoreView(scratch, scoring_);
     if (scoring_.framing) {
-        applyFraming(evaluation.scores,
-                     scene_.subjectScreenRect(pose, options.width, options.height), options.width,
-                     options.height, scoring_);
+        const ScreenRect whole = scene_.subjectScreenRect(pose, options.width, options.height);
+        // Only a footprint track looks at the part between the frame's sides.
+        const ScreenRect betweenSides =
+            scoring_.sidesMayCut
+                ? scene_.subjectScreenRectBetweenSides(pose, options.width, options.height)
+                : whole;
+        applyFraming(evaluation.scores, whole, betweenSides, options.width, options.height,
+                     scoring_);
     }
     if (!settings.pointsOfInterest.empty()) {
         scorePoints(evaluation.scores, pose, settings.pointsOfInterest, options.width,

@@ -176,12 +176,14 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
     file.aspect = settings.render.height > 0
                       ? static_cast<double>(settings.render.width) / settings.render.height
                       : 4.0 / 3.0;
+    const bool footprint = settings.orbit.shape == OrbitShape::Footprint;
     for (std::size_t k = 0; k < plan.keyframes.size(); ++k) {
         const RoadmapNode& node = plan.keyframes[k];
         PathKeyframe key;
         key.index = static_cast<int>(k);
         key.config = node.config;
         key.pose = poseFromConfig(node.config, settings.orbit, settings.camera.fovDeg);
+        if (footprint) key.aim = aimPoint(node.config, settings.orbit);
         key.thirdsError = node.evaluation.scores.thirdsError;
         key.normalsFraction = node.evaluation.scores.normalsFraction;
         key.weight = node.evaluation.scores.weight;
@@ -211,9 +213,12 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
     file.averageQuality = plan.averageQuality();
     file.roadmapNodes = static_cast<long>(plan.roadmap.size());
     file.evaluations = plan.evaluations;
-    for (const RoadmapNode& node : plan.roadmap)
+    for (const RoadmapNode& node : plan.roadmap) {
+        std::optional<glm::dvec3> aim;
+        if (footprint) aim = aimPoint(node.config, settings.orbit);
         file.roadmap.push_back(
-            {node.parent, node.depth, node.config, node.quality(), node.evaluation.valid});
+            {node.parent, node.depth, node.config, aim, node.quality(), node.evaluation.valid});
+    }
     file.playback = playback;
     for (const SubjectSettings& subject : settings.subjects)
         file.subjectNames.push_back(subject.name);

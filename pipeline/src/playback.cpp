@@ -13,7 +13,15 @@ CameraPose keyframePose(const PathFile& path, std::size_t k) {
 CameraSpline splineFor(const PathFile& path) {
     std::vector<CameraPose> keys;
     for (std::size_t k = 0; k < path.keyframes.size(); ++k) keys.push_back(keyframePose(path, k));
-    return CameraSpline(std::move(keys));
+    if (path.orbit.shape == OrbitShape::Ellipse) return CameraSpline(std::move(keys));
+    std::vector<glm::dvec3> aims;
+    for (const PathKeyframe& key : path.keyframes)
+        aims.push_back(key.aim.value_or(path.orbit.centre));
+    return CameraSpline(std::move(keys), std::move(aims));
+}
+
+std::vector<glm::dvec3> frameAims(const PathFile& path, const RenderSettings& settings) {
+    return playbackAims(splineFor(path), settings.fps, settings.seconds, path.orbit.centre);
 }
 
 std::vector<CameraPose> framePoses(const PathFile& path, const RenderSettings& settings) {

@@ -84,7 +84,8 @@ Expected<PlannedPath> planRandomWalk(const PlanningProblem& problem) {
         return Error::badInput(planStatusName(PlanStatus::InvalidSettings));
     Rng rng(planner.seed, kRandomWalkStream);
     std::vector<CameraConfig> configs(1);
-    configs[0].radius = rng.uniform(problem.orbit.radiusMin, problem.orbit.radiusMax);
+    const DistanceRange distances = distanceRange(problem.orbit);
+    configs[0].radius = rng.uniform(distances.min, distances.max);
     configs[0].height = rng.uniform(problem.camera.heightMin, problem.camera.heightMax);
     configs[0].pitchDeg = rng.uniform(problem.camera.pitchMinDeg, problem.camera.pitchMaxDeg);
     for (int k = 1; k < planner.nodes; ++k)

@@ -43,14 +43,14 @@ void PrmPlanner::setProgressCallback(std::function<void(const PlanProgress&)> ca
 }
 
 std::vector<CameraConfig> PrmPlanner::rootCandidates(const PlanningProblem& problem) {
-    const OrbitSettings& orbit = problem.orbit;
+    const DistanceRange distances = distanceRange(problem.orbit);
     const CameraSettings& camera = problem.camera;
     Rng rng(problem.planner.seed, kRootStream);
     std::vector<CameraConfig> candidates(
         static_cast<std::size_t>(std::max(problem.planner.rootCandidates, 0)));
     for (CameraConfig& candidate : candidates) {
         candidate.angleDeg = 0.0;
-        candidate.radius = rng.uniform(orbit.radiusMin, orbit.radiusMax);
+        candidate.radius = rng.uniform(distances.min, distances.max);
         candidate.height = rng.uniform(camera.heightMin, camera.heightMax);
         candidate.pitchDeg = rng.uniform(camera.pitchMinDeg, camera.pitchMaxDeg);
         // Only with free yaw: scenes without it keep the paper's random stream.
@@ -120,9 +120,9 @@ CameraConfig aimAt(CameraConfig config, const glm::dvec3& point, const PlanningP
     const auto nearestLine = [](double t, double third) { return t < 0.0 ? -third : third; };
     if (!yaw && radiusWindow > 0.0) {
         // The radius that brings the point nearest a vertical thirds line.
-        const OrbitSettings& orbit = problem.orbit;
-        const double low = std::max(orbit.radiusMin, config.radius - radiusWindow);
-        const double high = std::min(orbit.radiusMax, config.radius + radiusWindow);
+        const DistanceRange distances = distanceRange(problem.orbit);
+        const double low = std::max(distances.min, config.radius - radiusWindow);
+        const double high = std::min(distances.max, config.radius + radiusWindow);
         double bestRadius = config.radius, bestMiss = INFINITY;
         constexpr int kSteps = 16;
         for (int k = 0; k <= kSteps && high >= low; ++k) {
@@ -169,9 +169,10 @@ CameraConfig PrmPlanner::makeChild(const CameraConfig& parent, int childDepth,
     CameraConfig child;
     // From the depth rather than by accumulation, so the last keyframe sits exactly at arc_deg.
     child.angleDeg = orbit.arcDeg * childDepth / (planner.nodes - 1);
-    child.radius = std::clamp(
-        rng.uniform(parent.radius - orbit.radiusDelta, parent.radius + orbit.radiusDelta),
-        orbit.radiusMin, orbit.radiusMax);
+    const DistanceRange distances = distanceRange(orbit);
+    child.radius =
+        std::clamp(rng.uniform(parent.radius - distances.delta, parent.radius + distances.delta),
+                   distances.min, distances.max);
     const glm::dvec3 position = orbitPosition(child, orbit);
     const double lowest = problem.groundHeight(position.x, position.z) + orbit.minClearance;
     const StepLimits limits = stepLimits(problem);
@@ -585,7 +586,7 @@ PlanStatus PrmPlanner::solve(const Termination& termination) {
                 if (!needed.empty()) {
                     const AimPoint& point = problem_.points[needed[rng.index(needed.size())]];
                     child = aimAt(child, point.position, problem_, node.config,
-                                  problem_.orbit.radiusDelta);
+                                  distanceRange(problem_.orbit).delta);
                 }
             }
             children.push_back(child);

@@ -33,6 +33,35 @@ double knotStep(const glm::dvec3& a, const glm::dvec3& b) {
 
 CameraSpline::CameraSpline(std::vector<CameraPose> keyframes, int samplesPerSegment)
     : keyframes_(std::move(keyframes)) {
+    build(samplesPerSegment);
+}
+
+CameraSpline::CameraSpline(std::vector<CameraPose> keyframes, std::vector<glm::dvec3> aims,
+                           int samplesPerSegment)
+    : keyframes_(std::move(keyframes)) {
+    const std::size_t n = keyframes_.size();
+    if (n >= 2 && aims.size() == n) {
+        // The view of each keyframe as a pitch and a turn from its aim; consecutive yaws kept
+        // within half a turn of each other so the interpolation takes the short way round.
+        std::vector<glm::dvec3> angles;
+        for (std::size_t k = 0; k < n; ++k) {
+            double yaw = poseYawFromCentreDeg(keyframes_[k], aims[k]);
+            if (k > 0) yaw = angles.back().y + std::remainder(yaw - angles.back().y, 360.0);
+            angles.push_back({posePitchDeg(keyframes_[k]), yaw, 0.0});
+        }
+        aims_.push_back(2.0 * aims[0] - aims[1]);
+        angles_.push_back(2.0 * angles[0] - angles[1]);
+        for (std::size_t k = 0; k < n; ++k) {
+            aims_.push_back(aims[k]);
+            angles_.push_back(angles[k]);
+        }
+        aims_.push_back(2.0 * aims[n - 1] - aims[n - 2]);
+        angles_.push_back(2.0 * angles[n - 1] - angles[n - 2]);
+    }
+    build(samplesPerSegment);
+}
+
+void CameraSpline::build(int samplesPerSegment) {
     const std::size_t n = keyframes_.size();
     if (n < 2) return;
     positions_.push_back(2.0 * keyframes_[0].position - keyframes_[1].position);
@@ -70,14 +99,24 @@ CameraSpline::CameraSpline(std::vector<CameraPose> keyframes, int samplesPerSegm
     length_ = tableLength_.back();
 }
 
-CameraPose CameraSpline::poseAtKnot(double t) const {
+std::size_t CameraSpline::segmentOfKnot(double t) const {
     // Segment s spans knots_[s + 1] .. knots_[s + 2] (keyframes s and s + 1).
     const std::size_t segments = keyframes_.size() - 1;
     const auto ends = knots_.begin() + 2;  // ends[s] is the end knot of segment s
-    const auto segment = static_cast<std::size_t>(
+    return static_cast<std::size_t>(
         std::lower_bound(ends, ends + static_cast<std::ptrdiff_t>(segments - 1), t) - ends);
+}
+
+CameraPose CameraSpline::poseAtKnot(double t) const {
+    const std::size_t segment = segmentOfKnot(t);
     CameraPose pose = keyframes_[segment];
     pose.position = catmullRom(&positions_[segment], &knots_[segment], t);
+    if (!aims_.empty()) {
+        const glm::dvec3 aim = catmullRom(&aims_[segment], &knots_[segment], t);
+        const glm::dvec3 angles = catmullRom(&angles_[segment], &knots_[segment], t);
+        pose.direction = viewDirection(pose.position, aim, angles.y, angles.x);
+        return pose;
+    }
     const glm::dvec3 direction = catmullRom(&directions_[segment], &knots_[segment], t);
     const double directionLength = glm::length(direction);
     pose.direction =
@@ -85,17 +124,29 @@ CameraPose CameraSpline::poseAtKnot(double t) const {
     return pose;
 }
 
-CameraPose CameraSpline::poseAt(double u) const {
-    if (keyframes_.empty()) return {};
-    if (keyframes_.size() < 2 || length_ <= 0.0) return keyframes_.front();
+double CameraSpline::knotAt(double u) const {
     const double s = std::clamp(u, 0.0, 1.0) * length_;
     auto upper = std::upper_bound(tableLength_.begin(), tableLength_.end(), s);
-    if (upper == tableLength_.end()) return poseAtKnot(tableKnot_.back());
+    if (upper == tableLength_.end()) return tableKnot_.back();
     const std::size_t j = static_cast<std::size_t>(upper - tableLength_.begin());
     const double s0 = tableLength_[j - 1];
     const double s1 = tableLength_[j];
     const double fraction = s1 > s0 ? (s - s0) / (s1 - s0) : 0.0;
-    return poseAtKnot(tableKnot_[j - 1] + fraction * (tableKnot_[j] - tableKnot_[j - 1]));
+    return tableKnot_[j - 1] + fraction * (tableKnot_[j] - tableKnot_[j - 1]);
+}
+
+glm::dvec3 CameraSpline::aimAt(double u, const glm::dvec3& fallback) const {
+    if (aims_.empty()) return fallback;
+    if (length_ <= 0.0) return aims_[1];
+    const double t = knotAt(u);
+    const std::size_t segment = segmentOfKnot(t);
+    return catmullRom(&aims_[segment], &knots_[segment], t);
+}
+
+CameraPose CameraSpline::poseAt(double u) const {
+    if (keyframes_.empty()) return {};
+    if (keyframes_.size() < 2 || length_ <= 0.0) return keyframes_.front();
+    return poseAtKnot(knotAt(u));
 }
 
 double CameraSpline::keyframeParameter(std::size_t k) const {
@@ -128,6 +179,15 @@ std::vector<CameraPose> playbackPoses(const CameraSpline& spline, double fps, do
     for (long f = 0; f < count; ++f)
         poses[static_cast<std::size_t>(f)] = spline.poseAt(playbackFrameParameter(f, count));
     return poses;
+}
+
+std::vector<glm::dvec3> playbackAims(const CameraSpline& spline, double fps, double seconds,
+                                     const glm::dvec3& centre) {
+    const long count = playbackFrameCount(fps, seconds);
+    std::vector<glm::dvec3> aims(static_cast<std::size_t>(count));
+    for (long f = 0; f < count; ++f)
+        aims[static_cast<std::size_t>(f)] = spline.aimAt(playbackFrameParameter(f, count), centre);
+    return aims;
 }
 
 namespace {
@@ -164,24 +224,34 @@ void addFraming(PlaybackReport& report, const std::vector<CameraPose>& poses,
     report.thirdsErrorMax = *std::max_element(errors.begin(), errors.end());
 }
 
-std::vector<CameraPose> keyPoses(const std::vector<CameraConfig>& keyframes,
-                                 const OrbitSettings& orbit, double fovDeg) {
+// The spline through the keyframes' poses, with their aim points on a footprint track.
+CameraSpline keySpline(const std::vector<CameraConfig>& keyframes, const OrbitSettings& orbit,
+                       double fovDeg, int samplesPerSegment) {
     std::vector<CameraPose> poses;
     for (const CameraConfig& config : keyframes)
         poses.push_back(poseFromConfig(config, orbit, fovDeg));
-    return poses;
+    if (orbit.shape == OrbitShape::Ellipse)
+        return CameraSpline(std::move(poses), samplesPerSegment);
+    std::vector<glm::dvec3> aims;
+    for (const CameraConfig& config : keyframes) aims.push_back(aimPoint(config, orbit));
+    return CameraSpline(std::move(poses), std::move(aims), samplesPerSegment);
 }
 
 }  // namespace
 
 MotionRates measureRates(const std::vector<CameraPose>& poses, const glm::dvec3& centre, double fps,
                          std::vector<std::array<double, 3>>* each) {
+    return measureRates(poses, std::vector<glm::dvec3>(poses.size(), centre), fps, each);
+}
+
+MotionRates measureRates(const std::vector<CameraPose>& poses, const std::vector<glm::dvec3>& aims,
+                         double fps, std::vector<std::array<double, 3>>* each) {
     MotionRates rates;
     if (each) each->assign(poses.size(), {0.0, 0.0, 0.0});
-    for (std::size_t f = 1; f < poses.size(); ++f) {
+    for (std::size_t f = 1; f < poses.size() && f < aims.size(); ++f) {
         const double pitch = std::abs(posePitchDeg(poses[f]) - posePitchDeg(poses[f - 1])) * fps;
-        double turn =
-            poseYawFromCentreDeg(poses[f], centre) - poseYawFromCentreDeg(poses[f - 1], centre);
+        double turn = poseYawFromCentreDeg(poses[f], aims[f]) -
+                      poseYawFromCentreDeg(poses[f - 1], aims[f - 1]);
         turn = std::remainder(turn, 360.0);
         const double yaw = std::abs(turn) * fps;
         const double height = std::abs(poses[f].position.y - poses[f - 1].position.y) * fps;
@@ -249,7 +319,8 @@ PlaybackReport checkPlayback(const CameraSpline& spline, const PlaybackSettings&
                              const ClearanceQuery& clearance, const FrameThirdsScorer& thirds) {
     const std::vector<CameraPose> poses = playbackPoses(spline, settings.fps, settings.seconds);
     PlaybackReport report = summarize(frameClearances(poses, clearance));
-    report.rates = measureRates(poses, settings.centre, settings.fps);
+    report.rates = measureRates(
+        poses, playbackAims(spline, settings.fps, settings.seconds, settings.centre), settings.fps);
     addFraming(report, poses, thirds);
     return report;
 }
@@ -264,19 +335,21 @@ Expected<RepairedPath> repairForPlayback(std::vector<CameraConfig> keyframes,
     std::set<int> raised, eased;
     int easings = 0;
     for (int attempt = 0;; ++attempt) {
-        const CameraSpline spline(keyPoses(keyframes, orbit, fovDeg), settings.samplesPerSegment);
+        const CameraSpline spline = keySpline(keyframes, orbit, fovDeg, settings.samplesPerSegment);
         const long count = playbackFrameCount(settings.fps, settings.seconds);
         std::vector<CameraPose> poses(static_cast<std::size_t>(count));
+        std::vector<glm::dvec3> aims(poses.size());
         std::vector<std::size_t> segments(poses.size());
         for (long f = 0; f < count; ++f) {
             const double u = playbackFrameParameter(f, count);
             poses[static_cast<std::size_t>(f)] = spline.poseAt(u);
+            aims[static_cast<std::size_t>(f)] = spline.aimAt(u, settings.centre);
             segments[static_cast<std::size_t>(f)] = spline.segmentAt(u);
         }
         const std::vector<double> clearances = frameClearances(poses, clearance);
         PlaybackReport report = summarize(clearances);
         if (report.minClearance >= settings.minClearance) {
-            report.rates = measureRates(poses, settings.centre, settings.fps);
+            report.rates = measureRates(poses, aims, settings.fps);
             std::string exceeded;
             if (easeMotion(keyframes, report.rates, segments, settings, eased, exceeded)) {
                 if (++easings > settings.easeAttempts) {

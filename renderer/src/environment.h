@@ -78,8 +78,8 @@ public:
     virtual void poseAnimated(std::size_t index, double t, TriangleMesh& out) const = 0;
     // Fills the counts of generated elements (seaweed strands, bubbles) in `stats`.
     virtual void countElements(SceneStats& stats) const = 0;
-    // How far a model placed on the ground sinks into it.
-    virtual double sink(const Bounds& subject) const = 0;
+    // How far a model placed on the ground sinks into it, for a subject of that radius.
+    virtual double sink(double subjectRadius) const = 0;
 
     // The colour of a ray that meets nothing.
     virtual glm::dvec3 background(const glm::dvec3& direction) const = 0;

@@ -32,7 +32,7 @@ public:
     std::vector<ObjectId> animatedIds() const override { return {}; }
     void poseAnimated(std::size_t, double, TriangleMesh&) const override {}
     void countElements(SceneStats&) const override {}
-    double sink(const Bounds&) const override { return 0.0; }
+    double sink(double) const override { return 0.0; }
 
     glm::dvec3 background(const glm::dvec3& direction) const override {
         const double t = std::clamp(direction.y, 0.0, 1.0);

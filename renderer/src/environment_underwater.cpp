@@ -378,7 +378,7 @@ void UnderwaterEnvironment::countElements(SceneStats& stats) const {
 }
 
 // A model placed on the seafloor sits a little sunk into the sand.
-double UnderwaterEnvironment::sink(const Bounds& subject) const { return 0.03 * subject.radius(); }
+double UnderwaterEnvironment::sink(double subjectRadius) const { return 0.03 * subjectRadius; }
 
 glm::dvec3 UnderwaterEnvironment::background(const glm::dvec3& direction) const {
     // Brighter towards the surface, darker into the depths.

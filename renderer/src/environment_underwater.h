@@ -57,7 +57,7 @@ public:
     std::vector<ObjectId> animatedIds() const override;
     void poseAnimated(std::size_t index, double t, TriangleMesh& out) const override;
     void countElements(SceneStats& stats) const override;
-    double sink(const Bounds& subject) const override;
+    double sink(double subjectRadius) const override;
     glm::dvec3 background(const glm::dvec3& direction) const override;
     void groundMaterials(const GroundPoint* points, int count, GroundMaterial* out) const override;
     void shade(const ShadingPacket& packet, const ShadowRays& shadows, PacketColours& colours,

@@ -11,6 +11,7 @@
 #include "adaptive_sampling.h"
 #include "embree_scene.h"
 #include "environment.h"
+#include "flypath/core/camera_track.h"
 #include "subject_hierarchy.h"
 #include "surfaces.h"
 #include "texture_filter.h"
@@ -78,7 +79,10 @@ void translateModel(Model& model, const glm::vec3& offset) {
 Bounds placeOnGround(RenderScene::Impl& impl, const Bounds& bounds) {
     SceneSettings& s = impl.settings;
     const double groundY = impl.environment->ground().heightAt(0.0, 0.0);
-    const double sink = impl.environment->sink(bounds);
+    // On a footprint track the subject sinks as one of the radius its cross-section stands for.
+    const double sink = impl.environment->sink(s.orbit.shape == OrbitShape::Footprint
+                                                   ? kReferenceRadius * impl.environment->scale()
+                                                   : double(bounds.radius()));
     const glm::vec3 offset{-bounds.centre().x, float(groundY - sink) - bounds.min.y,
                            -bounds.centre().z};
     translateModel(impl.subject, offset);
@@ -183,14 +187,22 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
     }
     resolveEvaluationSize(settings.evaluation, settings.render);
     const bool onGround = settings.subjects.size() == 1 && settings.subjects[0].placeOnGround;
+    // A subject placed on the ground gets the footprint track unless the scene names a shape,
+    // and then surroundings in proportion to its cross-section (camera_track.h).
+    if (onGround && !settings.orbit.shapeGiven) settings.orbit.shape = OrbitShape::Footprint;
     const double scale =
-        onGround ? std::max(1e-6, double(bounds.radius())) / kReferenceRadius : 1.0;
+        !onGround ? 1.0
+        : settings.orbit.shape == OrbitShape::Footprint
+            ? fitFootprintSurroundings(settings, model.meshes, bounds, kReferenceRadius)
+            : std::max(1e-6, double(bounds.radius())) / kReferenceRadius;
     auto impl = std::make_unique<Impl>(std::move(settings), std::move(model), scale);
     if (onGround) bounds = placeOnGround(*impl, bounds);
     impl->subjectBounds = bounds;
     assignSubjects(*impl);
     SceneSettings& s = impl->settings;
     if (!s.orbit.centreGiven) s.orbit.centre = glm::dvec3(bounds.centre());
+    resolveFootprintTrack(s, impl->subject.meshes, bounds, onGround,
+                          impl->environment->ground().heightAt(0.0, 0.0));
     impl->environment->populate(bounds);
     impl->warnings = impl->subject.warnings;
     buildHierarchies(*impl, bounds);
@@ -240,6 +252,11 @@ double RenderScene::time() const { return impl_->time; }
 
 ScreenRect RenderScene::subjectScreenRect(const CameraPose& pose, int width, int height) const {
     return impl_->framingTree.screenRect(pose, width, height);
+}
+
+ScreenRect RenderScene::subjectScreenRectBetweenSides(const CameraPose& pose, int width,
+                                                      int height) const {
+    return impl_->framingTree.screenRectBetweenSides(pose, width, height);
 }
 
 double RenderScene::environmentScale() const { return impl_->environment->scale(); }

@@ -234,6 +234,53 @@ struct PixelRect {
     }
 };
 
+// The planes of the frame's left and right edges and the near plane in eye space, as
+// (normal, offset): a point p is between them when dot(normal, p) + offset >= 0 for all three.
+std::array<glm::dvec4, 3> sidePlanes(const ViewProjection& view) {
+    const double t = view.tanHalf * view.aspect;
+    return {glm::dvec4(1.0, 0.0, -t, 0.0), glm::dvec4(-1.0, 0.0, -t, 0.0),
+            glm::dvec4(0.0, 0.0, -1.0, -view.nearZ)};
+}
+
+double planeSide(const glm::dvec4& plane, const glm::dvec3& p) {
+    return plane.x * p.x + plane.y * p.y + plane.z * p.z + plane.w;
+}
+
+// Adds to `rect` the projection of the part of the box (its eye-space corners, corner k taking
+// the high end on the axes of its bits) between the planes: each face clipped in turn.
+void addClippedBox(const std::array<glm::dvec3, 8>& corner, const std::array<glm::dvec4, 3>& planes,
+                   const ViewProjection& view, PixelRect& rect) {
+    for (int axis = 0; axis < 3; ++axis) {
+        const int b = axis == 0 ? 2 : 1, c = axis == 2 ? 2 : 4;
+        for (int high = 0; high < 2; ++high) {
+            const int base = high ? (1 << axis) : 0;
+            // A quad clipped by three planes has at most 4 + 3 corners.
+            std::array<glm::dvec3, 8> polygon{corner[base], corner[base | b], corner[base | b | c],
+                                              corner[base | c]};
+            std::size_t count = 4;
+            for (const glm::dvec4& plane : planes) {
+                std::array<glm::dvec3, 8> kept;
+                std::size_t keptCount = 0;
+                for (std::size_t i = 0; i < count; ++i) {
+                    const glm::dvec3 &p = polygon[i], &q = polygon[(i + 1) % count];
+                    const double sp = planeSide(plane, p), sq = planeSide(plane, q);
+                    if (sp >= 0.0) kept[keptCount++] = p;
+                    if ((sp >= 0.0) != (sq >= 0.0))
+                        kept[keptCount++] = p + sp / (sp - sq) * (q - p);
+                }
+                polygon = kept;
+                count = keptCount;
+                if (count == 0) break;
+            }
+            for (std::size_t i = 0; i < count; ++i) {
+                glm::dvec3 p = polygon[i];
+                p.z = std::min(p.z, -view.nearZ);  // rounding at the near plane
+                rect.add(view, p);
+            }
+        }
+    }
+}
+
 // What a visitor of SubjectHierarchy::walk tells it to do with the node it was shown.
 enum class Step { skip, descend, stop };
 
@@ -402,6 +449,43 @@ ScreenRect SubjectHierarchy::screenRect(const CameraPose& pose, int width, int h
         }
     }
     if (!(rect.x1 >= rect.x0 && rect.y1 >= rect.y0)) rect.x0 = rect.y0 = rect.x1 = rect.y1 = 0;
+    return rect;
+}
+
+ScreenRect SubjectHierarchy::screenRectBetweenSides(const CameraPose& pose, int width,
+                                                    int height) const {
+    PixelRect found;
+    if (!nodes_.empty() && width > 0 && height > 0) {
+        walk(pose, width, height, [&found](const NodeView& node, const ViewProjection& view) {
+            const std::array<glm::dvec4, 3> planes = sidePlanes(view);
+            bool inside = true;
+            for (const glm::dvec4& plane : planes) {
+                int in = 0;
+                for (const glm::dvec3& e : node.corner) in += planeSide(plane, e) >= 0.0 ? 1 : 0;
+                if (in == 0) return Step::skip;  // wholly beside the frame or behind the camera
+                inside = inside && in == 8;
+            }
+            if (node.allFront) {
+                // Clipping only shrinks a box's projection: inside what is covered, skip it.
+                const PixelRect r = node.project(view);
+                if (r.x0 >= found.x0 && r.x1 <= found.x1 && r.y0 >= found.y0 && r.y1 <= found.y1)
+                    return Step::skip;
+                if (inside && !node.canDescend) {
+                    found.x0 = std::min(found.x0, r.x0);
+                    found.x1 = std::max(found.x1, r.x1);
+                    found.y0 = std::min(found.y0, r.y0);
+                    found.y1 = std::max(found.y1, r.y1);
+                    return Step::skip;
+                }
+            }
+            if (node.canDescend) return Step::descend;
+            addClippedBox(node.corner, planes, view, found);
+            return Step::skip;
+        });
+    }
+    ScreenRect rect;
+    if (found.x1 >= found.x0 && found.y1 >= found.y0)
+        rect = {found.x0, found.y0, found.x1, found.y1, true};
     return rect;
 }
 

@@ -52,6 +52,10 @@ public:
     // projection lies inside the rectangle found so far are skipped, so a view visits few
     // leaves.
     ScreenRect screenRect(const CameraPose& pose, int width, int height) const;
+    // The same for the part of the subject between the frame's left and right edges (and in
+    // front of the near plane): where a subject longer than the frame meets its top and bottom
+    // (the framing term on a footprint track, docs/camera_track.md). Never unbounded.
+    ScreenRect screenRectBetweenSides(const CameraPose& pose, int width, int height) const;
 
     std::size_t nodeCount() const { return nodes_.size(); }
     std::size_t leafCount() const;

@@ -25,12 +25,15 @@ std::string cardHeading(const PathKeyframe& key, const ScoredView& view, const s
     html << "</h3>";
     html << "<img alt=\"keyframe " << key.index << " with its score overlay\" src=\""
          << dataUri(view.width, view.height, view.overlay) << "\">";
-    html << "<p>" << formatNumber(key.config.angleDeg, 0) << "&deg; along the orbit, radius "
+    const bool footprint = key.aim.has_value();  // docs/camera_track.md
+    html << "<p>" << formatNumber(key.config.angleDeg, 0)
+         << (footprint ? "&deg; along the track, standoff " : "&deg; along the orbit, radius ")
          << formatNumber(key.config.radius, 1) << ", height " << formatNumber(key.config.height, 1)
          << ", looking " << formatNumber(key.config.pitchDeg, 1) << "&deg; down";
     if (key.config.yawDeg != 0.0) {
         html << ", turned " << formatNumber(std::abs(key.config.yawDeg), 1) << "&deg; "
-             << (key.config.yawDeg > 0 ? "left" : "right") << " of the orbit centre";
+             << (key.config.yawDeg > 0 ? "left" : "right")
+             << (footprint ? " of its aim" : " of the orbit centre");
     }
     html << ".</p>";
     return html.str();

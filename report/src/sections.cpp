@@ -42,7 +42,13 @@ std::string settingsTable(const PathFile& path) {
                              formatNumber(o.radiusDelta, 2) + "), z_scale " +
                              formatNumber(o.zScale, 2) + ", arc " + formatNumber(o.arcDeg, 0) +
                              "&deg;, max height " + formatNumber(o.maxHeight, 2) +
-                             ", min clearance " + formatNumber(o.minClearance, 2));
+                             ", min clearance " + formatNumber(o.minClearance, 2) +
+                             (o.shape == OrbitShape::Footprint
+                                  ? "; footprint track, standoff " +
+                                        formatNumber(o.standoffMin, 2) + "&ndash;" +
+                                        formatNumber(o.standoffMax, 2) + " (delta " +
+                                        formatNumber(o.standoffDelta, 2) + ")"
+                                  : ""));
     html << row("camera", "fov " + formatNumber(c.fovDeg, 1) + "&deg;, initial height " +
                               formatNumber(c.heightMin, 2) + "&ndash;" +
                               formatNumber(c.heightMax, 2) + ", initial pitch " +
@@ -148,7 +154,9 @@ CaptionedCharts rateCharts(const PathFile& path) {
     const CameraSpline spline = splineFor(path);
     std::vector<CameraPose> poses = playbackPoses(spline, path.playback.fps, path.playback.seconds);
     std::vector<std::array<double, 3>> rates;
-    measureRates(poses, path.orbit.centre, path.playback.fps, &rates);
+    measureRates(poses,
+                 playbackAims(spline, path.playback.fps, path.playback.seconds, path.orbit.centre),
+                 path.playback.fps, &rates);
     const struct {
         const char* title;
         const char* unit;
@@ -277,14 +285,25 @@ std::string topViewSection(const PathFile& path, const std::string& topViewSvg) 
             "the paper's Figure 1). The <b style=\"color:#ff3d9a\">pink line</b> is the flown "
             "spline (centripetal Catmull-Rom through the keyframes, constant speed); the arrow "
             "near keyframe 0 shows the direction of travel. Numbered circles are the keyframes, "
-            "coloured by quality (yellow best), each with a white tick for where it looks "
-            "(always at the orbit centre, marked +). The light dashed band is where the planner "
-            "may place the camera: the orbit ellipse between radius_min "
-         << formatNumber(path.orbit.radiusMin, 1) << " and radius_max "
-         << formatNumber(path.orbit.radiusMax, 1)
-         << " (z radius = " << formatNumber(path.orbit.zScale, 2)
-         << " &times; x radius). The green dashed rectangle is the subject's bounding-box "
-            "footprint.</p>\n</section>\n";
+            "coloured by quality (yellow best), each with a white tick for where it looks ";
+    if (path.orbit.shape == OrbitShape::Footprint) {
+        page << "and a dashed yellow line to the point it aims at, the nearest point of the "
+                "subject's long axis (the yellow line inside the footprint's outline). The light "
+                "dashed band is where the planner may place the camera: the footprint track "
+                "(docs/camera_track.md) between standoff_min "
+             << formatNumber(path.orbit.standoffMin, 1) << " and standoff_max "
+             << formatNumber(path.orbit.standoffMax, 1)
+             << ". The green dashed rectangle is the subject's bounding-box footprint.</p>\n"
+                "</section>\n";
+    } else {
+        page << "(always at the orbit centre, marked +). The light dashed band is where the "
+                "planner may place the camera: the orbit ellipse between radius_min "
+             << formatNumber(path.orbit.radiusMin, 1) << " and radius_max "
+             << formatNumber(path.orbit.radiusMax, 1)
+             << " (z radius = " << formatNumber(path.orbit.zScale, 2)
+             << " &times; x radius). The green dashed rectangle is the subject's bounding-box "
+                "footprint.</p>\n</section>\n";
+    }
 
     return page.str();
 }

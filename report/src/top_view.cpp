@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flypath/assets/image_io.h"
+#include "flypath/core/camera_track.h"
 #include "flypath/pipeline/playback.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/planner/spline.h"
@@ -26,11 +27,24 @@ struct TopViewFrame {
     double sy(double z) const { return (z - minZ) / spanZ * height; }
 };
 
+// Samples of a footprint track's loop (docs/camera_track.md) in the top view.
+constexpr int kLoopSamples = 240;
+
 TopViewFrame topViewFrame(const PathFile& path, const Bounds& subject) {
     const OrbitSettings& orbit = path.orbit;
     double minX = orbit.centre.x - orbit.radiusMax, maxX = orbit.centre.x + orbit.radiusMax;
     double minZ = orbit.centre.z - orbit.zScale * orbit.radiusMax;
     double maxZ = orbit.centre.z + orbit.zScale * orbit.radiusMax;
+    if (orbit.shape == OrbitShape::Footprint) {
+        const FootprintTrack track(orbit);
+        minX = minZ = INFINITY;
+        maxX = maxZ = -INFINITY;
+        for (int i = 0; i < kLoopSamples; ++i) {
+            const glm::dvec2 p = track.ground(double(i) / kLoopSamples, orbit.standoffMax);
+            minX = std::min(minX, p.x), maxX = std::max(maxX, p.x);
+            minZ = std::min(minZ, p.y), maxZ = std::max(maxZ, p.y);
+        }
+    }
     if (!subject.empty()) {
         minX = std::min(minX, double(subject.min.x));
         maxX = std::max(maxX, double(subject.max.x));
@@ -117,8 +131,64 @@ std::string orbitBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
     return svg.str();
 }
 
+// A footprint track's loop at `standoff` as SVG points, `reverse` to close a band with its other
+// edge.
+std::string loopPoints(const TopViewFrame& frame, const FootprintTrack& track, double standoff,
+                       bool reverse) {
+    std::ostringstream points;
+    for (int i = 0; i <= kLoopSamples; ++i) {
+        const int j = reverse ? kLoopSamples - i : i;
+        const glm::dvec2 p = track.ground(double(j) / kLoopSamples, standoff);
+        points << num(frame.sx(p.x)) << "," << num(frame.sy(p.y)) << " ";
+    }
+    return points.str();
+}
+
+// A footprint track's band between standoff_min and standoff_max, drawn as the ellipse's is,
+// the footprint's outline and its long axis.
+std::string footprintBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
+    const FootprintTrack track(orbit);
+    std::ostringstream svg;
+    svg << "<polygon points=\"" << loopPoints(frame, track, orbit.standoffMax, false)
+        << loopPoints(frame, track, orbit.standoffMin, true)
+        << "\" fill=\"#ffffff\" fill-opacity=\"0.18\" fill-rule=\"evenodd\" stroke=\"none\"/>";
+    for (double standoff : {orbit.standoffMin, orbit.standoffMax})
+        svg << "<polyline points=\"" << loopPoints(frame, track, standoff, false)
+            << "\" fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.75\" stroke-width=\"1.2\" "
+               "stroke-dasharray=\"6 5\"/>";
+    svg << "<polygon points=\"";
+    for (const glm::dvec2& p : orbit.footprint)
+        svg << num(frame.sx(p.x)) << "," << num(frame.sy(p.y)) << " ";
+    svg << "\" fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.6\" stroke-width=\"1.2\"/>";
+    if (orbit.axis.size() == 2) {
+        svg << "<line x1=\"" << num(frame.sx(orbit.axis[0].x)) << "\" y1=\""
+            << num(frame.sy(orbit.axis[0].y)) << "\" x2=\"" << num(frame.sx(orbit.axis[1].x))
+            << "\" y2=\"" << num(frame.sy(orbit.axis[1].y))
+            << "\" stroke=\"#ffd23f\" stroke-width=\"2.5\" stroke-linecap=\"round\"/>";
+    }
+    return svg.str();
+}
+
+// On a footprint track, a dashed line from each keyframe to the point it aims at, marked x.
+std::string aimLines(const PathFile& path, const TopViewFrame& frame) {
+    std::ostringstream svg;
+    for (const PathKeyframe& key : path.keyframes) {
+        if (!key.aim) continue;
+        const double x = frame.sx(key.pose.position.x), y = frame.sy(key.pose.position.z);
+        const double ax = frame.sx(key.aim->x), ay = frame.sy(key.aim->z);
+        svg << "<line x1=\"" << num(x) << "\" y1=\"" << num(y) << "\" x2=\"" << num(ax)
+            << "\" y2=\"" << num(ay)
+            << "\" stroke=\"#ffd23f\" stroke-width=\"1.2\" stroke-opacity=\"0.8\" "
+               "stroke-dasharray=\"4 3\"/>";
+        svg << "<path d=\"M" << num(ax - 4) << " " << num(ay - 4) << "l8 8M" << num(ax - 4) << " "
+            << num(ay + 4) << "l8 -8\" stroke=\"#ffd23f\" stroke-width=\"1.5\"/>";
+    }
+    return svg.str();
+}
+
 // The subject's bounding-box footprint; with several subjects each one's, named; the points of
-// interest as labelled diamonds; and the orbit centre.
+// interest as labelled diamonds; and the orbit centre (the ellipse's: a footprint track aims
+// at its axis).
 std::string subjectsAndPoints(const RenderScene& scene, const PathFile& path,
                               const TopViewFrame& frame) {
     const Bounds& subject = scene.subjectBounds();
@@ -152,9 +222,11 @@ std::string subjectsAndPoints(const RenderScene& scene, const PathFile& path,
             << "\" y=\"" << num(pz + 4) << "\" font-size=\"12\" fill=\"#ffd23f\">"
             << htmlEscape(point.name) << "</text>";
     }
-    const double cx = frame.sx(path.orbit.centre.x), cz = frame.sy(path.orbit.centre.z);
-    svg << "<path d=\"M" << num(cx - 7) << " " << num(cz) << "h14M" << num(cx) << " " << num(cz - 7)
-        << "v14\" stroke=\"#ffffff\" stroke-width=\"2\"/>";
+    if (path.orbit.shape == OrbitShape::Ellipse) {
+        const double cx = frame.sx(path.orbit.centre.x), cz = frame.sy(path.orbit.centre.z);
+        svg << "<path d=\"M" << num(cx - 7) << " " << num(cz) << "h14M" << num(cx) << " "
+            << num(cz - 7) << "v14\" stroke=\"#ffffff\" stroke-width=\"2\"/>";
+    }
     return svg.str();
 }
 
@@ -241,8 +313,11 @@ std::string topViewSvg(const RenderScene& scene, const PathFile& path, const Qua
             svg << "<image x=\"0\" y=\"0\" width=\"" << frame.width << "\" height=\""
                 << frame.height << "\" href=\"" << uri << "\"/>";
     }
-    svg << orbitBand(frame, path.orbit) << subjectsAndPoints(scene, path, frame)
-        << flownSpline(path, frame) << keyframeMarks(path, frame, scale) << legend(frame, scale);
+    const bool footprint = path.orbit.shape == OrbitShape::Footprint;
+    svg << (footprint ? footprintBand(frame, path.orbit) : orbitBand(frame, path.orbit))
+        << subjectsAndPoints(scene, path, frame) << flownSpline(path, frame)
+        << (footprint ? aimLines(path, frame) : std::string()) << keyframeMarks(path, frame, scale)
+        << legend(frame, scale);
     svg << "</svg>";
     return svg.str();
 }

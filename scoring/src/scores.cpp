@@ -36,6 +36,7 @@ ScoringSettings ScoringSettings::from(const SceneSettings& scene) {
     for (const SubjectSettings& subject : scene.subjects)
         settings.subjectWeights.push_back(subject.weight);
     if (settings.subjectWeights.empty()) settings.subjectWeights.push_back(1.0);
+    settings.sidesMayCut = scene.orbit.shape == OrbitShape::Footprint;
     return settings;
 }
 
@@ -267,6 +268,29 @@ void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int 
                   const ScoringSettings& settings) {
     scores.framingPenalty =
         settings.framing ? framingShare(subject, width, height, settings.framingMargin) : 0.0;
+}
+
+double framingShareAlong(const ScreenRect& whole, const ScreenRect& betweenSides, int width,
+                         int height, double margin) {
+    if (width <= 0 || height <= 0) return 0.0;
+    const double m = std::clamp(margin, 0.0, 0.49);
+    if (whole.bounded && whole.x1 - whole.x0 <= (1.0 - 2.0 * m) * width)
+        return framingShare(whole, width, height, margin);
+    if (!betweenSides.bounded) return 1.0;
+    if (betweenSides.empty()) return 0.0;
+    const double span = betweenSides.y1 - betweenSides.y0;
+    if (!std::isfinite(span)) return 1.0;
+    const double inside = std::max(
+        0.0, std::min(betweenSides.y1, (1.0 - m) * height) - std::max(betweenSides.y0, m * height));
+    return std::clamp(1.0 - inside / span, 0.0, 1.0);
+}
+
+void applyFraming(ViewScores& scores, const ScreenRect& whole, const ScreenRect& betweenSides,
+                  int width, int height, const ScoringSettings& settings) {
+    if (!settings.sidesMayCut) return applyFraming(scores, whole, width, height, settings);
+    scores.framingPenalty = settings.framing ? framingShareAlong(whole, betweenSides, width, height,
+                                                                 settings.framingMargin)
+                                             : 0.0;
 }
 
 }  // namespace flypath

@@ -158,8 +158,8 @@ TEST(PathFile, ErrorsNameTheField) {
               0u);
     EXPECT_EQ(errorAfter([](auto& j) { j["format"] = "other"; }),
               "path.json: format: expected \"flypath-path\"");
-    EXPECT_EQ(errorAfter([](auto& j) { j["version"] = 3; }),
-              "path.json: version: unsupported version 3 (this flypath reads versions 1 to 2)");
+    EXPECT_EQ(errorAfter([](auto& j) { j["version"] = 4; }),
+              "path.json: version: unsupported version 4 (this flypath reads versions 1 to 3)");
     EXPECT_EQ(errorAfter([](auto& j) { j.erase("seed"); }), "path.json: seed: missing");
     EXPECT_EQ(errorAfter([](auto& j) {
                   j["keyframes"][3]["position"] = {1, 2};
@@ -309,6 +309,100 @@ TEST(PathFileVersion2, SubjectsPointsYawAndRatesRoundTrip) {
         EXPECT_TRUE(json["keyframes"][0].contains(key)) << key;
     for (const char* key : {"max_pitch_rate_deg_s", "max_yaw_rate_deg_s", "max_height_rate"})
         EXPECT_TRUE(json["playback"].contains(key)) << key;
+}
+
+// samplePathFile planned on a footprint track.
+PathFile footprintPathFile() {
+    PlannedPath plan;
+    plan.criterion = Criterion::Combo;
+    plan.seed = 5;
+    for (int k = 0; k < 3; ++k) {
+        RoadmapNode node;
+        node.config = {180.0 * k, 12.0 + k / 3.0, 6.0, 15.0};
+        node.depth = k;
+        node.parent = k - 1;
+        node.evaluation.valid = true;
+        plan.keyframes.push_back(node);
+        plan.roadmap.push_back(node);
+        plan.pathNodes.push_back(k);
+    }
+    SceneSettings settings;
+    settings.orbit.shape = OrbitShape::Footprint;
+    settings.orbit.footprint = {{-20, -3}, {20, -3}, {20, 3}, {-20, 3}};
+    settings.orbit.axis = {{-17, 0}, {17, 0}};
+    settings.orbit.aimHeight = 2.5;
+    settings.orbit.standoffMin = 11.0;
+    settings.orbit.standoffMax = 16.0;
+    settings.orbit.standoffDelta = 1.0 / 3.0;
+    SceneReference scene;
+    scene.model = "/abs/long.glb";
+    return makePathFile(plan, settings, scene, PathPlayback{});
+}
+
+TEST(PathFileVersion3, FootprintTracksWriteArcPositionStandoffAimAndTheirGeometry) {
+    const PathFile file = footprintPathFile();
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(file));
+    EXPECT_EQ(json["version"], 3);
+    const auto& key = json["keyframes"][1];
+    EXPECT_EQ(key["arc_position"], 0.5);
+    EXPECT_EQ(key["angle_deg"], 180.0);
+    EXPECT_EQ(key["standoff"], 12.0 + 1.0 / 3.0);
+    EXPECT_FALSE(key.contains("radius"));
+    // Half way round the 40 x 6 rectangle: beside the middle of the other long side, aiming at
+    // the middle of the axis.
+    EXPECT_NEAR(key["position"][2].get<double>(), -3.0 - (12.0 + 1.0 / 3.0), 1e-9);
+    EXPECT_NEAR(key["aim"][0].get<double>(), 0.0, 1e-9);
+    EXPECT_EQ(key["aim"][1], 2.5);
+    EXPECT_TRUE(json["roadmap"]["tree"][2].contains("aim"));
+    EXPECT_EQ(json["roadmap"]["tree"][2]["standoff"], 12.0 + 2.0 / 3.0);
+    const auto& orbit = json["settings"]["orbit"];
+    EXPECT_EQ(orbit["shape"], "footprint");
+    EXPECT_EQ(orbit["standoff_delta"], 1.0 / 3.0);
+    EXPECT_EQ(orbit["footprint"].size(), 4u);
+    EXPECT_EQ(orbit["axis"][1][0], 17.0);
+    EXPECT_EQ(orbit["aim_height"], 2.5);
+
+    Expected<PathFile> read = pathFileFromJson(pathFileToJson(file), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(pathFileToJson(*read), pathFileToJson(file));
+    EXPECT_EQ(read->orbit.shape, OrbitShape::Footprint);
+    EXPECT_EQ(read->orbit.footprint, file.orbit.footprint);
+    EXPECT_EQ(read->keyframes[1].config.radius, 12.0 + 1.0 / 3.0);
+    ASSERT_TRUE(read->keyframes[1].aim);
+    EXPECT_EQ(*read->keyframes[1].aim, *file.keyframes[1].aim);
+    ASSERT_TRUE(read->roadmap[2].aim);
+
+    // A footprint file's keyframes must name their aim.
+    nlohmann::json broken = json;
+    broken["keyframes"][0].erase("aim");
+    Expected<PathFile> missing = pathFileFromJson(broken.dump(), "path.json");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().message.find("keyframes[0].aim"), std::string::npos);
+    // arc_position alone (no angle_deg) is read as the share of 360 degrees.
+    nlohmann::json arcOnly = json;
+    arcOnly["keyframes"][1].erase("angle_deg");
+    Expected<PathFile> fromArc = pathFileFromJson(arcOnly.dump(), "path.json");
+    ASSERT_TRUE(fromArc) << fromArc.error().message;
+    EXPECT_EQ(fromArc->keyframes[1].config.angleDeg, 180.0);
+}
+
+TEST(PathFileVersion3, EllipsePlansAreWrittenAsVersion2WithoutTrackKeys) {
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    EXPECT_EQ(json["version"], 2);
+    EXPECT_FALSE(json["keyframes"][0].contains("arc_position"));
+    EXPECT_FALSE(json["keyframes"][0].contains("aim"));
+    EXPECT_FALSE(json["roadmap"]["tree"][0].contains("standoff"));
+    EXPECT_FALSE(json["settings"]["orbit"].contains("shape"));
+    EXPECT_FALSE(json["settings"]["orbit"].contains("standoff_min"));
+    // A version 3 file may still name the ellipse.
+    nlohmann::json named = json;
+    named["version"] = 3;
+    named["settings"]["orbit"]["shape"] = "ellipse";
+    Expected<PathFile> read = pathFileFromJson(named.dump(), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(read->orbit.shape, OrbitShape::Ellipse);
+    named["settings"]["orbit"]["shape"] = "square";
+    EXPECT_FALSE(pathFileFromJson(named.dump(), "path.json"));
 }
 
 TEST(PathFileVersion2, VersionOneFilesStillLoad) {

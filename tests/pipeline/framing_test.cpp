@@ -13,8 +13,18 @@
 namespace flypath {
 namespace {
 
-RenderScene modelScene(Model model, int renderWidth = 1280, int renderHeight = 720) {
+// The --model scene on the paper's ellipse, for the tests of the ellipse's fit (the footprint
+// track these models get by default frames a long one differently: a pass along it may run
+// past the frame's sides).
+SceneSettings ellipseModelSettings() {
     SceneSettings settings = testing::modelSceneSettings();
+    settings.orbit.shape = OrbitShape::Ellipse;
+    settings.orbit.shapeGiven = true;
+    return settings;
+}
+
+RenderScene modelScene(Model model, int renderWidth = 1280, int renderHeight = 720,
+                       SceneSettings settings = testing::modelSceneSettings()) {
     settings.render.width = renderWidth;
     settings.render.height = renderHeight;
     Expected<RenderScene> scene = RenderScene::fromModel(std::move(model), settings);
@@ -89,7 +99,8 @@ TEST(Framing, ATallModelIsKeptWholeInTheVideoFrame) {
 // At 4:3, where a long hull is hardest to keep whole (without the term and the fit: 2 of 12
 // keyframes cut at a side; with them, none).
 TEST(Framing, AWideModelIsKeptWholeInTheVideoFrame) {
-    const RenderScene scene = modelScene(testing::wideHullModel(), 960, 720);
+    const RenderScene scene =
+        modelScene(testing::wideHullModel(), 960, 720, ellipseModelSettings());
     const PathFile path = planPath(scene);
     ASSERT_EQ(path.keyframes.size(), 12u);
     const Touches touches = edgeTouches(scene, path);
@@ -100,9 +111,25 @@ TEST(Framing, AWideModelIsKeptWholeInTheVideoFrame) {
                                            std::to_string(touches.sides));
 }
 
+// On the footprint track a long hull may run past the frame's sides (a pass along it), but
+// its top and bottom stay in the frame.
+TEST(Framing, FootprintTrackCutsNeitherTopNorBottom) {
+    const RenderScene scene = modelScene(testing::wideHullModel(), 960, 720);
+    ASSERT_EQ(scene.settings().orbit.shape, OrbitShape::Footprint);
+    const PathFile path = planPath(scene);
+    ASSERT_EQ(path.keyframes.size(), 12u);
+    const Touches touches = edgeTouches(scene, path);
+    EXPECT_LE(touches.bottom, 2);
+    EXPECT_LE(touches.top, 2);
+    RecordProperty("bottom_top_sides", std::to_string(touches.bottom) + " " +
+                                           std::to_string(touches.top) + " " +
+                                           std::to_string(touches.sides));
+}
+
 TEST(Framing, TheModelOrbitLeavesRoomForTheWholeSubject) {
     // The tall figure needs a wider orbit than 1.9-2.3 bounding radii; the low hull does not.
-    const RenderScene tall = modelScene(testing::duckLikeModel());
+    const RenderScene tall =
+        modelScene(testing::duckLikeModel(), 1280, 720, ellipseModelSettings());
     const double r = tall.subjectBounds().radius();
     EXPECT_GT(tall.settings().orbit.radiusMax, 2.3 * r * 1.05);
     EXPECT_NEAR(tall.settings().orbit.radiusMin / tall.settings().orbit.radiusMax, 1.9 / 2.3, 1e-9);
@@ -142,7 +169,7 @@ TEST(Framing, TheSubjectsScreenRectIsCloseToItsPixels) {
 }
 
 TEST(Framing, OffTheQualityIsThePapersWeight) {
-    SceneSettings settings = testing::modelSceneSettings();
+    SceneSettings settings = ellipseModelSettings();
     settings.evaluation.framing = false;
     Expected<RenderScene> scene = RenderScene::fromModel(testing::duckLikeModel(), settings);
     ASSERT_TRUE(scene);
@@ -157,7 +184,7 @@ TEST(Framing, OffTheQualityIsThePapersWeight) {
     EXPECT_EQ(off.quality, off.scores.weight);
 
     Expected<RenderScene> framed =
-        RenderScene::fromModel(testing::duckLikeModel(), testing::modelSceneSettings());
+        RenderScene::fromModel(testing::duckLikeModel(), ellipseModelSettings());
     ASSERT_TRUE(framed);
     const Evaluation on = ViewEvaluator(framed.value(), Criterion::Combo).evaluateOne(close, view);
     EXPECT_GT(on.scores.framingPenalty, 0.1);

@@ -43,6 +43,73 @@ TEST(CameraSpline, PassesExactlyThroughEveryKeyframe) {
     }
 }
 
+// A footprint track round a 40 x 6 rectangle with keyframes at varying standoff, pitch and yaw.
+OrbitSettings footprintOrbit() {
+    OrbitSettings orbit;
+    orbit.shape = OrbitShape::Footprint;
+    orbit.footprint = {{-20, -3}, {20, -3}, {20, 3}, {-20, 3}};
+    orbit.axis = {{-17, 0}, {17, 0}};
+    orbit.aimHeight = 2.0;
+    return orbit;
+}
+
+TEST(CameraSpline, WithAimsTheViewTurnsAboutTheInterpolatedAim) {
+    const OrbitSettings orbit = footprintOrbit();
+    std::vector<CameraPose> keys;
+    std::vector<glm::dvec3> aims;
+    for (CameraConfig c : wavyKeyframes()) {
+        c.radius = 8.0 + std::sin(c.angleDeg);
+        c.yawDeg = 4.0 * std::cos(0.05 * c.angleDeg);
+        keys.push_back(poseFromConfig(c, orbit, 50.0));
+        aims.push_back(aimPoint(c, orbit));
+    }
+    const CameraSpline spline(keys, aims);
+    ASSERT_TRUE(spline.hasAims());
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        const double u = spline.keyframeParameter(k);
+        const CameraPose pose = spline.poseAt(u);
+        EXPECT_NEAR(glm::length(pose.position - keys[k].position), 0.0, 1e-9) << k;
+        EXPECT_NEAR(glm::length(pose.direction - keys[k].direction), 0.0, 1e-9) << k;
+        EXPECT_NEAR(glm::length(spline.aimAt(u, glm::dvec3(0.0)) - aims[k]), 0.0, 1e-9) << k;
+    }
+    // Between keyframes: constant speed, and each frame looks at its own aim turned by a yaw
+    // that stays between its neighbours' (no swing), the view changing smoothly.
+    const int steps = 3000;
+    glm::dvec3 previous = spline.poseAt(0.0).position;
+    glm::dvec3 previousDirection = spline.poseAt(0.0).direction;
+    for (int i = 1; i <= steps; ++i) {
+        const double u = double(i) / steps;
+        const CameraPose pose = spline.poseAt(u);
+        EXPECT_NEAR(glm::length(pose.position - previous) / (spline.length() / steps), 1.0, 0.01);
+        EXPECT_NEAR(glm::length(pose.direction), 1.0, 1e-12);
+        EXPECT_LT(std::abs(poseYawFromCentreDeg(pose, spline.aimAt(u, glm::dvec3(0.0)))), 4.5);
+        EXPECT_LT(glm::length(pose.direction - previousDirection), 0.01) << i;
+        previous = pose.position;
+        previousDirection = pose.direction;
+    }
+    // Without aims, the fallback.
+    EXPECT_EQ(CameraSpline(keys).aimAt(0.3, glm::dvec3(1, 2, 3)), glm::dvec3(1, 2, 3));
+}
+
+TEST(CameraSpline, RepairOnAFootprintTrackMeasuresYawFromEachFramesAim) {
+    const OrbitSettings orbit = footprintOrbit();
+    std::vector<CameraConfig> keys;
+    for (int k = 0; k < 12; ++k) keys.push_back({360.0 * k / 11, 8.0, 6.0, 15.0, 0.0});
+    PlaybackSettings settings;
+    settings.maxYawRateDegS = 5.0;
+    const ClearanceQuery clear = [](const glm::dvec3&) { return 100.0; };
+    Expected<RepairedPath> repaired = repairForPlayback(keys, orbit, 50.0, settings, clear);
+    ASSERT_TRUE(repaired) << repaired.error().message;
+    // The view always looks at its aim (yaw 0), so no yaw rate although it turns right round.
+    EXPECT_LT(repaired->report.rates.yawDegS, 1e-6);
+    EXPECT_TRUE(repaired->easedKeyframes.empty());
+    // Measured from a fixed centre instead, the same frames turn fast.
+    std::vector<CameraPose> poses;
+    for (const CameraConfig& c : keys) poses.push_back(poseFromConfig(c, orbit, 50.0));
+    const std::vector<CameraPose> played = playbackPoses(CameraSpline(poses), 30.0, 15.0);
+    EXPECT_GT(measureRates(played, glm::dvec3(0.0), 30.0).yawDegS, 5.0);
+}
+
 TEST(CameraSpline, MovesAtConstantSpeed) {
     const CameraSpline spline(posesOf(wavyKeyframes()));
     const int steps = 2000;

@@ -86,7 +86,7 @@ TEST(Environment, StudioIsAFlatFloorAndTheSeafloorIsPopulated) {
     EXPECT_LT(floor.originX, -kReferenceRadius * 2.0 * 10.0);  // far beyond a scaled subject
     EXPECT_TRUE(studio->solids().empty());
     EXPECT_TRUE(studio->animatedIds().empty());
-    EXPECT_EQ(studio->sink(wreckBounds()), 0.0);
+    EXPECT_EQ(studio->sink(wreckBounds().radius()), 0.0);
 
     const auto underwater = makeEnvironment(builtInSettings(EnvironmentType::Underwater), 1.0);
     underwater->populate(wreckBounds());
@@ -100,7 +100,7 @@ TEST(Environment, StudioIsAFlatFloorAndTheSeafloorIsPopulated) {
         underwater->poseAnimated(k, 1.0, mesh);
         EXPECT_FALSE(mesh.triangles.empty()) << k;
     }
-    EXPECT_GT(underwater->sink(wreckBounds()), 0.0);
+    EXPECT_GT(underwater->sink(wreckBounds().radius()), 0.0);
     SceneStats stats;
     underwater->countElements(stats);
     EXPECT_GT(stats.seaweedStrands, 0u);

@@ -18,7 +18,8 @@ using testing::modelSceneSettings;
 
 // The camera `--camera auto,auto,auto,auto` gives: the middle of every range.
 CameraPose autoPose(const SceneSettings& s) {
-    const CameraConfig config{0.5 * s.orbit.arcDeg, 0.5 * (s.orbit.radiusMin + s.orbit.radiusMax),
+    const DistanceRange distances = distanceRange(s.orbit);
+    const CameraConfig config{0.5 * s.orbit.arcDeg, 0.5 * (distances.min + distances.max),
                               0.5 * (s.camera.heightMin + s.camera.heightMax),
                               0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
     return poseFromConfig(config, s.orbit, s.camera.fovDeg);
@@ -73,6 +74,8 @@ TEST_P(ScaleFree, AModelAtAHundredthAndAHundredTimesRendersAsAtItsOwnSize) {
         // The orbit and the camera ranges are the model's size times the same factors.
         EXPECT_NEAR(other.settings.orbit.radiusMin, scale * one.settings.orbit.radiusMin,
                     1e-4 * scale * one.settings.orbit.radiusMin);
+        EXPECT_NEAR(other.settings.orbit.standoffMin, scale * one.settings.orbit.standoffMin,
+                    1e-4 * scale * one.settings.orbit.standoffMin);
         EXPECT_NEAR(other.settings.camera.heightMax, scale * one.settings.camera.heightMax,
                     1e-4 * scale * std::abs(one.settings.camera.heightMax));
         EXPECT_NEAR(other.settings.orbit.minClearance, scale * one.settings.orbit.minClearance,

@@ -311,6 +311,42 @@ TEST(Framing, ShareOfTheSubjectsBoxOutsideTheMarginOfTheFrame) {
     EXPECT_DOUBLE_EQ(framingShare({}, 100, 50, 0.1), 0.0);  // nothing in view
 }
 
+TEST(Framing, OnAFootprintTrackASubjectPastBothSidesIsFramedButACutTopOrBottomIsNot) {
+    // A 100 x 50 frame with a 10% margin: the inner frame is [10, 90] x [5, 45].
+    const ScreenRect longer{-300, 10, 400, 40};  // a hull far longer than the frame
+    // Its part between the sides fills the frame's width; vertically inside: framed.
+    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {0, 10, 100, 40}, 100, 50, 0.1), 0.0);
+    // Cut at the bottom: the share of its height below the bottom margin counts.
+    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {0, 25, 100, 65}, 100, 50, 0.1), 0.5);
+    // Cut at the top the same way.
+    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {0, -15, 100, 25}, 100, 50, 0.1), 0.5);
+    // Reaching beside the camera (unbounded) is a pass along the hull too.
+    ScreenRect beside;
+    beside.bounded = false;
+    EXPECT_DOUBLE_EQ(framingShareAlong(beside, {0, 10, 100, 40}, 100, 50, 0.1), 0.0);
+    // Nothing between the sides: nothing cut.
+    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {}, 100, 50, 0.1), 0.0);
+    // A subject that would fit across the frame (an end of the hull) counts its side margins
+    // as before: half of it past the right margin.
+    const ScreenRect end{70, 10, 110, 40};
+    EXPECT_DOUBLE_EQ(framingShareAlong(end, {70, 10, 100, 40}, 100, 50, 0.1), 0.5);
+    EXPECT_DOUBLE_EQ(framingShareAlong(end, {70, 10, 100, 40}, 100, 50, 0.1),
+                     framingShare(end, 100, 50, 0.1));
+    // applyFraming takes the rule from the settings.
+    ScoringSettings settings;
+    settings.framingMargin = 0.1;
+    ViewScores scores;
+    applyFraming(scores, longer, {0, 25, 100, 65}, 100, 50, settings);
+    EXPECT_DOUBLE_EQ(scores.framingPenalty, framingShare(longer, 100, 50, 0.1));
+    settings.sidesMayCut = true;
+    applyFraming(scores, longer, {0, 25, 100, 65}, 100, 50, settings);
+    EXPECT_DOUBLE_EQ(scores.framingPenalty, 0.5);
+    SceneSettings scene;
+    EXPECT_FALSE(ScoringSettings::from(scene).sidesMayCut);
+    scene.orbit.shape = OrbitShape::Footprint;
+    EXPECT_TRUE(ScoringSettings::from(scene).sidesMayCut);
+}
+
 TEST(Framing, ApplyingSetsThePenaltyAndLeavesTheWeight) {
     ViewScores scores;
     scores.thirdsError = 0.1;

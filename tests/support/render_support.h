@@ -61,9 +61,11 @@ inline ImageBuffers unshadedView(const RenderScene& scene, const CameraPose& pos
     return view;
 }
 
-// The camera at `angleDeg` in the middle of the scene's orbit radius, height and pitch ranges.
+// The camera at `angleDeg` in the middle of the scene's distance (radius or standoff), height
+// and pitch ranges.
 inline CameraPose midRangePose(const SceneSettings& s, double angleDeg) {
-    const CameraConfig config{angleDeg, 0.5 * (s.orbit.radiusMin + s.orbit.radiusMax),
+    const DistanceRange distances = distanceRange(s.orbit);
+    const CameraConfig config{angleDeg, 0.5 * (distances.min + distances.max),
                               0.5 * (s.camera.heightMin + s.camera.heightMax),
                               0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
     return poseFromConfig(config, s.orbit, s.camera.fovDeg);

@@ -4,6 +4,7 @@
 // the field. Doubles are written with round-trip precision: read(write(x)) == x exactly.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,8 +14,9 @@
 
 namespace flypath {
 
-// The version pathFileToJson writes; the reader takes every version from 1 to this.
-inline constexpr int kPathFileVersion = 2;
+// The newest version pathFileToJson writes (plans on the ellipse are written as version 2, as
+// they always were); the reader takes every version from 1 to this.
+inline constexpr int kPathFileVersion = 3;
 
 // What was planned: a scene file, or (--model) a model in an environment. Paths absolute.
 struct SceneReference {
@@ -41,6 +43,9 @@ struct PathKeyframe {
     int index = 0;
     CameraConfig config;
     CameraPose pose;  // position, direction, up (fovDeg is the file's camera.fov_deg)
+    // Version 3, footprint tracks: what the view aims at before its yaw (the spline turns
+    // the view about it between keyframes).
+    std::optional<glm::dvec3> aim;
     double thirdsError = 1.0;
     double normalsFraction = 0.0;
     double weight = 0.0;
@@ -64,6 +69,7 @@ struct PathRoadmapNode {
     int parent = -1;
     int depth = 0;
     CameraConfig config;
+    std::optional<glm::dvec3> aim;  // version 3, footprint tracks
     double quality = 0.0;
     bool valid = true;
 };

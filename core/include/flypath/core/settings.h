@@ -36,6 +36,7 @@ std::span<const EnumName<Detector>> enumNames(Detector);
 std::span<const EnumName<Criterion>> enumNames(Criterion);
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType);
 std::span<const EnumName<Sampling>> enumNames(Sampling);
+std::span<const EnumName<OrbitShape>> enumNames(OrbitShape);
 
 template <class Enum>
 std::optional<Enum> parseEnum(std::string_view name) {

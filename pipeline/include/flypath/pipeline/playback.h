@@ -20,5 +20,8 @@ CameraSpline splineFor(const PathFile& path);
 std::vector<CameraPose> framePoses(const PathFile& path, const RenderSettings& settings);
 // The frames' poses as a camera animation, with the path's field of view and the frames' aspect.
 CameraAnimation cameraAnimation(const PathFile& path, const RenderSettings& settings);
+// What each of those frames aims at (the orbit centre on the ellipse): the motion limits'
+// yaw is measured from it.
+std::vector<glm::dvec3> frameAims(const PathFile& path, const RenderSettings& settings);
 
 }  // namespace flypath

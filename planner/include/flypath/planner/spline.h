@@ -18,6 +18,12 @@ public:
     // points are the reflections of the second and second-to-last keyframes. The arc-length
     // table holds samplesPerSegment samples per keyframe segment.
     explicit CameraSpline(std::vector<CameraPose> keyframes, int samplesPerSegment = 256);
+    // With the point each keyframe aims at (a footprint track, docs/camera_track.md): the aim
+    // points, pitches and yaws (the turns from the aims) are interpolated on the same knots as
+    // the positions, and each pose looks from its position towards its aim, so the view turns
+    // smoothly round the subject instead of swinging between keyframe directions.
+    CameraSpline(std::vector<CameraPose> keyframes, std::vector<glm::dvec3> aims,
+                 int samplesPerSegment = 256);
 
     double length() const { return length_; }
     // u in [0, 1] is the arc-length fraction: equal steps of u are equal distances flown.
@@ -28,13 +34,21 @@ public:
     const std::vector<CameraPose>& keyframes() const { return keyframes_; }
     // The keyframe segment [k, k+1] that u falls in.
     std::size_t segmentAt(double u) const;
+    bool hasAims() const { return !aims_.empty(); }
+    // The interpolated aim at u (what the yaw is measured from); `fallback` without aims.
+    glm::dvec3 aimAt(double u, const glm::dvec3& fallback) const;
 
 private:
     CameraPose poseAtKnot(double t) const;  // t in the knot parameter (centripetal)
+    double knotAt(double u) const;          // the knot parameter at arc-length fraction u
+    std::size_t segmentOfKnot(double t) const;
+    void build(int samplesPerSegment);
 
     std::vector<CameraPose> keyframes_;
     std::vector<glm::dvec3> positions_;   // phantom, keyframes..., phantom
     std::vector<glm::dvec3> directions_;  // same layout
+    std::vector<glm::dvec3> aims_;        // same layout, or empty
+    std::vector<glm::dvec3> angles_;      // with aims: (pitch, yaw, 0) in degrees, same layout
     std::vector<double> knots_;           // same layout
     std::vector<double> tableLength_;     // cumulative arc length at each table sample
     std::vector<double> tableKnot_;       // knot parameter at each table sample
@@ -47,6 +61,9 @@ private:
 long playbackFrameCount(double fps, double seconds);
 double playbackFrameParameter(long frame, long count);
 std::vector<CameraPose> playbackPoses(const CameraSpline& spline, double fps, double seconds);
+// The aim of each of those frames: the spline's, or `centre` when it has none.
+std::vector<glm::dvec3> playbackAims(const CameraSpline& spline, double fps, double seconds,
+                                     const glm::dvec3& centre);
 
 // Distance from a point to the nearest surface (ground included); must be thread-safe, it is
 // called from the TBB pool.
@@ -66,7 +83,8 @@ struct PlaybackSettings {
     double repairMargin = 0.25;  // extra height (scene units) on top of each frame's shortfall
     int samplesPerSegment = 256;
     // Motion limits (CameraSettings; 0: none), measured over the played frames. Yaw is the
-    // view's turn from the direction to `centre` (the orbit centre).
+    // view's turn from the direction to `centre` (the orbit centre), or to the frame's aim
+    // point when the spline has aims.
     glm::dvec3 centre{0.0};
     double maxPitchRateDegS = 0.0;
     double maxYawRateDegS = 0.0;
@@ -86,6 +104,9 @@ struct MotionRates {
 // `each`, when given, gets one {pitch, yaw, height} rate per frame (0 for frame 0).
 MotionRates measureRates(const std::vector<CameraPose>& poses, const glm::dvec3& centre, double fps,
                          std::vector<std::array<double, 3>>* each = nullptr);
+// The same with the yaw of frame f measured from aims[f] (one per pose).
+MotionRates measureRates(const std::vector<CameraPose>& poses, const std::vector<glm::dvec3>& aims,
+                         double fps, std::vector<std::array<double, 3>>* each = nullptr);
 
 struct PlaybackReport {
     double minClearance = 0.0;
@@ -109,7 +130,8 @@ struct RepairedPath {
     PlaybackReport report;                // of the final spline
 };
 
-// Builds the spline through the keyframe poses, checks clearance at every frame and, while
+// Builds the spline through the keyframe poses (with their aim points on a footprint track),
+// checks clearance at every frame and, while
 // some frame is closer than minClearance, raises the two keyframes around each offending frame
 // by its shortfall plus repairMargin (up to maxHeight) and checks again. Fails with
 // Error::runtime, naming the frame and its clearance, if repairAttempts rounds do not clear it.

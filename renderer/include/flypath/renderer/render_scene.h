@@ -162,6 +162,9 @@ public:
     // rectangle in pixels, not clipped to the image (the framing term, docs/scoring.md "The framing
     // term"). Thread-safe.
     ScreenRect subjectScreenRect(const CameraPose& pose, int width, int height) const;
+    // The same for the part of the subject between the frame's left and right edges: where a
+    // subject longer than the frame meets its top and bottom (docs/camera_track.md).
+    ScreenRect subjectScreenRectBetweenSides(const CameraPose& pose, int width, int height) const;
     // How much every length of the environment is stretched: 1 for scene files, the subject's
     // bounding radius over the built-in wreck's (13 units) for models placed on the ground
     // (docs/own_model.md "Scale-free surroundings").

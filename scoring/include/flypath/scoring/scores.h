@@ -16,6 +16,9 @@ struct ScoringSettings {
     double normalThreshold = 0.7;  // eye-space n.z above this faces the camera
     bool framing = true;           // the framing term (EvaluationSettings::framing)
     double framingMargin = 0.03;   // of the width and height, on every side
+    // A footprint track (docs/camera_track.md): a subject wider than the frame may pass its
+    // left and right edges; only a cut at the top or bottom counts (framingShareAlong).
+    bool sidesMayCut = false;
     // Several subjects (docs/sites.md "Several subjects"): each one's weight, the share of the
     // frame from which it counts as seen, and how much of the quality rests on the coverage.
     std::vector<double> subjectWeights{1.0};
@@ -76,9 +79,18 @@ ViewScores scoreView(const ImageBuffers& view, const ScoringSettings& settings);
 // shrunk by `margin` x width and `margin` x height on every side: 0 when it lies inside, 1 when
 // unbounded or wholly outside; an empty rect has no share outside.
 double framingShare(const ScreenRect& rect, int width, int height, double margin);
+// The framing share on a footprint track, for a subject that may be longer than the frame:
+// framingShare(whole) when the whole subject would fit between the side margins; when it is
+// wider, or reaches beside the camera, the share of its part between the frame's left and
+// right edges (`betweenSides`) that lies above the top margin or below the bottom one.
+double framingShareAlong(const ScreenRect& whole, const ScreenRect& betweenSides, int width,
+                         int height, double margin);
 // Sets scores.framingPenalty from the subject's projection when settings.framing is on.
 void applyFraming(ViewScores& scores, const ScreenRect& subject, int width, int height,
                   const ScoringSettings& settings);
+// The same with the rule of settings.sidesMayCut (framingShareAlong) when it is set.
+void applyFraming(ViewScores& scores, const ScreenRect& whole, const ScreenRect& betweenSides,
+                  int width, int height, const ScoringSettings& settings);
 
 // Sets scores.points: each point's projection into the width x height view from `pose`, its
 // distance to the nearest thirds intersection and whether it is framed. `visible(i)` is the
