@@ -217,7 +217,7 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
         std::optional<glm::dvec3> aim;
         if (footprint) aim = aimPoint(node.config, settings.orbit);
         file.roadmap.push_back(
-            {node.parent, node.depth, node.config, aim, node.quality(), node.evaluation.valid});
+            {node.parent, node.depth, node.config, node.quality(), node.evaluation.valid, aim});
     }
     file.playback = playback;
     for (const SubjectSettings& subject : settings.subjects)

@@ -69,9 +69,9 @@ struct PathRoadmapNode {
     int parent = -1;
     int depth = 0;
     CameraConfig config;
-    std::optional<glm::dvec3> aim;  // version 3, footprint tracks
     double quality = 0.0;
     bool valid = true;
+    std::optional<glm::dvec3> aim;  // version 3, footprint tracks
 };
 
 struct PathPlayback {
