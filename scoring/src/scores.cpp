@@ -277,7 +277,8 @@ double framingShareAlong(const ScreenRect& whole, const ScreenRect& betweenSides
     if (whole.bounded && whole.x1 - whole.x0 <= (1.0 - 2.0 * m) * width)
         return framingShare(whole, width, height, margin);
     if (!betweenSides.bounded) return 1.0;
-    if (betweenSides.empty()) return 0.0;
+    // Nothing of a subject in view between the sides: wholly outside, as on the ellipse.
+    if (betweenSides.empty()) return whole.empty() ? 0.0 : 1.0;
     const double span = betweenSides.y1 - betweenSides.y0;
     if (!std::isfinite(span)) return 1.0;
     const double inside = std::max(

@@ -324,8 +324,9 @@ TEST(Framing, OnAFootprintTrackASubjectPastBothSidesIsFramedButACutTopOrBottomIs
     ScreenRect beside;
     beside.bounded = false;
     EXPECT_DOUBLE_EQ(framingShareAlong(beside, {0, 10, 100, 40}, 100, 50, 0.1), 0.0);
-    // Nothing between the sides: nothing cut.
-    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {}, 100, 50, 0.1), 0.0);
+    // Nothing of it between the sides: wholly beside the frame, as on the ellipse.
+    EXPECT_DOUBLE_EQ(framingShareAlong(longer, {}, 100, 50, 0.1), 1.0);
+    EXPECT_DOUBLE_EQ(framingShareAlong({}, {}, 100, 50, 0.1), 0.0);  // nothing in view
     // A subject that would fit across the frame (an end of the hull) counts its side margins
     // as before: half of it past the right margin.
     const ScreenRect end{70, 10, 110, 40};
