@@ -35,20 +35,19 @@ std::string settingsTable(const PathFile& path) {
     const RenderSettings& r = path.render;
     std::ostringstream html;
     html << "<table>";
-    html << row("orbit", "centre (" + formatNumber(o.centre.x, 2) + ", " +
-                             formatNumber(o.centre.y, 2) + ", " + formatNumber(o.centre.z, 2) +
-                             "), radius " + formatNumber(o.radiusMin, 2) + "&ndash;" +
-                             formatNumber(o.radiusMax, 2) + " (delta " +
-                             formatNumber(o.radiusDelta, 2) + "), z_scale " +
-                             formatNumber(o.zScale, 2) + ", arc " + formatNumber(o.arcDeg, 0) +
-                             "&deg;, max height " + formatNumber(o.maxHeight, 2) +
-                             ", min clearance " + formatNumber(o.minClearance, 2) +
-                             (o.shape == OrbitShape::Footprint
-                                  ? "; footprint track, standoff " +
-                                        formatNumber(o.standoffMin, 2) + "&ndash;" +
-                                        formatNumber(o.standoffMax, 2) + " (delta " +
-                                        formatNumber(o.standoffDelta, 2) + ")"
-                                  : ""));
+    html << row("orbit",
+                "centre (" + formatNumber(o.centre.x, 2) + ", " + formatNumber(o.centre.y, 2) +
+                    ", " + formatNumber(o.centre.z, 2) + "), radius " +
+                    formatNumber(o.radiusMin, 2) + "&ndash;" + formatNumber(o.radiusMax, 2) +
+                    " (delta " + formatNumber(o.radiusDelta, 2) + "), z_scale " +
+                    formatNumber(o.zScale, 2) + ", arc " + formatNumber(o.arcDeg, 0) +
+                    "&deg;, max height " + formatNumber(o.maxHeight, 2) + ", min clearance " +
+                    formatNumber(o.minClearance, 2) +
+                    (o.shape == OrbitShape::Footprint
+                         ? "; footprint track, standoff " + formatNumber(o.standoffMin, 2) +
+                               "&ndash;" + formatNumber(o.standoffMax, 2) + " (delta " +
+                               formatNumber(o.standoffDelta, 2) + ")"
+                         : ""));
     html << row("camera", "fov " + formatNumber(c.fovDeg, 1) + "&deg;, initial height " +
                               formatNumber(c.heightMin, 2) + "&ndash;" +
                               formatNumber(c.heightMax, 2) + ", initial pitch " +

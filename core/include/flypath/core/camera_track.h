@@ -117,8 +117,8 @@ void resolveFootprintTrack(SceneSettings& settings, const std::vector<TriangleMe
                            const Bounds& subject, bool fitToSubject, double groundHeight);
 
 // The surroundings of a subject placed on the ground on a footprint track (docs/own_model.md
-// "Scale-free surroundings"), sized by its cross-section rather than its bounding sphere, so that a long
-// hull's dunes, rocks and seaweed are the size a short one's are: returns the environment's
+// "Scale-free surroundings"), sized by its cross-section rather than its bounding sphere, so that a
+// long hull's dunes, rocks and seaweed are the size a short one's are: returns the environment's
 // scale (the radius the nearest standoff stands for, over `referenceRadius`), and widens the
 // seafloor and lowers its slope so that it reaches as far past the footprint, and rises as
 // little along it, as the built-in scene's seafloor does past and along its wreck.
