@@ -50,6 +50,10 @@ public:
     // for the framing term. Empty when the whole subject is behind the camera, unbounded when a
     // leaf box reaches within a hair of the camera plane.
     ScreenRect screenRect(const CameraPose& pose, int width, int height) const;
+    // The same for the part of the subject between the frame's left and right edges (and in
+    // front of the near plane): where a subject longer than the frame meets its top and bottom
+    // (the framing term on a footprint track, docs/camera_track.md). Never unbounded.
+    ScreenRect screenRectBetweenSides(const CameraPose& pose, int width, int height) const;
 
     std::size_t nodeCount() const { return nodes_.size(); }
     std::size_t leafCount() const;
