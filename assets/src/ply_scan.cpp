@@ -97,6 +97,17 @@ private:
             std::string keyword;
             in >> keyword;
             const std::string where = "PLY header line " + std::to_string(i + 1);
+            // A header is text: Assimp reads a control byte (a NUL) as the end of the line and
+            // so sees another header than this scan, which its triangulation can abort on.
+            const auto control = std::find_if(lines[i].begin(), lines[i].end(), [](char c) {
+                const auto byte = static_cast<unsigned char>(c);
+                return (byte < 0x20 && byte != '\t') || byte == 0x7f;
+            });
+            if (control != lines[i].end()) {
+                return fail(fileLabel_, where + ": a control byte " +
+                                            std::to_string(static_cast<unsigned char>(*control)) +
+                                            " in the header (a PLY header is text)");
+            }
             if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
             if (keyword == "format") {
                 std::string format;

@@ -185,6 +185,8 @@ SubjectHierarchy::SubjectHierarchy(const std::vector<TriangleMesh>& meshes,
     if (bounds.empty()) return;
     const Grid grid(bounds, kGridCells);
     std::vector<Cell> cells = occupiedCells(binTriangles(meshes, keep, grid), grid);
+    // No triangle kept (all filtered out or of zero area): an empty hierarchy, not a tree.
+    if (cells.empty()) return;
     nodes_.reserve(2 * cells.size());
     TreeBuilder<Node>{nodes_}.build(cells.data(), cells.data() + cells.size());
     nearDistance_ = std::max(1e-3f * 0.5f * glm::length(bounds.max - bounds.min), 1e-6f);

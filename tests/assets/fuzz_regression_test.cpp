@@ -88,8 +88,9 @@ std::string loadError(const std::filesystem::path& model) {
 
 // PLY files Assimp gives up on half-way made it leak the mesh it had built (LeakSanitizer,
 // fuzz_ply): a face element without a vertex_indices list, a control character inside a value;
-// faces of no vertex indices (over vertices without y and z) made its triangulation abort on an
-// assertion. All are now refused before Assimp reads them.
+// faces of no vertex indices (over vertices without y and z), and a NUL inside a header line
+// (Assimp reads another header there), made its triangulation abort on an assertion. All are
+// now refused before Assimp reads them.
 TEST(FuzzFindings, PlyFilesAssimpWouldLeakOnAreRefusedBeforeAssimp) {
     const testing::TempDir dir;
     for (const auto& [input, message] :
@@ -97,7 +98,9 @@ TEST(FuzzFindings, PlyFilesAssimpWouldLeakOnAreRefusedBeforeAssimp) {
                     "PLY element face has no vertex_indices list"},
           std::pair{"control_character_in_a_value_assimp_leak.ply",
                     "PLY element vertex row 2 property z"},
-          std::pair{"empty_faces_assimp_assertion.ply", "PLY element vertex has no y property"}}) {
+          std::pair{"empty_faces_assimp_assertion.ply", "PLY element vertex has no y property"},
+          std::pair{"nul_in_a_header_line_assimp_assertion.ply",
+                    "PLY header line 8: a control byte 0 in the header (a PLY header is text)"}}) {
         const Expected<Model> loaded =
             loadModel(storedInput(dir, "ply", input, std::string(input).substr(0, 20) + ".ply"));
         ASSERT_FALSE(loaded) << input;

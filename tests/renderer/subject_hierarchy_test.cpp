@@ -70,5 +70,16 @@ TEST(SubjectHierarchy, BetweenTheSidesIsBoundedWhereTheWholeReachesBehindTheCame
     EXPECT_TRUE(away.empty());
 }
 
+// A model whose triangles are all left out (here by a filter that keeps none; in fuzz_gltf_text
+// a glTF whose positions have no buffer view) has no boxes: an empty hierarchy, where building
+// its tree recursed without end.
+TEST(SubjectHierarchy, NoTriangleKeptIsAnEmptyHierarchy) {
+    const SubjectHierarchy none(
+        {boxMesh({0, 0, 0}, {1, 1, 1})},
+        [](const glm::vec3&, const glm::vec3&, const glm::vec3&) { return false; });
+    EXPECT_TRUE(none.empty());
+    EXPECT_EQ(none.leafCount(), 0u);
+}
+
 }  // namespace
 }  // namespace flypath
