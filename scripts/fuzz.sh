@@ -4,7 +4,7 @@
 # its seeds, the findings kept in tests/data/fuzz/TARGET/ and what earlier runs learned
 # (build-fuzz/corpus/TARGET/). Crashes are written to build-fuzz/crashes/TARGET/ and make the
 # script exit 1.
-#   scripts/fuzz.sh [SECONDS]
+#   scripts/fuzz.sh [SECONDS [TARGET...]]   TARGETs (e.g. fuzz_ply) alone, when named
 #   scripts/fuzz.sh --ci [SECONDS]   CI's short run (.ci/run): SECONDS (default 25) each, from the
 #                                    seeds and kept findings only (nothing learned before)
 # Needs clang-14 and libclang-rt-14-dev: FLYPATH_FUZZ=1 scripts/setup.sh installs them.
@@ -18,6 +18,7 @@ if [ "${1:-}" = --ci ]; then
   shift
 fi
 seconds=${1:-$([ "$ci" = 1 ] && echo 25 || echo 60)}
+[ $# -gt 0 ] && shift
 build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
 targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_scene_file fuzz_path_file fuzz_cli_args)
@@ -27,6 +28,9 @@ if ! command -v clang++-14 >/dev/null ||
   echo "fuzz.sh: clang++-14 or libFuzzer's runtime (libclang-rt-14-dev) is missing;" \
     "as root run: FLYPATH_FUZZ=1 scripts/setup.sh" >&2
   exit 1
+fi
+if [ $# -gt 0 ]; then
+  targets=("$@")
 fi
 if [ ! -f "$build/build.ninja" ]; then
   # -O1 with line tables, as ASan recommends (and as the sanitize preset builds): about half the
