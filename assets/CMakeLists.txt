@@ -1,11 +1,11 @@
-# Every file format flypath reads or writes: glTF (validated; Draco and meshopt decoded), OBJ
-# and PLY in (through Assimp), scene JSON, path.json, PNG/EXR. Third-party parsers stay private
-# to this module.
+# Every file format flypath reads or writes: glTF (validated; Draco and meshopt decoded), OBJ,
+# PLY, STL, FBX, COLLADA, 3DS and OFF in (through Assimp), scene JSON, path.json, PNG/EXR.
+# Third-party parsers stay private to this module.
 # Written too: the camera animation as glTF, and a frame folder's manifest.
 flypath_module(assets
   SOURCES src/gltf_loader.cpp src/gltf_validate.cpp src/gltf_materials.cpp src/gltf_schema.cpp
           src/gltf_compression.cpp src/mesh_placement.cpp src/file_sandbox.cpp
-          src/model_loader.cpp src/assimp_loader.cpp src/assimp_import.cpp
+          src/model_loader.cpp src/model_format.cpp src/assimp_loader.cpp src/assimp_import.cpp
           src/isolated_process.cpp src/ply_scan.cpp src/scene_file.cpp
           src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
           src/gltf_camera.cpp src/frame_manifest.cpp

@@ -44,13 +44,14 @@ std::optional<std::string> guardLibrary(std::vector<unsigned char>& bytes) {
     return std::nullopt;
 }
 
-// Every file Assimp opens: the model from the bytes the caller read (once; a later open of the
-// same name is a material library naming the model), anything else read whole (at most
-// maxFileBytes) through the sandbox, or refused with the reason kept for the caller.
+// Every file Assimp opens: the model from the bytes the caller read (for OBJ once: a later open
+// of the same name is a material library naming the model; other importers open the model more
+// than once), anything else read whole (at most maxFileBytes) through the sandbox, or refused
+// with the reason kept for the caller.
 class SandboxIOSystem : public Assimp::IOSystem {
 public:
-    SandboxIOSystem(const std::vector<unsigned char>& model, std::string modelName, Format format,
-                    const files::Sandbox& sandbox, std::uint64_t maxFileBytes)
+    SandboxIOSystem(const std::vector<unsigned char>& model, std::string modelName,
+                    ModelFormat format, const files::Sandbox& sandbox, std::uint64_t maxFileBytes)
         : model_(model),
           modelName_(std::move(modelName)),
           format_(format),
@@ -68,7 +69,7 @@ public:
     Assimp::IOStream* Open(const char* file, const char* mode) override {
         if (file == nullptr) return nullptr;
         if (!modelServed_ && file == modelName_) {
-            modelServed_ = true;
+            modelServed_ = format_ == ModelFormat::Obj;
             return stream(model_);
         }
         std::vector<unsigned char> bytes;
@@ -92,7 +93,8 @@ private:
         if (auto reason = files::readWholeFile(sandbox_.resolve(file), maxFileBytes_, bytes)) {
             return reason;
         }
-        if (format_ == Format::Obj) return guardLibrary(bytes);  // the OBJ's material libraries
+        if (format_ == ModelFormat::Obj)
+            return guardLibrary(bytes);  // the OBJ's material libraries
         return std::nullopt;
     }
 
@@ -104,7 +106,7 @@ private:
 
     const std::vector<unsigned char>& model_;
     const std::string modelName_;
-    const Format format_;
+    const ModelFormat format_;
     const files::Sandbox& sandbox_;
     const std::uint64_t maxFileBytes_;
     bool modelServed_ = false;
@@ -145,7 +147,7 @@ ImportedMesh meshOf(const aiMesh& source) {
     return mesh;
 }
 
-ImportedMaterial materialOf(const aiMaterial& source) {
+ImportedMaterial materialOf(const aiMaterial& source, const aiScene& scene) {
     ImportedMaterial material;
     aiString name;
     source.Get(AI_MATKEY_NAME, name);
@@ -159,6 +161,12 @@ ImportedMaterial materialOf(const aiMaterial& source) {
     aiString texture;
     if (source.GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS) {
         material.diffuseTexture = texture.C_Str();
+        // FBX names an embedded image by its original file name.
+        const int embedded = scene.GetEmbeddedTextureAndIndex(texture.C_Str()).second;
+        if (embedded >= 0) {
+            material.diffuseTexture = std::to_string(embedded);
+            material.diffuseTexture->insert(0, 1, '*');
+        }
     }
     return material;
 }
@@ -186,7 +194,7 @@ std::vector<ImportedNode> nodesOf(const aiScene& scene) {
 
 }  // namespace
 
-ImportedScene importScene(const std::vector<unsigned char>& bytes, Format format,
+ImportedScene importScene(const std::vector<unsigned char>& bytes, ModelFormat format,
                           const std::string& name, const files::Sandbox& sandbox,
                           std::uint64_t maxFileBytes) {
     ImportedScene result;
@@ -209,7 +217,15 @@ ImportedScene importScene(const std::vector<unsigned char>& bytes, Format format
     }
     result.loaded = true;
     for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
-        result.materials.push_back(materialOf(*scene->mMaterials[i]));
+        result.materials.push_back(materialOf(*scene->mMaterials[i], *scene));
+    }
+    for (unsigned i = 0; i < scene->mNumTextures; ++i) {
+        const aiTexture& texture = *scene->mTextures[i];
+        const auto* data = reinterpret_cast<const unsigned char*>(texture.pcData);
+        // mHeight 0: pcData holds mWidth bytes of an encoded image.
+        result.embedded.push_back(texture.mHeight == 0 && data != nullptr
+                                      ? std::vector<unsigned char>(data, data + texture.mWidth)
+                                      : std::vector<unsigned char>());
     }
     for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
         result.meshes.push_back(meshOf(*scene->mMeshes[i]));
@@ -309,7 +325,7 @@ private:
     std::size_t at_ = 0;
 };
 
-constexpr std::uint64_t kMagic = 0x31706D49'70796C66;  // "flypImp1"
+constexpr std::uint64_t kMagic = 0x32706D49'70796C66;  // "flypImp2"
 
 }  // namespace
 
@@ -347,6 +363,8 @@ std::vector<unsigned char> encode(const ImportedScene& scene) {
         w.text(file.name);
         w.text(file.refusal);
     }
+    w.count(scene.embedded.size());
+    for (const std::vector<unsigned char>& image : scene.embedded) w.array(image);
     w.count(kMagic);
     return std::move(w.bytes);
 }
@@ -399,6 +417,9 @@ std::optional<ImportedScene> decode(const std::vector<unsigned char>& bytes) {
             file.name = r.text();
             file.refusal = r.text();
             scene.opened.push_back(std::move(file));
+        }
+        for (std::uint64_t i = entries(); i > 0; --i) {
+            scene.embedded.push_back(r.array<unsigned char>());
         }
         if (r.count() != kMagic || !r.atEnd()) return std::nullopt;
     } catch (const Truncated&) {

@@ -1,9 +1,9 @@
 #pragma once
-// What Assimp reads from an OBJ or PLY file, copied out of its aiScene into plain arrays: the
-// only part of loading that runs Assimp's code, so that it can run in a child process
-// (isolated_import.h) and hand its result back as bytes (encode/decode below). Turning it into
-// a Model (placement, textures, limits) is assimp_loader.cpp's, in the calling process.
-// Private to the assets module.
+// What Assimp reads from an OBJ, PLY, STL, FBX, COLLADA, 3DS or OFF file, copied out of its aiScene
+// into plain arrays: the only part of loading that runs Assimp's code, so that it can run in a
+// child process (isolated_import.h) and hand its result back as bytes (encode/decode below).
+// Turning it into a Model (placement, textures, limits) is assimp_loader.cpp's, in the calling
+// process. Private to the assets module.
 #include <array>
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "file_sandbox.h"
+#include "flypath/assets/model_loader.h"
 
 namespace flypath::assimp {
 
@@ -52,15 +53,17 @@ struct ImportedScene {
     std::vector<ImportedMaterial> materials;
     std::vector<ImportedNode> nodes;  // parents before children, in Assimp's order
     std::vector<OpenedFile> opened;   // in the order Assimp asked
+    // The images embedded in the file (FBX, COLLADA), which materials name "*N": the encoded
+    // file (PNG, JPEG, ...) as stored, empty for the ones Assimp holds as raw texels.
+    std::vector<std::vector<unsigned char>> embedded;
 };
 
-enum class Format { Obj, Ply };
-
 // Runs Assimp on `bytes` (the model file, read by the caller) as `format`, named `name` (the
-// file's name: Assimp looks for "<stem>.mtl" beside it when the OBJ's own library is missing).
+// file's stem with the format's extension, which picks Assimp's importer; Assimp looks for
+// "<stem>.mtl" beside it when an OBJ's own library is missing).
 // The files it asks for go through `sandbox`, each at most `maxFileBytes`. Throws
 // std::bad_alloc when memory runs out.
-ImportedScene importScene(const std::vector<unsigned char>& bytes, Format format,
+ImportedScene importScene(const std::vector<unsigned char>& bytes, ModelFormat format,
                           const std::string& name, const files::Sandbox& sandbox,
                           std::uint64_t maxFileBytes);
 

@@ -1,12 +1,14 @@
-// OBJ (with its MTL materials and textures) and PLY (with vertex colours) through Assimp, onto
-// the same Model the glTF loader builds, under the same limits: the file is read by us (size
-// limit), its counts are checked before Assimp allocates for them (ply_scan.h for PLY, the face
-// lines for OBJ), Assimp runs in a child process (assimp_import.h, isolated_process.h) where
-// every further file it opens (the MTL) goes through a sandbox, and textures are read and
-// decoded by us like glTF images.
+// OBJ (with its MTL materials and textures), PLY (with vertex colours), STL, FBX, COLLADA, 3DS
+// and OFF through Assimp, onto the same Model the glTF loader builds, under the same limits: the
+// file is read by us (size limit), its counts are checked before Assimp allocates for them where
+// the format states them (ply_scan.h for PLY, the face lines for OBJ, the headers of STL and
+// OFF), Assimp runs in a child process (assimp_import.h, isolated_process.h) under its CPU-time
+// and memory limits, every further file it opens (an MTL) goes through a sandbox, and textures
+// are read and decoded by us like glTF images.
 #include "assimp_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -17,6 +19,7 @@
 #include "gltf_materials.h"
 #include "isolated_process.h"
 #include "mesh_placement.h"
+#include "model_format.h"
 #include "ply_scan.h"
 
 namespace flypath {
@@ -52,6 +55,135 @@ std::uint64_t objTriangles(const std::vector<unsigned char>& bytes) {
         ++i;
     }
     return triangles;
+}
+
+// The lines of an ASCII STL that start a facet (a triangle each).
+std::uint64_t asciiStlFacets(const std::vector<unsigned char>& bytes) {
+    std::uint64_t facets = 0;
+    const std::size_t n = bytes.size();
+    for (std::size_t i = 0; i < n;) {
+        while (i < n && (bytes[i] == ' ' || bytes[i] == '\t')) ++i;
+        if (n - i >= 6 &&
+            std::equal(bytes.begin() + std::ptrdiff_t(i), bytes.begin() + std::ptrdiff_t(i + 5),
+                       "facet") &&
+            (bytes[i + 5] == ' ' || bytes[i + 5] == '\t')) {
+            ++facets;
+        }
+        while (i < n && bytes[i] != '\n') ++i;
+        ++i;
+    }
+    return facets;
+}
+
+// A binary STL's triangle count (after its 80-byte header); the file has at least 84 bytes.
+std::uint32_t binaryStlCount(const std::vector<unsigned char>& bytes) {
+    std::uint32_t count = 0;
+    for (int k = 3; k >= 0; --k) count = (count << 8) | bytes[80 + std::size_t(k)];
+    return count;
+}
+
+// An ASCII STL starts with "solid"; binary ones may too, but then have exactly the size their
+// count gives.
+bool isAsciiStl(const std::vector<unsigned char>& bytes) {
+    const bool solid = bytes.size() >= 5 && std::equal(bytes.begin(), bytes.begin() + 5, "solid");
+    return solid &&
+           (bytes.size() < 84 || 84 + 50 * std::uint64_t(binaryStlCount(bytes)) != bytes.size());
+}
+
+Status tooManyTriangles(const std::string& fileLabel, const GltfLoadOptions& options) {
+    return fail(fileLabel, "has more triangles than the limit maxTriangles (" +
+                               std::to_string(options.maxTriangles) + ")");
+}
+
+// The binary STL's triangle count against the limit and the file's size.
+Status checkBinaryStl(const std::vector<unsigned char>& bytes, const std::string& fileLabel,
+                      const GltfLoadOptions& options) {
+    if (bytes.size() < 84) {
+        return fail(fileLabel, "is not a valid STL file (" + std::to_string(bytes.size()) +
+                                   " bytes: a binary STL has at least 84, an ASCII one starts "
+                                   "with \"solid\")");
+    }
+    const std::uint32_t count = binaryStlCount(bytes);
+    if (count > options.maxTriangles) return tooManyTriangles(fileLabel, options);
+    const std::uint64_t needed = 84 + 50 * std::uint64_t(count);
+    if (needed > bytes.size()) {
+        return fail(fileLabel, "is not a valid STL file (its header says " + std::to_string(count) +
+                                   " triangles, which take " + std::to_string(needed) +
+                                   " bytes, and it has " + std::to_string(bytes.size()) + ")");
+    }
+    if (count == 0) return fail(fileLabel, "has no triangles");
+    return {};
+}
+
+// The OFF header's counts ("OFF", then vertices faces edges) against the limit and the bytes
+// that follow: a vertex takes at least 6 bytes ("0 0 0\n"), a face at least 8 ("3 0 1 2\n").
+Status checkOff(const std::vector<unsigned char>& bytes, const std::string& fileLabel,
+                const GltfLoadOptions& options) {
+    std::size_t i = 0;
+    const std::size_t n = std::min<std::size_t>(bytes.size(), 4096);
+    auto skipBlankAndComments = [&] {
+        while (i < n) {
+            if (bytes[i] == '#') {
+                while (i < n && bytes[i] != '\n') ++i;
+            } else if (std::isspace(bytes[i])) {
+                ++i;
+            } else {
+                break;
+            }
+        }
+    };
+    skipBlankAndComments();
+    while (i < n && !std::isspace(bytes[i])) ++i;  // the OFF word
+    std::uint64_t counts[2] = {0, 0};
+    for (std::uint64_t& count : counts) {
+        skipBlankAndComments();
+        const std::size_t start = i;
+        while (i < n && std::isdigit(bytes[i]) && count < (1ull << 40)) {
+            count = count * 10 + std::uint64_t(bytes[i++] - '0');
+        }
+        if (i == start) return {};  // not the plain header: Assimp's reader judges it
+    }
+    if (counts[1] > options.maxTriangles) return tooManyTriangles(fileLabel, options);
+    if (counts[0] * 6 + counts[1] * 8 > bytes.size()) {
+        return fail(fileLabel, "is not a valid OFF file (its header says " +
+                                   std::to_string(counts[0]) + " vertices and " +
+                                   std::to_string(counts[1]) + " faces, more than its " +
+                                   std::to_string(bytes.size()) + " bytes can hold)");
+    }
+    return {};
+}
+
+// What the format's own header or lines say, before Assimp allocates for it. FBX, COLLADA and
+// 3DS state no totals; their import is bounded by the child process's limits, and the
+// triangles it returns are counted against the limit.
+Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat format,
+                         const std::string& fileLabel, const GltfLoadOptions& options) {
+    switch (format) {
+        case ModelFormat::Ply: {
+            Expected<ply::Summary> summary =
+                ply::scan(bytes.data(), bytes.size(), fileLabel, options);
+            if (!summary) return summary.error();
+            if (summary->faces == 0) {
+                return fail(fileLabel,
+                            "has no faces (a point cloud: flypath renders triangles only)");
+            }
+            return {};
+        }
+        case ModelFormat::Obj:
+            if (objTriangles(bytes) > options.maxTriangles)
+                return tooManyTriangles(fileLabel, options);
+            return {};
+        case ModelFormat::Stl: {
+            if (!isAsciiStl(bytes)) return checkBinaryStl(bytes, fileLabel, options);
+            if (asciiStlFacets(bytes) > options.maxTriangles)
+                return tooManyTriangles(fileLabel, options);
+            return {};
+        }
+        case ModelFormat::Off:
+            return checkOff(bytes, fileLabel, options);
+        default:
+            return {};
+    }
 }
 
 glm::dmat4 toGlm(const std::array<float, 16>& m) {
@@ -140,7 +272,15 @@ private:
         const std::string label = "material \"" + material + "\" texture \"" + path + "\"";
         int texture = -1;
         if (!path.empty() && path[0] == '*') {
-            warn(label + " is embedded, which OBJ and PLY files cannot hold; using no texture");
+            const std::vector<unsigned char>* image = embeddedImage(path);
+            if (image == nullptr) {
+                warn(label + " is an embedded image flypath cannot read; using no texture");
+            } else {
+                Expected<int> decoded = gltf::addTexture(image->data(), image->size(), label,
+                                                         fileLabel_, options_, model_);
+                if (!decoded) return decoded.error();
+                texture = *decoded;
+            }
         } else if (auto reason = sandbox_.refusal(path)) {
             if (reason->find("not allowed") != std::string::npos)
                 return fail(fileLabel_, label + " " + *reason);
@@ -159,6 +299,20 @@ private:
         }
         textureOfPath_.emplace(path, texture);
         return texture;
+    }
+
+    // The encoded image "*N" names, or nothing (out of range, or raw texels).
+    const std::vector<unsigned char>* embeddedImage(const std::string& path) const {
+        std::size_t index = 0;
+        for (std::size_t i = 1; i < path.size(); ++i) {
+            if (!std::isdigit(static_cast<unsigned char>(path[i])) ||
+                index > scene_.embedded.size())
+                return nullptr;
+            index = index * 10 + std::size_t(path[i] - '0');
+        }
+        if (path.size() < 2 || index >= scene_.embedded.size() || scene_.embedded[index].empty())
+            return nullptr;
+        return &scene_.embedded[index];
     }
 
     Status addMesh(std::uint32_t index, const glm::dmat4& worldFromMesh,
@@ -248,11 +402,9 @@ Expected<assimp::ImportedScene> runAssimp(const std::vector<unsigned char>& byte
                                           ModelFormat format, const fs::path& file,
                                           const files::Sandbox& sandbox,
                                           const GltfLoadOptions& options) {
-    const assimp::Format which =
-        format == ModelFormat::Obj ? assimp::Format::Obj : assimp::Format::Ply;
-    const std::string name = file.stem().string() + (format == ModelFormat::Obj ? ".obj" : ".ply");
+    const std::string name = file.stem().string() + formatExtension(format);
     if (!options.isolateImporters) {
-        return assimp::importScene(bytes, which, name, sandbox, options.maxFileBytes);
+        return assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes);
     }
     isolation::Limits limits;
     limits.cpuSeconds = options.importSeconds;
@@ -260,12 +412,11 @@ Expected<assimp::ImportedScene> runAssimp(const std::vector<unsigned char>& byte
     Expected<std::vector<unsigned char>> result = isolation::runInChildProcess(
         [&] {
             return assimp::encode(
-                assimp::importScene(bytes, which, name, sandbox, options.maxFileBytes));
+                assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes));
         },
         limits);
-    const std::string importer = std::string("the ") +
-                                 (format == ModelFormat::Obj ? "OBJ" : "PLY") +
-                                 " importer (Assimp) failed on this file: ";
+    const std::string importer =
+        std::string("the ") + formatName(format) + " importer (Assimp) failed on this file: ";
     if (!result) {
         Error error = result.error();
         error.message = file.string() + ": " + importer + error.message;
@@ -304,25 +455,13 @@ void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs:
 Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
                                 const GltfLoadOptions& options, const glm::mat4& placement) {
     const std::string fileLabel = file.string();
-    const char* formatName = format == ModelFormat::Obj ? "OBJ" : "PLY";
     try {
         std::vector<unsigned char> bytes;
         if (auto reason = files::readWholeFile(file, options.maxFileBytes, bytes)) {
             return fail(fileLabel, *reason);
         }
-        if (format == ModelFormat::Ply) {
-            Expected<ply::Summary> summary =
-                ply::scan(bytes.data(), bytes.size(), fileLabel, options);
-            if (!summary) return summary.error();
-            if (summary->faces == 0) {
-                return fail(fileLabel,
-                            "has no faces (a point cloud: flypath renders triangles "
-                            "only)");
-            }
-        } else if (objTriangles(bytes) > options.maxTriangles) {
-            return fail(fileLabel, "has more triangles than the limit maxTriangles (" +
-                                       std::to_string(options.maxTriangles) + ")");
-        }
+        if (bytes.empty()) return fail(fileLabel, "is empty");
+        if (auto s = checkBeforeImport(bytes, format, fileLabel, options); !s) return s.error();
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
@@ -336,7 +475,7 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             }
         }
         if (!scene->loaded) {
-            return fail(fileLabel, std::string("is not a valid ") + formatName + " file (" +
+            return fail(fileLabel, std::string("is not a valid ") + formatName(format) + " file (" +
                                        scene->importerError + ")");
         }
         Model model;

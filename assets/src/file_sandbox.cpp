@@ -1,5 +1,7 @@
 #include "file_sandbox.h"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <system_error>
 
@@ -58,16 +60,26 @@ fs::path Sandbox::resolve(const std::string& reference) const {
 
 std::optional<std::string> Sandbox::refusal(const std::string& reference) const {
     if (reference.empty()) return "is empty";
+    const std::size_t scheme = reference.find("://");
+    if (scheme != std::string::npos && scheme > 0 &&
+        std::all_of(
+            reference.begin(), reference.begin() + std::ptrdiff_t(scheme),
+            [](unsigned char c) { return std::isalnum(c) || c == '+' || c == '-' || c == '.'; })) {
+        return "is a remote URI (remote URIs are not fetched: download the file into the model's "
+               "folder and name it there)";
+    }
     const fs::path relative(reference);
     if (relative.is_absolute() && !allowExternalFiles_) {
-        return "is an absolute path (external files are not allowed)";
+        return "is an absolute path (external files are not allowed without "
+               "--allow-external-files)";
     }
     std::error_code error;
     const fs::path target = relative.is_absolute() ? relative : folder_ / relative;
     const fs::path resolved = fs::weakly_canonical(target, error);
     if (error) return "cannot be resolved (" + error.message() + ")";
     if (!allowExternalFiles_ && !isInsideFolder(folder_, resolved)) {
-        return "leaves the model's folder (external files are not allowed)";
+        return "leaves the model's folder (external files are not allowed without "
+               "--allow-external-files)";
     }
     const fs::file_status status = fs::status(resolved, error);
     if (error || !fs::exists(status)) return "was not found";

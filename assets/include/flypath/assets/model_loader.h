@@ -1,8 +1,9 @@
 #pragma once
 // Loading a subject model in any format flypath reads (docs/own_model.md "Formats"): glTF
-// 2.0 (.gltf, .glb; recognised by its content, whatever the file is called), OBJ with its MTL
-// materials and textures (.obj), and PLY with vertex colours (.ply). All go through the same
-// limits and URI sandbox (GltfLoadOptions) and report errors as "FILE: what is wrong".
+// 2.0 (.gltf, .glb), OBJ with its MTL materials and textures, PLY with vertex colours, and STL,
+// FBX, COLLADA (.dae), 3DS and OFF; each recognised by its content before its name. All go
+// through the same limits and URI sandbox (GltfLoadOptions) and report errors as "FILE: what is
+// wrong"; other formats are refused with a message that says how to convert them.
 #include <filesystem>
 #include <glm/glm.hpp>
 #include <optional>
@@ -15,11 +16,12 @@ namespace flypath {
 
 using ModelLoadOptions = GltfLoadOptions;
 
-enum class ModelFormat { Gltf, Obj, Ply };
+enum class ModelFormat { Gltf, Obj, Ply, Stl, Fbx, Collada, ThreeDs, Off };
 
-// The format of a file: glTF when it starts with "glTF" or "{", else by its extension (.obj,
-// .ply, case-insensitive; .gltf and .glb are glTF). Nothing when it is none of them; a file
-// that cannot be read is left to the loader to report.
+// The format of a file: by its first bytes when they tell ("glTF" or "{" for glTF, "ply" for
+// PLY, the FBX, COLLADA, OFF, STL and 3DS signatures), else by its extension (case-insensitive;
+// .gltf, .glb, .obj, .ply, .stl, .fbx, .dae, .3ds, .off). Nothing when it is none of them; a
+// file that cannot be read is left to the loader to report.
 std::optional<ModelFormat> modelFormatOf(const std::filesystem::path& file);
 
 // Loads the model with the loader of its format (loadGltf for glTF), applies `placement`.

@@ -1,0 +1,192 @@
+#include "model_format.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <string_view>
+
+namespace flypath {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lowerExtension(const fs::path& file) {
+    std::string extension = file.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension;
+}
+
+struct Head {
+    std::string bytes;  // the first kHeadBytes (fewer when the file is shorter)
+    std::uintmax_t size = 0;
+};
+
+constexpr std::size_t kHeadBytes = 1024;
+
+Head headOf(const fs::path& file) {
+    Head head;
+    std::error_code error;
+    head.size = fs::file_size(file, error);
+    if (error) head.size = 0;
+    std::ifstream in(file, std::ios::binary);
+    head.bytes.resize(kHeadBytes);
+    in.read(head.bytes.data(), std::streamsize(kHeadBytes));
+    head.bytes.resize(std::size_t(in.gcount()));
+    return head;
+}
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+// The first white-space separated word, lower-cased.
+std::string firstWord(const std::string& bytes) {
+    std::size_t i = 0;
+    while (i < bytes.size() && isSpace(bytes[i])) ++i;
+    std::string word;
+    while (i < bytes.size() && !isSpace(bytes[i]) && word.size() < 16) {
+        word += char(std::tolower(static_cast<unsigned char>(bytes[i++])));
+    }
+    return word;
+}
+
+std::uint32_t littleEndian32(const std::string& bytes, std::size_t at) {
+    std::uint32_t value = 0;
+    for (int k = 3; k >= 0; --k) value = (value << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return value;
+}
+
+bool startsWith(const std::string& bytes, std::string_view prefix) {
+    return bytes.size() >= prefix.size() && bytes.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::optional<ModelFormat> byContent(const Head& head) {
+    const std::string& b = head.bytes;
+    if (startsWith(b, "glTF")) return ModelFormat::Gltf;
+    const std::string word = firstWord(b);
+    if (!word.empty() && word[0] == '{') return ModelFormat::Gltf;
+    if (startsWith(b, "ply\n") || startsWith(b, "ply\r\n")) return ModelFormat::Ply;
+    if (startsWith(b, "Kaydara FBX Binary") || startsWith(b, "; FBX")) return ModelFormat::Fbx;
+    if (word.rfind("<", 0) == 0 && b.find("<COLLADA") != std::string::npos) {
+        return ModelFormat::Collada;
+    }
+    // OFF, COFF, NOFF, CNOFF, STOFF ...: the header word ends in "off".
+    if (word.size() >= 3 && word.size() <= 6 && word.compare(word.size() - 3, 3, "off") == 0) {
+        return ModelFormat::Off;
+    }
+    // Binary STL: an 80-byte header, a triangle count and 50 bytes a triangle, exactly. Its
+    // header may start with "solid" too, so this comes before the ASCII test.
+    if (b.size() >= 84 && head.size == 84 + 50 * std::uintmax_t(littleEndian32(b, 80))) {
+        return ModelFormat::Stl;
+    }
+    if (word == "solid") return ModelFormat::Stl;
+    // 3DS: the main chunk (0x4D4D) whose length is the file's.
+    if (b.size() >= 6 && startsWith(b, "MM") && littleEndian32(b, 2) == head.size) {
+        return ModelFormat::ThreeDs;
+    }
+    return std::nullopt;
+}
+
+std::optional<ModelFormat> byExtension(const std::string& extension) {
+    static const std::array<std::pair<const char*, ModelFormat>, 9> kExtensions = {{
+        {".gltf", ModelFormat::Gltf},
+        {".glb", ModelFormat::Gltf},
+        {".obj", ModelFormat::Obj},
+        {".ply", ModelFormat::Ply},
+        {".stl", ModelFormat::Stl},
+        {".fbx", ModelFormat::Fbx},
+        {".dae", ModelFormat::Collada},
+        {".3ds", ModelFormat::ThreeDs},
+        {".off", ModelFormat::Off},
+    }};
+    for (const auto& [name, format] : kExtensions) {
+        if (extension == name) return format;
+    }
+    return std::nullopt;
+}
+
+constexpr const char* kReadable =
+    "glTF 2.0 (.gltf, .glb), OBJ, PLY, STL, FBX, COLLADA (.dae), 3DS and OFF";
+
+}  // namespace
+
+std::optional<ModelFormat> modelFormatOf(const fs::path& file) {
+    if (auto format = byContent(headOf(file))) return format;
+    return byExtension(lowerExtension(file));
+}
+
+const char* formatName(ModelFormat format) {
+    switch (format) {
+        case ModelFormat::Gltf: return "glTF";
+        case ModelFormat::Obj: return "OBJ";
+        case ModelFormat::Ply: return "PLY";
+        case ModelFormat::Stl: return "STL";
+        case ModelFormat::Fbx: return "FBX";
+        case ModelFormat::Collada: return "COLLADA";
+        case ModelFormat::ThreeDs: return "3DS";
+        case ModelFormat::Off: return "OFF";
+    }
+    return "model";
+}
+
+const char* formatExtension(ModelFormat format) {
+    switch (format) {
+        case ModelFormat::Gltf: return ".gltf";
+        case ModelFormat::Obj: return ".obj";
+        case ModelFormat::Ply: return ".ply";
+        case ModelFormat::Stl: return ".stl";
+        case ModelFormat::Fbx: return ".fbx";
+        case ModelFormat::Collada: return ".dae";
+        case ModelFormat::ThreeDs: return ".3ds";
+        case ModelFormat::Off: return ".off";
+    }
+    return "";
+}
+
+std::string unreadableFormatReason(const fs::path& file) {
+    const std::string extension = lowerExtension(file);
+    const Head head = headOf(file);
+    const std::string glb = (file.parent_path() / file.stem()).string() + ".glb";
+    const std::string assimpExport = "`assimp export " + file.string() + " " + glb + "`";
+    auto is = [&](std::initializer_list<const char*> names) {
+        return std::any_of(names.begin(), names.end(),
+                           [&](const char* name) { return extension == name; });
+    };
+    if (startsWith(head.bytes, "BLENDER") || is({".blend"})) {
+        return "is a Blender file, which flypath does not read: open it in Blender and export "
+               "glTF 2.0 (File > Export > glTF 2.0, format .glb)";
+    }
+    if (is({".zae"})) return "is a zipped COLLADA file: unzip it and load the .dae inside";
+    if (is({".ifc"})) {
+        return "is an IFC (BIM) file, which flypath does not read: convert it with "
+               "IfcOpenShell's `IfcConvert " +
+               file.string() + " " + glb + "`";
+    }
+    if (is({".usd", ".usda", ".usdc", ".usdz"})) {
+        return "is a USD file, which flypath does not read: import it in Blender (File > Import "
+               "> Universal Scene Description) and export glTF 2.0 (.glb)";
+    }
+    if (is({".e57", ".las", ".laz", ".pts", ".ptx", ".xyz", ".pcd"})) {
+        return "is a point cloud, which flypath does not render (it renders triangle meshes): "
+               "mesh it first (e.g. surface reconstruction in CloudCompare or MeshLab) and save "
+               "the mesh as PLY or glTF";
+    }
+    if (is({".step", ".stp", ".iges", ".igs", ".sldprt", ".f3d", ".skp", ".max", ".c4d", ".ma",
+            ".mb"})) {
+        return "is a file of a CAD or modelling program, which flypath does not read: export "
+               "glTF 2.0, FBX, OBJ or STL from that program";
+    }
+    if (is({".3mf", ".x3d", ".x", ".ase", ".lwo", ".lws", ".ac", ".ms3d", ".b3d", ".md2", ".md3",
+            ".md5mesh", ".mdl", ".ogex", ".irr", ".irrmesh", ".cob", ".smd", ".nff", ".dxf",
+            ".amf", ".3d", ".q3o", ".xgl", ".zgl", ".hmp", ".ter", ".raw", ".ndo"})) {
+        return "is a format flypath does not read (it reads " + std::string(kReadable) +
+               "): convert it to glTF with " + assimpExport + " (Debian's assimp-utils)";
+    }
+    return "is not a model format flypath reads (" + std::string(kReadable) +
+           "): convert it to glTF, e.g. with Blender's glTF 2.0 export or " + assimpExport;
+}
+
+}  // namespace flypath
