@@ -87,6 +87,9 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         }
         std::error_code ec;
         const auto model = std::filesystem::absolute(options.model, ec);
+        if (std::filesystem::is_directory(model, ec)) {
+            fail(Error::badInput(options.model + ": is a directory, not a model file"));
+        }
         if (!std::filesystem::is_regular_file(model, ec)) {
             fail(Error::badInput(options.model + ": no such model file"));
         }

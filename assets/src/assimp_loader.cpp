@@ -83,11 +83,18 @@ std::uint32_t binaryStlCount(const std::vector<unsigned char>& bytes) {
 }
 
 // An ASCII STL starts with "solid"; binary ones may too, but then have exactly the size their
-// count gives.
+// count gives, or bytes that are not text among their first (a count, a float), as Assimp
+// judges it.
 bool isAsciiStl(const std::vector<unsigned char>& bytes) {
     const bool solid = bytes.size() >= 5 && std::equal(bytes.begin(), bytes.begin() + 5, "solid");
-    return solid &&
-           (bytes.size() < 84 || 84 + 50 * std::uint64_t(binaryStlCount(bytes)) != bytes.size());
+    if (!solid) return false;
+    if (bytes.size() >= 84 && 84 + 50 * std::uint64_t(binaryStlCount(bytes)) == bytes.size()) {
+        return false;
+    }
+    const std::size_t head = std::min<std::size_t>(bytes.size(), 500);
+    return std::none_of(bytes.begin(), bytes.begin() + std::ptrdiff_t(head), [](unsigned char c) {
+        return c > 127 || (c < 32 && c != '\t' && c != '\n' && c != '\r');
+    });
 }
 
 Status tooManyTriangles(const std::string& fileLabel, const GltfLoadOptions& options) {

@@ -120,28 +120,44 @@ std::optional<ModelFormat> modelFormatOf(const fs::path& file) {
 
 const char* formatName(ModelFormat format) {
     switch (format) {
-        case ModelFormat::Gltf: return "glTF";
-        case ModelFormat::Obj: return "OBJ";
-        case ModelFormat::Ply: return "PLY";
-        case ModelFormat::Stl: return "STL";
-        case ModelFormat::Fbx: return "FBX";
-        case ModelFormat::Collada: return "COLLADA";
-        case ModelFormat::ThreeDs: return "3DS";
-        case ModelFormat::Off: return "OFF";
+        case ModelFormat::Gltf:
+            return "glTF";
+        case ModelFormat::Obj:
+            return "OBJ";
+        case ModelFormat::Ply:
+            return "PLY";
+        case ModelFormat::Stl:
+            return "STL";
+        case ModelFormat::Fbx:
+            return "FBX";
+        case ModelFormat::Collada:
+            return "COLLADA";
+        case ModelFormat::ThreeDs:
+            return "3DS";
+        case ModelFormat::Off:
+            return "OFF";
     }
     return "model";
 }
 
 const char* formatExtension(ModelFormat format) {
     switch (format) {
-        case ModelFormat::Gltf: return ".gltf";
-        case ModelFormat::Obj: return ".obj";
-        case ModelFormat::Ply: return ".ply";
-        case ModelFormat::Stl: return ".stl";
-        case ModelFormat::Fbx: return ".fbx";
-        case ModelFormat::Collada: return ".dae";
-        case ModelFormat::ThreeDs: return ".3ds";
-        case ModelFormat::Off: return ".off";
+        case ModelFormat::Gltf:
+            return ".gltf";
+        case ModelFormat::Obj:
+            return ".obj";
+        case ModelFormat::Ply:
+            return ".ply";
+        case ModelFormat::Stl:
+            return ".stl";
+        case ModelFormat::Fbx:
+            return ".fbx";
+        case ModelFormat::Collada:
+            return ".dae";
+        case ModelFormat::ThreeDs:
+            return ".3ds";
+        case ModelFormat::Off:
+            return ".off";
     }
     return "";
 }
@@ -179,9 +195,10 @@ std::string unreadableFormatReason(const fs::path& file) {
         return "is a file of a CAD or modelling program, which flypath does not read: export "
                "glTF 2.0, FBX, OBJ or STL from that program";
     }
-    if (is({".3mf", ".x3d", ".x", ".ase", ".lwo", ".lws", ".ac", ".ms3d", ".b3d", ".md2", ".md3",
-            ".md5mesh", ".mdl", ".ogex", ".irr", ".irrmesh", ".cob", ".smd", ".nff", ".dxf",
-            ".amf", ".3d", ".q3o", ".xgl", ".zgl", ".hmp", ".ter", ".raw", ".ndo"})) {
+    if (is({".3mf", ".x3d", ".x",   ".ase",     ".lwo", ".lws",  ".ac",  ".ms3d",
+            ".b3d", ".md2", ".md3", ".md5mesh", ".mdl", ".ogex", ".irr", ".irrmesh",
+            ".cob", ".smd", ".nff", ".dxf",     ".amf", ".3d",   ".q3o", ".xgl",
+            ".zgl", ".hmp", ".ter", ".raw",     ".ndo"})) {
         return "is a format flypath does not read (it reads " + std::string(kReadable) +
                "): convert it to glTF with " + assimpExport + " (Debian's assimp-utils)";
     }

@@ -26,11 +26,15 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     const Json* model = section.find("model");
     if (!model)
         fail(section.pathOf("model"),
-             "required (the subject's model: a .gltf, .glb, .obj or .ply file)");
+             "required (the subject's model: a glTF, OBJ, PLY, STL, FBX, COLLADA, 3DS or OFF "
+             "file)");
     const std::string modelPath = section.pathOf("model");
     const fs::path modelFile = Reader::readText(*model, modelPath);
     subject.model = (sceneDir / modelFile).lexically_normal();
     std::error_code error;
+    if (fs::is_directory(subject.model, error)) {
+        fail(modelPath, "is a directory, not a model file: " + subject.model.string());
+    }
     if (!fs::is_regular_file(subject.model, error)) {
         fail(modelPath, "model file not found: " + subject.model.string());
     }

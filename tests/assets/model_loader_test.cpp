@@ -277,7 +277,7 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
               "property float z\nend_header\n0 0 0\n");
     expectErrorMentions(loadError(file), file, {"no faces", "point cloud"});
-    writeText(file, "solid cube\nfacet normal 0 0 1\n");
+    writeText(file, "a cube\nfacet normal 0 0 1\n");
     expectErrorMentions(loadError(file), file, {"not a PLY file"});
 }
 
@@ -289,9 +289,9 @@ TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
     ASSERT_TRUE(model) << model.error().message;
     EXPECT_EQ(model->triangleCount(), 1u);
 
-    const auto unknown = dir / "model.stl";
-    writeText(unknown, "solid cube\n");
-    expectErrorMentions(loadError(unknown), unknown, {"glTF", ".obj", ".ply"});
+    const auto unknown = dir / "model.xyzw";
+    writeText(unknown, "a cube\n");
+    expectErrorMentions(loadError(unknown), unknown, {"glTF", "OBJ", "PLY"});
 }
 
 }  // namespace

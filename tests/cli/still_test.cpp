@@ -10,6 +10,7 @@
 
 #include "cli/cli_fixtures.h"
 #include "flypath/assets/image_io.h"
+#include "support/model_files.h"
 
 namespace flypath {
 namespace {
@@ -279,6 +280,24 @@ protected:
 
 TEST_F(StillBadInput, MissingModel) {
     expectRejected({"--model", in / "missing.glb"}, "missing.glb");
+}
+
+TEST_F(StillBadInput, ADirectoryAsTheModel) {
+    std::filesystem::create_directory(in / "model.glb");
+    expectRejected({"--model", in / "model.glb"}, "model.glb: is a directory");
+}
+
+TEST_F(StillBadInput, AFormatFlypathDoesNotReadSaysHowToConvertIt) {
+    writeText(in / "ship.blend", "BLENDER-v279");
+    expectRejected({"--model", in / "ship.blend"}, "ship.blend: is a Blender file");
+    writeText(in / "print.3mf", "PK\x03\x04");
+    expectRejected({"--model", in / "print.3mf"}, "assimp export");
+}
+
+TEST_F(StillBadInput, ATruncatedBinaryStl) {
+    const std::string stl = flypath::testing::binaryStlTriangle();
+    writeText(in / "part.stl", stl.substr(0, stl.size() - 1));
+    expectRejected({"--model", in / "part.stl"}, "part.stl: is not a valid STL file");
 }
 
 TEST_F(StillBadInput, GarbageGlb) {
