@@ -23,6 +23,9 @@ flypath_fuzzer(fuzz_obj gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_obj PRIVATE FLYPATH_FUZZ_EXTENSION=".obj")
 flypath_fuzzer(fuzz_ply gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_ply PRIVATE FLYPATH_FUZZ_EXTENSION=".ply")
+# STL, FBX, COLLADA, 3DS and OFF: a name no format claims, so the content decides.
+flypath_fuzzer(fuzz_formats gltf_fuzzer.cpp gltf_target.cpp)
+target_compile_definitions(fuzz_formats PRIVATE FLYPATH_FUZZ_EXTENSION=".model")
 # Writes the compressed glTF seeds (Draco and meshopt data need their encoders).
 add_executable(fuzz_compressed_seeds compressed_seeds.cpp)
 target_link_libraries(fuzz_compressed_seeds PRIVATE flypath::warnings draco::draco

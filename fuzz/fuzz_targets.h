@@ -14,7 +14,8 @@ struct FuzzFinding : std::logic_error {
     using std::logic_error::logic_error;
 };
 
-// The model loader on the bytes as a file with `extension` (".gltf", ".glb", ".obj" or ".ply"),
+// The model loader on the bytes as a file with `extension` (".gltf", ".glb", ".obj", ".ply", or
+// ".model", which no format claims: STL, FBX, COLLADA, 3DS and OFF are recognised by content),
 // every read a render makes of the model, then the scene `still --model` builds around it and
 // a tiny render.
 void runModelInput(const std::uint8_t* data, std::size_t size, const char* extension);

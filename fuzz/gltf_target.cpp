@@ -1,10 +1,10 @@
 // Fuzz target body: the model loader on one .gltf (fuzz_gltf_text), .glb (fuzz_gltf_binary),
-// .obj (fuzz_obj) or .ply (fuzz_ply) file (the glTF targets reach the Draco and meshopt
-// decoders, whose seeds scripts/fuzz.sh writes), then every read a render makes of what it
-// returned, then what `still --model` does
-// with it: the scene around the model (placed on the ground, orbit scaled to it), a clearance
-// query and a tiny render. Even-sized inputs get the studio, odd-sized ones the underwater
-// environment with a minimal seafloor (the full one takes too long per input).
+// .obj (fuzz_obj), .ply (fuzz_ply) or .model file (fuzz_formats: STL, FBX, COLLADA, 3DS, OFF) (the
+// glTF targets reach the Draco and meshopt decoders, whose seeds scripts/fuzz.sh writes), then
+// every read a render makes of what it returned, then what `still --model` does with it: the scene
+// around the model (placed on the ground, orbit scaled to it), a clearance query and a tiny render.
+// Even-sized inputs get the studio, odd-sized ones the underwater environment with a minimal
+// seafloor (the full one takes too long per input).
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>

@@ -297,6 +297,79 @@ def obj_ply_seeds(out):
         write(os.path.join(out, "ply"), name + ".ply", (header % name).encode() + body)
 
 
+FORMAT_WORDS = ["solid ", "facet normal ", "outer loop\n", "vertex ", "endloop\n", "endfacet\n",
+                "endsolid", "OFF\n", "COFF\n", "NOFF\n", "; FBX 7.4.0 project file\n",
+                "Kaydara FBX Binary  \x00", "Objects:  {", "Geometry: ", "\"Mesh\"", "Vertices: *",
+                "PolygonVertexIndex: *", "LayerElementNormal", "Connections:  {", "C: \"OO\",",
+                "<?xml version=\"1.0\"?>", "<COLLADA version=\"1.4.1\">", "<float_array",
+                "<triangles", "<polylist", "<vcount>", "<p>", "<instance_geometry url=",
+                "<up_axis>Z_UP</up_axis>", "<image", "<init_from>", "MM", "=="]
+
+
+def chunk3ds(ident, body):
+    return struct.pack("<HI", ident, 6 + len(body)) + body
+
+
+def format_seeds(out):
+    """A triangle (or two) in each format the fuzz_formats target reaches by content: binary
+    STL (its header starting with "solid", as exporters write it), ASCII STL, OFF with colours,
+    COLLADA with a material, ASCII FBX and 3DS with a material and a texture name."""
+    folder = os.path.join(out, "formats")
+    triangle = [(0, 0, 0), (1, 0, 0), (0, 1, 0)]
+    header = b"solid binary".ljust(80, b" ")
+    body = struct.pack("<I", 2)
+    for corners in (triangle, [(1, 0, 0), (1, 1, 0), (0, 1, 0)]):
+        body += struct.pack("<3f", 0, 0, 1) + b"".join(struct.pack("<3f", *c) for c in corners)
+        body += struct.pack("<H", 0)
+    write(folder, "binary.stl", header + body)
+    write(folder, "ascii.stl", "solid tri\nfacet normal 0 0 1\nouter loop\n" +
+          "".join("vertex %g %g %g\n" % c for c in triangle) + "endloop\nendfacet\nendsolid tri\n")
+    write(folder, "colours.off", "COFF\n4 2 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
+          "1 1 0 0 0 255 255\n0 1 0 9 9 9 255\n3 0 1 2\n4 0 1 2 3\n")
+    write(folder, "model.dae", """<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset><up_axis>Z_UP</up_axis></asset>
+<library_images><image id="img"><init_from>model.model</init_from></image></library_images>
+<library_effects><effect id="fx"><profile_COMMON><technique sid="t"><phong>
+<diffuse><color>0.8 0.2 0.1 1</color></diffuse></phong></technique></profile_COMMON></effect>
+</library_effects>
+<library_materials><material id="red"><instance_effect url="#fx"/></material></library_materials>
+<library_geometries><geometry id="tri"><mesh>
+<source id="p"><float_array id="pa" count="12">0 0 0 1 0 0 1 1 0 0 1 0</float_array>
+<technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/>
+<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+</source><vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+<polylist count="1" material="m"><input semantic="VERTEX" source="#v" offset="0"/>
+<vcount>4</vcount><p>0 1 2 3</p></polylist></mesh></geometry></library_geometries>
+<library_visual_scenes><visual_scene id="s"><node id="n"><matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>
+<instance_geometry url="#tri"><bind_material><technique_common>
+<instance_material symbol="m" target="#red"/></technique_common></bind_material>
+</instance_geometry></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+""")
+    write(folder, "model.fbx", "; FBX 7.4.0 project file\n"
+          "FBXHeaderExtension:  {\n\tFBXHeaderVersion: 1003\n\tFBXVersion: 7400\n}\n"
+          "Objects:  {\n\tGeometry: 1000, \"Geometry::tri\", \"Mesh\" {\n"
+          "\t\tVertices: *12 {\n\t\t\ta: 0,0,0,1,0,0,1,1,0,0,1,0\n\t\t}\n"
+          "\t\tPolygonVertexIndex: *4 {\n\t\t\ta: 0,1,2,-4\n\t\t}\n\t}\n"
+          "\tModel: 2000, \"Model::tri\", \"Mesh\" {\n\t}\n"
+          "\tMaterial: 3000, \"Material::red\", \"\" {\n\t}\n}\n"
+          "Connections:  {\n\tC: \"OO\",1000,2000\n\tC: \"OO\",3000,2000\n"
+          "\tC: \"OO\",2000,0\n}\n")
+    vertices = struct.pack("<H", 3) + b"".join(struct.pack("<3f", *c) for c in triangle)
+    faces = struct.pack("<H", 1) + struct.pack("<4H", 0, 1, 2, 0)
+    uvs = struct.pack("<H", 3) + struct.pack("<6f", 0, 0, 1, 0, 0, 1)
+    material_use = chunk3ds(0x4130, b"red\0" + struct.pack("<HH", 1, 0))
+    mesh = chunk3ds(0x4100, chunk3ds(0x4110, vertices) + chunk3ds(0x4140, uvs) +
+                    chunk3ds(0x4120, faces + material_use))
+    material = chunk3ds(0xAFFF, chunk3ds(0xA000, b"red\0") +
+                        chunk3ds(0xA020, chunk3ds(0x0011, b"\xcc\x22\x11")) +
+                        chunk3ds(0xA200, chunk3ds(0xA300, b"model.model\0")))
+    editor = chunk3ds(0x3D3D, material + chunk3ds(0x4000, b"tri\0" + mesh))
+    write(folder, "model.3ds", chunk3ds(0x4D4D, chunk3ds(0x0002, struct.pack("<I", 3)) + editor))
+
+
 def dictionary(words, quoted):
     def escape(text):
         return "".join(c if 32 <= ord(c) < 127 and c not in '"\\' else "\\x%02x" % ord(c)
@@ -423,8 +496,10 @@ def main():
         write(os.path.join(out, "cli_args"), "line%02d.txt" % i, "\n".join(line))
 
     obj_ply_seeds(out)
+    format_seeds(out)
     for target, words, quoted in (("gltf_text", GLTF_KEYS, True), ("gltf_binary", GLTF_KEYS, True),
                                   ("obj", OBJ_WORDS, False), ("ply", PLY_WORDS, False),
+                                  ("formats", FORMAT_WORDS, False),
                                   ("scene_file", SCENE_KEYS, True),
                                   ("path_file", PATH_KEYS, True), ("cli_args", CLI_WORDS, False)):
         write(out, target + ".dict", dictionary(words, quoted))

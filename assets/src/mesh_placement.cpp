@@ -78,6 +78,17 @@ Expected<TriangleMesh> place(Geometry&& geometry, const glm::dmat4& worldFromMes
         spare.assign(mesh.positions.begin(), mesh.positions.end());
         mesh.positions.swap(spare);
     }
+    // The first NaN coordinate is named: no transform moves it anywhere.
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const glm::vec3& p = mesh.positions[i];
+        if (std::isnan(p.x) || std::isnan(p.y) || std::isnan(p.z)) {
+            const std::size_t moves = mover.find(" moves ");
+            const std::string what =
+                moves == std::string::npos ? "" : mover.substr(moves + 7) + " ";
+            return Error::badInput(fileLabel + ": " + what + "vertex " + std::to_string(i) +
+                                   " is NaN (not a number)");
+        }
+    }
     // Each vertex on its own, in place and in parallel (deterministic).
     std::atomic<bool> tooFar{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), kGrain),

@@ -9,6 +9,40 @@ namespace flypath {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+bool hasZeroArea(const TriangleMesh& mesh, const glm::uvec3& t) {
+    const glm::dvec3 a(mesh.positions[t.x]), b(mesh.positions[t.y]), c(mesh.positions[t.z]);
+    return glm::cross(b - a, c - a) == glm::dvec3(0.0);
+}
+
+// What every format's model must have to be framed and rendered: an extent, and a triangle of
+// some area. Triangles of none (repeated or collinear corners) cover no pixel and are left as
+// they are: many models have a few (the built-in wreck does), and dropping them would renumber
+// the rest.
+Status checkGeometry(const Model& model, const std::string& fileLabel) {
+    const Bounds bounds = model.bounds();
+    if (!bounds.empty() && bounds.min == bounds.max) {
+        return Error::badInput(fileLabel +
+                               ": the model has zero extent (all its vertices are at one point; "
+                               "a node scale of 0 does that too)");
+    }
+    for (const TriangleMesh& mesh : model.meshes) {
+        for (const glm::uvec3& t : mesh.triangles) {
+            if (!hasZeroArea(mesh, t)) return {};
+        }
+    }
+    const std::size_t count = model.triangleCount();
+    if (count == 0) return {};  // each loader reports a model without triangles its own way
+    return Error::badInput(fileLabel +
+                           (count == 1 ? ": its one triangle has"
+                                       : ": all its " + std::to_string(count) + " triangles have") +
+                           " zero area (repeated or collinear corners): there is nothing to "
+                           "render");
+}
+
+}  // namespace
+
 Expected<Model> loadModel(const fs::path& file, const ModelLoadOptions& options,
                           const glm::mat4& placement) {
     std::error_code error;
@@ -18,8 +52,12 @@ Expected<Model> loadModel(const fs::path& file, const ModelLoadOptions& options,
     if (!fs::exists(file, error)) return Error::badInput(file.string() + ": file not found");
     const std::optional<ModelFormat> format = modelFormatOf(file);
     if (!format) return Error::badInput(file.string() + ": " + unreadableFormatReason(file));
-    if (*format == ModelFormat::Gltf) return loadGltf(file, options, placement);
-    return loadAssimpModel(file, *format, options, placement);
+    Expected<Model> model = *format == ModelFormat::Gltf
+                                ? loadGltf(file, options, placement)
+                                : loadAssimpModel(file, *format, options, placement);
+    if (!model) return model;
+    if (auto status = checkGeometry(*model, file.string()); !status) return status.error();
+    return model;
 }
 
 }  // namespace flypath

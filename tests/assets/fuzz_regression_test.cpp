@@ -1,7 +1,7 @@
 // Every stored fuzz finding of the model and scene targets (tests/data/fuzz/gltf_text,
-// gltf_binary, obj, ply, scene_file), replayed through the fuzz target's body exactly as libFuzzer
-// ran it: a clean error or success, never a crash, a sanitizer report or a broken invariant.
-// Then what each finding now reports.
+// gltf_binary, obj, ply, formats, scene_file), replayed through the fuzz target's body exactly as
+// libFuzzer ran it: a clean error or success, never a crash, a sanitizer report or a broken
+// invariant. Then what each finding now reports.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -37,6 +37,7 @@ class GltfBinaryFuzzRegression : public FuzzRegression {};
 class SceneFileFuzzRegression : public FuzzRegression {};
 class ObjFuzzRegression : public FuzzRegression {};
 class PlyFuzzRegression : public FuzzRegression {};
+class FormatsFuzzRegression : public FuzzRegression {};
 
 TEST_P(GltfTextFuzzRegression, ReplaysCleanly) {
     replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".gltf"); });
@@ -54,6 +55,10 @@ TEST_P(PlyFuzzRegression, ReplaysCleanly) {
     replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".ply"); });
 }
 
+TEST_P(FormatsFuzzRegression, ReplaysCleanly) {
+    replay([](const std::uint8_t* data, std::size_t size) { model(data, size, ".model"); });
+}
+
 TEST_P(SceneFileFuzzRegression, ReplaysCleanly) { replay(fuzzing::runSceneFileInput); }
 
 std::string paramName(const ::testing::TestParamInfo<FuzzInput>& info) {
@@ -68,6 +73,8 @@ INSTANTIATE_TEST_SUITE_P(Stored, ObjFuzzRegression, ::testing::ValuesIn(testing:
                          paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, PlyFuzzRegression, ::testing::ValuesIn(testing::fuzzInputs("ply")),
                          paramName);
+INSTANTIATE_TEST_SUITE_P(Stored, FormatsFuzzRegression,
+                         ::testing::ValuesIn(testing::fuzzInputs("formats")), paramName);
 INSTANTIATE_TEST_SUITE_P(Stored, SceneFileFuzzRegression,
                          ::testing::ValuesIn(testing::fuzzInputs("scene_file")), paramName);
 

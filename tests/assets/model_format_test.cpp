@@ -166,7 +166,8 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
         {"scan.e57", "ASTM-E57", {"point cloud", "PLY"}},
         {"part.step", "ISO-10303-21;", {"CAD", "export"}},
         {"duck.zae", "PK\x03\x04", {"unzip"}},
-        {"print.3mf", "PK\x03\x04",
+        {"print.3mf",
+         "PK\x03\x04",
          {"`assimp export " + (folder / "print.3mf").string() + " " +
           (folder / "print.glb").string() + "`"}},
         {"notes.txt", "hello", {"not a model format flypath reads", "STL, FBX", "assimp export"}},
@@ -178,7 +179,8 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
         const std::string message = loadError(file);
         expectMentions(message, file, {});
         for (const std::string& part : c.parts) {
-            EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+            EXPECT_NE(message.find(part), std::string::npos)
+                << "'" << part << "' not in: " << message;
         }
     }
 }

@@ -281,6 +281,39 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     expectErrorMentions(loadError(file), file, {"not a PLY file"});
 }
 
+TEST(ModelLoader, AModelOfZeroExtentIsAnError) {
+    TempDir dir;
+    const auto point = dir / "point.obj";
+    writeText(point, "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
+    expectErrorMentions(loadError(point), point, {"the model has zero extent"});
+    // A node scale of 0 collapses any mesh to its node's origin.
+    GltfBuilder builder = GltfBuilder::triangle();
+    builder.document["nodes"][0]["scale"] = {0.0, 0.0, 0.0};
+    const auto scaled = builder.writeGlb(dir / "scaled.glb");
+    expectErrorMentions(loadError(scaled), scaled, {"the model has zero extent", "scale of 0"});
+}
+
+TEST(ModelLoader, AModelOfZeroAreaTrianglesOnlyIsAnError) {
+    TempDir dir;
+    const auto file = dir / "model.obj";
+    // One with a repeated corner and one with collinear corners.
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n");
+    expectErrorMentions(loadError(file), file,
+                        {"all its 2 triangles have zero area", "nothing to render"});
+    // One triangle of some area is enough; the others cover no pixel and stay.
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\nf 1 2 4\n");
+    Expected<Model> model = loadModel(file);
+    ASSERT_TRUE(model) << model.error().message;
+    EXPECT_EQ(model->triangleCount(), 3u);
+}
+
+TEST(ModelLoader, ANanVertexIsNamed) {
+    TempDir dir;
+    const auto file = dir / "model.obj";
+    writeText(file, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+    expectErrorMentions(loadError(file), file, {"vertex 1 is NaN"});
+}
+
 TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
     TempDir dir;
     // A .glb named .obj is still glTF.

@@ -32,7 +32,7 @@ struct StoredInput {
 std::vector<StoredInput> everyStoredInput() {
     std::vector<StoredInput> all;
     for (const char* target :
-         {"gltf_text", "gltf_binary", "obj", "ply", "scene_file", "path_file"}) {
+         {"gltf_text", "gltf_binary", "obj", "ply", "formats", "scene_file", "path_file"}) {
         for (FuzzInput& input : testing::fuzzInputs(target)) all.push_back({target, input});
     }
     return all;
@@ -44,6 +44,7 @@ std::string fileNameFor(const std::string& target) {
     if (target == "gltf_binary") return "model.glb";
     if (target == "obj") return "model.obj";
     if (target == "ply") return "model.ply";
+    if (target == "formats") return "model.model";
     if (target == "scene_file") return "scene.json";
     return "path.json";
 }

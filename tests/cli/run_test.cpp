@@ -94,5 +94,15 @@ TEST(RunBadInput, RejectedBeforeAnyOutput) {
     EXPECT_FALSE(std::filesystem::exists(work / "b"));  // made, then removed with nothing in it
 }
 
+// A model of no extent cannot be framed: exit 2 before planning, and no output folder.
+TEST(RunBadInput, AModelOfZeroExtentLeavesNothing) {
+    TempDir work;
+    writeText(work / "point.obj", "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
+    expectBadInput(runFlypath({"run", "--model", work / "point.obj", "--out", work / "out",
+                               "--preview", "--quiet"}),
+                   "point.obj: the model has zero extent");
+    EXPECT_FALSE(std::filesystem::exists(work / "out"));
+}
+
 }  // namespace
 }  // namespace flypath
