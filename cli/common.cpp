@@ -165,14 +165,16 @@ std::optional<std::uint64_t> processMemoryBytes(const char* key) {
 
 // "7680000 subject triangles, peak memory 1.07 GB (130 bytes a triangle)": the bytes a
 // triangle are what the peak rose by during the load (BM_LoadModel's bytes_per_triangle).
+constexpr std::size_t kTrianglesForBytesATriangle = 1'000'000;
 std::string loadSummary(std::size_t triangles, std::optional<std::uint64_t> residentBefore,
                         std::optional<std::uint64_t> peak) {
     std::string summary = std::to_string(triangles) + " subject triangles";
     if (!residentBefore || !peak) return summary;
     const double rise = *peak > *residentBefore ? double(*peak - *residentBefore) : 0.0;
-    return summary + fmt::format(", peak memory {:.2f} GB ({:.0f} bytes a triangle)",
-                                 double(*peak) / 1e9,
-                                 triangles > 0 ? rise / double(triangles) : 0.0);
+    summary += fmt::format(", peak memory {:.2f} GB", double(*peak) / 1e9);
+    // Below a million triangles the process's own tens of megabytes outweigh the model's.
+    if (triangles < kTrianglesForBytesATriangle) return summary;
+    return summary + fmt::format(" ({:.0f} bytes a triangle)", rise / double(triangles));
 }
 
 }  // namespace

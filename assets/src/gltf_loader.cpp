@@ -299,6 +299,22 @@ std::uint64_t tinygltfPrefixOfBuffer0(const nlohmann::json& json, std::uint64_t 
     return std::min(prefix, byteLength);
 }
 
+// glTF 1.0 before anything else: its documents hold objects where 2.0 has arrays, so the
+// schema's messages would be about the wrong thing.
+Status checkGltfVersion(const nlohmann::json& json, const std::string& fileLabel) {
+    const auto asset = json.find("asset");
+    const bool versionOne = asset != json.end() && asset->is_object() &&
+                            asset->contains("version") && (*asset)["version"].is_string() &&
+                            (*asset)["version"].get<std::string>().rfind("1.", 0) == 0;
+    const bool objectsOfOne = json.contains("accessors") && json["accessors"].is_object();
+    if (versionOne || objectsOfOne) {
+        return fail(fileLabel,
+                    "is glTF 1.0; only glTF 2.0 is supported (`assimp export IN OUT.glb` or "
+                    "Blender convert it)");
+    }
+    return {};
+}
+
 // Parses the document with tinygltf. The returned model holds every buffer; images that came
 // from a URI are in `encodedImages`.
 Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& fileLabel,
@@ -357,6 +373,7 @@ Expected<ParsedDocument> parseDocument(const fs::path& file, const std::string& 
         return fail(fileLabel, std::string("invalid glTF: the JSON does not parse (") +
                                    exception.what() + ")");
     }
+    if (auto status = checkGltfVersion(json, fileLabel); !status) return status.error();
     Expected<gltf::SchemaResult> schema =
         gltf::checkSchema(json, fileLabel, parsedDocument.warnings);
     if (!schema) return schema.error();

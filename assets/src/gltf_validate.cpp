@@ -140,8 +140,14 @@ private:
     Status checkExtensions() const {
         for (const std::string& name : model_.extensionsRequired) {
             if (!isSupportedRequiredExtension(name)) {
+                // Basis Universal (KTX2) textures have a decompressor that writes PNG.
+                const std::string hint =
+                    name == "KHR_texture_basisu"
+                        ? "; `gltf-transform ktxdecompress IN OUT.glb` turns its KTX2 textures "
+                          "into PNG"
+                        : "";
                 return fail("requires extension " + name +
-                            ", which flypath does not support (extensionsRequired)");
+                            ", which flypath does not support (extensionsRequired)" + hint);
             }
         }
         return {};

@@ -512,7 +512,31 @@ TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
     writeBytes(dir / "outside.png", pngBytes(2, 2, kTexels));
     GltfBuilder textured = texturedTriangle({{"uri", "../outside.png"}});
     const auto image = textured.writeGltf(dir / "model" / "image.gltf");
-    expectErrorMentions(loadError(image), image, {"image 0", "../outside.png", "leaves"});
+    expectErrorMentions(loadError(image), image,
+                        {"image 0", "../outside.png", "leaves", "--allow-external-files"});
+}
+
+TEST(GltfLoaderValidation, RemoteUrisAreNotFetched) {
+    TempDir dir;
+    GltfBuilder builder = GltfBuilder::triangle();
+    const auto file = builder.writeGltf(dir / "model.gltf", "data.bin");
+    std::string text = readFile(file);
+    const std::size_t at = text.find("\"data.bin\"");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 10, "\"http://example.com/data.bin\"");
+    writeText(file, text);
+    expectErrorMentions(loadError(file), file,
+                        {"buffer 0", "http://example.com/data.bin", "remote URIs are not fetched"});
+}
+
+TEST(GltfLoaderValidation, GltfOneIsNamedBeforeAnythingElse) {
+    TempDir dir;
+    const auto file = dir / "duck.gltf";
+    // As glTF 1.0 writes it: objects keyed by id where 2.0 has arrays.
+    writeText(file, R"({"asset": {"version": "1.0"}, "accessors": {"a": {}}, "meshes": {}})");
+    expectErrorMentions(loadError(file), file, {"is glTF 1.0; only glTF 2.0 is supported"});
+    writeText(file, R"({"accessors": {"a": {}}, "scene": "s"})");
+    expectErrorMentions(loadError(file), file, {"is glTF 1.0"});
 }
 
 TEST(GltfLoaderValidation, MissingFiles) {

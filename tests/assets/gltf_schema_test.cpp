@@ -285,6 +285,13 @@ TEST(GltfSchema, UnsupportedRequiredExtensionsAreNamedAndUnknownUsedOnesWarn) {
               std::string::npos)
         << model.error().message;
 
+    GltfBuilder basis = GltfBuilder::triangle();
+    basis.useExtension("KHR_texture_basisu", true);
+    model = loadGltf(basis.writeGltf(dir / "basis.gltf"));
+    ASSERT_FALSE(model);
+    EXPECT_NE(model.error().message.find("`gltf-transform ktxdecompress"), std::string::npos)
+        << model.error().message;
+
     builder.document.erase("extensionsRequired");
     model = loadGltf(builder.writeGltf(file));
     ASSERT_TRUE(model) << model.error().message;

@@ -97,10 +97,12 @@ TEST(RunBadInput, RejectedBeforeAnyOutput) {
 // A model of no extent cannot be framed: exit 2 before planning, and no output folder.
 TEST(RunBadInput, AModelOfZeroExtentLeavesNothing) {
     TempDir work;
-    writeText(work / "point.obj", "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
-    expectBadInput(runFlypath({"run", "--model", work / "point.obj", "--out", work / "out",
-                               "--preview", "--quiet"}),
-                   "point.obj: the model has zero extent");
+    const auto model = work / "point.obj";
+    writeText(model, "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
+    const CommandResult result = runFlypath({"run", "--model", model.string(), "--out",
+                                             (work / "out").string(), "--preview", "--quiet"});
+    expectBadInput(result, "point.obj");
+    EXPECT_NE(result.err.find("zero extent"), std::string::npos) << result.err;
     EXPECT_FALSE(std::filesystem::exists(work / "out"));
 }
 

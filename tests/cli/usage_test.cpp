@@ -80,7 +80,8 @@ TEST(Usage, QuietSilencesProgress) {
     EXPECT_TRUE(quiet.out.empty()) << quiet.out;
 }
 
-// Without --quiet, the load reports the subject's triangles and the memory it took.
+// Without --quiet, the load reports the subject's triangles and the memory it took; the bytes a
+// triangle only for models of a million triangles or more.
 TEST(Usage, LoadReportsTrianglesAndMemory) {
     TempDir out;
     const CommandResult still = runFlypath({"still", "--camera", "0,auto,auto,10", "-o",
@@ -88,7 +89,9 @@ TEST(Usage, LoadReportsTrianglesAndMemory) {
     ASSERT_EQ(still.exitCode, 0) << describe(still);
     EXPECT_NE(still.err.find("load: done in "), std::string::npos) << still.err;
     EXPECT_NE(still.err.find(" subject triangles"), std::string::npos) << still.err;
-    EXPECT_NE(still.err.find("bytes a triangle)"), std::string::npos) << still.err;
+    EXPECT_NE(still.err.find("peak memory "), std::string::npos) << still.err;
+    // The wreck's 33424 triangles are too few for the rise to be theirs.
+    EXPECT_EQ(still.err.find("bytes a triangle"), std::string::npos) << still.err;
 }
 
 TEST(Usage, ProgressIsPlainLinesWhenNotATerminal) {
