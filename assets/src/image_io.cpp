@@ -99,12 +99,22 @@ void addText(OIIO::ImageSpec& spec, const ImageText& text) {
     for (const auto& [name, value] : text) spec.attribute(name, value);
 }
 
+// Frames and stills are written by the thousand: the Sub row filter with zlib's run-length
+// strategy encodes a 1280x720 frame in about a sixth of the CPU of OpenImageIO's default
+// (level 6, no filter) for files a few percent larger (BENCHMARKS.md, "Final frames").
+void setFastPngCompression(OIIO::ImageSpec& spec) {
+    spec.attribute("png:compressionLevel", 1);
+    spec.attribute("png:filter", 16);      // PNG_FILTER_SUB
+    spec.attribute("compression", "rle");  // Z_RLE
+}
+
 }  // namespace
 
 Status writePng(const std::filesystem::path& file, const ImageBuffers& image,
                 const ImageText& text) {
     const std::vector<std::uint8_t> rgb = toRgb8(image);
     OIIO::ImageSpec spec = rgb8Spec(image.width, image.height);
+    setFastPngCompression(spec);
     addText(spec, text);
     return writeWithOiio(file, spec, OIIO::TypeDesc::UINT8, rgb.data());
 }

@@ -94,6 +94,36 @@ TEST(ImageIo, PngIsEightBitSrgbAndRepeatable) {
     EXPECT_EQ(std::lround(back->color[4 * pixel] * 255.0f), linearToSrgb8(image.color[4 * pixel]));
 }
 
+// Noise and flat runs side by side, so both the row filter and the run-length coding are used.
+ImageBuffers noisyFrame(int width, int height) {
+    ImageBuffers image = gradient(width, height);
+    image.subject.resize(image.pixelCount());
+    std::uint32_t state = 12345;
+    auto next = [&] { return state = state * 1664525u + 1013904223u; };
+    for (std::size_t i = 0; i < image.pixelCount(); ++i) {
+        const bool flat = (i / std::size_t(width)) % 4 == 0;
+        for (int c = 0; c < 3; ++c) {
+            image.color[4 * i + c] = flat ? 0.5f : float(next() >> 8) / float(1 << 24);
+        }
+        image.normal[3 * i] = flat ? 0.0f : float(next() >> 8) / float(1 << 24) - 0.5f;
+        image.depth[i] = flat ? INFINITY : float(next() >> 16);
+        image.subject[i] = std::uint8_t(next() % 3);
+    }
+    return image;
+}
+
+TEST(ImageIo, PngFramesReadBackWithExactlyTheirEightBitPixels) {
+    testing::TempDir dir;
+    const ImageBuffers image = noisyFrame(123, 45);
+    ASSERT_TRUE(writePng(dir / "frame.png", image).ok());
+    auto in = OIIO::ImageInput::open((dir / "frame.png").string());
+    ASSERT_TRUE(in);
+    ASSERT_EQ(in->spec().nchannels, 3);
+    std::vector<std::uint8_t> back(image.pixelCount() * 3);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, back.data()));
+    EXPECT_EQ(back, toRgb8(image));
+}
+
 TEST(ImageIo, UnwritableFolderIsAnErrorNamingThePathAndLeavesNothing) {
     testing::TempDir dir;
     const ImageBuffers image = gradient(8, 8);
