@@ -138,7 +138,9 @@ Status writeExr(const std::filesystem::path& file, const ImageBuffers& image,
     spec.channelnames.assign(std::begin(kExrChannels), std::end(kExrChannels));
     spec.alpha_channel = 3;
     spec.z_channel = 7;
-    spec.attribute("compression", "zip");
+    // Run-length: lossless, and about a fifth of the CPU of zip for files about a third larger
+    // (BENCHMARKS.md, "Final frames"); the encode otherwise costs more than the render.
+    spec.attribute("compression", "rle");
     spec.attribute("oiio:ColorSpace", "Linear");
     // OpenImageIO stamps EXRs with the current time unless told otherwise; a fixed stamp keeps
     // identical renders byte-identical.

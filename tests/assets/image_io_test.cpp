@@ -124,6 +124,22 @@ TEST(ImageIo, PngFramesReadBackWithExactlyTheirEightBitPixels) {
     EXPECT_EQ(back, toRgb8(image));
 }
 
+TEST(ImageIo, ExrFramesAreRunLengthCodedAndReadBackExactly) {
+    testing::TempDir dir;
+    const ImageBuffers image = noisyFrame(123, 45);
+    ASSERT_TRUE(writeExr(dir / "frame.exr", image).ok());
+    auto header = readImageHeader(dir / "frame.exr");
+    ASSERT_TRUE(header.ok());
+    EXPECT_EQ(header->text["compression"], "rle");
+    auto back = readExr(dir / "frame.exr");
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->color, image.color);
+    EXPECT_EQ(back->normal, image.normal);
+    EXPECT_EQ(back->depth, image.depth);  // infinities compare equal
+    EXPECT_EQ(back->id, image.id);
+    EXPECT_EQ(back->subject, image.subject);
+}
+
 TEST(ImageIo, UnwritableFolderIsAnErrorNamingThePathAndLeavesNothing) {
     testing::TempDir dir;
     const ImageBuffers image = gradient(8, 8);
