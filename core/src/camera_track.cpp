@@ -390,10 +390,14 @@ double fitFootprintSurroundings(SceneSettings& settings, const std::vector<Trian
     const double scale = nearestStandoff(subject, axis, settings) / 0.9 / referenceRadius;
     UnderwaterSettings& water = settings.underwater;
     const double halfLength = 0.5 * axis.length / scale;  // in the reference scene's units
-    // At most the 8192 cells a side scene files may ask for (docs/scene_schema.md).
+    // At most the extent of 8192 cells a side that scene files may ask for (docs/scene_schema.md).
     water.seafloorExtent = std::min(
         std::max(water.seafloorExtent, halfLength + (water.seafloorExtent - referenceRadius)),
         4096.0 * water.seafloorResolution);
+    // A long subject widens the seafloor, not the count of its heights (at most 1025 a side, so
+    // a needle-thin model does not build 67M): coarser where it reaches further, as its ripples
+    // are shaded, not meshed.
+    water.seafloorResolution = std::max(water.seafloorResolution, water.seafloorExtent / 512.0);
     if (halfLength > referenceRadius) water.slope *= referenceRadius / halfLength;
     return scale;
 }
