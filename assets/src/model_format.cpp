@@ -1,7 +1,6 @@
 #include "model_format.h"
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <cstdint>
 #include <cstring>
@@ -90,20 +89,36 @@ std::optional<ModelFormat> byContent(const Head& head) {
     return std::nullopt;
 }
 
+// Every format flypath reads: its name in messages, the extension flypath gives such a file,
+// and another extension it goes by.
+struct FormatEntry {
+    ModelFormat format;
+    const char* name;
+    const char* extension;
+    const char* alias;  // or nullptr
+};
+constexpr FormatEntry kFormats[] = {
+    {ModelFormat::Gltf, "glTF", ".gltf", ".glb"},
+    {ModelFormat::Obj, "OBJ", ".obj", nullptr},
+    {ModelFormat::Ply, "PLY", ".ply", nullptr},
+    {ModelFormat::Stl, "STL", ".stl", nullptr},
+    {ModelFormat::Fbx, "FBX", ".fbx", nullptr},
+    {ModelFormat::Collada, "COLLADA", ".dae", nullptr},
+    {ModelFormat::ThreeDs, "3DS", ".3ds", nullptr},
+    {ModelFormat::Off, "OFF", ".off", nullptr},
+};
+
+const FormatEntry* entryOf(ModelFormat format) {
+    for (const FormatEntry& entry : kFormats) {
+        if (entry.format == format) return &entry;
+    }
+    return nullptr;
+}
+
 std::optional<ModelFormat> byExtension(const std::string& extension) {
-    static const std::array<std::pair<const char*, ModelFormat>, 9> kExtensions = {{
-        {".gltf", ModelFormat::Gltf},
-        {".glb", ModelFormat::Gltf},
-        {".obj", ModelFormat::Obj},
-        {".ply", ModelFormat::Ply},
-        {".stl", ModelFormat::Stl},
-        {".fbx", ModelFormat::Fbx},
-        {".dae", ModelFormat::Collada},
-        {".3ds", ModelFormat::ThreeDs},
-        {".off", ModelFormat::Off},
-    }};
-    for (const auto& [name, format] : kExtensions) {
-        if (extension == name) return format;
+    for (const FormatEntry& entry : kFormats) {
+        if (extension == entry.extension || (entry.alias && extension == entry.alias))
+            return entry.format;
     }
     return std::nullopt;
 }
@@ -119,47 +134,13 @@ std::optional<ModelFormat> modelFormatOf(const fs::path& file) {
 }
 
 const char* formatName(ModelFormat format) {
-    switch (format) {
-        case ModelFormat::Gltf:
-            return "glTF";
-        case ModelFormat::Obj:
-            return "OBJ";
-        case ModelFormat::Ply:
-            return "PLY";
-        case ModelFormat::Stl:
-            return "STL";
-        case ModelFormat::Fbx:
-            return "FBX";
-        case ModelFormat::Collada:
-            return "COLLADA";
-        case ModelFormat::ThreeDs:
-            return "3DS";
-        case ModelFormat::Off:
-            return "OFF";
-    }
-    return "model";
+    const FormatEntry* entry = entryOf(format);
+    return entry ? entry->name : "model";
 }
 
 const char* formatExtension(ModelFormat format) {
-    switch (format) {
-        case ModelFormat::Gltf:
-            return ".gltf";
-        case ModelFormat::Obj:
-            return ".obj";
-        case ModelFormat::Ply:
-            return ".ply";
-        case ModelFormat::Stl:
-            return ".stl";
-        case ModelFormat::Fbx:
-            return ".fbx";
-        case ModelFormat::Collada:
-            return ".dae";
-        case ModelFormat::ThreeDs:
-            return ".3ds";
-        case ModelFormat::Off:
-            return ".off";
-    }
-    return "";
+    const FormatEntry* entry = entryOf(format);
+    return entry ? entry->extension : "";
 }
 
 std::string unreadableFormatReason(const fs::path& file) {

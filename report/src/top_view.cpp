@@ -119,16 +119,24 @@ std::string ellipsePoints(const TopViewFrame& frame, const OrbitSettings& orbit,
     return points.str();
 }
 
-std::string orbitBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
+// The band between a track's loops at distances `low` and `high` from it, filled, with both
+// loops dashed; `points(distance, reverse)` gives a loop's SVG points.
+template <class Points>
+std::string dashedBand(const Points& points, double low, double high) {
     std::ostringstream svg;
-    svg << "<polygon points=\"" << ellipsePoints(frame, orbit, orbit.radiusMax, false)
-        << ellipsePoints(frame, orbit, orbit.radiusMin, true)
+    svg << "<polygon points=\"" << points(high, false) << points(low, true)
         << "\" fill=\"#ffffff\" fill-opacity=\"0.18\" fill-rule=\"evenodd\" stroke=\"none\"/>";
-    for (double radius : {orbit.radiusMin, orbit.radiusMax})
-        svg << "<polyline points=\"" << ellipsePoints(frame, orbit, radius, false)
+    for (double distance : {low, high})
+        svg << "<polyline points=\"" << points(distance, false)
             << "\" fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.75\" stroke-width=\"1.2\" "
                "stroke-dasharray=\"6 5\"/>";
     return svg.str();
+}
+
+std::string orbitBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
+    return dashedBand(
+        [&](double radius, bool reverse) { return ellipsePoints(frame, orbit, radius, reverse); },
+        orbit.radiusMin, orbit.radiusMax);
 }
 
 // A footprint track's loop at `standoff` as SVG points, `reverse` to close a band with its other
@@ -149,13 +157,9 @@ std::string loopPoints(const TopViewFrame& frame, const FootprintTrack& track, d
 std::string footprintBand(const TopViewFrame& frame, const OrbitSettings& orbit) {
     const FootprintTrack track(orbit);
     std::ostringstream svg;
-    svg << "<polygon points=\"" << loopPoints(frame, track, orbit.standoffMax, false)
-        << loopPoints(frame, track, orbit.standoffMin, true)
-        << "\" fill=\"#ffffff\" fill-opacity=\"0.18\" fill-rule=\"evenodd\" stroke=\"none\"/>";
-    for (double standoff : {orbit.standoffMin, orbit.standoffMax})
-        svg << "<polyline points=\"" << loopPoints(frame, track, standoff, false)
-            << "\" fill=\"none\" stroke=\"#ffffff\" stroke-opacity=\"0.75\" stroke-width=\"1.2\" "
-               "stroke-dasharray=\"6 5\"/>";
+    svg << dashedBand(
+        [&](double standoff, bool reverse) { return loopPoints(frame, track, standoff, reverse); },
+        orbit.standoffMin, orbit.standoffMax);
     svg << "<polygon points=\"";
     for (const glm::dvec2& p : orbit.footprint)
         svg << num(frame.sx(p.x)) << "," << num(frame.sy(p.y)) << " ";

@@ -16,6 +16,7 @@
 #include "flypath/assets/gltf_loader.h"
 #include "support/compressed_gltf.h"
 #include "support/gltf_builder.h"
+#include "support/load_errors.h"
 #include "support/test_meshes.h"
 #include "support/test_support.h"
 
@@ -93,13 +94,6 @@ GltfBuilder dracoGltf(const TestMesh& mesh, const DracoOptions& options = {}) {
     return builder;
 }
 
-std::string loadError(const std::filesystem::path& file, const GltfLoadOptions& options = {}) {
-    Expected<Model> model = loadGltf(file, options);
-    if (model) return "(loaded without error)";
-    EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
-    return model.error().message;
-}
-
 void expectMentions(const std::string& message, std::initializer_list<const char*> parts) {
     for (const char* part : parts) {
         EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
@@ -139,18 +133,20 @@ TEST(GltfDraco, CountsThatDisagreeWithTheAccessorsAreErrorsBeforeDecoding) {
     GltfBuilder builder = dracoGltf(mesh, {draco::MESH_SEQUENTIAL_ENCODING, true});
     builder.document["accessors"][4]["count"] = 30;  // the indices accessor: 10 triangles
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectMentions(loadError(file), {file.string().c_str(), "mesh 0 primitive 0",
-                                     "KHR_draco_mesh_compression", "32 triangles", "10"});
+    expectMentions(testing::gltfLoadError(file),
+                   {file.string().c_str(), "mesh 0 primitive 0", "KHR_draco_mesh_compression",
+                    "32 triangles", "10"});
 
     builder = dracoGltf(mesh, {draco::MESH_SEQUENTIAL_ENCODING, true});
     builder.document["accessors"][0]["count"] = 20;  // POSITION: fewer points than the data
     for (int a = 1; a < 4; ++a) builder.document["accessors"][a]["count"] = 20;
-    expectMentions(loadError(builder.writeGltf(file)), {"25 points", "POSITION", "20"});
+    expectMentions(testing::gltfLoadError(builder.writeGltf(file)),
+                   {"25 points", "POSITION", "20"});
 
     builder = dracoGltf(mesh);
     builder.document["accessors"][0]["count"] = 26;
     for (int a = 1; a < 4; ++a) builder.document["accessors"][a]["count"] = 26;
-    expectMentions(loadError(builder.writeGltf(file)), {"decodes 25 points", "26"});
+    expectMentions(testing::gltfLoadError(builder.writeGltf(file)), {"decodes 25 points", "26"});
 }
 
 TEST(GltfDraco, LimitsAndBrokenDataAreClearErrors) {
@@ -160,36 +156,37 @@ TEST(GltfDraco, LimitsAndBrokenDataAreClearErrors) {
     const auto file = builder.writeGlb(dir / "model.glb");
     GltfLoadOptions options;
     options.maxTriangles = 31;
-    expectMentions(loadError(file, options), {"Draco", "maxTriangles (31)"});
+    expectMentions(testing::gltfLoadError(file, options), {"Draco", "maxTriangles (31)"});
     options.maxTriangles = 32;
     EXPECT_TRUE(loadGltf(file, options));
 
     // The Draco data cut in half, then replaced by bytes that are no Draco data at all.
     const std::size_t length = builder.document["bufferViews"][0]["byteLength"];
     builder.document["bufferViews"][0]["byteLength"] = length / 2;
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"mesh 0 primitive 0 KHR_draco_mesh_compression", "malformed"});
     builder.document["bufferViews"][0]["byteLength"] = length;
     std::memset(builder.bin.data(), 0x5a, 8);
-    expectMentions(loadError(builder.writeGlb(file)), {"not Draco data"});
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)), {"not Draco data"});
 
     // A POSITION count nothing backs is bounded before Draco sees it.
     builder = dracoGltf(mesh, {draco::MESH_SEQUENTIAL_ENCODING, true});
     for (int a = 0; a < 4; ++a) builder.document["accessors"][a]["count"] = 1'000'000'000'000;
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"accessor 0 (POSITION of mesh 0 primitive 0)", "3 x maxTriangles"});
 
     // An attribute id the data does not hold.
     builder = dracoGltf(mesh);
     builder.document["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]
                     ["attributes"]["NORMAL"] = 40;
-    expectMentions(loadError(builder.writeGlb(file)), {"NORMAL", "Draco attribute 40"});
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
+                   {"NORMAL", "Draco attribute 40"});
 
     // Schema: the extension without its bufferView.
     builder = dracoGltf(mesh);
     builder.document["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]
         .erase("bufferView");
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"mesh 0 primitive 0 KHR_draco_mesh_compression has no bufferView"});
 }
 
@@ -274,38 +271,40 @@ TEST(GltfMeshopt, BrokenViewsAreErrorsNamingTheBufferView) {
 
     GltfBuilder builder = meshoptGltf(mesh);
     builder.document["bufferViews"][0]["byteLength"] = 100;
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"bufferView 0 EXT_meshopt_compression", "25 x 12", "byteLength is 100"});
 
     builder = meshoptGltf(mesh);
     extensionOf(builder, 0)["byteLength"] = 20;  // cut short
-    expectMentions(loadError(builder.writeGlb(file)), {"bufferView 0", "malformed"});
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)), {"bufferView 0", "malformed"});
 
     builder = meshoptGltf(mesh);
     extensionOf(builder, 1)["filter"] = "QUATERNION";
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"bufferView 1", "QUATERNION needs byteStride 8"});
 
     builder = meshoptGltf(mesh);
     extensionOf(builder, 3)["mode"] = "TRIANGLE_STRIP";
-    expectMentions(loadError(builder.writeGlb(file)),
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
                    {"bufferView 3 EXT_meshopt_compression mode", "TRIANGLE_STRIP"});
 
     builder = meshoptGltf(mesh);
     extensionOf(builder, 2)["byteOffset"] = 1 << 20;
-    expectMentions(loadError(builder.writeGlb(file)), {"bufferView 2", "past the end of buffer 0"});
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
+                   {"bufferView 2", "past the end of buffer 0"});
 
     // An uncompressed bufferView may not read the fallback buffer, which has no data.
     builder = meshoptGltf(mesh);
     builder.document["bufferViews"][0].erase("extensions");
-    expectMentions(loadError(builder.writeGlb(file)), {"bufferView 0", "fallback buffer"});
+    expectMentions(testing::gltfLoadError(builder.writeGlb(file)),
+                   {"bufferView 0", "fallback buffer"});
 
     // The decoded data counts against maxFileBytes: a limit the file passes, its data not.
     builder = meshoptGltf(gridMesh(40));
     builder.writeGlb(file);
     GltfLoadOptions options;
     options.maxFileBytes = std::filesystem::file_size(file) + 16;
-    expectMentions(loadError(file, options), {"decoded data", "maxFileBytes"});
+    expectMentions(testing::gltfLoadError(file, options), {"decoded data", "maxFileBytes"});
 }
 
 // All three filters and modes through the loader's own decoding step, checked on the decoded
@@ -406,7 +405,8 @@ TEST(GltfQuantization, ShortPositionsByteNormalsAndShortUvsLoad) {
     builder.document.erase("extensionsUsed");
     builder.document.erase("extensionsRequired");
     const auto file = builder.writeGlb(dir / "unquantized.glb");
-    expectMentions(loadError(file), {"accessor 1 (NORMAL of mesh 0 primitive 0)", "byte"});
+    expectMentions(testing::gltfLoadError(file),
+                   {"accessor 1 (NORMAL of mesh 0 primitive 0)", "byte"});
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/gltf_builder.h"
+#include "support/load_errors.h"
 #include "support/test_support.h"
 
 namespace flypath {
@@ -33,13 +34,6 @@ std::vector<glm::vec3> firstTriangle(const Model& model) {
     const TriangleMesh& mesh = model.meshes.at(0);
     const glm::uvec3 t = mesh.triangles.at(0);
     return {mesh.positions.at(t.x), mesh.positions.at(t.y), mesh.positions.at(t.z)};
-}
-
-std::string loadError(const std::filesystem::path& file, const GltfLoadOptions& options = {}) {
-    Expected<Model> model = loadGltf(file, options);
-    if (model) return "(loaded without error)";
-    EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
-    return model.error().message;
 }
 
 // Every error starts with the file and names the element at fault.
@@ -311,7 +305,7 @@ TEST(GltfLoader, LargeGlbBuffersLoadLikeSmallOnes) {
         builder.document["bufferViews"][positionView]["byteLength"] = builder.bin.size();
         const auto broken = builder.writeGlb(dir / "broken.glb");
         expectErrorMentions(
-            loadError(broken), broken,
+            testing::gltfLoadError(broken), broken,
             {"past the end of buffer 0", ("length " + std::to_string(builder.bin.size())).c_str()});
     }
 }
@@ -353,7 +347,7 @@ TEST(GltfLoaderValidation, AccessorPastItsBufferView) {
     builder.document["accessors"][0]["count"] = 4;
     const auto file = builder.writeGltf(dir / "model.gltf");
     expectErrorMentions(
-        loadError(file), file,
+        testing::gltfLoadError(file), file,
         {"accessor 0 (POSITION of mesh 0 primitive 0)", "0..48", "bufferView 0 (length 36)"});
 }
 
@@ -363,7 +357,7 @@ TEST(GltfLoaderValidation, AccessorOffsetsThatOverflowAreCaught) {
     builder.document["accessors"][0]["byteOffset"] = 18446744073709551612ull;
     builder.document["accessors"][0]["count"] = 4611686018427387904ull;
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"accessor 0", "bufferView 0"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"accessor 0", "bufferView 0"});
 }
 
 TEST(GltfLoaderValidation, BufferViewPastItsBuffer) {
@@ -371,7 +365,8 @@ TEST(GltfLoaderValidation, BufferViewPastItsBuffer) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["bufferViews"][1]["byteLength"] = 400;
     const auto file = builder.writeGlb(dir / "model.glb");
-    expectErrorMentions(loadError(file), file, {"bufferView 1", "past the end of buffer 0"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"bufferView 1", "past the end of buffer 0"});
 }
 
 TEST(GltfLoaderValidation, ImageBufferViewPastItsBufferIsAnErrorNotACrash) {
@@ -381,7 +376,8 @@ TEST(GltfLoaderValidation, ImageBufferViewPastItsBufferIsAnErrorNotACrash) {
     builder.document["bufferViews"][view]["byteOffset"] = 1u << 30;
     builder.document["images"][0] = {{"bufferView", view}, {"mimeType", "image/png"}};
     const auto file = builder.writeGlb(dir / "model.glb");
-    expectErrorMentions(loadError(file), file, {"bufferView 3", "past the end of buffer 0"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"bufferView 3", "past the end of buffer 0"});
 }
 
 TEST(GltfLoaderValidation, WrongComponentTypeForAnAttribute) {
@@ -390,11 +386,12 @@ TEST(GltfLoaderValidation, WrongComponentTypeForAnAttribute) {
     builder.document["accessors"][0]["componentType"] = kUnsignedShort;
     builder.document["accessors"][0]["count"] = 3;
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file,
+    expectErrorMentions(testing::gltfLoadError(file), file,
                         {"accessor 0 (POSITION of mesh 0 primitive 0)", "componentType 5123"});
 
     builder.document["accessors"][0]["componentType"] = 5124;  // INT: not in glTF 2.0
-    expectErrorMentions(loadError(builder.writeGltf(file)), file, {"accessor 0", "5124"});
+    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
+                        {"accessor 0", "5124"});
 }
 
 TEST(GltfLoaderValidation, IndexPastTheVertexCount) {
@@ -405,7 +402,7 @@ TEST(GltfLoaderValidation, IndexPastTheVertexCount) {
     builder.addMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
     builder.setScene({builder.addNode({{"mesh", 0}})});
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file,
+    expectErrorMentions(testing::gltfLoadError(file), file,
                         {"accessor 1 (indices of mesh 0 primitive 0)", "index 3", "3 vertices"});
 }
 
@@ -417,7 +414,8 @@ TEST(GltfLoaderValidation, NanPosition) {
     builder.addMesh({{"attributes", {{"POSITION", positions}}}});
     builder.setScene({builder.addNode({{"mesh", 0}})});
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"accessor 0 (POSITION", "element 1", "NaN"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"accessor 0 (POSITION", "element 1", "NaN"});
 }
 
 TEST(GltfLoaderValidation, NodeCycle) {
@@ -426,11 +424,11 @@ TEST(GltfLoaderValidation, NodeCycle) {
     builder.addNode({{"children", {2}}});
     builder.addNode({{"children", {1}}, {"mesh", 0}});
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"cycle", "node"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"cycle", "node"});
 
     builder.document["nodes"][1]["children"] = {1};
     builder.document["nodes"][2].erase("children");
-    expectErrorMentions(loadError(builder.writeGltf(file)), file, {"cycle", "1 -> 1"});
+    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file, {"cycle", "1 -> 1"});
 }
 
 TEST(GltfLoaderValidation, NodeDepthAndCountLimits) {
@@ -443,10 +441,11 @@ TEST(GltfLoaderValidation, NodeDepthAndCountLimits) {
     const auto file = builder.writeGltf(dir / "model.gltf");
     GltfLoadOptions options;
     options.maxNodeDepth = 4;
-    expectErrorMentions(loadError(file, options), file, {"node 4", "maxNodeDepth (4)"});
+    expectErrorMentions(testing::gltfLoadError(file, options), file,
+                        {"node 4", "maxNodeDepth (4)"});
     options = {};
     options.maxNodes = 5;
-    expectErrorMentions(loadError(file, options), file, {"6 nodes", "maxNodes (5)"});
+    expectErrorMentions(testing::gltfLoadError(file, options), file, {"6 nodes", "maxNodes (5)"});
     EXPECT_TRUE(loadGltf(file));
 }
 
@@ -455,11 +454,11 @@ TEST(GltfLoaderValidation, SceneWithoutTriangles) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["meshes"][0]["primitives"][0]["mode"] = 0;  // POINTS
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"scene 0", "no triangles"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"scene 0", "no triangles"});
 
     GltfBuilder empty;
     empty.setScene({empty.addNode(json::object())});
-    expectErrorMentions(loadError(empty.writeGltf(file)), file, {"no triangles"});
+    expectErrorMentions(testing::gltfLoadError(empty.writeGltf(file)), file, {"no triangles"});
 }
 
 TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
@@ -468,7 +467,8 @@ TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
     builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_mesh_gpu_instancing"};
     builder.document["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"EXT_mesh_gpu_instancing", "extensionsRequired"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"EXT_mesh_gpu_instancing", "extensionsRequired"});
 
     // Used, not required: material-only extensions are ignored.
     builder.document.erase("extensionsRequired");
@@ -486,7 +486,7 @@ TEST(GltfLoaderValidation, SparseAccessorsAreRejectedClearly) {
         {"indices", {{"bufferView", sparseIndices}, {"componentType", kUnsignedShort}}},
         {"values", {{"bufferView", sparseValues}}}};
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(loadError(file), file, {"accessor 0", "sparse"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"accessor 0", "sparse"});
 }
 
 TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
@@ -494,7 +494,8 @@ TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
     std::filesystem::create_directories(dir / "model");
     GltfBuilder builder = GltfBuilder::triangle();
     const auto file = builder.writeGltf(dir / "model" / "model.gltf", "../outside.bin");
-    expectErrorMentions(loadError(file), file, {"buffer 0", "../outside.bin", "leaves"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"buffer 0", "../outside.bin", "leaves"});
 
     GltfLoadOptions allow;
     allow.allowExternalFiles = true;
@@ -503,16 +504,16 @@ TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
     // A symlink inside the folder that points out of it is resolved and refused too.
     std::filesystem::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
     const auto linked = builder.writeGltf(dir / "model" / "linked.gltf", "link.bin");
-    expectErrorMentions(loadError(linked), linked, {"buffer 0", "link.bin", "leaves"});
+    expectErrorMentions(testing::gltfLoadError(linked), linked, {"buffer 0", "link.bin", "leaves"});
 
     const auto absolute =
         builder.writeGltf(dir / "model" / "absolute.gltf", (dir / "outside.bin").string());
-    expectErrorMentions(loadError(absolute), absolute, {"buffer 0", "absolute"});
+    expectErrorMentions(testing::gltfLoadError(absolute), absolute, {"buffer 0", "absolute"});
 
     writeBytes(dir / "outside.png", pngBytes(2, 2, kTexels));
     GltfBuilder textured = texturedTriangle({{"uri", "../outside.png"}});
     const auto image = textured.writeGltf(dir / "model" / "image.gltf");
-    expectErrorMentions(loadError(image), image,
+    expectErrorMentions(testing::gltfLoadError(image), image,
                         {"image 0", "../outside.png", "leaves", "--allow-external-files"});
 }
 
@@ -525,7 +526,7 @@ TEST(GltfLoaderValidation, RemoteUrisAreNotFetched) {
     ASSERT_NE(at, std::string::npos);
     text.replace(at, 10, "\"http://example.com/data.bin\"");
     writeText(file, text);
-    expectErrorMentions(loadError(file), file,
+    expectErrorMentions(testing::gltfLoadError(file), file,
                         {"buffer 0", "http://example.com/data.bin", "remote URIs are not fetched"});
 }
 
@@ -534,20 +535,21 @@ TEST(GltfLoaderValidation, GltfOneIsNamedBeforeAnythingElse) {
     const auto file = dir / "duck.gltf";
     // As glTF 1.0 writes it: objects keyed by id where 2.0 has arrays.
     writeText(file, R"({"asset": {"version": "1.0"}, "accessors": {"a": {}}, "meshes": {}})");
-    expectErrorMentions(loadError(file), file, {"is glTF 1.0; only glTF 2.0 is supported"});
+    expectErrorMentions(testing::gltfLoadError(file), file,
+                        {"is glTF 1.0; only glTF 2.0 is supported"});
     writeText(file, R"({"accessors": {"a": {}}, "scene": "s"})");
-    expectErrorMentions(loadError(file), file, {"is glTF 1.0"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"is glTF 1.0"});
 }
 
 TEST(GltfLoaderValidation, MissingFiles) {
     TempDir dir;
     const auto missing = dir / "missing.glb";
-    expectErrorMentions(loadError(missing), missing, {"not found"});
+    expectErrorMentions(testing::gltfLoadError(missing), missing, {"not found"});
 
     GltfBuilder builder = GltfBuilder::triangle();
     const auto file = builder.writeGltf(dir / "model.gltf", "data.bin");
     std::filesystem::remove(dir / "data.bin");
-    expectErrorMentions(loadError(file), file, {"buffer 0", "data.bin", "not found"});
+    expectErrorMentions(testing::gltfLoadError(file), file, {"buffer 0", "data.bin", "not found"});
 }
 
 TEST(GltfLoaderValidation, TruncatedGlb) {
@@ -557,7 +559,7 @@ TEST(GltfLoaderValidation, TruncatedGlb) {
         SCOPED_TRACE(keep);
         const auto file = dir / "model.glb";
         writeBytes(file, std::vector<unsigned char>(whole.begin(), whole.begin() + keep));
-        expectErrorMentions(loadError(file), file, {"truncated .glb"});
+        expectErrorMentions(testing::gltfLoadError(file), file, {"truncated .glb"});
     }
 }
 
@@ -568,15 +570,15 @@ TEST(GltfLoaderValidation, GarbageBytes) {
     for (const char* name : {"garbage.glb", "garbage.gltf"}) {
         const auto file = dir / name;
         writeBytes(file, garbage);
-        expectErrorMentions(loadError(file), file, {"glTF"});
+        expectErrorMentions(testing::gltfLoadError(file), file, {"glTF"});
     }
     const auto broken = dir / "broken.gltf";
     writeText(broken, "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [");
-    expectErrorMentions(loadError(broken), broken, {"invalid glTF"});
+    expectErrorMentions(testing::gltfLoadError(broken), broken, {"invalid glTF"});
     const auto deep = dir / "deep.gltf";
     writeText(deep, "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(100000, '[') +
                         std::string(100000, ']') + "}");
-    expectErrorMentions(loadError(deep), deep, {"nests deeper"});
+    expectErrorMentions(testing::gltfLoadError(deep), deep, {"nests deeper"});
 }
 
 TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
@@ -585,14 +587,14 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
     const auto file = builder.writeGlb(dir / "model.glb");
     GltfLoadOptions options;
     options.maxFileBytes = 100;
-    expectErrorMentions(loadError(file, options), file, {"maxFileBytes (100)"});
+    expectErrorMentions(testing::gltfLoadError(file, options), file, {"maxFileBytes (100)"});
 
     // Two nodes instance the same one-triangle mesh: two triangles in the scene.
     builder.setScene({0, builder.addNode({{"mesh", 0}})});
     builder.writeGlb(file);
     options = {};
     options.maxTriangles = 1;
-    expectErrorMentions(loadError(file, options), file, {"maxTriangles"});
+    expectErrorMentions(testing::gltfLoadError(file, options), file, {"maxTriangles"});
     options.maxTriangles = 2;
     EXPECT_TRUE(loadGltf(file, options));
 
@@ -601,7 +603,8 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
     const auto image = textured.writeGltf(dir / "textured.gltf");
     options = {};
     options.maxTextureDimension = 1;
-    expectErrorMentions(loadError(image, options), image, {"image 0", "maxTextureDimension (1)"});
+    expectErrorMentions(testing::gltfLoadError(image, options), image,
+                        {"image 0", "maxTextureDimension (1)"});
 }
 
 // ---- Material mistakes load, with a warning. ----

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "flypath/assets/model_loader.h"
+#include "support/load_errors.h"
 #include "support/model_files.h"
 #include "support/test_support.h"
 
@@ -15,13 +16,6 @@ namespace {
 
 using namespace flypath::testing;
 namespace fs = std::filesystem;
-
-std::string loadError(const fs::path& file, const GltfLoadOptions& options = {}) {
-    Expected<Model> model = loadModel(file, options);
-    if (model) return "(loaded without error)";
-    EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
-    return model.error().message;
-}
 
 void expectMentions(const std::string& message, const fs::path& file,
                     std::initializer_list<std::string> parts) {
@@ -109,33 +103,33 @@ TEST(ModelFormat, StlAndOffCountsAreCheckedBeforeAssimpReadsThem) {
     truncated[80] = char(0xE8);  // 1000 triangles
     truncated[81] = char(0x03);
     writeModelBytes(stl, truncated);
-    expectMentions(loadError(stl), stl,
+    expectMentions(testing::modelLoadError(stl), stl,
                    {"not a valid STL file", "says 1000 triangles", "50084 bytes", "has 134"});
     GltfLoadOptions options;
     options.maxTriangles = 999;
-    expectMentions(loadError(stl, options), stl, {"maxTriangles (999)"});
+    expectMentions(testing::modelLoadError(stl, options), stl, {"maxTriangles (999)"});
 
     writeModelBytes(stl, asciiStlTriangle() + asciiStlTriangle());
     options.maxTriangles = 1;
-    expectMentions(loadError(stl, options), stl, {"maxTriangles (1)"});
+    expectMentions(testing::modelLoadError(stl, options), stl, {"maxTriangles (1)"});
     writeModelBytes(stl, "solid");
-    expectMentions(loadError(stl), stl, {"not a valid STL file"});
+    expectMentions(testing::modelLoadError(stl), stl, {"not a valid STL file"});
 
     const fs::path off = dir / "mesh.off";
     writeModelBytes(off, "OFF\n3000000 1 0\n0 0 0\n");
-    expectMentions(loadError(off), off,
+    expectMentions(testing::modelLoadError(off), off,
                    {"not a valid OFF file", "3000000 vertices and 1 faces", "can hold"});
     writeModelBytes(off, offTriangle());
     options.maxTriangles = 0;
-    expectMentions(loadError(off, options), off, {"maxTriangles (0)"});
+    expectMentions(testing::modelLoadError(off, options), off, {"maxTriangles (0)"});
 
     const fs::path fbx = dir / "model.fbx";
     writeModelBytes(fbx, fbxTriangle());
     options = {};
     options.maxFileBytes = 100;
-    expectMentions(loadError(fbx, options), fbx, {"maxFileBytes (100)"});
+    expectMentions(testing::modelLoadError(fbx, options), fbx, {"maxFileBytes (100)"});
     writeModelBytes(fbx, "");
-    expectMentions(loadError(fbx), fbx, {"is empty"});
+    expectMentions(testing::modelLoadError(fbx), fbx, {"is empty"});
 }
 
 TEST(ModelFormat, BrokenFilesOfEachFormatAreErrorsNamingTheFormat) {
@@ -144,7 +138,7 @@ TEST(ModelFormat, BrokenFilesOfEachFormatAreErrorsNamingTheFormat) {
         const fs::path file = dir / sample.name;
         // The first half of the file: enough to be recognised, not enough to be read.
         writeModelBytes(file, sample.bytes.substr(0, sample.bytes.size() / 2));
-        const std::string message = loadError(file);
+        const std::string message = testing::modelLoadError(file);
         EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
         EXPECT_EQ(message.find("\n"), std::string::npos) << message;
     }
@@ -176,7 +170,7 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
         const fs::path file = dir / c.name;
         writeModelBytes(file, c.bytes);
         EXPECT_FALSE(modelFormatOf(file)) << c.name;
-        const std::string message = loadError(file);
+        const std::string message = testing::modelLoadError(file);
         expectMentions(message, file, {});
         for (const std::string& part : c.parts) {
             EXPECT_NE(message.find(part), std::string::npos)
@@ -188,7 +182,8 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
 TEST(ModelFormat, ADirectoryIsNotAModel) {
     TempDir dir;
     fs::create_directory(dir / "model.glb");
-    expectMentions(loadError(dir / "model.glb"), dir / "model.glb", {"is a directory"});
+    expectMentions(testing::modelLoadError(dir / "model.glb"), dir / "model.glb",
+                   {"is a directory"});
 }
 
 }  // namespace

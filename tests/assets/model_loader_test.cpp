@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "support/gltf_builder.h"
+#include "support/load_errors.h"
 #include "support/test_meshes.h"
 #include "support/test_support.h"
 
@@ -18,13 +19,6 @@ namespace {
 
 using namespace flypath::testing;
 namespace fs = std::filesystem;
-
-std::string loadError(const fs::path& file, const GltfLoadOptions& options = {}) {
-    Expected<Model> model = loadModel(file, options);
-    if (model) return "(loaded without error)";
-    EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
-    return model.error().message;
-}
 
 void expectErrorMentions(const std::string& message, const fs::path& file,
                          std::initializer_list<const char*> parts) {
@@ -153,7 +147,8 @@ TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
     writeText(dir / "outside.mtl", "newmtl m\nKd 1 0 0\n");
     const auto escape = dir / "model" / "escape.obj";
     writeText(escape, "mtllib ../outside.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    expectErrorMentions(loadError(escape), escape, {"../outside.mtl", "leaves the model's folder"});
+    expectErrorMentions(testing::modelLoadError(escape), escape,
+                        {"../outside.mtl", "leaves the model's folder"});
     GltfLoadOptions allow;
     allow.allowExternalFiles = true;
     Expected<Model> allowed = loadModel(escape, allow);
@@ -165,7 +160,8 @@ TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
     const auto texture = dir / "model" / "texture.obj";
     writeText(texture,
               "mtllib tex.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n");
-    expectErrorMentions(loadError(texture), texture, {"texture", "../outside.png", "leaves"});
+    expectErrorMentions(testing::modelLoadError(texture), texture,
+                        {"texture", "../outside.png", "leaves"});
     EXPECT_TRUE(loadModel(texture, allow));
 
     // Missing MTL and texture files: warnings, and the model loads.
@@ -181,20 +177,21 @@ TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
     TempDir dir;
     const auto file = dir / "model.obj";
     writeText(file, "v 0 0 0\nv 1 0 0\nl 1 2\n");
-    expectErrorMentions(loadError(file), file, {"no triangles", "not supported"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"no triangles", "not supported"});
 
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    expectErrorMentions(loadError(file), file, {"OBJ"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"OBJ"});
 
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
     GltfLoadOptions options;
     options.maxTriangles = 1;
-    expectErrorMentions(loadError(file, options), file, {"maxTriangles (1)"});
+    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxTriangles (1)"});
     options = {};
     options.maxFileBytes = 10;
-    expectErrorMentions(loadError(file, options), file, {"maxFileBytes (10)"});
+    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxFileBytes (10)"});
 
-    expectErrorMentions(loadError(dir / "absent.obj"), dir / "absent.obj", {"not found"});
+    expectErrorMentions(testing::modelLoadError(dir / "absent.obj"), dir / "absent.obj",
+                        {"not found"});
 }
 
 TEST(PlyLoader, AsciiAndBinaryLoadWithVertexColours) {
@@ -237,13 +234,14 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     const std::int32_t huge = 1 << 30;
     std::memcpy(&bytes[firstFace], &huge, 4);
     writeBytes(file, bytes);
-    expectErrorMentions(loadError(file), file, {"face row 0", "vertex_indices", "1073741824"});
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"face row 0", "vertex_indices", "1073741824"});
 
     // More vertices declared than follow.
     std::string ascii = plyAscii(mesh);
     ascii.replace(ascii.find("element vertex 9"), 16, "element vertex 90000");
     writeText(file, ascii);
-    expectErrorMentions(loadError(file), file, {"element vertex", "ends early"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"element vertex", "ends early"});
 
     // Values Assimp would give up on half-way, and face indices past the vertices.
     ascii = plyAscii(mesh);
@@ -251,46 +249,51 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     ASSERT_NE(asciiHeader, std::string::npos);
     ascii[asciiHeader + 11] = '\x17';
     writeText(file, ascii);
-    expectErrorMentions(loadError(file), file, {"element vertex row 0 property x", "not a number"});
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"element vertex row 0 property x", "not a number"});
     ascii = plyAscii(mesh);
     ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n3 0 1 99");
     writeText(file, ascii);
-    expectErrorMentions(loadError(file), file, {"face row 0", "vertex 99", "9 vertices"});
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"face row 0", "vertex 99", "9 vertices"});
     ascii = plyAscii(mesh);
     ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n0");
     writeText(file, ascii);
-    expectErrorMentions(loadError(file), file, {"face row 0", "0 vertex indices", "at least 3"});
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"face row 0", "0 vertex indices", "at least 3"});
     bytes = plyBinary(mesh);
     const std::uint32_t past = 9;
     std::memcpy(&bytes[bytes.size() - 4], &past, 4);
     writeBytes(file, bytes);
-    expectErrorMentions(loadError(file), file, {"face row 7", "vertex 9", "9 vertices"});
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"face row 7", "vertex 9", "9 vertices"});
 
     // The limits.
     writeText(file, plyAscii(mesh));
     GltfLoadOptions options;
     options.maxTriangles = 7;
-    expectErrorMentions(loadError(file, options), file, {"maxTriangles (7)"});
+    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxTriangles (7)"});
 
     // Points only, and not a PLY at all.
     writeText(file,
               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
               "property float z\nend_header\n0 0 0\n");
-    expectErrorMentions(loadError(file), file, {"no faces", "point cloud"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"no faces", "point cloud"});
     writeText(file, "a cube\nfacet normal 0 0 1\n");
-    expectErrorMentions(loadError(file), file, {"not a PLY file"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"not a PLY file"});
 }
 
 TEST(ModelLoader, AModelOfZeroExtentIsAnError) {
     TempDir dir;
     const auto point = dir / "point.obj";
     writeText(point, "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
-    expectErrorMentions(loadError(point), point, {"the model has zero extent"});
+    expectErrorMentions(testing::modelLoadError(point), point, {"the model has zero extent"});
     // A node scale of 0 collapses any mesh to its node's origin.
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["nodes"][0]["scale"] = {0.0, 0.0, 0.0};
     const auto scaled = builder.writeGlb(dir / "scaled.glb");
-    expectErrorMentions(loadError(scaled), scaled, {"the model has zero extent", "scale of 0"});
+    expectErrorMentions(testing::modelLoadError(scaled), scaled,
+                        {"the model has zero extent", "scale of 0"});
 }
 
 TEST(ModelLoader, AModelOfZeroAreaTrianglesOnlyIsAnError) {
@@ -298,7 +301,7 @@ TEST(ModelLoader, AModelOfZeroAreaTrianglesOnlyIsAnError) {
     const auto file = dir / "model.obj";
     // One with a repeated corner and one with collinear corners.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n");
-    expectErrorMentions(loadError(file), file,
+    expectErrorMentions(testing::modelLoadError(file), file,
                         {"all its 2 triangles have zero area", "nothing to render"});
     // One triangle of some area is enough; the others cover no pixel and stay.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\nf 1 2 4\n");
@@ -311,7 +314,7 @@ TEST(ModelLoader, ANanVertexIsNamed) {
     TempDir dir;
     const auto file = dir / "model.obj";
     writeText(file, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-    expectErrorMentions(loadError(file), file, {"vertex 1 is NaN"});
+    expectErrorMentions(testing::modelLoadError(file), file, {"vertex 1 is NaN"});
 }
 
 TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
@@ -324,7 +327,7 @@ TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
 
     const auto unknown = dir / "model.xyzw";
     writeText(unknown, "a cube\n");
-    expectErrorMentions(loadError(unknown), unknown, {"glTF", "OBJ", "PLY"});
+    expectErrorMentions(testing::modelLoadError(unknown), unknown, {"glTF", "OBJ", "PLY"});
 }
 
 }  // namespace

@@ -67,6 +67,13 @@ Touches edgeTouches(const RenderScene& scene, const PathFile& path) {
     return touches;
 }
 
+// The counts of keyframes touching each edge, in the test's XML record.
+void recordTouches(const Touches& touches) {
+    ::testing::Test::RecordProperty("bottom_top_sides", std::to_string(touches.bottom) + " " +
+                                                            std::to_string(touches.top) + " " +
+                                                            std::to_string(touches.sides));
+}
+
 PathFile planPath(const RenderScene& scene, std::uint64_t seed = 7) {
     PlanRequest request = PlanRequest::from(scene.settings());
     request.planner.seed = seed;
@@ -91,9 +98,7 @@ TEST(Framing, ATallModelIsKeptWholeInTheVideoFrame) {
     int penalized = 0;
     for (const PathKeyframe& key : path.keyframes) penalized += key.framingPenalty > 0.0;
     EXPECT_LE(penalized, 2);
-    RecordProperty("bottom_top_sides", std::to_string(touches.bottom) + " " +
-                                           std::to_string(touches.top) + " " +
-                                           std::to_string(touches.sides));
+    recordTouches(touches);
 }
 
 // At 4:3, where a long hull is hardest to keep whole (without the term and the fit: 2 of 12
@@ -106,9 +111,7 @@ TEST(Framing, AWideModelIsKeptWholeInTheVideoFrame) {
     const Touches touches = edgeTouches(scene, path);
     EXPECT_LE(touches.sides, 2);
     EXPECT_LE(touches.bottom, 2);
-    RecordProperty("bottom_top_sides", std::to_string(touches.bottom) + " " +
-                                           std::to_string(touches.top) + " " +
-                                           std::to_string(touches.sides));
+    recordTouches(touches);
 }
 
 // On the footprint track a long hull may run past the frame's sides (a pass along it), but
@@ -121,9 +124,7 @@ TEST(Framing, FootprintTrackCutsNeitherTopNorBottom) {
     const Touches touches = edgeTouches(scene, path);
     EXPECT_LE(touches.bottom, 2);
     EXPECT_LE(touches.top, 2);
-    RecordProperty("bottom_top_sides", std::to_string(touches.bottom) + " " +
-                                           std::to_string(touches.top) + " " +
-                                           std::to_string(touches.sides));
+    recordTouches(touches);
 }
 
 TEST(Framing, TheModelOrbitLeavesRoomForTheWholeSubject) {
