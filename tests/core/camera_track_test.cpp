@@ -7,9 +7,18 @@
 #include <glm/gtc/constants.hpp>
 
 #include "flypath/core/settings.h"
+#include "support/test_meshes.h"
 
 namespace flypath {
 namespace {
+
+using testing::boxCorners;
+
+Bounds cornerBounds(const TriangleMesh& mesh) {
+    Bounds bounds;
+    for (const glm::vec3& p : mesh.positions) bounds.extend(p);
+    return bounds;
+}
 
 constexpr double kPi = glm::pi<double>();
 
@@ -149,10 +158,7 @@ TEST(FootprintTrack, LShapedPairOfSubjectsRunsRoundTheirJointHull) {
     // Two boxes, a 10 x 2 bar along x and a 2 x 8 bar along z, meeting in an L: the footprint
     // of both is the pentagon (0,0) (10,0) (10,2) (2,8) (0,8).
     const auto box = [](glm::vec3 lo, glm::vec3 hi, int subject) {
-        TriangleMesh mesh;
-        for (int k = 0; k < 8; ++k)
-            mesh.positions.push_back(
-                {k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+        TriangleMesh mesh = boxCorners(lo, hi);
         mesh.triangles.push_back({0, 1, 2});
         mesh.subject = subject;
         return mesh;
@@ -219,12 +225,8 @@ TEST(FootprintTrack, DistanceRangeIsTheStandoffOnAFootprintAndTheRadiusOnTheElli
 
 TEST(FootprintTrack, DefaultStandoffFitsTheCrossSectionBetweenTheThirdsLineAndTheMargins) {
     // A 40 x 3 x 10 bar (x, y, z): 3 tall, 10 wide seen end-on.
-    TriangleMesh bar;
-    for (int k = 0; k < 8; ++k)
-        bar.positions.push_back(
-            {k & 1 ? 20.0f : -20.0f, k & 2 ? 3.0f : 0.0f, k & 4 ? 5.0f : -5.0f});
-    Bounds bounds;
-    for (const glm::vec3& p : bar.positions) bounds.extend(p);
+    const TriangleMesh bar = boxCorners({-20, 0, -5}, {20, 3, 5});
+    const Bounds bounds = cornerBounds(bar);
     SceneSettings settings;
     settings.orbit.shape = OrbitShape::Footprint;
     const double tanHalf = std::tan(glm::radians(25.0));
@@ -258,12 +260,8 @@ TEST(FootprintTrack, DefaultStandoffFitsTheCrossSectionBetweenTheThirdsLineAndTh
 }
 
 TEST(FootprintTrack, SurroundingsFollowTheCrossSectionAndReachPastTheFootprint) {
-    TriangleMesh bar;
-    for (int k = 0; k < 8; ++k)
-        bar.positions.push_back(
-            {k & 1 ? 100.0f : -100.0f, k & 2 ? 3.0f : 0.0f, k & 4 ? 3.0f : -3.0f});
-    Bounds bounds;
-    for (const glm::vec3& p : bar.positions) bounds.extend(p);
+    const TriangleMesh bar = boxCorners({-100, 0, -3}, {100, 3, 3});
+    const Bounds bounds = cornerBounds(bar);
     SceneSettings settings;
     settings.orbit.shape = OrbitShape::Footprint;
     const double scale = fitFootprintSurroundings(settings, {bar}, bounds, 13.0);

@@ -5,14 +5,14 @@
 #include <cmath>
 #include <glm/gtc/constants.hpp>
 
+#include "support/test_meshes.h"
+
 namespace flypath {
 namespace {
 
 // A closed box mesh from lo to hi.
 TriangleMesh boxMesh(const glm::vec3& lo, const glm::vec3& hi) {
-    TriangleMesh mesh;
-    for (int k = 0; k < 8; ++k)
-        mesh.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+    TriangleMesh mesh = testing::boxCorners(lo, hi);
     mesh.normals.assign(8, glm::vec3(0, 1, 0));
     const unsigned faces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
                                   {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};

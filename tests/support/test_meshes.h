@@ -16,6 +16,15 @@
 
 namespace flypath::testing {
 
+// The eight corners of the box from lo to hi, as a mesh's positions (no triangles); corner k
+// takes hi on x, y, z where bits 0, 1, 2 of k are set.
+inline TriangleMesh boxCorners(const glm::vec3& lo, const glm::vec3& hi) {
+    TriangleMesh mesh;
+    for (int k = 0; k < 8; ++k)
+        mesh.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+    return mesh;
+}
+
 struct TestMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;
