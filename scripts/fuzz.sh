@@ -9,6 +9,8 @@
 #                                    seeds and kept findings only (nothing learned before)
 # Needs clang-14 and libclang-rt-14-dev: FLYPATH_FUZZ=1 scripts/setup.sh installs them.
 # FLYPATH_BINARY (default build/flypath, skipped when missing) plans the path.json seed.
+# FLYPATH_FUZZ_TIMEOUT (default 10 s): an input taking longer is a hang. libFuzzer times the wall
+# clock, so on a machine busy with builds raise it, then time any timeout's input alone.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$root"
@@ -88,7 +90,7 @@ for target in "${targets[@]}"; do
   # -rss_limit_mb: a run over this, or one allocation over it, is a finding (memory must
   # stay bounded by the limits). -timeout: an input taking longer is a hang.
   if ! "$build/$target" "${inputs[@]}" -dict="$corpus/seeds/${target#fuzz_}.dict" \
-      -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_total_time="$seconds" -timeout="${FLYPATH_FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
       -artifact_prefix="$crashes/" -print_final_stats=1 2>"$build/$target.log"; then
     failed+=("$target")
     tail -n 40 "$build/$target.log" >&2

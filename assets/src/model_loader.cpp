@@ -1,5 +1,7 @@
 #include "flypath/assets/model_loader.h"
 
+#include <algorithm>
+#include <sstream>
 #include <string>
 
 #include "assimp_loader.h"
@@ -16,6 +18,11 @@ bool hasZeroArea(const TriangleMesh& mesh, const glm::uvec3& t) {
     return glm::cross(b - a, c - a) == glm::dvec3(0.0);
 }
 
+// Below this the scene built around a model (the camera's distances, the seafloor, the ray
+// tracer's bounding boxes) works in numbers near float's smallest, and Embree's BVH builder
+// fails an assertion on its subnormal differences; far above what any real model comes to.
+constexpr float kMinModelExtent = 1e-15f;
+
 // What every format's model must have to be framed and rendered: an extent, and a triangle of
 // some area. Triangles of none (repeated or collinear corners) cover no pixel and are left as
 // they are: many models have a few (the built-in wreck does), and dropping them would renumber
@@ -26,6 +33,17 @@ Status checkGeometry(const Model& model, const std::string& fileLabel) {
         return Error::badInput(fileLabel +
                                ": the model has zero extent (all its vertices are at one point; "
                                "a node scale of 0 does that too)");
+    }
+    if (!bounds.empty()) {
+        const glm::vec3 size = bounds.max - bounds.min;
+        const float extent = std::max({size.x, size.y, size.z});
+        if (extent < kMinModelExtent) {
+            std::ostringstream message;
+            message << fileLabel << ": the model is " << extent
+                    << " units across, too small to render (at least " << kMinModelExtent
+                    << "): scale it up (subject.scale in a scene file)";
+            return Error::badInput(message.str());
+        }
     }
     for (const TriangleMesh& mesh : model.meshes) {
         for (const glm::uvec3& t : mesh.triangles) {

@@ -296,6 +296,19 @@ TEST(ModelLoader, AModelOfZeroExtentIsAnError) {
                         {"the model has zero extent", "scale of 0"});
 }
 
+TEST(ModelLoader, AModelTooSmallToRenderIsAnError) {
+    TempDir dir;
+    // Subnormal coordinates (a fuzzer's find: Embree's builder aborted on the seafloor around it).
+    GltfBuilder builder = GltfBuilder::triangle();
+    builder.document["nodes"][0]["scale"] = {1e-40, 1e-40, 1e-40};
+    const auto tiny = builder.writeGlb(dir / "tiny.glb");
+    expectErrorMentions(testing::modelLoadError(tiny), tiny,
+                        {"units across, too small to render", "subject.scale"});
+    // A micrometre in metres is far above the limit.
+    builder.document["nodes"][0]["scale"] = {1e-6, 1e-6, 1e-6};
+    EXPECT_TRUE(loadModel(builder.writeGlb(dir / "micro.glb")).ok());
+}
+
 TEST(ModelLoader, AModelOfZeroAreaTrianglesOnlyIsAnError) {
     TempDir dir;
     const auto file = dir / "model.obj";
