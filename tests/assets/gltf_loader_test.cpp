@@ -101,8 +101,7 @@ TEST(GltfLoader, LoadsEveryIndexTypeAndNonIndexedTriangles) {
             primitive["attributes"]["POSITION"] =
                 builder.addVec3({square[0], square[1], square[2], square[0], square[2], square[3]});
         }
-        builder.addMesh(primitive);
-        builder.setScene({builder.addNode({{"mesh", 0}})});
+        builder.setOnlyMesh(primitive);
         Expected<Model> model = loadGltf(builder.writeGltf(dir / "indices.gltf"));
         ASSERT_TRUE(model) << model.error().message;
         ASSERT_EQ(model->meshes.size(), 1u);
@@ -120,8 +119,7 @@ TEST(GltfLoader, ComputesAreaWeightedNormalsWhenAbsent) {
     // A big triangle facing +z and a small one facing +x share vertex 0.
     const int positions = builder.addVec3({{0, 0, 0}, {4, 0, 0}, {0, 4, 0}, {0, 0, 1}, {0, -1, 0}});
     const int indices = builder.addIndices<std::uint16_t>({0, 1, 2, 0, 3, 4}, kUnsignedShort);
-    builder.addMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
-    builder.setScene({builder.addNode({{"mesh", 0}})});
+    builder.setOnlyMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
     Expected<Model> model = loadGltf(builder.writeGltf(dir / "normals.gltf"));
     ASSERT_TRUE(model) << model.error().message;
     const TriangleMesh& mesh = model->meshes[0];
@@ -288,8 +286,7 @@ TEST(GltfLoader, LargeGlbBuffersLoadLikeSmallOnes) {
             builder.document["images"] =
                 json::array({{{"bufferView", image}, {"mimeType", "image/png"}}});
         }
-        builder.addMesh(primitive);
-        builder.setScene({builder.addNode({{"mesh", 0}})});
+        builder.setOnlyMesh(primitive);
         ASSERT_GE(builder.bin.size(), 5u << 20);
         Expected<Model> model = loadGltf(builder.writeGlb(dir / "large.glb"));
         ASSERT_TRUE(model) << model.error().message;
@@ -396,11 +393,9 @@ TEST(GltfLoaderValidation, WrongComponentTypeForAnAttribute) {
 
 TEST(GltfLoaderValidation, IndexPastTheVertexCount) {
     TempDir dir;
-    GltfBuilder builder;
-    const int positions = builder.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
-    const int indices = builder.addIndices<std::uint16_t>({0, 1, 3}, kUnsignedShort);
-    builder.addMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
-    builder.setScene({builder.addNode({{"mesh", 0}})});
+    GltfBuilder builder = GltfBuilder::triangle();
+    const std::size_t indices = builder.document["bufferViews"][1]["byteOffset"];
+    builder.bin[indices + 2 * sizeof(std::uint16_t)] = 3;  // the third index, 2, becomes 3
     const auto file = builder.writeGltf(dir / "model.gltf");
     expectErrorMentions(testing::gltfLoadError(file), file,
                         {"accessor 1 (indices of mesh 0 primitive 0)", "index 3", "3 vertices"});
@@ -411,8 +406,7 @@ TEST(GltfLoaderValidation, NanPosition) {
     GltfBuilder builder;
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const int positions = builder.addVec3({{0, 0, 0}, {1, nan, 0}, {0, 1, 0}});
-    builder.addMesh({{"attributes", {{"POSITION", positions}}}});
-    builder.setScene({builder.addNode({{"mesh", 0}})});
+    builder.setOnlyMesh({{"attributes", {{"POSITION", positions}}}});
     const auto file = builder.writeGltf(dir / "model.gltf");
     expectErrorMentions(testing::gltfLoadError(file), file,
                         {"accessor 0 (POSITION", "element 1", "NaN"});

@@ -43,8 +43,7 @@ GltfBuilder modeGltf(const std::vector<glm::vec3>& points, int mode,
     GltfBuilder builder;
     json primitive = {{"attributes", {{"POSITION", builder.addVec3(points)}}}, {"mode", mode}};
     if (!indices.empty()) primitive["indices"] = builder.addIndices(indices, kUnsignedShort);
-    builder.addMesh(primitive);
-    builder.setScene({builder.addNode({{"mesh", 0}})});
+    builder.setOnlyMesh(primitive);
     return builder;
 }
 

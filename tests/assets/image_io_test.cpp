@@ -34,6 +34,14 @@ ImageBuffers gradient(int width, int height) {
     return image;
 }
 
+// Opens FILE with OpenImageIO, so a test reads what another reader finds there, once WRITTEN (how
+// writing it went) says it is there.
+std::unique_ptr<OIIO::ImageInput> openWritten(const Status& written,
+                                              const std::filesystem::path& file) {
+    EXPECT_TRUE(written.ok()) << file;
+    return written.ok() ? OIIO::ImageInput::open(file.string()) : nullptr;
+}
+
 TEST(ImageIo, SrgbTransferIsExactAtKnownPoints) {
     EXPECT_EQ(linearToSrgb8(0.0f), 0);
     EXPECT_EQ(linearToSrgb8(1.0f), 255);
@@ -46,8 +54,7 @@ TEST(ImageIo, SrgbTransferIsExactAtKnownPoints) {
 TEST(ImageIo, ExrHasTheContractChannelsAndRoundTrips) {
     testing::TempDir dir;
     const ImageBuffers image = gradient(37, 21);
-    ASSERT_TRUE(writeExr(dir / "view.exr", image).ok());
-    auto in = OIIO::ImageInput::open((dir / "view.exr").string());
+    auto in = openWritten(writeExr(dir / "view.exr", image), dir / "view.exr");
     ASSERT_TRUE(in);
     std::vector<std::string> names = in->spec().channelnames;
     std::sort(names.begin(), names.end());
@@ -115,8 +122,7 @@ ImageBuffers noisyFrame(int width, int height) {
 TEST(ImageIo, PngFramesReadBackWithExactlyTheirEightBitPixels) {
     testing::TempDir dir;
     const ImageBuffers image = noisyFrame(123, 45);
-    ASSERT_TRUE(writePng(dir / "frame.png", image).ok());
-    auto in = OIIO::ImageInput::open((dir / "frame.png").string());
+    auto in = openWritten(writePng(dir / "frame.png", image), dir / "frame.png");
     ASSERT_TRUE(in);
     ASSERT_EQ(in->spec().nchannels, 3);
     std::vector<std::uint8_t> back(image.pixelCount() * 3);

@@ -20,6 +20,12 @@ void writeText(const fs::path& file, const std::string& text) {
     std::ofstream(file, std::ios::binary) << text;
 }
 
+::testing::AssertionResult contains(const std::string& text, const std::string& part) {
+    if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "\"" << text << "\" does not contain \"" << part << "\"";
+}
+
 // A scene folder with an (empty) model next to the scene file: the reader only checks that
 // the model exists; loading it is the glTF loader's job.
 class SceneFileTest : public ::testing::Test {
@@ -45,16 +51,15 @@ protected:
         return scene.error().message;
     }
 
+    // Each case (extra, part): the scene with EXTRA is refused with a message containing PART.
+    void expectRefusals(std::initializer_list<std::pair<const char*, const char*>> cases) {
+        for (const auto& [extra, part] : cases) EXPECT_TRUE(contains(errorOf(extra), part));
+    }
+
     fs::path scenePath() const { return dir_ / "scene.json"; }
 
     TempDir dir_;
 };
-
-::testing::AssertionResult contains(const std::string& text, const std::string& part) {
-    if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-    return ::testing::AssertionFailure()
-           << "\"" << text << "\" does not contain \"" << part << "\"";
-}
 
 TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     const auto scene = loadWith("");
@@ -137,78 +142,80 @@ TEST_F(SceneFileTest, CommentsAreAllowed) {
 }
 
 TEST_F(SceneFileTest, UnknownKeyIsNamedWithItsPath) {
-    EXPECT_TRUE(contains(errorOf(R"("orbit": {"radius_mn": 3})"),
-                         "scene.json: orbit.radius_mn: unknown key (expected one of: centre, "
-                         "radius_min"));
-    EXPECT_TRUE(contains(errorOf(R"("colour": 3)"), "scene.json: colour: unknown key"));
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"high_weight": {"thrids": 0.1}})"),
-                         "planner.high_weight.thrids: unknown key"));
-    EXPECT_TRUE(contains(errorOf(R"("environment": {"underwater": {"fog": 0.1}})"),
-                         "environment.underwater.fog: unknown key"));
+    expectRefusals({
+        {R"("orbit": {"radius_mn": 3})",
+         "scene.json: orbit.radius_mn: unknown key (expected one of: centre, "
+         "radius_min"},
+        {R"("colour": 3)", "scene.json: colour: unknown key"},
+        {R"("planner": {"high_weight": {"thrids": 0.1}})",
+         "planner.high_weight.thrids: unknown key"},
+        {R"("environment": {"underwater": {"fog": 0.1}})",
+         "environment.underwater.fog: unknown key"},
+    });
 }
 
 TEST_F(SceneFileTest, WrongTypeNamesThePathAndTheValue) {
-    EXPECT_TRUE(contains(errorOf(R"("orbit": {"radius_min": "far"})"),
-                         R"(scene.json: orbit.radius_min: expected a number >= 0, got "far")"));
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"nodes": 12.5})"),
-                         "planner.nodes: expected an integer in [2, 100000], got 12.5"));
-    EXPECT_TRUE(
-        contains(errorOf(R"("subject": {"model": "model.glb", "translation": [1, "a", 3]})"),
-                 R"(subject.translation[1]: expected a number, got "a")"));
-    EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "translation": [1, 2]})"),
-                         "subject.translation: expected an array of 3 numbers, got [1,2]"));
-    EXPECT_TRUE(contains(errorOf(R"("camera": 5)"), "camera: expected an object, got 5"));
-    EXPECT_TRUE(contains(errorOf(R"("seed": -1)"), "seed: expected an integer >= 0, got -1"));
-    EXPECT_TRUE(contains(errorOf(R"("environment": "moon")"),
-                         R"(environment: expected "underwater" or "studio", got "moon")"));
-    EXPECT_TRUE(contains(errorOf(R"("environment": 1)"),
-                         R"(environment: expected "underwater" or "studio" or an object)"));
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"criterion": "pretty"})"),
-                         R"(planner.criterion: expected "thirds", "normals", "combo", "flat")"));
-    EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "place_on_ground": 1})"),
-                         "subject.place_on_ground: expected true or false, got 1"));
+    expectRefusals({
+        {R"("orbit": {"radius_min": "far"})",
+         R"(scene.json: orbit.radius_min: expected a number >= 0, got "far")"},
+        {R"("planner": {"nodes": 12.5})",
+         "planner.nodes: expected an integer in [2, 100000], got 12.5"},
+        {R"("subject": {"model": "model.glb", "translation": [1, "a", 3]})",
+         R"(subject.translation[1]: expected a number, got "a")"},
+        {R"("subject": {"model": "model.glb", "translation": [1, 2]})",
+         "subject.translation: expected an array of 3 numbers, got [1,2]"},
+        {R"("camera": 5)", "camera: expected an object, got 5"},
+        {R"("seed": -1)", "seed: expected an integer >= 0, got -1"},
+        {R"("environment": "moon")",
+         R"(environment: expected "underwater" or "studio", got "moon")"},
+        {R"("environment": 1)", R"(environment: expected "underwater" or "studio" or an object)"},
+        {R"("planner": {"criterion": "pretty"})",
+         R"(planner.criterion: expected "thirds", "normals", "combo", "flat")"},
+        {R"("subject": {"model": "model.glb", "place_on_ground": 1})",
+         "subject.place_on_ground: expected true or false, got 1"},
+    });
 }
 
 TEST_F(SceneFileTest, OutOfRangeValuesAreRejected) {
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"nodes": 1})"),
-                         "planner.nodes: expected an integer in [2, 100000], got 1"));
-    EXPECT_TRUE(contains(errorOf(R"("camera": {"fov_deg": 180})"),
-                         "camera.fov_deg: expected a number in (0, 180), got 180"));
-    EXPECT_TRUE(contains(errorOf(R"("render": {"size": [1280, 20000]})"),
-                         "render.size[1]: expected an integer in [1, 16384], got 20000"));
-    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"size": [0, 240]})"),
-                         "evaluation.size[0]: expected an integer in [1, 16384], got 0"));
-    EXPECT_TRUE(contains(errorOf(R"("render": {"width": 640, "size": [640, 360]})"),
-                         "render.size: give either size or width and height, not both"));
-    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"height": 0})"),
-                         "evaluation.height: expected an integer in [1, 16384], got 0"));
-    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"framing_margin": 0.3})"),
-                         "evaluation.framing_margin: expected a number in [0, 0.25], got 0.3"));
-    EXPECT_TRUE(contains(errorOf(R"("evaluation": {"framing": 1})"), "evaluation.framing"));
-    EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "scale": 0})"),
-                         "subject.scale: expected a number > 0, got 0"));
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"high_weight": {"thirds": 1.5}})"),
-                         "planner.high_weight.thirds: expected a number in [0, 1], got 1.5"));
-    EXPECT_TRUE(contains(errorOf(R"("environment": {"underwater": {"water_color": [0, 2, 0]}})"),
-                         "environment.underwater.water_color[1]: expected a number in [0, 1]"));
+    expectRefusals({
+        {R"("planner": {"nodes": 1})", "planner.nodes: expected an integer in [2, 100000], got 1"},
+        {R"("camera": {"fov_deg": 180})", "camera.fov_deg: expected a number in (0, 180), got 180"},
+        {R"("render": {"size": [1280, 20000]})",
+         "render.size[1]: expected an integer in [1, 16384], got 20000"},
+        {R"("evaluation": {"size": [0, 240]})",
+         "evaluation.size[0]: expected an integer in [1, 16384], got 0"},
+        {R"("render": {"width": 640, "size": [640, 360]})",
+         "render.size: give either size or width and height, not both"},
+        {R"("evaluation": {"height": 0})",
+         "evaluation.height: expected an integer in [1, 16384], got 0"},
+        {R"("evaluation": {"framing_margin": 0.3})",
+         "evaluation.framing_margin: expected a number in [0, 0.25], got 0.3"},
+        {R"("evaluation": {"framing": 1})", "evaluation.framing"},
+        {R"("subject": {"model": "model.glb", "scale": 0})",
+         "subject.scale: expected a number > 0, got 0"},
+        {R"("planner": {"high_weight": {"thirds": 1.5}})",
+         "planner.high_weight.thirds: expected a number in [0, 1], got 1.5"},
+        {R"("environment": {"underwater": {"water_color": [0, 2, 0]}})",
+         "environment.underwater.water_color[1]: expected a number in [0, 1]"},
+    });
 }
 
 TEST_F(SceneFileTest, CrossFieldChecksNameTheField) {
-    EXPECT_TRUE(contains(errorOf(R"("orbit": {"radius_min": 30, "radius_max": 20})"),
-                         "scene.json: orbit.radius_max: 20 is less than radius_min 30"));
-    EXPECT_TRUE(contains(errorOf(R"("camera": {"height_min": 9, "height_max": 5})"),
-                         "camera.height_max: 5 is less than height_min 9"));
-    EXPECT_TRUE(contains(errorOf(R"("camera": {"height_max": 25})"),
-                         "camera.height_max: 25 is above orbit.max_height 20"));
-    EXPECT_TRUE(contains(errorOf(R"("camera": {"pitch_min_deg": 30, "pitch_max_deg": 10})"),
-                         "camera.pitch_max_deg: 10 is less than pitch_min_deg 30"));
-    EXPECT_TRUE(contains(errorOf(R"("planner": {"root_candidates": 500, "max_evaluations": 100})"),
-                         "planner.max_evaluations: 100 is less than root_candidates 500"));
-    EXPECT_TRUE(
-        contains(errorOf(R"("environment": {"underwater": {"seafloor_resolution": 0.001}})"),
-                 "environment.underwater.seafloor_resolution: too fine"));
-    EXPECT_TRUE(contains(errorOf(R"("render": {"fps": 1000, "seconds": 100000})"),
-                         "render.seconds: 100000 s at 1000 fps is more than"));
+    expectRefusals({
+        {R"("orbit": {"radius_min": 30, "radius_max": 20})",
+         "scene.json: orbit.radius_max: 20 is less than radius_min 30"},
+        {R"("camera": {"height_min": 9, "height_max": 5})",
+         "camera.height_max: 5 is less than height_min 9"},
+        {R"("camera": {"height_max": 25})", "camera.height_max: 25 is above orbit.max_height 20"},
+        {R"("camera": {"pitch_min_deg": 30, "pitch_max_deg": 10})",
+         "camera.pitch_max_deg: 10 is less than pitch_min_deg 30"},
+        {R"("planner": {"root_candidates": 500, "max_evaluations": 100})",
+         "planner.max_evaluations: 100 is less than root_candidates 500"},
+        {R"("environment": {"underwater": {"seafloor_resolution": 0.001}})",
+         "environment.underwater.seafloor_resolution: too fine"},
+        {R"("render": {"fps": 1000, "seconds": 100000})",
+         "render.seconds: 100000 s at 1000 fps is more than"},
+    });
 }
 
 // The image size as path.json's settings write it: two keys.

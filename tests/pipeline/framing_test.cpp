@@ -84,21 +84,28 @@ PathFile planPath(const RenderScene& scene, std::uint64_t seed = 7) {
     return makePathFile(plan.value(), scene, reference, request);
 }
 
+// Plans SCENE's 12 keyframes and counts, and records in the test's XML, the edges they touch.
+Touches plannedTouches(const RenderScene& scene, PathFile& path) {
+    path = planPath(scene);
+    EXPECT_EQ(path.keyframes.size(), 12u);
+    const Touches touches = edgeTouches(scene, path);
+    recordTouches(touches);
+    return touches;
+}
+
 // Measured with this test: without the framing term and the orbit fit the duck-like figure's
 // plan cuts its bottom off in 12 of 12 keyframes, with the term alone in 4, with the fit alone
 // and with both in none.
 TEST(Framing, ATallModelIsKeptWholeInTheVideoFrame) {
     const RenderScene scene = modelScene(testing::duckLikeModel());
-    const PathFile path = planPath(scene);
-    ASSERT_EQ(path.keyframes.size(), 12u);
-    const Touches touches = edgeTouches(scene, path);
+    PathFile path;
+    const Touches touches = plannedTouches(scene, path);
     EXPECT_LE(touches.bottom, 2);
     EXPECT_LE(touches.top, 2);
     EXPECT_LE(touches.sides, 2);
     int penalized = 0;
     for (const PathKeyframe& key : path.keyframes) penalized += key.framingPenalty > 0.0;
     EXPECT_LE(penalized, 2);
-    recordTouches(touches);
 }
 
 // At 4:3, where a long hull is hardest to keep whole (without the term and the fit: 2 of 12
@@ -106,12 +113,10 @@ TEST(Framing, ATallModelIsKeptWholeInTheVideoFrame) {
 TEST(Framing, AWideModelIsKeptWholeInTheVideoFrame) {
     const RenderScene scene =
         modelScene(testing::wideHullModel(), 960, 720, ellipseModelSettings());
-    const PathFile path = planPath(scene);
-    ASSERT_EQ(path.keyframes.size(), 12u);
-    const Touches touches = edgeTouches(scene, path);
+    PathFile path;
+    const Touches touches = plannedTouches(scene, path);
     EXPECT_LE(touches.sides, 2);
     EXPECT_LE(touches.bottom, 2);
-    recordTouches(touches);
 }
 
 // On the footprint track a long hull may run past the frame's sides (a pass along it), but
@@ -119,12 +124,10 @@ TEST(Framing, AWideModelIsKeptWholeInTheVideoFrame) {
 TEST(Framing, FootprintTrackCutsNeitherTopNorBottom) {
     const RenderScene scene = modelScene(testing::wideHullModel(), 960, 720);
     ASSERT_EQ(scene.settings().orbit.shape, OrbitShape::Footprint);
-    const PathFile path = planPath(scene);
-    ASSERT_EQ(path.keyframes.size(), 12u);
-    const Touches touches = edgeTouches(scene, path);
+    PathFile path;
+    const Touches touches = plannedTouches(scene, path);
     EXPECT_LE(touches.bottom, 2);
     EXPECT_LE(touches.top, 2);
-    recordTouches(touches);
 }
 
 TEST(Framing, TheModelOrbitLeavesRoomForTheWholeSubject) {

@@ -115,10 +115,7 @@ TEST(CriteriaTable, TheBaselinesArePlannerModesThatReportTheComboQuality) {
 }
 
 TEST(Objectives, QualityByCriterion) {
-    ViewScores scores;
-    scores.thirdsError = 0.1;
-    scores.normalsFraction = 0.3;
-    scores.weight = 1.2;
+    const ViewScores scores = viewScores(0.1, 0.3);  // weight 1.2
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Thirds).quality(scores), 0.9);
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Normals).quality(scores), 0.3);
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Combo).quality(scores), 1.2);
@@ -126,14 +123,11 @@ TEST(Objectives, QualityByCriterion) {
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Random).quality(scores), 1.2);
     EXPECT_EQ(objectiveOf(Criterion::Thirds).measure(scores), 0.1);
     EXPECT_EQ(objectiveOf(Criterion::Normals).measure(scores), 0.3);
-    EXPECT_EQ(objectiveOf(Criterion::Combo).measure(scores), 1.2);
+    EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Combo).measure(scores), 1.2);
 }
 
 TEST(Objectives, TheFramingPenaltyComesOffTheThirdsAndComboQualities) {
-    ViewScores scores;
-    scores.thirdsError = 0.1;
-    scores.normalsFraction = 0.2;
-    scores.weight = 1.1;
+    ViewScores scores = viewScores(0.1, 0.2);  // weight 1.1
     scores.framingPenalty = 0.5;
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Thirds).quality(scores), 0.4);
     EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Combo).quality(scores), 0.6);
@@ -143,7 +137,7 @@ TEST(Objectives, TheFramingPenaltyComesOffTheThirdsAndComboQualities) {
     EXPECT_TRUE(objectiveOf(Criterion::Combo).refinesFraming);
     EXPECT_FALSE(objectiveOf(Criterion::Normals).refinesFraming);
     scores.framingPenalty = 0.0;
-    EXPECT_EQ(objectiveOf(Criterion::Combo).quality(scores), 1.1);
+    EXPECT_DOUBLE_EQ(objectiveOf(Criterion::Combo).quality(scores), 1.1);
     // Never below the hard fail's 0.
     scores.framingPenalty = 1.0;
     EXPECT_EQ(objectiveOf(Criterion::Thirds).quality(scores), 0.0);

@@ -11,6 +11,7 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flypath::testing {
@@ -153,6 +154,11 @@ public:
         document["scene"] = 0;
     }
 
+    // PRIMITIVE as the model's one mesh, in its one node.
+    void setOnlyMesh(json primitive) {
+        setScene({addNode({{"mesh", addMesh(std::move(primitive))}})});
+    }
+
     void useExtension(const std::string& name, bool required) {
         document["extensionsUsed"].push_back(name);
         if (required) document["extensionsRequired"].push_back(name);
@@ -163,8 +169,7 @@ public:
         GltfBuilder builder;
         const int positions = builder.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
         const int indices = builder.addIndices<std::uint16_t>({0, 1, 2}, kUnsignedShort);
-        builder.addMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
-        builder.setScene({builder.addNode({{"mesh", 0}})});
+        builder.setOnlyMesh({{"attributes", {{"POSITION", positions}}}, {"indices", indices}});
         return builder;
     }
 
