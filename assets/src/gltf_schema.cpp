@@ -1,11 +1,15 @@
 #include "gltf_schema.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
+#include <string>
 
 #include "gltf_validate.h"
 
@@ -15,6 +19,42 @@ namespace {
 using nlohmann::json;
 
 // The extensions whose data flypath decodes: a malformed one is an error, not a warning.
+// What is wrong with a data: URI's payload (tinygltf would only repeat the whole URI, megabytes
+// of it), or nothing for a good one or a URI that is not a data: URI.
+std::optional<std::string> dataUriProblem(const std::string& uri) {
+    if (uri.rfind("data:", 0) != 0) return std::nullopt;
+    const std::size_t comma = uri.find(',');
+    if (comma == std::string::npos) return "a data URI without the ',' that begins its data";
+    if (comma < 7 || uri.compare(comma - 7, 7, ";base64") != 0) {
+        return "a data URI that is not base64 (\"" +
+               uri.substr(0, std::min<std::size_t>(comma, 60)) +
+               "\"): only ;base64 data URIs are read";
+    }
+    auto isBase64 = [](unsigned char c) { return std::isalnum(c) || c == '+' || c == '/'; };
+    std::size_t end = uri.size();
+    while (end > comma + 1 && uri.size() - end < 2 && uri[end - 1] == '=') --end;
+    for (std::size_t i = comma + 1; i < end; ++i) {
+        const unsigned char c = static_cast<unsigned char>(uri[i]);
+        if (!isBase64(c)) {
+            std::ostringstream what;
+            what << "the data URI's base64 has ";
+            if (std::isprint(c)) {
+                what << "'" << c << "'";
+            } else {
+                what << "byte " << int(c);
+            }
+            what << " at character " << i << " of " << uri.size()
+                 << ", which is not base64 (A-Z, a-z, 0-9, + and /)";
+            return what.str();
+        }
+    }
+    if ((uri.size() - comma - 1) % 4 == 1) {
+        return "the data URI's base64 is " + std::to_string(uri.size() - comma - 1) +
+               " characters long, which no whole number of bytes encodes to (cut short?)";
+    }
+    return std::nullopt;
+}
+
 bool isDecodedExtension(const std::string& name) {
     return name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression";
 }
@@ -427,7 +467,11 @@ private:
 
     void checkBuffer(json& buffer, const std::string& label) {
         checkCommon(buffer, label, Severity::Error);
-        checkString(buffer, "uri", label, false, Severity::Error);
+        if (checkString(buffer, "uri", label, false, Severity::Error)) {
+            if (auto broken = dataUriProblem(buffer["uri"].get<std::string>())) {
+                error(label + " uri: " + *broken);
+            }
+        }
         checkIntegerProperty(buffer, "byteLength", label, true, 1, Severity::Error);
         if (json* meshopt = extension(buffer, "EXT_meshopt_compression")) {
             checkBoolean(*meshopt, "fallback", label + " EXT_meshopt_compression", Severity::Error);
@@ -659,6 +703,11 @@ private:
         checkEnumString(image, "mimeType", label, false, {"image/jpeg", "image/png"},
                         Severity::Warning);
         std::optional<std::string> broken;
+        if (uri) {
+            if (auto problem = dataUriProblem(image["uri"].get<std::string>())) {
+                broken = label + " uri: " + *problem;
+            }
+        }
         if (uri && view) broken = label + " has both a uri and a bufferView";
         if (!uri && !view) broken = label + " has neither a uri nor a bufferView";
         if (view && !image.contains("mimeType"))
