@@ -10,9 +10,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
+#include <string>
 
 #include "assimp_import.h"
 #include "file_sandbox.h"
@@ -457,6 +461,45 @@ void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs:
     }
 }
 
+// Why Assimp refused an OBJ, in the file's terms: the first face corner that names no vertex
+// (by its line), or a file without faces. Nothing when the file has neither problem.
+std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) {
+    std::int64_t vertices = 0;
+    std::size_t faces = 0;
+    std::size_t line = 1;
+    for (std::size_t begin = 0; begin < bytes.size(); ++line) {
+        std::size_t end = begin;
+        while (end < bytes.size() && bytes[end] != '\n') ++end;
+        std::istringstream text(std::string(bytes.begin() + std::ptrdiff_t(begin),
+                                            bytes.begin() + std::ptrdiff_t(end)));
+        begin = end + 1;
+        std::string keyword;
+        text >> keyword;
+        if (keyword == "v") ++vertices;
+        if (keyword != "f") continue;
+        ++faces;
+        for (std::string corner; text >> corner;) {
+            const std::string number = corner.substr(0, corner.find('/'));
+            char* parsedTo = nullptr;
+            const long long index = std::strtoll(number.c_str(), &parsedTo, 10);
+            const std::string at = "line " + std::to_string(line) + ": face corner \"" + corner;
+            if (number.empty() || *parsedTo != '\0') return at + "\" is not a vertex number";
+            const std::int64_t vertex = index < 0 ? vertices + 1 + index : index;
+            if (index == 0 || vertex < 1 || vertex > vertices) {
+                return at + "\" names vertex " + std::to_string(index) + ", but " +
+                       std::to_string(vertices) +
+                       (vertices == 1 ? " vertex comes" : " vertices come") + " before it";
+            }
+        }
+    }
+    if (faces > 0) return std::nullopt;
+    if (vertices > 0) {
+        return "has " + std::to_string(vertices) +
+               " vertices but no faces (f lines): a point cloud? flypath renders triangles only";
+    }
+    return std::string("has no vertices and no faces (v and f lines): there is nothing to render");
+}
+
 }  // namespace
 
 Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
@@ -474,7 +517,6 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
                                options.allowExternalFiles);
         Expected<assimp::ImportedScene> scene = runAssimp(bytes, format, file, sandbox, options);
         if (!scene) return scene.error();
-        bytes = {};
         for (const assimp::OpenedFile& library : scene->opened) {
             if (library.refusal.find("not allowed") != std::string::npos) {
                 return fail(fileLabel,
@@ -482,9 +524,18 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             }
         }
         if (!scene->loaded) {
-            return fail(fileLabel, std::string("is not a valid ") + formatName(format) + " file (" +
-                                       scene->importerError + ")");
+            if (format == ModelFormat::Obj) {
+                if (std::optional<std::string> why = diagnoseObj(bytes)) {
+                    return fail(fileLabel, why->rfind("line ", 0) == 0
+                                               ? "is not a valid OBJ file: " + *why
+                                               : *why);
+                }
+            }
+            return fail(fileLabel, std::string("is not a valid ") + formatName(format) +
+                                       " file (Assimp's " + formatName(format) +
+                                       " importer: " + scene->importerError + ")");
         }
+        bytes = {};
         Model model;
         warnAboutLibraries(scene->opened, file, model);
         Builder builder(*scene, sandbox, fileLabel, options, model);

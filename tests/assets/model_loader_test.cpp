@@ -179,8 +179,20 @@ TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
     writeText(file, "v 0 0 0\nv 1 0 0\nl 1 2\n");
     expectErrorMentions(testing::modelLoadError(file), file, {"no triangles", "not supported"});
 
+    // In flypath's words, by line, not Assimp's.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"OBJ"});
+    expectErrorMentions(
+        testing::modelLoadError(file), file,
+        {"line 4: face corner \"9\" names vertex 9, but 3 vertices come before it"});
+    writeText(file, "v 0 0 0\nv 1 0 0\n# a comment\nf 1 2 x/1\n");
+    expectErrorMentions(testing::modelLoadError(file), file,
+                        {"line 4: face corner \"x/1\" is not a vertex number"});
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n");
+    expectErrorMentions(testing::modelLoadError(file), file, {"names vertex -4"});
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    expectErrorMentions(testing::modelLoadError(file), file, {"3 vertices but no faces"});
+    writeText(file, "# nothing but a comment\n");
+    expectErrorMentions(testing::modelLoadError(file), file, {"no vertices and no faces"});
 
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
     GltfLoadOptions options;
