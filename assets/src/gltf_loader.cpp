@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -744,6 +745,40 @@ mesh::Geometry decodePrimitive(const tinygltf::Model& document,
     return geometry;
 }
 
+// What the renderer would show wrongly, each said once for the primitive WHERE: COLOR_0 outside
+// [0, 1] (Assimp writes -1) is clamped, and normals of zero length (the Khronos validator's
+// ACCESSOR_VECTOR3_NON_UNIT) are left for the placement to compute from the faces.
+void repairAttributes(mesh::Geometry& geometry, const std::string& where,
+                      const std::function<void(const std::string&)>& warn) {
+    std::size_t clamped = 0;
+    for (glm::vec4& colour : geometry.colors) {
+        const glm::vec4 inRange = glm::clamp(colour, 0.0f, 1.0f);
+        // NaN fails every comparison: max(NaN, 0) is taken as 0 here.
+        const glm::vec4 fixed(
+            std::isnan(colour.x) ? 0.0f : inRange.x, std::isnan(colour.y) ? 0.0f : inRange.y,
+            std::isnan(colour.z) ? 0.0f : inRange.z, std::isnan(colour.w) ? 1.0f : inRange.w);
+        if (fixed != colour) {
+            colour = fixed;
+            ++clamped;
+        }
+    }
+    if (clamped > 0) {
+        warn(where + " has " + std::to_string(clamped) + " of its " +
+             std::to_string(geometry.colors.size()) +
+             " COLOR_0 values outside [0, 1]; clamped to [0, 1]");
+    }
+    std::size_t zeroLength = 0;
+    for (const glm::vec3& normal : geometry.normals) {
+        const double length = glm::length(glm::dvec3(normal));  // as the placement measures it
+        zeroLength += !(length > 1e-30) || !std::isfinite(length);
+    }
+    if (zeroLength > 0) {
+        warn(where + " has " + std::to_string(zeroLength) + " of its " +
+             std::to_string(geometry.normals.size()) +
+             " normals of zero length (or not finite); those are computed from the faces");
+    }
+}
+
 Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedImages& images,
                            const std::string& fileLabel, const GltfLoadOptions& options,
                            const glm::mat4& placement, std::vector<std::string> warnings) {
@@ -816,12 +851,13 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
                 uv.set = chosen->texCoord;
                 uv.transform = chosen->transform;
                 const std::string semantic = "TEXCOORD_" + std::to_string(uv.set);
-                if (uv.set != 0 && attributeAccessor(primitive, semantic.c_str()) < 0) {
+                if (attributeAccessor(primitive, semantic.c_str()) < 0) {
                     warn(where + " has no " + semantic + ", which material " +
                          std::to_string(material) + " baseColorTexture reads; shown untextured");
                 }
             }
             mesh::Geometry geometry = decodePrimitive(document, primitive, uv);
+            repairAttributes(geometry, where, warn);
             const std::uint64_t corners = cornerCountOf(document, primitive);
             if (primitive.mode == TINYGLTF_MODE_TRIANGLES && corners % 3 != 0) {
                 warn(where + " has " + std::to_string(corners) +

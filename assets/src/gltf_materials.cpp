@@ -1,10 +1,13 @@
 #include "gltf_materials.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "gltf_schema.h"
 #include "stb_image.h"
@@ -179,6 +182,22 @@ std::optional<glm::dmat3> textureTransform(const tinygltf::TextureInfo& info, in
     return matrix;
 }
 
+// A PNG's width and height from its IHDR chunk, or nothing for bytes that do not begin a PNG.
+std::optional<glm::ivec2> pngSize(const unsigned char* bytes, std::size_t byteCount) {
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (byteCount < 24 || std::memcmp(bytes, kSignature, 8) != 0 ||
+        std::memcmp(bytes + 12, "IHDR", 4) != 0) {
+        return std::nullopt;
+    }
+    auto big32 = [&](std::size_t at) {
+        return std::uint32_t(bytes[at]) << 24 | std::uint32_t(bytes[at + 1]) << 16 |
+               std::uint32_t(bytes[at + 2]) << 8 | std::uint32_t(bytes[at + 3]);
+    };
+    const std::uint32_t width = big32(16), height = big32(20);
+    constexpr std::uint32_t kLargest = std::numeric_limits<int>::max();
+    return glm::ivec2(int(std::min(width, kLargest)), int(std::min(height, kLargest)));
+}
+
 }  // namespace
 
 float srgbToLinear(float encoded) {
@@ -215,15 +234,27 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
     int width = 0;
     int height = 0;
     int channels = 0;
-    if (!stbi_info_from_memory(bytes, size, &width, &height, &channels)) {
-        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
-        return -1;
+    const bool known = stbi_info_from_memory(bytes, size, &width, &height, &channels) != 0;
+    if (!known) {
+        // stb refuses a PNG over 2^30 bytes decoded before it gives its size; the limit below
+        // names such an image as it names any other too large.
+        const std::optional<glm::ivec2> png = pngSize(bytes, byteCount);
+        if (!png) {
+            warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
+            return -1;
+        }
+        width = png->x;
+        height = png->y;
     }
     if (width > options.maxTextureDimension || height > options.maxTextureDimension) {
         return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(width) + "x" +
                                std::to_string(height) +
                                ", larger than the limit maxTextureDimension (" +
                                std::to_string(options.maxTextureDimension) + ")");
+    }
+    if (!known) {
+        warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
+        return -1;
     }
     Texture texture;
     const bool sixteenBit = stbi_is_16_bit_from_memory(bytes, size) != 0;

@@ -599,6 +599,17 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
     options.maxTextureDimension = 1;
     expectErrorMentions(testing::gltfLoadError(image, options), image,
                         {"image 0", "maxTextureDimension (1)"});
+
+    // A PNG too large for the decoder even to give its size (60000x60000 RGBA is 14 GB) meets
+    // the same limit, not a "could not be decoded" warning.
+    std::vector<unsigned char> huge = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
+                                       0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+    for (unsigned char byte : {0, 0, 0xea, 0x60, 0, 0, 0xea, 0x60, 8, 6, 0, 0, 0, 0, 0, 0, 0}) {
+        huge.push_back(byte);  // 60000 x 60000, 8-bit RGBA, then a CRC nothing checks
+    }
+    textured.document["images"][0]["uri"] = "data:image/png;base64," + base64(huge);
+    expectErrorMentions(testing::gltfLoadError(textured.writeGltf(image)), image,
+                        {"image 0 is 60000x60000", "maxTextureDimension (16384)"});
 }
 
 // ---- Material mistakes load, with a warning. ----
@@ -634,6 +645,80 @@ TEST(GltfLoaderMaterials, UndecodableImageAndBadMaterialIndexWarn) {
     EXPECT_EQ(badIndex->meshes[0].material, -1);
     ASSERT_FALSE(badIndex->warnings.empty());
     EXPECT_NE(badIndex->warnings[0].find("material 3"), std::string::npos);
+}
+
+TEST(GltfLoaderMaterials, ATextureWithoutTexcoord0Warns) {
+    TempDir dir;
+    GltfBuilder builder =
+        texturedTriangle({{"uri", "data:image/png;base64," + base64(pngBytes(2, 2, kTexels))}});
+    builder.document["meshes"][0]["primitives"][0]["attributes"].erase("TEXCOORD_0");
+    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
+    ASSERT_TRUE(model) << model.error().message;
+    ASSERT_EQ(model->warnings.size(), 1u);
+    EXPECT_NE(model->warnings[0].find("mesh 0 primitive 0 has no TEXCOORD_0"), std::string::npos)
+        << model->warnings[0];
+    EXPECT_NE(model->warnings[0].find("shown untextured"), std::string::npos);
+}
+
+// ---- Vertex attributes the renderer would show wrongly are repaired, with a warning. ----
+
+TEST(GltfLoaderAttributes, ColoursOutsideZeroToOneAreClampedWithAWarning) {
+    TempDir dir;
+    GltfBuilder builder = GltfBuilder::triangle();
+    const std::vector<float> colours = {-1, 0.5f, 2, 1, 0.25f, 0.5f, 0.75f, 1, 0, 1, 0, 1};
+    builder.document["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] =
+        builder.addAccessor(builder.addView(colours), kFloat, 3, "VEC4");
+    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
+    ASSERT_TRUE(model) << model.error().message;
+    ASSERT_EQ(model->warnings.size(), 1u);
+    EXPECT_NE(model->warnings[0].find("1 of its 3 COLOR_0 values outside [0, 1]; clamped"),
+              std::string::npos)
+        << model->warnings[0];
+    const TriangleMesh& mesh = model->meshes.at(0);
+    ASSERT_EQ(mesh.colors.size(), 3u);
+    EXPECT_EQ(mesh.colors[0], glm::vec4(0, 0.5f, 1, 1));
+    EXPECT_EQ(mesh.colors[1], glm::vec4(0.25f, 0.5f, 0.75f, 1));
+}
+
+TEST(GltfLoaderAttributes, ZeroLengthNormalsAreComputedWithAWarning) {
+    TempDir dir;
+    GltfBuilder builder = GltfBuilder::triangle();
+    // The triangle lies in z = 0 and faces +z; vertex 1's normal is (0, 0, 0).
+    builder.document["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
+        builder.addVec3({{0, 0, 1}, {0, 0, 0}, {0, 0, 1}});
+    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
+    ASSERT_TRUE(model) << model.error().message;
+    ASSERT_EQ(model->warnings.size(), 1u);
+    EXPECT_NE(model->warnings[0].find("1 of its 3 normals of zero length"), std::string::npos)
+        << model->warnings[0];
+    EXPECT_NE(model->warnings[0].find("computed from the faces"), std::string::npos);
+    for (const glm::vec3& normal : model->meshes.at(0).normals) {
+        EXPECT_EQ(normal, glm::vec3(0, 0, 1));
+    }
+}
+
+TEST(GltfLoaderValidation, ABadDataUriIsNamedWithThePositionNotRepeated) {
+    TempDir dir;
+    GltfBuilder builder = GltfBuilder::triangle();
+    // A second buffer of 2 MB: its URI is 2.8 MB of base64.
+    const std::vector<unsigned char> large(2u << 20, 0);
+    std::string uri = "data:application/octet-stream;base64," + base64(large);
+    const std::size_t bad = uri.find(',') + 1000;
+    uri[bad] = '!';
+    builder.extraBuffers.push_back({{"byteLength", large.size()}, {"uri", uri}});
+    const auto file = builder.writeGltf(dir / "model.gltf");
+    const std::string message = testing::gltfLoadError(file);
+    const std::string where = "'!' at character " + std::to_string(bad);
+    expectErrorMentions(message, file, {"buffer 1 uri", where.c_str(), "not base64"});
+    EXPECT_LT(message.size(), 300u) << message.substr(0, 300);
+
+    uri[bad] = 'A';
+    uri.pop_back();
+    uri.pop_back();
+    uri.pop_back();  // cut short: a length no bytes encode to
+    builder.extraBuffers.back()["uri"] = uri;
+    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
+                        {"buffer 1 uri", "cut short"});
 }
 
 }  // namespace
