@@ -32,6 +32,9 @@ find_package(assimp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(webp REQUIRED IMPORTED_TARGET libwebp)
+pkg_check_modules(avif REQUIRED IMPORTED_TARGET libavif)
 
 # Warnings live in one INTERFACE target that every project target links privately.
 add_library(flypath_warnings INTERFACE)

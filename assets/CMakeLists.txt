@@ -1,5 +1,6 @@
 # Every file format flypath reads or writes: glTF (validated; Draco and meshopt decoded), OBJ,
-# PLY, STL, FBX, COLLADA, 3DS and OFF in (through Assimp), scene JSON, path.json, PNG/EXR.
+# PLY, STL, FBX, COLLADA, 3DS and OFF in (through Assimp), WebP and AVIF textures, scene JSON,
+# path.json, PNG/EXR.
 # Third-party parsers stay private to this module.
 # Written too: the camera animation as glTF, and a frame folder's manifest.
 flypath_module(assets
@@ -8,10 +9,10 @@ flypath_module(assets
           src/model_loader.cpp src/model_format.cpp src/assimp_loader.cpp src/assimp_import.cpp
           src/isolated_process.cpp src/ply_scan.cpp src/scene_file.cpp
           src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
-          src/gltf_camera.cpp src/frame_manifest.cpp
+          src/gltf_camera.cpp src/frame_manifest.cpp src/texture_codecs.cpp
   PUBLIC flypath::core
   PRIVATE OpenImageIO::OpenImageIO TBB::tbb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt stb
-          draco::draco meshoptimizer::meshoptimizer assimp::assimp)
+          draco::draco meshoptimizer::meshoptimizer assimp::assimp PkgConfig::webp PkgConfig::avif)
 target_compile_definitions(flypath_assets PRIVATE
   FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"
   FLYPATH_INSTALL_SCENES_DIR="${FLYPATH_INSTALL_SCENES_DIR}")

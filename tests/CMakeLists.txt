@@ -38,8 +38,10 @@ foreach(module core assets renderer scoring planner pipeline report scenes cli)
   flypath_module_tests(${module})
 endforeach()
 
-# The format tests write Draco- and meshopt-compressed files with the libraries' own encoders.
-target_link_libraries(flypath_assets_tests PRIVATE draco::draco meshoptimizer::meshoptimizer)
+# The format tests write Draco- and meshopt-compressed files, and WebP and AVIF textures, with the
+# libraries' own encoders.
+target_link_libraries(flypath_assets_tests PRIVATE draco::draco meshoptimizer::meshoptimizer
+                      PkgConfig::webp PkgConfig::avif)
 
 # The fuzz targets' bodies (fuzz/*_target.cpp): the fuzz_regression_test.cpp files replay the
 # stored findings (data/fuzz/TARGET/) through them, exactly as libFuzzer ran them.

@@ -11,6 +11,7 @@
 
 #include "gltf_schema.h"
 #include "stb_image.h"
+#include "texture_codecs.h"
 
 namespace flypath::gltf {
 namespace {
@@ -70,7 +71,7 @@ private:
                  " textures; using no texture");
             return {};
         }
-        const int image = document_.textures[info.index].source;
+        const int image = imageOfTexture(document_.textures[info.index]);
         if (image < 0 || static_cast<std::size_t>(image) >= document_.images.size()) {
             warn(textureLabel + ": texture " + std::to_string(info.index) +
                  " has no usable image (source " + std::to_string(image) + "); using no texture");
@@ -80,6 +81,18 @@ private:
         if (!texture) return texture.error();
         material.baseColorTexture = *texture;
         return {};
+    }
+
+    // The image a texture reads: its EXT_texture_webp or EXT_texture_avif source when it has
+    // one (its plain source is then a fallback for viewers without them), else its source.
+    static int imageOfTexture(const tinygltf::Texture& texture) {
+        for (const char* name : {"EXT_texture_avif", "EXT_texture_webp"}) {
+            auto it = texture.extensions.find(name);
+            if (it == texture.extensions.end() || !it->second.IsObject()) continue;
+            const tinygltf::Value& source = it->second.Get("source");
+            if (source.IsInt() || source.IsNumber()) return source.GetNumberAsInt();
+        }
+        return texture.source;
     }
 
     ByteSpan encodedBytes(int imageIndex) const {
@@ -198,6 +211,18 @@ std::optional<glm::ivec2> pngSize(const unsigned char* bytes, std::size_t byteCo
     return glm::ivec2(int(std::min(width, kLargest)), int(std::min(height, kLargest)));
 }
 
+// The one rule for a texture's size, whatever decodes it.
+std::optional<Error> sizeLimitError(glm::ivec2 size, const std::string& label,
+                                    const std::string& fileLabel, const GltfLoadOptions& options) {
+    if (size.x <= options.maxTextureDimension && size.y <= options.maxTextureDimension) {
+        return std::nullopt;
+    }
+    return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(size.x) + "x" +
+                           std::to_string(size.y) +
+                           ", larger than the limit maxTextureDimension (" +
+                           std::to_string(options.maxTextureDimension) + ")");
+}
+
 }  // namespace
 
 float srgbToLinear(float encoded) {
@@ -234,6 +259,25 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
     int width = 0;
     int height = 0;
     int channels = 0;
+    const CodedImage coded = codedImageOf(bytes, byteCount);
+    if (coded != CodedImage::Other) {
+        std::string failure;
+        const std::optional<glm::ivec2> header = codedImageSize(coded, bytes, byteCount, failure);
+        if (!header) {
+            warn(label + " could not be decoded (" + failure + "); using no texture");
+            return -1;
+        }
+        if (auto limit = sizeLimitError(*header, label, fileLabel, options)) return *limit;
+        std::vector<unsigned char> rgba;
+        if (!decodeCodedImage(coded, bytes, byteCount, *header, rgba, failure)) {
+            warn(label + " could not be decoded (" + failure + "); using no texture");
+            return -1;
+        }
+        Texture texture;
+        fillTexture(texture, header->x, header->y, rgba.data(), 255.0f);
+        model.textures.push_back(std::move(texture));
+        return static_cast<int>(model.textures.size() - 1);
+    }
     const bool known = stbi_info_from_memory(bytes, size, &width, &height, &channels) != 0;
     if (!known) {
         // stb refuses a PNG over 2^30 bytes decoded before it gives its size; the limit below
@@ -246,12 +290,7 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
         width = png->x;
         height = png->y;
     }
-    if (width > options.maxTextureDimension || height > options.maxTextureDimension) {
-        return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(width) + "x" +
-                               std::to_string(height) +
-                               ", larger than the limit maxTextureDimension (" +
-                               std::to_string(options.maxTextureDimension) + ")");
-    }
+    if (auto limit = sizeLimitError({width, height}, label, fileLabel, options)) return *limit;
     if (!known) {
         warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
         return -1;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <optional>
@@ -694,14 +695,30 @@ private:
         checkIndex(texture, "sampler", label, "samplers", Severity::Warning);
         checkIndex(texture, "source", label, "images", Severity::Warning, false,
                    "the texture has no image");
+        for (const char* name : {"EXT_texture_webp", "EXT_texture_avif"}) {
+            if (json* coded = extension(texture, name)) {
+                checkIndex(*coded, "source", label + " " + name, "images", Severity::Warning, false,
+                           "the texture reads its plain source");
+            }
+        }
     }
 
     void checkImage(json& image, const std::string& label) {
         checkCommon(image, label, Severity::Warning);
         const bool uri = checkString(image, "uri", label, false, Severity::Warning);
         const bool view = checkIndex(image, "bufferView", label, "bufferViews", Severity::Warning);
-        checkEnumString(image, "mimeType", label, false, {"image/jpeg", "image/png"},
-                        Severity::Warning);
+        checkEnumString(image, "mimeType", label, false,
+                        {"image/jpeg", "image/png", "image/webp", "image/avif"}, Severity::Warning);
+        if (uri) {
+            // tinygltf decodes data URIs of the image types glTF 2.0 began with only.
+            std::string& text = image["uri"].get_ref<std::string&>();
+            for (const char* prefix : {"data:image/webp;base64,", "data:image/avif;base64,"}) {
+                if (text.rfind(prefix, 0) == 0) {
+                    text.replace(0, std::strlen(prefix), "data:application/octet-stream;base64,");
+                    result_.modified = true;
+                }
+            }
+        }
         std::optional<std::string> broken;
         if (uri) {
             if (auto problem = dataUriProblem(image["uri"].get<std::string>())) {
