@@ -24,6 +24,7 @@
 #include "file_sandbox.h"
 #include "flypath/core/large_array.h"
 #include "gltf_compression.h"
+#include "gltf_instancing.h"
 #include "gltf_materials.h"
 #include "gltf_schema.h"
 #include "gltf_validate.h"
@@ -521,7 +522,16 @@ std::vector<MeshInstance> collectInstances(const tinygltf::Model& document,
         stack.pop_back();
         const tinygltf::Node& node = document.nodes[nodeIndex];
         const glm::dmat4 worldFromNode = worldFromParent * parentFromNode(node);
-        if (node.mesh >= 0) instances.push_back({nodeIndex, node.mesh, worldFromNode});
+        if (const auto instancing =
+                node.mesh >= 0 ? gltf::instancingOf(document, node) : std::nullopt) {
+            for (std::size_t i = 0; i < instancing->count; ++i) {
+                instances.push_back(
+                    {nodeIndex, node.mesh,
+                     worldFromNode * gltf::nodeFromInstance(document, *instancing, i)});
+            }
+        } else if (node.mesh >= 0) {
+            instances.push_back({nodeIndex, node.mesh, worldFromNode});
+        }
         if (named && !node.name.empty()) named->push_back({node.name, glm::vec3(worldFromNode[3])});
         for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) {
             stack.emplace_back(*child, worldFromNode);

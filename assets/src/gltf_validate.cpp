@@ -13,6 +13,8 @@
 #include <string_view>
 #include <type_traits>
 
+#include "gltf_instancing.h"
+
 namespace flypath::gltf {
 namespace {
 
@@ -537,6 +539,7 @@ private:
                     return fail(label + " has a rotation quaternion of length 0");
                 }
             }
+            if (auto s = checkInstancing(model_, node, label, fileLabel_, options_); !s) return s;
             for (int child : node.children) {
                 if (child < 0 || static_cast<std::size_t>(child) >= nodeCount) {
                     return fail(label + " has child " + std::to_string(child) + ", but there are " +
@@ -702,7 +705,8 @@ std::uint64_t elementByteSize(int componentType, int accessorType) {
 bool isSupportedRequiredExtension(const std::string& name) {
     return name == "KHR_mesh_quantization" || name == "KHR_draco_mesh_compression" ||
            name == "EXT_meshopt_compression" || name == "KHR_texture_transform" ||
-           name == "EXT_texture_webp" || name == "EXT_texture_avif";
+           name == "EXT_texture_webp" || name == "EXT_texture_avif" ||
+           name == "EXT_mesh_gpu_instancing";
 }
 
 Status validateModel(const tinygltf::Model& model, const std::string& fileLabel,

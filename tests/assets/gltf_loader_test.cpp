@@ -458,11 +458,11 @@ TEST(GltfLoaderValidation, SceneWithoutTriangles) {
 TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
     TempDir dir;
     GltfBuilder builder = GltfBuilder::triangle();
-    builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "EXT_mesh_gpu_instancing"};
-    builder.document["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+    builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_variants"};
+    builder.document["extensionsRequired"] = {"KHR_materials_variants"};
     const auto file = builder.writeGltf(dir / "model.gltf");
     expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"EXT_mesh_gpu_instancing", "extensionsRequired"});
+                        {"KHR_materials_variants", "extensionsRequired"});
 
     // Used, not required: material-only extensions are ignored.
     builder.document.erase("extensionsRequired");

@@ -277,11 +277,11 @@ TEST(GltfSchema, AGlbWithASchemaWarningStillReadsItsBinChunk) {
 TEST(GltfSchema, UnsupportedRequiredExtensionsAreNamedAndUnknownUsedOnesWarn) {
     TempDir dir;
     GltfBuilder builder = GltfBuilder::triangle();
-    builder.useExtension("EXT_mesh_gpu_instancing", true);
+    builder.useExtension("KHR_materials_variants", true);
     const auto file = builder.writeGltf(dir / "model.gltf");
     Expected<Model> model = loadGltf(file);
     ASSERT_FALSE(model);
-    EXPECT_NE(model.error().message.find("requires extension EXT_mesh_gpu_instancing"),
+    EXPECT_NE(model.error().message.find("requires extension KHR_materials_variants"),
               std::string::npos)
         << model.error().message;
 
@@ -296,7 +296,7 @@ TEST(GltfSchema, UnsupportedRequiredExtensionsAreNamedAndUnknownUsedOnesWarn) {
     model = loadGltf(builder.writeGltf(file));
     ASSERT_TRUE(model) << model.error().message;
     ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("EXT_mesh_gpu_instancing"), std::string::npos);
+    EXPECT_NE(model->warnings[0].find("KHR_materials_variants"), std::string::npos);
     EXPECT_NE(model->warnings[0].find("ignores"), std::string::npos) << model->warnings[0];
 }
 
