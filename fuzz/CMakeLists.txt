@@ -29,7 +29,8 @@ target_compile_definitions(fuzz_formats PRIVATE FLYPATH_FUZZ_EXTENSION=".model")
 # Writes the compressed glTF seeds (Draco and meshopt data need their encoders).
 add_executable(fuzz_compressed_seeds compressed_seeds.cpp)
 target_link_libraries(fuzz_compressed_seeds PRIVATE flypath::warnings draco::draco
-                      meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json glm::glm)
+                      meshoptimizer::meshoptimizer nlohmann_json::nlohmann_json glm::glm
+                      PkgConfig::webp PkgConfig::avif)
 # It builds the documents with the tests' glTF builder (tests/support/gltf_builder.h).
 target_include_directories(fuzz_compressed_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 flypath_fuzzer(fuzz_scene_file scene_file_fuzzer.cpp scene_file_target.cpp)

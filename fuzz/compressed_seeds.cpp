@@ -1,11 +1,14 @@
 // Writes the glTF fuzzers' compressed seeds: a small grid as KHR_draco_mesh_compression (both
 // Draco methods) and as EXT_meshopt_compression (every mode, the octahedral and exponential
-// filters, a fallback buffer), each as .gltf and .glb. Python cannot write these (they need the
-// libraries' encoders), so scripts/fuzz.sh builds and runs this next to fuzz_seeds.py.
+// filters, a fallback buffer), and a textured quad whose texture is WebP or AVIF, each as .gltf
+// and .glb. Python cannot write these (they need the libraries' encoders), so scripts/fuzz.sh
+// builds and runs this next to fuzz_seeds.py.
 //   fuzz_compressed_seeds OUT_DIR   (writes OUT_DIR/gltf_text/*.gltf, OUT_DIR/gltf_binary/*.glb)
+#include <avif/avif.h>
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 #include <meshoptimizer.h>
+#include <webp/encode.h>
 
 #include <cmath>
 #include <cstdint>
@@ -138,6 +141,66 @@ void writeMeshopt(const fs::path& out, const Grid& g, const char* indexMode,
 
 }  // namespace
 
+// A 4x4 gradient, encoded.
+std::vector<unsigned char> gradientRgba() {
+    std::vector<unsigned char> rgba;
+    for (int y = 0; y < 4; ++y) {
+        for (int x = 0; x < 4; ++x) {
+            rgba.insert(rgba.end(), {static_cast<unsigned char>(60 * x),
+                                     static_cast<unsigned char>(60 * y), 200, 255});
+        }
+    }
+    return rgba;
+}
+
+std::vector<unsigned char> webp(const std::vector<unsigned char>& rgba) {
+    std::uint8_t* out = nullptr;
+    const std::size_t size = WebPEncodeRGBA(rgba.data(), 4, 4, 16, 80.0f, &out);
+    std::vector<unsigned char> bytes(out, out + size);
+    WebPFree(out);
+    return bytes;
+}
+
+std::vector<unsigned char> avif(const std::vector<unsigned char>& rgba) {
+    avifImage* image = avifImageCreate(4, 4, 8, AVIF_PIXEL_FORMAT_YUV420);
+    avifRGBImage rgb;
+    avifRGBImageSetDefaults(&rgb, image);
+    rgb.format = AVIF_RGB_FORMAT_RGBA;
+    rgb.pixels = const_cast<std::uint8_t*>(rgba.data());
+    rgb.rowBytes = 16;
+    avifImageRGBToYUV(image, &rgb);
+    avifEncoder* encoder = avifEncoderCreate();
+    encoder->speed = AVIF_SPEED_FASTEST;
+    avifRWData output = AVIF_DATA_EMPTY;
+    std::vector<unsigned char> bytes;
+    if (avifEncoderWrite(encoder, image, &output) == AVIF_RESULT_OK) {
+        bytes.assign(output.data, output.data + output.size);
+    }
+    avifRWDataFree(&output);
+    avifEncoderDestroy(encoder);
+    avifImageDestroy(image);
+    return bytes;
+}
+
+// A quad textured through EXTENSION with image 1 (ENCODED, MIME); image 0 is a PNG fallback.
+void writeCodedTexture(const fs::path& out, const char* extension,
+                       const std::vector<unsigned char>& encoded, const char* mime,
+                       const std::string& name) {
+    GltfBuilder builder = GltfBuilder::triangle();
+    json& primitive = builder.document["meshes"][0]["primitives"][0];
+    primitive["attributes"]["TEXCOORD_0"] = builder.addVec2({{0, 0}, {1, 0}, {0, 1}});
+    primitive["material"] = 0;
+    builder.document["images"] =
+        json::array({{{"uri", "data:image/png;base64," + base64(pngBytes(4, 4, gradientRgba()))}},
+                     {{"bufferView", builder.addView(encoded)}, {"mimeType", mime}}});
+    builder.document["textures"] =
+        json::array({{{"source", 0}, {"extensions", {{extension, {{"source", 1}}}}}}});
+    builder.document["materials"] =
+        json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+    builder.useExtension(extension, false);
+    write(out, name, builder);
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         std::fprintf(stderr, "usage: fuzz_compressed_seeds OUT_DIR\n");
@@ -149,5 +212,7 @@ int main(int argc, char** argv) {
     writeDraco(out, g, draco::MESH_SEQUENTIAL_ENCODING, "draco_sequential");
     writeMeshopt(out, g, "TRIANGLES", "meshopt_triangles");
     writeMeshopt(out, g, "INDICES", "meshopt_indices");
+    writeCodedTexture(out, "EXT_texture_webp", webp(gradientRgba()), "image/webp", "texture_webp");
+    writeCodedTexture(out, "EXT_texture_avif", avif(gradientRgba()), "image/avif", "texture_avif");
     return 0;
 }

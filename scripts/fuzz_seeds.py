@@ -143,6 +143,19 @@ def models():
         {"attributes": {"POSITION": pos}, "mode": 6}]}],
         "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})
     out.append(("strip_and_fan", doc, b))
+
+    b = Builder()
+    pos = b.accessor("f", 5126, "VEC3", [(0, 0, 0), (1, 0, 0), (0, 1, 0)], minmax=True)
+    moves = b.accessor("f", 5126, "VEC3", [(0, 0, 0), (2, 0, 0), (0, 0, 2)])
+    turns = b.accessor("f", 5126, "VEC4", [(0, 0, 0, 1), (0, 0.7071, 0, 0.7071), (0, 0, 0, 1)])
+    scales = b.accessor("f", 5126, "VEC3", [(1, 1, 1), (0.5, 0.5, 0.5), (2, 2, 2)])
+    doc = b.document({"meshes": [{"primitives": [{"attributes": {"POSITION": pos}}]}],
+                      "nodes": [{"mesh": 0, "extensions": {"EXT_mesh_gpu_instancing": {
+                          "attributes": {"TRANSLATION": moves, "ROTATION": turns,
+                                         "SCALE": scales}}}}],
+                      "extensionsUsed": ["EXT_mesh_gpu_instancing"],
+                      "extensionsRequired": ["EXT_mesh_gpu_instancing"]})
+    out.append(("instanced", doc, b))
     return out
 
 
@@ -223,7 +236,9 @@ GLTF_KEYS = ["asset", "version", "generator", "scene", "scenes", "nodes", "child
              "NONE", "fallback", "filter", "offset", "TEXCOORD_1", "extensions", "name",
              "extras", "5120", "5121", "5122", "5123", "5125", "5126", "34962", "34963",
              "data:application/octet-stream;base64,", "data:image/png;base64,", "model.gltf",
-             "image/png", "image/jpeg", "../", "%2e%2e/", "/etc/passwd"]
+             "image/png", "image/jpeg", "../", "%2e%2e/", "/etc/passwd", "EXT_mesh_gpu_instancing",
+             "TRANSLATION", "ROTATION", "SCALE", "EXT_texture_webp", "EXT_texture_avif",
+             "image/webp", "image/avif", "data:image/webp;base64,", "RIFF", "WEBP", "ftypavif"]
 SCENE_KEYS = ["description", "seed", "subject", "model", "wreck.glb", "translation",
               "rotation_deg", "scale", "place_on_ground", "environment", "underwater", "studio",
               "type", "water_color", "fog_density", "absorption", "seafloor_extent",
