@@ -12,11 +12,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "assimp_import.h"
 #include "file_sandbox.h"
@@ -164,6 +166,72 @@ Status checkOff(const std::vector<unsigned char>& bytes, const std::string& file
     return {};
 }
 
+// An ASCII FBX's object connections (`C: "OO",child,parent`) must form a forest: Assimp's
+// converter follows them recursively, and a cycle (an object its own parent, say) overflowed
+// its stack (fuzz_formats). A binary FBX's cycles are left to the import's child process.
+Status checkFbxConnections(const std::vector<unsigned char>& bytes, const std::string& fileLabel) {
+    static constexpr char kBinary[] = "Kaydara FBX Binary";
+    if (bytes.size() >= sizeof kBinary - 1 &&
+        std::memcmp(bytes.data(), kBinary, sizeof kBinary - 1) == 0) {
+        return {};
+    }
+    const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    // A decimal integer at `i`, moving `i` past it.
+    auto integer = [&](std::size_t& i) -> std::optional<long long> {
+        const bool negative = i < text.size() && text[i] == '-';
+        if (negative) ++i;
+        const std::size_t first = i;
+        long long value = 0;
+        while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) &&
+               i - first < 18) {
+            value = 10 * value + (text[i++] - '0');
+        }
+        if (i == first) return std::nullopt;
+        return negative ? -value : value;
+    };
+    std::map<long long, std::vector<long long>> parents;
+    for (std::size_t at = text.find("C:"); at != std::string_view::npos;
+         at = text.find("C:", at + 2)) {
+        std::size_t i = at + 2;
+        while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+        if (text.compare(i, 5, "\"OO\",") != 0 && text.compare(i, 5, "\"OP\",") != 0) continue;
+        i += 5;
+        const std::optional<long long> child = integer(i);
+        if (!child || i >= text.size() || text[i++] != ',') continue;
+        if (const std::optional<long long> parent = integer(i)) {
+            parents[*child].push_back(*parent);
+        }
+    }
+    // Depth-first from every object; an object met again on the current path closes a cycle.
+    std::map<long long, int> state;  // 1: on the path, 2: done
+    for (const auto& [start, unused] : parents) {
+        if (state[start] != 0) continue;
+        std::vector<std::pair<long long, std::size_t>> path{{start, 0}};
+        state[start] = 1;
+        while (!path.empty()) {
+            auto& [object, next] = path.back();
+            const auto it = parents.find(object);
+            if (it == parents.end() || next == it->second.size()) {
+                state[object] = 2;
+                path.pop_back();
+                continue;
+            }
+            const long long parent = it->second[next++];
+            if (state[parent] == 1) {
+                return fail(fileLabel, "its connections form a cycle (object " +
+                                           std::to_string(object) + " is connected under " +
+                                           std::to_string(parent) +
+                                           ", which is connected under it): not a valid FBX file");
+            }
+            if (state[parent] == 0) {
+                state[parent] = 1;
+                path.emplace_back(parent, 0);
+            }
+        }
+    }
+    return {};
+}
+
 // What the format's own header or lines say, before Assimp allocates for it. FBX, COLLADA and
 // 3DS state no totals; their import is bounded by the child process's limits, and the
 // triangles it returns are counted against the limit.
@@ -192,6 +260,8 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
         }
         case ModelFormat::Off:
             return checkOff(bytes, fileLabel, options);
+        case ModelFormat::Fbx:
+            return checkFbxConnections(bytes, fileLabel);
         default:
             return {};
     }

@@ -130,6 +130,17 @@ TEST(ModelFormat, StlAndOffCountsAreCheckedBeforeAssimpReadsThem) {
     expectMentions(testing::modelLoadError(fbx, options), fbx, {"maxFileBytes (100)"});
     writeModelBytes(fbx, "");
     expectMentions(testing::modelLoadError(fbx), fbx, {"is empty"});
+    // Connections in a cycle (Assimp followed them until its stack ran out): a model its own
+    // parent, and two models each the other's.
+    std::string cyclic = fbxTriangle();
+    cyclic.replace(cyclic.find("\"OO\",2000,0"), 13, "\"OO\",2000,2000");
+    writeModelBytes(fbx, cyclic);
+    expectMentions(testing::modelLoadError(fbx), fbx,
+                   {"connections form a cycle", "object 2000 is connected under 2000"});
+    cyclic = fbxTriangle();
+    cyclic.replace(cyclic.find("\"OO\",2000,0"), 13, "\"OO\",2000,1000");
+    writeModelBytes(fbx, cyclic);
+    expectMentions(testing::modelLoadError(fbx), fbx, {"connections form a cycle"});
 }
 
 TEST(ModelFormat, BrokenFilesOfEachFormatAreErrorsNamingTheFormat) {
