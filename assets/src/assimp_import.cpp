@@ -44,10 +44,9 @@ std::optional<std::string> guardLibrary(std::vector<unsigned char>& bytes) {
     return std::nullopt;
 }
 
-// Every file Assimp opens: the model from the bytes the caller read (for OBJ once: a later open
-// of the same name is a material library naming the model; other importers open the model more
-// than once), anything else read whole (at most maxFileBytes) through the sandbox, or refused
-// with the reason kept for the caller.
+// Every file Assimp opens: the model from the bytes the caller read (for OBJ, later opens of the
+// same name as a material library would be read, guarded), anything else read whole (at most
+// maxFileBytes) through the sandbox, or refused with the reason kept for the caller.
 class SandboxIOSystem : public Assimp::IOSystem {
 public:
     SandboxIOSystem(const std::vector<unsigned char>& model, std::string modelName,
@@ -73,6 +72,18 @@ public:
             return stream(model_);
         }
         std::vector<unsigned char> bytes;
+        if (file == modelName_) {
+            // Assimp's OBJ importer opens the model twice (its CanRead searches the header
+            // first): the later opens get the caller's bytes too (which may have been changed,
+            // assimp_loader.cpp), guarded as a library is, since one may be a library.
+            bytes = model_;
+            if (auto reason = guardLibrary(bytes)) {
+                opened.push_back({file, *reason});
+                return nullptr;
+            }
+            opened.push_back({file, ""});
+            return stream(bytes);
+        }
         if (auto reason = refusal(file, mode, bytes)) {
             opened.push_back({file, *reason});
             return nullptr;
