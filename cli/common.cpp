@@ -72,6 +72,11 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
         ->check(CLI::IsMember(enumNameList<EnvironmentType>()));
+    command
+        .add_option("--up", options.up,
+                    "The up axis of --model's file: y (glTF's, the default) or z (most scanners "
+                    "and GIS)")
+        ->check(CLI::IsMember(enumNameList<UpAxis>()));
     addAllowExternalFiles(command, options.allowExternalFiles);
 }
 
@@ -93,7 +98,11 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         if (!std::filesystem::is_regular_file(model, ec)) {
             fail(Error::badInput(options.model + ": no such model file"));
         }
-        return sceneForModel(model, *parseEnum<EnvironmentType>(options.environment));
+        return sceneForModel(model, *parseEnum<EnvironmentType>(options.environment),
+                             parseEnum<UpAxis>(options.up).value_or(UpAxis::Y));
+    }
+    if (!options.up.empty()) {
+        fail(Error::badInput("--up goes with --model (a scene file gives subject.up)"));
     }
     const std::filesystem::path file =
         options.scene.empty() ? orFail(builtInScenePath()) : std::filesystem::path(options.scene);

@@ -75,6 +75,7 @@ struct SceneOptions {
     std::string scene;
     std::string model;
     std::string environment = "underwater";
+    std::string up;  // --up: the model's up axis; empty when not given
     bool allowExternalFiles = false;
 };
 void addSceneOptions(CLI::App& command, SceneOptions& options);

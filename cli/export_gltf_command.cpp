@@ -5,6 +5,7 @@
 #include "common.h"
 #include "flypath/assets/gltf_camera.h"
 #include "flypath/pipeline/playback.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "keyframe_ref.h"
 
 namespace flypath::cli {
@@ -17,7 +18,21 @@ struct ExportOptions : PathCommandOptions {
     std::optional<double> seconds;
     std::string size;
     bool withModel = false;
+    bool modelFrame = false;
 };
+
+// The model's own frame from the scene's (--model-frame), from the origin the plan recorded.
+glm::dmat4 modelFrameOf(const PathFile& path, const SceneSettings& settings,
+                        const std::string& pathFile) {
+    if (!path.origin || settings.subjects.size() != 1) {
+        fail(Error::badInput(
+            pathFile +
+            ": --model-frame needs a plan of one subject placed on the ground (--model or "
+            "subject.place_on_ground), whose path.json records settings.origin; a scene that "
+            "keeps its positions is already in its scene file's frame"));
+    }
+    return modelFrameFromScene(settings.subjects[0], *path.origin);
+}
 
 int runExport(const ExportOptions& options) {
     ThreadLimit threads(options.global.threads);
@@ -33,13 +48,19 @@ int runExport(const ExportOptions& options) {
     // One animation key a frame, as render has frames: the same limit.
     checkedFrameCount(frames.fps, frames.seconds, "");
     const CameraAnimation animation = cameraAnimation(path, frames);
-    if (options.withModel) {
-        const RenderScene scene =
-            buildScene(settingsForPath(path), options.allowExternalFiles, options.global.quiet);
-        orFail(writeCameraGltf(options.output, animation, &scene.subject()));
-    } else {
-        orFail(writeCameraGltf(options.output, animation, nullptr));
+    std::optional<glm::dmat4> root;
+    if (options.modelFrame || options.withModel) {
+        const SceneSettings settings = settingsForPath(path);
+        if (options.modelFrame) root = modelFrameOf(path, settings, options.path);
+        if (options.withModel) {
+            const RenderScene scene =
+                buildScene(settings, options.allowExternalFiles, options.global.quiet);
+            orFail(writeCameraGltf(options.output, animation, &scene.subject(),
+                                   root ? &*root : nullptr));
+            return kExitSuccess;
+        }
     }
+    orFail(writeCameraGltf(options.output, animation, nullptr, root ? &*root : nullptr));
     return kExitSuccess;
 }
 
@@ -51,6 +72,9 @@ void addExportOptions(CLI::App& app, ExportOptions& options) {
     app.add_option("--size", options.size, "Frame size WxH, for the camera's aspect ratio");
     app.add_flag("--with-model", options.withModel,
                  "Embed the subject too, so the file opens as a complete scene");
+    app.add_flag("--model-frame", options.modelFrame,
+                 "Place the camera (and subject) in the model file's own coordinates, under a "
+                 "root node, so it lines up with the original model in Blender");
 }
 
 }  // namespace

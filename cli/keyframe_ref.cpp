@@ -6,9 +6,10 @@
 namespace flypath::cli {
 
 SceneSettings settingsForPath(const PathFile& path) {
-    SceneSettings settings = path.scene.isModel()
-                                 ? sceneForModel(path.scene.model, path.scene.environment)
-                                 : orFail(loadSceneFile(path.scene.sceneFile));
+    SceneSettings settings =
+        path.scene.isModel()
+            ? sceneForModel(path.scene.model, path.scene.environment, path.scene.up)
+            : orFail(loadSceneFile(path.scene.sceneFile));
     // Views are scored as the path was planned: its evaluation size and framing, and the render
     // aspect the --model orbit was fitted to.
     settings.evaluation = path.evaluation;

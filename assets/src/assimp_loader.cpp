@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <optional>
 #include <set>
@@ -20,6 +21,7 @@
 #include "isolated_process.h"
 #include "mesh_placement.h"
 #include "model_format.h"
+#include "obj_positions.h"
 #include "ply_scan.h"
 
 namespace flypath {
@@ -163,8 +165,10 @@ Status checkOff(const std::vector<unsigned char>& bytes, const std::string& file
 // What the format's own header or lines say, before Assimp allocates for it. FBX, COLLADA and
 // 3DS state no totals; their import is bounded by the child process's limits, and the
 // triangles it returns are counted against the limit.
+// A PLY's summary goes to `ply`.
 Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat format,
-                         const std::string& fileLabel, const GltfLoadOptions& options) {
+                         const std::string& fileLabel, const GltfLoadOptions& options,
+                         ply::Summary& ply) {
     switch (format) {
         case ModelFormat::Ply: {
             Expected<ply::Summary> summary =
@@ -174,6 +178,7 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
                 return fail(fileLabel,
                             "has no faces (a point cloud: flypath renders triangles only)");
             }
+            ply = std::move(summary).value();
             return {};
         }
         case ModelFormat::Obj:
@@ -191,6 +196,33 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
         default:
             return {};
     }
+}
+
+// Assimp reads positions as float. The coordinates an OBJ or PLY holds finer than that (text,
+// PLY doubles) are shifted in `bytes` by their centre on a coarse grid (mesh::gridCentre), in
+// double, so that Assimp reads them near the origin; the shift, returned, goes back into the
+// placement in double. Zero (and `bytes` untouched) for a model near the origin.
+glm::dvec3 shiftPrecisePositions(std::vector<unsigned char>& bytes, ModelFormat format,
+                                 const ply::Summary& ply) {
+    if (format == ModelFormat::Obj) {
+        const obj::PositionBounds bounds = obj::positionBounds(bytes);
+        if (!(bounds.min.x <= bounds.max.x)) return glm::dvec3(0.0);
+        const glm::dvec3 shift = mesh::gridCentre(bounds.min, bounds.max);
+        if (shift != glm::dvec3(0.0)) bytes = obj::shiftPositions(bytes, shift);
+        return shift;
+    }
+    if (format != ModelFormat::Ply) return glm::dvec3(0.0);
+    // A float axis (its bounds empty) keeps its coordinates: its shift is 0.
+    glm::dvec3 min(0.0), max(0.0);
+    for (int k = 0; k < 3; ++k) {
+        if (ply.preciseMin[k] <= ply.preciseMax[k]) {
+            min[k] = ply.preciseMin[k];
+            max[k] = ply.preciseMax[k];
+        }
+    }
+    const glm::dvec3 shift = mesh::gridCentre(min, max);
+    if (shift != glm::dvec3(0.0)) bytes = ply::shiftPositions(bytes.data(), bytes.size(), shift);
+    return shift;
 }
 
 glm::dmat4 toGlm(const std::array<float, 16>& m) {
@@ -213,7 +245,7 @@ public:
           options_(options),
           model_(model) {}
 
-    Status run(const glm::dmat4& placement) {
+    Status run(const glm::dmat4& placement, bool recentre) {
         if (auto s = buildMaterials(); !s) return s;
         usesLeft_.assign(scene_.meshes.size(), 0);
         for (const assimp::ImportedNode& node : scene_.nodes) {
@@ -223,12 +255,16 @@ public:
         }
         std::vector<glm::dmat4> worlds;
         worlds.reserve(scene_.nodes.size());
-        std::set<unsigned> warned;
         for (const assimp::ImportedNode& node : scene_.nodes) {
             const glm::dmat4& parent = node.parent < 0 ? placement : worlds[node.parent];
             worlds.push_back(parent * toGlm(node.transform));
-            for (const std::uint32_t mesh : node.meshes) {
-                if (auto s = addMesh(mesh, worlds.back(), warned); !s) return s;
+        }
+        const glm::dmat4 recentred =
+            glm::translate(glm::dmat4(1.0), -recentringOrigin(worlds, recentre));
+        std::set<unsigned> warned;
+        for (std::size_t n = 0; n < scene_.nodes.size(); ++n) {
+            for (const std::uint32_t mesh : scene_.nodes[n].meshes) {
+                if (auto s = addMesh(mesh, recentred * worlds[n], warned); !s) return s;
             }
         }
         if (model_.meshes.empty()) {
@@ -243,6 +279,21 @@ public:
 
 private:
     void warn(const std::string& what) { model_.warnings.push_back(fileLabel_ + ": " + what); }
+
+    // The model's origin (ModelLoadOptions::recentre) over the meshes the nodes place; zero
+    // when it is not re-centred.
+    glm::dvec3 recentringOrigin(const std::vector<glm::dmat4>& worlds, bool recentre) {
+        if (!recentre) return glm::dvec3(0.0);
+        mesh::PlacedBounds bounds;
+        for (std::size_t n = 0; n < scene_.nodes.size(); ++n) {
+            for (const std::uint32_t mesh : scene_.nodes[n].meshes) {
+                if (mesh < scene_.meshes.size() && scene_.meshes[mesh].hasTriangles)
+                    bounds.add(scene_.meshes[mesh].positions, worlds[n]);
+            }
+        }
+        model_.origin = bounds.centre();
+        return model_.origin;
+    }
 
     Status buildMaterials() {
         materialOf_.assign(scene_.materials.size(), -1);
@@ -351,6 +402,12 @@ private:
             }
         }
         if (source.triangles.empty()) return {};
+        if (!precisionWarned_) {
+            if (auto lost = mesh::lostPrecision(source.positions, source.triangles)) {
+                warn(where + ": " + *lost);
+                precisionWarned_ = true;
+            }
+        }
         // A node may show a mesh more than once: only the last use takes its arrays.
         mesh::Geometry geometry = geometryOf(source, --usesLeft_[index] == 0);
         triangles_ += geometry.triangles.size();
@@ -401,6 +458,7 @@ private:
     std::vector<std::size_t> usesLeft_;  // per mesh, the nodes still to show it
     std::uint64_t triangles_ = 0;
     int skippedPrimitives_ = 0;
+    bool precisionWarned_ = false;
 };
 
 // Assimp on the file's bytes: in a child process (isolated_process.h) unless the options keep it
@@ -468,7 +526,10 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             return fail(fileLabel, *reason);
         }
         if (bytes.empty()) return fail(fileLabel, "is empty");
-        if (auto s = checkBeforeImport(bytes, format, fileLabel, options); !s) return s.error();
+        ply::Summary ply;
+        if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
+            return s.error();
+        const glm::dvec3 shift = shiftPrecisePositions(bytes, format, ply);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
@@ -486,9 +547,12 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
                                        scene->importerError + ")");
         }
         Model model;
+        model.warnings = std::move(ply.warnings);
         warnAboutLibraries(scene->opened, file, model);
         Builder builder(*scene, sandbox, fileLabel, options, model);
-        if (auto s = builder.run(glm::dmat4(placement)); !s) return s.error();
+        const glm::dmat4 worldFromShifted =
+            glm::dmat4(placement) * glm::translate(glm::dmat4(1.0), shift);
+        if (auto s = builder.run(worldFromShifted, options.recentre); !s) return s.error();
         return model;
     } catch (const std::bad_alloc&) {
         return fail(fileLabel, "needs more memory than is available");

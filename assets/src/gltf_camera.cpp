@@ -176,10 +176,26 @@ void addAnimatedCamera(tinygltf::Model& gltf, BufferBuilder& buffers,
     gltf.animations.push_back(clip);
 }
 
+// Puts the scene's nodes under a new root node of `rootFromScene`: a translation when that is
+// all it is (what Blender shows as the root's location), else its matrix.
+void addRoot(tinygltf::Model& gltf, tinygltf::Scene& scene, const glm::dmat4& rootFromScene) {
+    tinygltf::Node root;
+    root.name = "model frame";
+    root.children = scene.nodes;
+    if (glm::dmat3(rootFromScene) == glm::dmat3(1.0)) {
+        root.translation = {rootFromScene[3].x, rootFromScene[3].y, rootFromScene[3].z};
+    } else {
+        for (int column = 0; column < 4; ++column)
+            for (int row = 0; row < 4; ++row) root.matrix.push_back(rootFromScene[column][row]);
+    }
+    gltf.nodes.push_back(root);
+    scene.nodes = {int(gltf.nodes.size() - 1)};
+}
+
 }  // namespace
 
 Status writeCameraGltf(const std::filesystem::path& file, const CameraAnimation& animation,
-                       const Model* subject) {
+                       const Model* subject, const glm::dmat4* rootFromScene) {
     std::string ext = file.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return char(std::tolower(c)); });
@@ -199,6 +215,7 @@ Status writeCameraGltf(const std::filesystem::path& file, const CameraAnimation&
     scene.name = "flypath fly-through";
     addAnimatedCamera(gltf, buffers, animation, scene);
     if (subject) addSubject(gltf, buffers, *subject, scene);
+    if (rootFromScene) addRoot(gltf, scene, *rootFromScene);
     gltf.scenes.push_back(scene);
     gltf.defaultScene = 0;
 

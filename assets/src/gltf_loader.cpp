@@ -744,6 +744,27 @@ mesh::Geometry decodePrimitive(const tinygltf::Model& document,
     return geometry;
 }
 
+// Takes the model's centre (GltfLoadOptions::recentre) off the instances' transforms and the
+// named nodes' origins, in double, keeping it in Model::origin.
+void recentre(const tinygltf::Model& document,
+              const std::map<std::pair<int, int>, mesh::Geometry>& decoded,
+              const glm::mat4& placement, Model& model, std::vector<MeshInstance>& instances) {
+    mesh::PlacedBounds bounds;
+    for (const MeshInstance& instance : instances) {
+        const auto& primitives = document.meshes[instance.mesh].primitives;
+        for (std::size_t p = 0; p < primitives.size(); ++p) {
+            auto it = decoded.find({instance.mesh, static_cast<int>(p)});
+            if (it != decoded.end()) bounds.add(it->second.positions, instance.worldFromMesh);
+        }
+    }
+    model.origin = bounds.centre();
+    if (model.origin == glm::dvec3(0.0)) return;
+    model.nodes.clear();
+    instances = collectInstances(
+        document, glm::translate(glm::dmat4(1.0), -model.origin) * glm::dmat4(placement),
+        &model.nodes);
+}
+
 Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedImages& images,
                            const std::string& fileLabel, const GltfLoadOptions& options,
                            const glm::mat4& placement, std::vector<std::string> warnings) {
@@ -751,7 +772,7 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
     model.warnings = std::move(warnings);
     auto warn = [&](const std::string& what) { model.warnings.push_back(fileLabel + ": " + what); };
 
-    const std::vector<MeshInstance> instances =
+    std::vector<MeshInstance> instances =
         collectInstances(document, glm::dmat4(placement), &model.nodes);
     std::uint64_t triangles = 0;
     bool pointsOrLines = false;
@@ -785,6 +806,7 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
     std::set<int> usedMeshes;
     for (const MeshInstance& instance : instances) usedMeshes.insert(instance.mesh);
     std::map<std::pair<int, int>, mesh::Geometry> decoded;
+    bool precisionWarned = false;
     for (int meshIndex : usedMeshes) {
         const auto& primitives = document.meshes[meshIndex].primitives;
         for (std::size_t p = 0; p < primitives.size(); ++p) {
@@ -822,6 +844,12 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
                 }
             }
             mesh::Geometry geometry = decodePrimitive(document, primitive, uv);
+            if (!precisionWarned) {
+                if (auto lost = mesh::lostPrecision(geometry.positions, geometry.triangles)) {
+                    warn(where + ": " + *lost);
+                    precisionWarned = true;
+                }
+            }
             const std::uint64_t corners = cornerCountOf(document, primitive);
             if (primitive.mode == TINYGLTF_MODE_TRIANGLES && corners % 3 != 0) {
                 warn(where + " has " + std::to_string(corners) +
@@ -832,6 +860,8 @@ Expected<Model> buildModel(const tinygltf::Model& document, const gltf::EncodedI
             decoded.emplace(std::make_pair(meshIndex, static_cast<int>(p)), std::move(geometry));
         }
     }
+
+    if (options.recentre) recentre(document, decoded, placement, model, instances);
 
     // The last instance of a primitive takes its decoded arrays; the others copy them.
     std::map<int, int> instancesLeft;  // mesh -> instances not yet placed

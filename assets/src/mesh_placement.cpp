@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 #include "flypath/core/large_array.h"
 
@@ -159,6 +160,63 @@ Expected<TriangleMesh> place(Geometry&& geometry, const glm::dmat4& worldFromMes
     mesh.colors = std::move(geometry.colors);
     mesh.material = geometry.material;
     return mesh;
+}
+
+void PlacedBounds::add(const std::vector<glm::vec3>& positions, const glm::dmat4& worldFromMesh) {
+    for (const glm::vec3& p : positions) add(glm::dvec3(worldFromMesh * glm::dvec4(p, 1.0)));
+}
+
+void PlacedBounds::add(const glm::dvec3& p) {
+    min_ = glm::min(min_, p);
+    max_ = glm::max(max_, p);
+}
+
+glm::dvec3 PlacedBounds::centre() const {
+    return empty() ? glm::dvec3(0.0) : gridCentre(min_, max_);
+}
+
+glm::dvec3 gridCentre(const glm::dvec3& min, const glm::dvec3& max) {
+    const glm::dvec3 extent = max - min;
+    const double size = std::max({extent.x, extent.y, extent.z});
+    if (!(size > 0.0) || !std::isfinite(size)) return glm::dvec3(0.0);
+    // A power of two, so the rounding and the products are exact.
+    const double grid = std::ldexp(16.0, std::ilogb(size) + 1);
+    const glm::dvec3 centre = 0.5 * (min + max);
+    return glm::round(centre / grid) * grid;
+}
+
+std::optional<std::string> lostPrecision(const std::vector<glm::vec3>& positions,
+                                         const std::vector<glm::uvec3>& triangles) {
+    float magnitude = 0.0f;
+    for (const glm::vec3& p : positions) {
+        magnitude = std::max({magnitude, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
+    }
+    if (!(magnitude > 0.0f) || !std::isfinite(magnitude) || triangles.empty()) return std::nullopt;
+    const float step = std::nextafter(magnitude, INFINITY) - magnitude;
+    // Edges of up to 4096 triangles spread over the mesh: enough for a median.
+    const std::size_t stride = std::max<std::size_t>(1, triangles.size() / 4096);
+    std::vector<double> edges;
+    for (std::size_t t = 0; t < triangles.size(); t += stride) {
+        const glm::uvec3& tri = triangles[t];
+        if (tri.x >= positions.size() || tri.y >= positions.size() || tri.z >= positions.size())
+            continue;
+        for (int k = 0; k < 3; ++k) {
+            const glm::dvec3 a(positions[tri[k]]), b(positions[tri[(k + 1) % 3]]);
+            edges.push_back(glm::length(b - a));
+        }
+    }
+    if (edges.empty()) return std::nullopt;
+    const auto middle = edges.begin() + std::ptrdiff_t(edges.size() / 2);
+    std::nth_element(edges.begin(), middle, edges.end());
+    if (*middle >= 4.0 * double(step)) return std::nullopt;
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "its float32 coordinates have already lost precision: at magnitude %.3g a "
+                  "float resolves %.3g, and its vertices are a median %.3g apart, so its shape is "
+                  "rounded to that grid (export it with double coordinates, or with its "
+                  "coordinates near the origin and the offset in a node)",
+                  double(magnitude), double(step), *middle);
+    return std::string(text);
 }
 
 }  // namespace flypath::mesh

@@ -2,7 +2,9 @@
 // One mesh's triangles in its own coordinates, placed in the world as the renderer needs them:
 // positions transformed (and bounded), normals transformed or computed, winding kept for
 // mirroring transforms. Shared by the glTF and the OBJ/PLY loaders. Private to the assets module.
+#include <cmath>
 #include <glm/glm.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,5 +29,30 @@ Expected<TriangleMesh> place(const Geometry& geometry, const glm::dmat4& worldFr
                              const std::string& fileLabel, const std::string& mover);
 Expected<TriangleMesh> place(Geometry&& geometry, const glm::dmat4& worldFromMesh,
                              const std::string& fileLabel, const std::string& mover);
+
+// The bounds of placed positions, in double, for the re-centring (ModelLoadOptions::recentre).
+class PlacedBounds {
+public:
+    void add(const std::vector<glm::vec3>& positions, const glm::dmat4& worldFromMesh);
+    void add(const glm::dvec3& p);
+    bool empty() const { return !(min_.x <= max_.x); }
+    // Their centre on a grid as coarse as they are large (gridCentre).
+    glm::dvec3 centre() const;
+
+private:
+    glm::dvec3 min_{INFINITY};
+    glm::dvec3 max_{-INFINITY};
+};
+
+// The centre of the box [min, max] rounded to a multiple of 16 times the power of two at or above
+// its largest side: zero for a model within 8 of its sizes of the origin (its coordinates are
+// kept bit for bit), and within 8 sizes of a model far away (where float resolves it finely).
+glm::dvec3 gridCentre(const glm::dvec3& min, const glm::dvec3& max);
+
+// When the float32 positions of one mesh, as the file stores them, have already lost precision
+// (its triangles' median edge is under 4 float steps at its largest coordinate), what to tell
+// the user: "its float32 coordinates have lost precision: ...". Nothing when they have not.
+std::optional<std::string> lostPrecision(const std::vector<glm::vec3>& positions,
+                                         const std::vector<glm::uvec3>& triangles);
 
 }  // namespace flypath::mesh

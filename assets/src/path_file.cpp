@@ -36,6 +36,7 @@ OrderedJson settingsJson(const PathFile& file) {
     schema::describePlanSettings(
         writer, file.orbit, file.camera, file.planner, file.evaluation, file.render,
         [&](schema::Writer& planner) { planner.integer("best_of", file.bestOf, 1, kMaxBestOf); });
+    if (file.origin) writer.vec3("origin", *file.origin);
     return settings;
 }
 
@@ -154,6 +155,10 @@ void readSettings(const Json& root, PathFile& file) {
     schema::describePlanSettings(
         settings, file.orbit, file.camera, file.planner, file.evaluation, file.render,
         [&](schema::Reader& planner) { planner.integer("best_of", file.bestOf, 1, kMaxBestOf); });
+    bool originGiven = false;
+    glm::dvec3 origin(0.0);
+    settings.vec3("origin", origin, schema::kAnyNumber, &originGiven);
+    if (originGiven) file.origin = origin;
     settings.finish();
     schema::checkAcrossSections(file.orbit, file.camera, file.planner, "settings.");
     resolveEvaluationSize(file.evaluation, file.render);
@@ -173,6 +178,8 @@ SceneReference readScene(const Json& value) {
     if (auto environment = value.find("environment"); environment != value.end())
         scene.environment =
             schema::Reader::readChoice<EnvironmentType>(*environment, "scene.environment");
+    if (auto up = value.find("up"); up != value.end())
+        scene.up = schema::Reader::readChoice<UpAxis>(*up, "scene.up");
     return scene;
 }
 
@@ -378,6 +385,7 @@ std::string pathFileToJson(const PathFile& file) {
     if (file.scene.isModel()) {
         root["scene"] = {{"model", file.scene.model.string()},
                          {"environment", enumName(file.scene.environment)}};
+        if (file.scene.up != UpAxis::Y) root["scene"]["up"] = enumName(file.scene.up);
     } else {
         root["scene"] = file.scene.sceneFile.string();
     }

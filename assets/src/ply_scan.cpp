@@ -1,6 +1,7 @@
 #include "ply_scan.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -38,6 +39,7 @@ struct Property {
     ScalarType value;
     bool isList = false;
     ScalarType count;  // lists only
+    int axis = -1;     // the vertex element's x, y and z: 0, 1, 2
 };
 
 struct Element {
@@ -55,6 +57,16 @@ public:
     Scanner(const unsigned char* data, std::size_t size, const std::string& fileLabel,
             const GltfLoadOptions& options)
         : data_(data), size_(size), fileLabel_(fileLabel), options_(options) {}
+
+    // Walks the file again, writing it to `out` with `shift` off its precise coordinates.
+    void rewrite(const glm::dvec3& shift, std::vector<unsigned char>& out) {
+        shift_ = shift;
+        out_ = &out;
+        if (format_ != Format::Ascii) out.assign(data_, data_ + size_);
+        const Status walked = format_ == Format::Ascii ? walkAscii() : walkBinary();
+        (void)walked;  // the file was scanned whole before
+        if (format_ == Format::Ascii) out.insert(out.end(), data_ + copied_, data_ + size_);
+    }
 
     Expected<Summary> run() {
         if (auto s = readHeader(); !s) return s.error();
@@ -109,6 +121,13 @@ private:
                                             " in the header (a PLY header is text)");
             }
             if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+            if (keyword != "format" && keyword != "element" && keyword != "property") {
+                summary_.warnings.push_back(
+                    fileLabel_ + ": " + where + ": \"" + lines[i].substr(0, 60) +
+                    "\" is outside the PLY header grammar (no comment keyword); ignored, as "
+                    "Assimp and MeshLab read it");
+                continue;
+            }
             if (keyword == "format") {
                 std::string format;
                 std::string version;
@@ -164,8 +183,6 @@ private:
                     return fail(fileLabel_, where + ": a property without a name");
                 }
                 elements_.back().properties.push_back(property);
-            } else {
-                return fail(fileLabel_, where + ": unknown keyword \"" + keyword + "\"");
             }
         }
         if (!haveFormat_) return fail(fileLabel_, "PLY header: no format line");
@@ -173,7 +190,7 @@ private:
     }
 
     Status checkElements() {
-        for (const Element& element : elements_) {
+        for (Element& element : elements_) {
             if (element.count > 0 && element.properties.empty()) {
                 return fail(fileLabel_, "PLY element " + element.name + " has " +
                                             std::to_string(element.count) +
@@ -181,6 +198,10 @@ private:
             }
             if (element.name == "vertex") {
                 summary_.vertices = element.count;
+                for (Property& p : element.properties) {
+                    if (!p.isList && (p.name == "x" || p.name == "y" || p.name == "z"))
+                        p.axis = p.name[0] - 'x';
+                }
                 for (const char* axis : {"x", "y", "z"}) {
                     const bool present =
                         std::any_of(element.properties.begin(), element.properties.end(),
@@ -282,6 +303,15 @@ private:
                                                 std::to_string(rowBytes) + " bytes, but only " +
                                                 std::to_string(size_ - at) + " bytes follow");
                 }
+                if (hasPreciseAxis(element)) {
+                    for (std::uint64_t row = 0; row < element.count; ++row) {
+                        std::size_t column = at + std::size_t(row * rowBytes);
+                        for (const Property& p : element.properties) {
+                            visitBinaryValue(p, column);
+                            column += p.value.bytes;
+                        }
+                    }
+                }
                 at += static_cast<std::size_t>(bytes);
                 continue;
             }
@@ -291,6 +321,7 @@ private:
                         if (static_cast<std::size_t>(p.value.bytes) > size_ - at) {
                             return truncated(element, row);
                         }
+                        visitBinaryValue(p, at);
                         at += p.value.bytes;
                         continue;
                     }
@@ -328,6 +359,55 @@ private:
             }
         }
         return {};
+    }
+
+    // Text and binary doubles are finer than float; binary floats and integers (and integers
+    // in text, which Assimp reads as such) are read exactly.
+    bool isPrecise(const Property& p) const {
+        return p.axis >= 0 && p.value.isFloat && (format_ == Format::Ascii || p.value.bytes == 8);
+    }
+    bool hasPreciseAxis(const Element& element) const {
+        return std::any_of(element.properties.begin(), element.properties.end(),
+                           [this](const Property& p) { return isPrecise(p); });
+    }
+
+    // A coordinate a binary file holds as a double: into the bounds, or shifted in place.
+    void visitBinaryValue(const Property& p, std::size_t at) {
+        if (!isPrecise(p)) return;
+        bool negative = false;
+        std::uint64_t bits = readUnsigned(at, p.value, negative);
+        double value = 0.0;
+        std::memcpy(&value, &bits, sizeof value);
+        if (out_ == nullptr) {
+            extendPrecise(p.axis, value);
+            return;
+        }
+        value -= shift_[p.axis];
+        std::memcpy(&bits, &value, sizeof bits);
+        for (int b = 0; b < 8; ++b) {
+            const int shift = format_ == Format::BinaryLittleEndian ? 8 * b : 8 * (7 - b);
+            (*out_)[at + std::size_t(b)] = static_cast<unsigned char>(bits >> shift);
+        }
+    }
+
+    void extendPrecise(int axis, double value) {
+        summary_.preciseMin[axis] = std::min(summary_.preciseMin[axis], value);
+        summary_.preciseMax[axis] = std::max(summary_.preciseMax[axis], value);
+    }
+
+    // A coordinate of a text file: into the bounds, or written shifted with round-trip digits
+    // (the text between values is copied as it is).
+    void visitTextValue(const Property& p, double value, std::size_t begin, std::size_t end) {
+        if (!isPrecise(p)) return;
+        if (out_ == nullptr) {
+            extendPrecise(p.axis, value);
+            return;
+        }
+        out_->insert(out_->end(), data_ + copied_, data_ + begin);
+        char text[32];
+        const auto written = std::to_chars(text, text + sizeof text, value - shift_[p.axis]);
+        out_->insert(out_->end(), text, written.ptr);
+        copied_ = end;
     }
 
     // The next whitespace-separated token, or false at the end of the file.
@@ -389,9 +469,9 @@ private:
                 for (const Property& p : element.properties) {
                     if (!nextToken(at, begin, end)) return truncated(element, row);
                     if (!p.isList) {
-                        if (!numberOf(tokenAt(), p.value)) {
-                            return notANumber(element, row, p, tokenAt());
-                        }
+                        const std::optional<double> value = numberOf(tokenAt(), p.value);
+                        if (!value) return notANumber(element, row, p, tokenAt());
+                        visitTextValue(p, *value, begin, end);
                         continue;
                     }
                     const std::string token = tokenAt();
@@ -431,6 +511,10 @@ private:
     std::size_t body_ = 0;
     std::vector<Element> elements_;
     Summary summary_;
+    // Rewriting (rewrite): the shift, the output, and how much of a text file is copied.
+    glm::dvec3 shift_{0.0};
+    std::vector<unsigned char>* out_ = nullptr;
+    std::size_t copied_ = 0;
 };
 
 }  // namespace
@@ -438,6 +522,18 @@ private:
 Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::string& fileLabel,
                        const GltfLoadOptions& options) {
     return Scanner(data, size, fileLabel, options).run();
+}
+
+std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,
+                                          const glm::dvec3& shift) {
+    GltfLoadOptions unlimited;
+    unlimited.maxTriangles = ~std::uint64_t{0} / 4;
+    const std::string label;
+    Scanner scanner(data, size, label, unlimited);
+    std::vector<unsigned char> out;
+    if (!scanner.run()) return std::vector<unsigned char>(data, data + size);
+    scanner.rewrite(shift, out);
+    return out;
 }
 
 }  // namespace flypath::ply

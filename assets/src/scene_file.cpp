@@ -42,6 +42,7 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     section.vec3("rotation_deg", subject.rotationDeg);
     section.number("scale", subject.scale, kPositive);
     section.boolean("place_on_ground", subject.placeOnGround);
+    section.choice("up", subject.up);
     section.number("weight", subject.weight, kPositive);
     section.finish();
 }
@@ -203,12 +204,13 @@ Expected<SceneSettings> loadSceneFile(const fs::path& file) {
     }
 }
 
-SceneSettings sceneForModel(const fs::path& model, EnvironmentType environment) {
+SceneSettings sceneForModel(const fs::path& model, EnvironmentType environment, UpAxis up) {
     SceneSettings scene;
     scene.subjects = {SubjectSettings{}};
     scene.subjects[0].name = "subject";
     scene.subjects[0].model = absoluteNormal(model);
     scene.subjects[0].placeOnGround = true;
+    scene.subjects[0].up = up;
     scene.environment = environment;
     return scene;
 }

@@ -34,6 +34,11 @@ constexpr EnumName<OrbitShape> kOrbitShapeNames[] = {
     {OrbitShape::Footprint, "footprint"},
 };
 
+constexpr EnumName<UpAxis> kUpAxisNames[] = {
+    {UpAxis::Y, "y"},
+    {UpAxis::Z, "z"},
+};
+
 }  // namespace
 
 std::span<const EnumName<Detector>> enumNames(Detector) { return kDetectorNames; }
@@ -41,6 +46,7 @@ std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNam
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
 std::span<const EnumName<Sampling>> enumNames(Sampling) { return kSamplingNames; }
 std::span<const EnumName<OrbitShape>> enumNames(OrbitShape) { return kOrbitShapeNames; }
+std::span<const EnumName<UpAxis>> enumNames(UpAxis) { return kUpAxisNames; }
 
 int heightForRenderAspect(int width, const RenderSettings& render) {
     if (render.width <= 0 || render.height <= 0) return std::max(1, width * 3 / 4);

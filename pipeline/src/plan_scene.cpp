@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "flypath/pipeline/evaluate.h"
+#include "flypath/pipeline/scene_loader.h"
 #include "flypath/scoring/evaluation.h"
 
 namespace flypath {
@@ -236,6 +237,7 @@ PathFile makePathFile(const PlannedPath& plan, const SceneSettings& settings,
 PathFile makePathFile(const ScenePlan& plan, const RenderScene& scene,
                       const SceneReference& reference, const PlanRequest& request) {
     PathFile file = makePathFile(plan.path, scene.settings(), reference, plan.playback);
+    file.origin = modelOrigin(scene);
     file.planner = request.planner;
     file.bestOf = request.bestOf;
     return file;

@@ -11,7 +11,31 @@ glm::dmat4 placementMatrix(const SubjectSettings& subject) {
     m = glm::rotate(m, glm::radians(subject.rotationDeg.z), glm::dvec3(0, 0, 1));
     m = glm::rotate(m, glm::radians(subject.rotationDeg.y), glm::dvec3(0, 1, 0));
     m = glm::rotate(m, glm::radians(subject.rotationDeg.x), glm::dvec3(1, 0, 0));
-    return glm::scale(m, glm::dvec3(subject.scale));
+    return glm::scale(m, glm::dvec3(subject.scale)) * yUpFromFile(subject.up);
+}
+
+glm::dmat4 yUpFromFile(UpAxis up) {
+    if (up == UpAxis::Y) return glm::dmat4(1.0);
+    // Columns: where the file's x, y and z axes go.
+    return glm::dmat4(glm::dvec4(1, 0, 0, 0), glm::dvec4(0, 0, -1, 0), glm::dvec4(0, 1, 0, 0),
+                      glm::dvec4(0, 0, 0, 1));
+}
+
+std::optional<glm::dvec3> modelOrigin(const RenderScene& scene) {
+    const SceneSettings& settings = scene.settings();
+    if (settings.subjects.size() != 1 || !settings.subjects[0].placeOnGround) return std::nullopt;
+    // The scene's origin is the loader's world point subject().origin; the file's frame is the
+    // placement undone (as the loader applied it, in float).
+    const glm::dmat4 worldFromFile(glm::mat4(placementMatrix(settings.subjects[0])));
+    return glm::dvec3(glm::inverse(worldFromFile) * glm::dvec4(scene.subject().origin, 1.0));
+}
+
+glm::dmat4 modelFrameFromScene(const SubjectSettings& subject, const glm::dvec3& origin) {
+    // fileFromScene = T(origin) * (the placement's linear part)^-1: the scene's origin is the
+    // file's `origin`, and directions turn back as the placement turned them.
+    const glm::dmat4 worldFromFile(glm::mat4(placementMatrix(subject)));
+    const glm::dmat4 fileFromSceneLinear(glm::inverse(glm::dmat3(worldFromFile)));
+    return yUpFromFile(subject.up) * glm::translate(glm::dmat4(1.0), origin) * fileFromSceneLinear;
 }
 
 namespace {
@@ -61,6 +85,7 @@ Status resolvePoints(SceneSettings& settings, const std::vector<std::vector<Name
 Expected<RenderScene> loadRenderScene(SceneSettings settings, const BuildOptions& options) {
     GltfLoadOptions loadOptions = options.limits;
     loadOptions.allowExternalFiles = options.allowExternalFiles;
+    loadOptions.recentre = settings.subjects.size() == 1 && settings.subjects[0].placeOnGround;
     Model merged;
     std::vector<std::vector<NamedNode>> nodes;
     std::uint64_t triangles = 0;

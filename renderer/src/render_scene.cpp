@@ -71,6 +71,7 @@ void translateModel(Model& model, const glm::vec3& offset) {
     for (auto& mesh : model.meshes) {
         for (auto& p : mesh.positions) p += offset;
     }
+    model.origin -= glm::dvec3(offset);
 }
 
 // A --model subject centred on the origin, resting on the ground (sunk as the look has it),

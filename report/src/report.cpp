@@ -59,6 +59,7 @@ std::string planCommandLine(const PathFile& path, const std::string& output) {
         command +=
             fmt::format(" --model {} --environment {}", shellQuote(path.scene.model.string()),
                         enumName(path.scene.environment));
+        if (path.scene.up != UpAxis::Y) command += " --up " + std::string(enumName(path.scene.up));
     } else {
         command += " " + shellQuote(path.scene.sceneFile.string());
     }

@@ -34,9 +34,11 @@ OrderedJson planJson(const StudyPlan& plan) {
 }
 
 OrderedJson sceneJson(const SceneReference& scene) {
-    if (scene.isModel())
-        return {{"model", scene.model.string()}, {"environment", enumName(scene.environment)}};
-    return scene.sceneFile.string();
+    if (!scene.isModel()) return scene.sceneFile.string();
+    OrderedJson json = {{"model", scene.model.string()},
+                        {"environment", enumName(scene.environment)}};
+    if (scene.up != UpAxis::Y) json["up"] = enumName(scene.up);
+    return json;
 }
 
 OrderedJson recordJson(const StudyRecord& record) {
@@ -280,6 +282,11 @@ Expected<StudyRecord> studyRecordFromJson(const std::string& text, const std::st
             if (!environment)
                 throw FieldError{"scene.environment", "expected " + enumChoices<EnvironmentType>()};
             record.scene.environment = *environment;
+            if (scene.contains("up")) {
+                const auto up = parseEnum<UpAxis>(value<std::string>(scene, "up", "scene"));
+                if (!up) throw FieldError{"scene.up", "expected " + enumChoices<UpAxis>()};
+                record.scene.up = *up;
+            }
         }
         record.kind = value<std::string>(root, "study", "");
         if (record.kind != "criteria" && record.kind != "variations")

@@ -110,7 +110,8 @@ Expected<StudyRecord> mergeStudyShards(const std::vector<std::string>& names) {
 }
 
 Expected<SceneSettings> settingsForReference(const SceneReference& reference) {
-    if (reference.isModel()) return sceneForModel(reference.model, reference.environment);
+    if (reference.isModel())
+        return sceneForModel(reference.model, reference.environment, reference.up);
     return loadSceneFile(reference.sceneFile);
 }
 

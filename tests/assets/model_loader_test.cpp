@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
 #include "support/gltf_builder.h"
 #include "support/load_errors.h"
+#include "support/survey_models.h"
 #include "support/test_meshes.h"
 #include "support/test_support.h"
 
@@ -281,6 +283,113 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     expectErrorMentions(testing::modelLoadError(file), file, {"no faces", "point cloud"});
     writeText(file, "a cube\nfacet normal 0 0 1\n");
     expectErrorMentions(testing::modelLoadError(file), file, {"not a PLY file"});
+}
+
+TEST(PlyLoader, HeaderLinesOutsideTheGrammarAreWarningsAsAssimpReadsThem) {
+    TempDir dir;
+    const TestMesh mesh = gridMesh(3);
+    const auto file = dir / "blender247.ply";
+    // What Blender 2.47 wrote on the third line (assimp's test model PLY/Wuson.ply).
+    std::string text = plyAscii(mesh);
+    const std::string created = "Created by Blender3D 247 - www.blender.org, source file: \n";
+    text.insert(text.find("comment"), created);
+    writeText(file, text);
+    Expected<Model> model = loadModel(file);
+    ASSERT_TRUE(model) << model.error().message;
+    EXPECT_EQ(trianglesOf(*model, mesh, 1e-5f), trianglesOf(mesh));
+    ASSERT_EQ(model->warnings.size(), 1u);
+    EXPECT_NE(model->warnings[0].find(file.string() + ": PLY header line 3: \"Created by"),
+              std::string::npos)
+        << model->warnings[0];
+    EXPECT_NE(model->warnings[0].find("ignored"), std::string::npos) << model->warnings[0];
+    // Truncated data after such a header stays an error.
+    writeText(file, text.substr(0, text.size() - 20));
+    expectErrorMentions(testing::modelLoadError(file), file, {"PLY element face row"});
+}
+
+// For the file's vertices as the test wrote them: how far the farthest loaded vertex, put back
+// where the loader took it from (Model::origin), lies from its nearest file vertex.
+double farthestFromTheFile(const Model& model, const std::vector<glm::dvec3>& file) {
+    double farthest = 0.0;
+    for (const TriangleMesh& mesh : model.meshes) {
+        for (const glm::vec3& p : mesh.positions) {
+            double nearest = INFINITY;
+            for (const glm::dvec3& q : file)
+                nearest = std::min(nearest, glm::length(glm::dvec3(p) + model.origin - q));
+            farthest = std::max(farthest, nearest);
+        }
+    }
+    return farthest;
+}
+
+TEST(ModelLoader, RecentringKeepsGeoreferencedCoordinatesToTheMicrometre) {
+    TempDir dir;
+    const StatueMesh statue = statueMesh();
+    const std::vector<glm::dvec3> file = filePositions(statue, kUtmOffset);
+    writeStatuePly(dir / "double.ply", statue, file);
+    writeStatueObj(dir / "text.obj", statue, file);
+    writeStatueGltf(dir / "node.gltf", statue, kUtmOffset);
+    std::string ascii = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(file.size()) +
+                        "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                        std::to_string(statue.triangles.size()) +
+                        "\nproperty list uchar int vertex_indices\nend_header\n";
+    char line[128];
+    for (const glm::dvec3& p : file) {
+        std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+        ascii += line;
+    }
+    for (const glm::uvec3& t : statue.triangles) {
+        std::snprintf(line, sizeof line, "3 %u %u %u\n", t.x, t.y, t.z);
+        ascii += line;
+    }
+    writeText(dir / "text.ply", ascii);
+    GltfLoadOptions options;
+    options.recentre = true;
+    for (const char* name : {"double.ply", "text.ply", "text.obj", "node.gltf"}) {
+        SCOPED_TRACE(name);
+        Expected<Model> model = loadModel(dir / name, options);
+        ASSERT_TRUE(model) << model.error().message;
+        EXPECT_TRUE(model->warnings.empty());
+        // Float at 4e6 resolves 0.25 (0.03 at 5e5): the shape would be gone.
+        EXPECT_LT(farthestFromTheFile(*model, file), 1e-6);
+        // Taken off on a grid of 8 (16 times the power of two above the statue's 0.38).
+        for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(model->origin[k] - kUtmOffset[k]), 4.4);
+        // Not asked to, the loader keeps the file's coordinates.
+        Expected<Model> kept = loadModel(dir / name);
+        ASSERT_TRUE(kept) << kept.error().message;
+        EXPECT_EQ(kept->origin, glm::dvec3(0.0));
+    }
+}
+
+TEST(ModelLoader, AFloatFileThatLostPrecisionLoadsWithAWarningThatSaysSo) {
+    TempDir dir;
+    // At 5e6 a float resolves 0.5: the statue, made 4 units tall, keeps only a few grid points.
+    StatueMesh statue = statueMesh();
+    for (glm::dvec3& p : statue.positions) p *= 10.0;
+    writeStatuePly(dir / "far.ply", statue, filePositions(statue, glm::dvec3(5e6)), false);
+    writeStatuePly(dir / "near.ply", statue, filePositions(statue, glm::dvec3(0.0)), false);
+    Expected<Model> far = loadModel(dir / "far.ply");
+    ASSERT_TRUE(far) << far.error().message;
+    ASSERT_EQ(far->warnings.size(), 1u);
+    const std::string& warning = far->warnings[0];
+    EXPECT_EQ(warning.rfind((dir / "far.ply").string() + ": mesh 0", 0), 0u) << warning;
+    for (const char* part : {"float32 coordinates have already lost precision", "5e+06", "0.5"})
+        EXPECT_NE(warning.find(part), std::string::npos) << part << " not in " << warning;
+    Expected<Model> near = loadModel(dir / "near.ply");
+    ASSERT_TRUE(near) << near.error().message;
+    EXPECT_TRUE(near->warnings.empty());
+    // glTF float vertices far out warn too; under a node translation they do not.
+    writeStatueGltf(dir / "far.gltf",
+                    StatueMesh{filePositions(statue, glm::dvec3(5e6)), statue.triangles},
+                    glm::dvec3(0.0));
+    Expected<Model> farGltf = loadModel(dir / "far.gltf");
+    ASSERT_TRUE(farGltf) << farGltf.error().message;
+    ASSERT_EQ(farGltf->warnings.size(), 1u);
+    EXPECT_NE(farGltf->warnings[0].find("lost precision"), std::string::npos);
+    writeStatueGltf(dir / "node.gltf", statue, glm::dvec3(5e6));
+    Expected<Model> node = loadModel(dir / "node.gltf");
+    ASSERT_TRUE(node) << node.error().message;
+    EXPECT_TRUE(node->warnings.empty());
 }
 
 TEST(ModelLoader, AModelOfZeroExtentIsAnError) {

@@ -111,6 +111,31 @@ TEST(PathFile, ModelScenesRoundTrip) {
     EXPECT_EQ(read->scene.environment, EnvironmentType::Studio);
 }
 
+TEST(PathFile, TheModelsOriginAndUpAxisRoundTripExactly) {
+    PathFile file = samplePathFile();
+    file.scene = SceneReference{};
+    file.scene.model = "/abs/models/scan.ply";
+    file.scene.up = UpAxis::Z;
+    file.origin = glm::dvec3(512345.67000000004, 4123456.7800000003, 99.876543210987654);
+    const nlohmann::json json = nlohmann::json::parse(pathFileToJson(file));
+    EXPECT_EQ(json["scene"]["up"], "z");
+    ASSERT_TRUE(json["settings"].contains("origin"));
+    EXPECT_EQ(json["settings"]["origin"][1].get<double>(), file.origin->y);
+    Expected<PathFile> read = pathFileFromJson(pathFileToJson(file), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(read->scene.up, UpAxis::Z);
+    ASSERT_TRUE(read->origin);
+    EXPECT_EQ(*read->origin, *file.origin);
+    // Neither is written when there is none to record: plans of the built-in scene stay as
+    // they were.
+    const nlohmann::json plain = nlohmann::json::parse(pathFileToJson(samplePathFile()));
+    EXPECT_FALSE(plain["settings"].contains("origin"));
+    Expected<PathFile> plainRead = pathFileFromJson(plain.dump(), "path.json");
+    ASSERT_TRUE(plainRead) << plainRead.error().message;
+    EXPECT_FALSE(plainRead->origin);
+    EXPECT_EQ(plainRead->scene.up, UpAxis::Y);
+}
+
 // Applies `edit` to a valid file and returns the reader's error message.
 template <class Edit>
 std::string errorAfter(Edit edit) {

@@ -66,6 +66,7 @@ TEST_F(SceneFileTest, AbsentKeysTakeTheDefaults) {
     EXPECT_EQ(scene->subjects[0].translation, defaults.subjects[0].translation);
     EXPECT_EQ(scene->subjects[0].scale, 1.0);
     EXPECT_FALSE(scene->subjects[0].placeOnGround);
+    EXPECT_EQ(scene->subjects[0].up, UpAxis::Y);
     EXPECT_FALSE(scene->orbit.centreGiven);
     EXPECT_EQ(scene->orbit.radiusMin, 25.0);
     EXPECT_EQ(scene->orbit.radiusMax, 30.0);
@@ -167,6 +168,8 @@ TEST_F(SceneFileTest, WrongTypeNamesThePathAndTheValue) {
                          R"(planner.criterion: expected "thirds", "normals", "combo", "flat")"));
     EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "place_on_ground": 1})"),
                          "subject.place_on_ground: expected true or false, got 1"));
+    EXPECT_TRUE(contains(errorOf(R"("subject": {"model": "model.glb", "up": "x"})"),
+                         R"(subject.up: expected "y" or "z", got "x")"));
 }
 
 TEST_F(SceneFileTest, OutOfRangeValuesAreRejected) {
@@ -245,7 +248,7 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
       "description": "all keys",
       "seed": 18446744073709551615,
       "subject": {"model": "model.glb", "translation": [1, 2, 3], "rotation_deg": [4, 5, 6],
-                  "scale": 1.5, "place_on_ground": true},
+                  "scale": 1.5, "place_on_ground": true, "up": "z"},
       "environment": {
         "type": "underwater",
         "underwater": {
@@ -282,6 +285,7 @@ TEST_F(SceneFileTest, EveryKeyIsReadBack) {
     EXPECT_EQ(s.subjects[0].rotationDeg, glm::dvec3(4, 5, 6));
     EXPECT_EQ(s.subjects[0].scale, 1.5);
     EXPECT_TRUE(s.subjects[0].placeOnGround);
+    EXPECT_EQ(s.subjects[0].up, UpAxis::Z);
 
     const UnderwaterSettings& w = s.underwater;
     EXPECT_EQ(w.waterColor, glm::dvec3(0.1, 0.2, 0.3));

@@ -11,6 +11,7 @@
 #include "flypath/assets/path_file.h"
 #include "flypath/planner/spline.h"
 #include "support/gltf_reading.h"
+#include "support/survey_models.h"
 
 namespace flypath {
 namespace {
@@ -117,6 +118,49 @@ TEST_F(ExportGltfCommand, WithModelLoadsBackAsAScene) {
         for (const auto& mesh : model->meshes) triangles += mesh.triangles.size();
         EXPECT_GT(triangles, 1000u) << "the wreck's triangles";
     }
+}
+
+// A statue at UTM coordinates placed on the ground by a scene file that plans in a fraction of a
+// second: its path.json records the origin, and --model-frame puts the camera back at it.
+TEST_F(ExportGltfCommand, ModelFramePutsTheCameraAtTheOriginPlusItsPosition) {
+    const testing::StatueMesh statue = testing::statueMesh();
+    const auto model = out / "statue.ply";
+    testing::writeStatuePly(model, statue, testing::filePositions(statue, testing::kUtmOffset));
+    const nlohmann::json scene = {
+        {"subject", {{"model", model.string()}, {"place_on_ground", true}}},
+        {"environment", "studio"},
+        {"planner", {{"nodes", 4}, {"root_candidates", 20}, {"seed", 7}}},
+        {"evaluation", {{"size", {80, 60}}}},
+        {"render", {{"size", {64, 36}}, {"fps", 5.0}, {"seconds", 1.0}, {"spp", 1}}}};
+    writeText(out / "statue.json", scene.dump());
+    const auto planned = planInto(out / "statue.json", out.path());
+    ASSERT_FALSE(planned.empty());
+    const auto plan = readPathFile(planned);
+    ASSERT_TRUE(plan) << plan.error().message;
+    ASSERT_TRUE(plan->origin);
+    EXPECT_LT(glm::length(*plan->origin - testing::kUtmOffset), 0.5);
+
+    const auto file = out / "camera.gltf";
+    const CommandResult result =
+        runFlypath({"export-gltf", planned, "-o", file, "--model-frame", "--quiet"});
+    ASSERT_EQ(result.exitCode, 0) << describe(result);
+    const nlohmann::json gltf = readJson(file);
+    const auto& roots = gltf["scenes"][0]["nodes"];
+    ASSERT_EQ(roots.size(), 1u);
+    const nlohmann::json& root = gltf["nodes"][roots[0].get<std::size_t>()];
+    EXPECT_EQ(root["name"], "model frame");
+    EXPECT_EQ(root["children"], nlohmann::json::array({0}));
+    for (int k = 0; k < 3; ++k) {
+        // The root's translation is the origin itself, in double.
+        EXPECT_EQ(root["translation"][k].get<double>(), (*plan->origin)[k]);
+        const double camera =
+            root["translation"][k].get<double>() + gltf["nodes"][0]["translation"][k].get<double>();
+        EXPECT_NEAR(camera, (*plan->origin)[k] + plan->keyframes[0].pose.position[k], 1e-4);
+    }
+    // A scene that keeps its positions has no model frame to go back to.
+    expectBadInput(
+        runFlypath({"export-gltf", path, "-o", out / "other.gltf", "--model-frame", "--quiet"}),
+        "--model-frame");
 }
 
 TEST_F(ExportGltfCommand, BadInput) {

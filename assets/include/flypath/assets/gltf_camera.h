@@ -18,9 +18,11 @@ struct CameraAnimation {
 };
 
 // A perspective camera node animated by translation and rotation samplers, one LINEAR key per
-// pose; with `subject`, the model's triangles too, so the file opens as a whole scene. .glb
-// writes binary, .gltf JSON with the buffer embedded; either through a temporary file.
+// pose; with `subject`, the model's triangles too, so the file opens as a whole scene. With
+// `rootFromScene`, both go under a root node of that transform (in double), which puts them in
+// the model's own frame (export-gltf --model-frame). .glb writes binary, .gltf JSON with the
+// buffer embedded; either through a temporary file.
 Status writeCameraGltf(const std::filesystem::path& file, const CameraAnimation& animation,
-                       const Model* subject);
+                       const Model* subject, const glm::dmat4* rootFromScene = nullptr);
 
 }  // namespace flypath

@@ -25,6 +25,10 @@ struct GltfLoadOptions {
     bool isolateImporters = true;
     double importSeconds = 600.0;
     std::uint64_t importMemoryBytes = 0;
+    // Take the model's centre (in double, on a grid as coarse as the model is large) off every
+    // placed position before it becomes float, keeping it in Model::origin: a georeferenced
+    // model then keeps its shape, and one already near the origin keeps its coordinates.
+    bool recentre = false;
 };
 
 // Loads every mesh of the default scene (or of all root nodes when there is none), applies the

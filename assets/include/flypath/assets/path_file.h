@@ -23,6 +23,7 @@ struct SceneReference {
     std::filesystem::path sceneFile;
     std::filesystem::path model;
     EnvironmentType environment = EnvironmentType::Underwater;
+    UpAxis up = UpAxis::Y;  // --model's --up; written only when z
     bool isModel() const { return !model.empty(); }
 };
 
@@ -115,6 +116,10 @@ struct PathFile {
     PlannerSettings planner;
     EvaluationSettings evaluation;
     RenderSettings render;
+    // settings.origin: where the scene's origin lies in the model file's own coordinates (its
+    // own up axis), for a subject placed on the ground; export-gltf --model-frame puts the
+    // camera back there. Absent for scenes that keep the positions they are given.
+    std::optional<glm::dvec3> origin;
 };
 
 std::string pathFileToJson(const PathFile& file);

@@ -13,9 +13,10 @@ namespace flypath {
 // "scene.json: orbit.radius_min: expected a number >= 0, got \"far\"".
 Expected<SceneSettings> loadSceneFile(const std::filesystem::path& file);
 
-// A scene for `--model FILE`: the model in the chosen environment. Orbit, heights and deltas
-// are scaled to the model's bounding sphere once it is loaded (see RenderScene::build).
-SceneSettings sceneForModel(const std::filesystem::path& model, EnvironmentType environment);
+// A scene for `--model FILE [--up z]`: the model in the chosen environment. Orbit, heights and
+// deltas are scaled to the model's bounding sphere once it is loaded (see RenderScene::build).
+SceneSettings sceneForModel(const std::filesystem::path& model, EnvironmentType environment,
+                            UpAxis up = UpAxis::Y);
 
 // The built-in shipwreck scene file, found from the build tree or an installed tree.
 Expected<std::filesystem::path> builtInScenePath();

@@ -65,6 +65,9 @@ struct Model {
     std::vector<Texture> textures;
     std::vector<std::string> warnings;  // non-fatal problems (material mistakes), for stderr
     std::vector<NamedNode> nodes;       // glTF nodes with a name, in traversal order
+    // What was taken off every position in double before it became float: a position plus
+    // `origin` is where the loader's placement put it. Zero unless the model was re-centred.
+    glm::dvec3 origin{0.0};
 
     Bounds bounds() const;
     std::size_t triangleCount() const;

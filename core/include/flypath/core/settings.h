@@ -24,6 +24,9 @@ enum class Criterion { Thirds, Normals, Combo, Flat, Random };
 enum class EnvironmentType { Underwater, Studio };
 // How final frames are sampled (docs/rendering.md "Sampling").
 enum class Sampling { Adaptive, Fixed };
+// Which axis of a model file points up (docs/scene_schema.md "subject"): flypath's world is y-up,
+// so a z-up file's (x, y, z) becomes (x, z, -y).
+enum class UpAxis { Y, Z };
 
 // Each enum's names as scene files, path.json and the command line spell them, in the order
 // messages list them. One table an enum (settings.cpp), read both ways.
@@ -37,6 +40,7 @@ std::span<const EnumName<Criterion>> enumNames(Criterion);
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType);
 std::span<const EnumName<Sampling>> enumNames(Sampling);
 std::span<const EnumName<OrbitShape>> enumNames(OrbitShape);
+std::span<const EnumName<UpAxis>> enumNames(UpAxis);
 
 template <class Enum>
 std::optional<Enum> parseEnum(std::string_view name) {
@@ -80,6 +84,7 @@ struct SubjectSettings {
     glm::dvec3 rotationDeg{0.0};  // applied X, then Y, then Z
     double scale = 1.0;
     bool placeOnGround = false;  // --model: drop the model onto the ground, centred at x=z=0
+    UpAxis up = UpAxis::Y;       // the model file's up axis, turned to y before the placement
     // How much seeing this subject counts in the coverage term (docs/sites.md "Several subjects").
     double weight = 1.0;
 };
