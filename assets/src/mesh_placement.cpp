@@ -180,7 +180,7 @@ glm::dvec3 gridCentre(const glm::dvec3& min, const glm::dvec3& max) {
     const double size = std::max({extent.x, extent.y, extent.z});
     if (!(size > 0.0) || !std::isfinite(size)) return glm::dvec3(0.0);
     // A power of two, so the rounding and the products are exact.
-    const double grid = std::ldexp(16.0, std::ilogb(size) + 1);
+    const double grid = std::ldexp(2.0, std::ilogb(size) + 1);
     const glm::dvec3 centre = 0.5 * (min + max);
     return glm::round(centre / grid) * grid;
 }

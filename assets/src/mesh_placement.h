@@ -44,9 +44,9 @@ private:
     glm::dvec3 max_{-INFINITY};
 };
 
-// The centre of the box [min, max] rounded to a multiple of 16 times the power of two at or above
-// its largest side: zero for a model within 8 of its sizes of the origin (its coordinates are
-// kept bit for bit), and within 8 sizes of a model far away (where float resolves it finely).
+// The centre of the box [min, max] rounded to a multiple of twice the power of two above its
+// largest side: zero for a model within its own size of the origin (its coordinates are kept bit
+// for bit), and within its size of a model far away (where float resolves it as finely).
 glm::dvec3 gridCentre(const glm::dvec3& min, const glm::dvec3& max);
 
 // When the float32 positions of one mesh, as the file stores them, have already lost precision

@@ -352,8 +352,8 @@ TEST(ModelLoader, RecentringKeepsGeoreferencedCoordinatesToTheMicrometre) {
         EXPECT_TRUE(model->warnings.empty());
         // Float at 4e6 resolves 0.25 (0.03 at 5e5): the shape would be gone.
         EXPECT_LT(farthestFromTheFile(*model, file), 1e-6);
-        // Taken off on a grid of 8 (16 times the power of two above the statue's 0.38).
-        for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(model->origin[k] - kUtmOffset[k]), 4.4);
+        // Taken off on a grid of 1 (twice the power of two above the statue's 0.38).
+        for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(model->origin[k] - kUtmOffset[k]), 0.7);
         // Not asked to, the loader keeps the file's coordinates.
         Expected<Model> kept = loadModel(dir / name);
         ASSERT_TRUE(kept) << kept.error().message;

@@ -2,6 +2,8 @@
 // stderr that names what was wrong).
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "cli/cli_fixtures.h"
 
 namespace flypath {
@@ -30,6 +32,14 @@ TEST(Usage, UnknownFlagIsNamedEvenWhenRequiredOptionsAreMissing) {
     expectBadInput(runFlypath({"plan", "--nodez", "5"}), "--nodez");
     expectBadInput(runFlypath({"render", "path.json", "-o", "frames", "--fast"}), "--fast");
     expectBadInput(runFlypath({"--threads", "2"}), "--threads");
+}
+
+TEST(Usage, UpGoesWithModelAndTakesYOrZ) {
+    expectBadInput(runFlypath({"still", "--up", "z", "--camera", "30,auto,auto,15", "-o",
+                               "never.png", "--quiet"}),
+                   "--up");
+    expectBadInput(runFlypath({"plan", "--model", "any.glb", "--up", "x", "--quiet"}), "--up");
+    EXPECT_FALSE(std::filesystem::exists("never.png"));
 }
 
 TEST(Usage, HelpForTheProgramAndEveryCommand) {
