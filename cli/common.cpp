@@ -72,6 +72,11 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
         ->check(CLI::IsMember(enumNameList<EnvironmentType>()));
+    command
+        .add_option("--lighting", options.lighting,
+                    "How --model is lit: as its materials say (KHR_materials_unlit), lit, or "
+                    "unlit (its textures hold baked light: shown as they are)")
+        ->check(CLI::IsMember(enumNameList<SubjectLighting>()));
     addAllowExternalFiles(command, options.allowExternalFiles);
 }
 
@@ -93,7 +98,15 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         if (!std::filesystem::is_regular_file(model, ec)) {
             fail(Error::badInput(options.model + ": no such model file"));
         }
-        return sceneForModel(model, *parseEnum<EnvironmentType>(options.environment));
+        SceneSettings settings =
+            sceneForModel(model, *parseEnum<EnvironmentType>(options.environment));
+        settings.subjects.front().lighting = *parseEnum<SubjectLighting>(options.lighting);
+        return settings;
+    }
+    if (options.lighting != enumName(SubjectLighting::Materials)) {
+        fail(
+            Error::badInput("--lighting is for --model; a scene file gives each subject's "
+                            "\"lighting\""));
     }
     const std::filesystem::path file =
         options.scene.empty() ? orFail(builtInScenePath()) : std::filesystem::path(options.scene);

@@ -70,11 +70,13 @@ std::vector<std::string> enumNameList() {
     return names;
 }
 
-// [SCENE] [--model F] [--environment underwater|studio] [--allow-external-files].
+// [SCENE] [--model F] [--environment underwater|studio] [--lighting lit|unlit]
+// [--allow-external-files].
 struct SceneOptions {
     std::string scene;
     std::string model;
     std::string environment = "underwater";
+    std::string lighting = "materials";
     bool allowExternalFiles = false;
 };
 void addSceneOptions(CLI::App& command, SceneOptions& options);

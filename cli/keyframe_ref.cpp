@@ -9,6 +9,7 @@ SceneSettings settingsForPath(const PathFile& path) {
     SceneSettings settings = path.scene.isModel()
                                  ? sceneForModel(path.scene.model, path.scene.environment)
                                  : orFail(loadSceneFile(path.scene.sceneFile));
+    if (path.scene.isModel()) settings.subjects.front().lighting = path.scene.lighting;
     // Views are scored as the path was planned: its evaluation size and framing, and the render
     // aspect the --model orbit was fitted to.
     settings.evaluation = path.evaluation;

@@ -98,6 +98,7 @@ SceneReference referenceFor(const SceneSettings& settings) {
     if (settings.file.empty()) {
         reference.model = settings.subjects.front().model;
         reference.environment = settings.environment;
+        reference.lighting = settings.subjects.front().lighting;
     } else {
         reference.sceneFile = settings.file;
     }

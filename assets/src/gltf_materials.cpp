@@ -57,6 +57,7 @@ private:
         } else {
             warn(label + " has a malformed baseColorFactor; using white");
         }
+        material.unlit = source.extensions.count("KHR_materials_unlit") > 0;
 
         const tinygltf::TextureInfo& info = source.pbrMetallicRoughness.baseColorTexture;
         if (info.index == -1) return {};

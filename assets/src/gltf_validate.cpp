@@ -701,7 +701,8 @@ std::uint64_t elementByteSize(int componentType, int accessorType) {
 
 bool isSupportedRequiredExtension(const std::string& name) {
     return name == "KHR_mesh_quantization" || name == "KHR_draco_mesh_compression" ||
-           name == "EXT_meshopt_compression" || name == "KHR_texture_transform";
+           name == "EXT_meshopt_compression" || name == "KHR_texture_transform" ||
+           name == "KHR_materials_unlit";
 }
 
 Status validateModel(const tinygltf::Model& model, const std::string& fileLabel,

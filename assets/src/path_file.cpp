@@ -173,6 +173,8 @@ SceneReference readScene(const Json& value) {
     if (auto environment = value.find("environment"); environment != value.end())
         scene.environment =
             schema::Reader::readChoice<EnvironmentType>(*environment, "scene.environment");
+    if (auto lighting = value.find("lighting"); lighting != value.end())
+        scene.lighting = schema::Reader::readChoice<SubjectLighting>(*lighting, "scene.lighting");
     return scene;
 }
 
@@ -378,6 +380,8 @@ std::string pathFileToJson(const PathFile& file) {
     if (file.scene.isModel()) {
         root["scene"] = {{"model", file.scene.model.string()},
                          {"environment", enumName(file.scene.environment)}};
+        if (file.scene.lighting != SubjectLighting::Materials)
+            root["scene"]["lighting"] = enumName(file.scene.lighting);
     } else {
         root["scene"] = file.scene.sceneFile.string();
     }

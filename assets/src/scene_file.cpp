@@ -43,6 +43,7 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     section.number("scale", subject.scale, kPositive);
     section.boolean("place_on_ground", subject.placeOnGround);
     section.number("weight", subject.weight, kPositive);
+    section.choice("lighting", subject.lighting);
     section.finish();
 }
 

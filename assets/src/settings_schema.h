@@ -24,6 +24,7 @@ using OrderedJson = nlohmann::ordered_json;
 // Limits that keep a typo from asking for a week of rendering or all of memory.
 constexpr int kMaxImageDimension = 16384;
 constexpr int kMaxSamplesPerPixel = 4096;
+constexpr int kMaxOcclusionRays = 16;  // studio.occlusion_rays, as the renderer traces at most
 constexpr double kMaxFps = 1000.0;
 constexpr double kMinFps = 0.001;           // 1,000,000 frames then last under 32 years
 constexpr double kMaxFrames = 1'000'000.0;  // fps * seconds
@@ -311,6 +312,7 @@ void describeRender(V& v, S& render) {
     v.number("seconds", render.seconds, kPositive);
     v.choice("sampling", render.sampling);
     v.integer("spp", render.spp, 1, kMaxSamplesPerPixel);
+    v.choice("tone_mapping", render.toneMapping);
     v.require(render.fps * render.seconds <= kMaxFrames, "seconds",
               formatNumber(render.seconds) + " s at " + formatNumber(render.fps) +
                   " fps is more than " + formatNumber(kMaxFrames) + " frames");
@@ -360,10 +362,14 @@ template <class V, class S>
 void describeStudio(V& v, S& studio) {
     v.vec3("ground_color", studio.groundColor, kUnitInterval);
     v.vec3("sky_color", studio.skyColor, kUnitInterval);
+    v.vec3("horizon_color", studio.horizonColor, kUnitInterval);
     v.number("sun_elevation_deg", studio.sunElevationDeg, Range::between(0.0, 90.0));
     v.number("sun_azimuth_deg", studio.sunAzimuthDeg, Range::between(-360.0, 360.0));
     v.number("sun_intensity", studio.sunIntensity, kNonNegative);
+    v.number("sun_radius_deg", studio.sunRadiusDeg, Range::between(0.0, 45.0));
     v.number("ambient", studio.ambient, kNonNegative);
+    v.integer("occlusion_rays", studio.occlusionRays, 0, kMaxOcclusionRays);
+    v.number("occlusion_distance", studio.occlusionDistance, kPositive);
 }
 
 // The sections a plan depends on, as scene files and path.json both hold them. `extraPlanner`

@@ -29,6 +29,17 @@ constexpr EnumName<Sampling> kSamplingNames[] = {
     {Sampling::Fixed, "fixed"},
 };
 
+constexpr EnumName<ToneMapping> kToneMappingNames[] = {
+    {ToneMapping::PbrNeutral, "pbr_neutral"},
+    {ToneMapping::None, "none"},
+};
+
+constexpr EnumName<SubjectLighting> kSubjectLightingNames[] = {
+    {SubjectLighting::Materials, "materials"},
+    {SubjectLighting::Lit, "lit"},
+    {SubjectLighting::Unlit, "unlit"},
+};
+
 constexpr EnumName<OrbitShape> kOrbitShapeNames[] = {
     {OrbitShape::Ellipse, "ellipse"},
     {OrbitShape::Footprint, "footprint"},
@@ -41,6 +52,10 @@ std::span<const EnumName<Criterion>> enumNames(Criterion) { return kCriterionNam
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType) { return kEnvironmentNames; }
 std::span<const EnumName<Sampling>> enumNames(Sampling) { return kSamplingNames; }
 std::span<const EnumName<OrbitShape>> enumNames(OrbitShape) { return kOrbitShapeNames; }
+std::span<const EnumName<ToneMapping>> enumNames(ToneMapping) { return kToneMappingNames; }
+std::span<const EnumName<SubjectLighting>> enumNames(SubjectLighting) {
+    return kSubjectLightingNames;
+}
 
 int heightForRenderAspect(int width, const RenderSettings& render) {
     if (render.width <= 0 || render.height <= 0) return std::max(1, width * 3 / 4);

@@ -18,13 +18,7 @@ namespace flypath {
 
 namespace {
 
-// Pixels are compared as the 8-bit sRGB values they are written as.
-struct Srgb8 {
-    std::uint8_t c[3];
-};
-Srgb8 toSrgb8(float r, float g, float b) {
-    return {{linearToSrgb8Fast(r), linearToSrgb8Fast(g), linearToSrgb8Fast(b)}};
-}
+// Pixels are compared as the 8-bit sRGB values they are written as (tile_loop.h's Srgb8).
 int difference(const Srgb8& a, const Srgb8& b) {
     return std::max({std::abs(int(a.c[0]) - int(b.c[0])), std::abs(int(a.c[1]) - int(b.c[1])),
                      std::abs(int(a.c[2]) - int(b.c[2]))});
@@ -306,7 +300,7 @@ private:
                 ++marked_;
                 const float* c = &out_.color[4 * p];
                 s.sum = glm::dvec3(c[0], c[1], c[2]);
-                s.low = s.high = toSrgb8(c[0], c[1], c[2]);
+                s.low = s.high = displayToSrgb8(frame_.toneMapping, {c[0], c[1], c[2]});
                 s.ids = 1u << (out_.id[p] & 31u);
                 s.count = 1;
             }
@@ -376,7 +370,7 @@ private:
         } else {
             s.sum += colour;
         }
-        const Srgb8 c = toSrgb8(float(judged.r), float(judged.g), float(judged.b));
+        const Srgb8 c = displayToSrgb8(frame_.toneMapping, glm::vec3(judged));
         for (int k = 0; k < 3; ++k) {
             s.low.c[k] = std::min(s.low.c[k], c.c[k]);
             s.high.c[k] = std::max(s.high.c[k], c.c[k]);
@@ -413,10 +407,19 @@ private:
     PacketHits hits_;  // reused by every packet (surface() sets what it reads)
 };
 
-// The first pass's image as 8-bit sRGB and its inverse depths, rows [y0, y1).
-void convertRows(const ImageBuffers& out, int y0, int y1, std::vector<std::uint8_t>& srgb,
-                 std::vector<float>& inverseDepth) {
-    toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * out.width * 3]);
+// The first pass's image as the 8-bit sRGB it will be written as and its inverse depths, rows
+// [y0, y1).
+void convertRows(const ImageBuffers& out, ToneMapping mapping, int y0, int y1,
+                 std::vector<std::uint8_t>& srgb, std::vector<float>& inverseDepth) {
+    if (mapping == ToneMapping::None) {
+        toRgb8Rows(out, y0, y1, &srgb[std::size_t(y0) * out.width * 3]);
+    } else {
+        for (std::size_t p = std::size_t(y0) * out.width; p < std::size_t(y1) * out.width; ++p) {
+            const float* c = &out.color[4 * p];
+            const Srgb8 shown = displayToSrgb8(mapping, {c[0], c[1], c[2]});
+            std::copy(shown.c, shown.c + 3, &srgb[3 * p]);
+        }
+    }
     for (std::size_t p = std::size_t(y0) * out.width; p < std::size_t(y1) * out.width; ++p) {
         inverseDepth[p] = 1.0f / out.depth[p];  // 0 on open water
     }
@@ -456,7 +459,7 @@ void adaptivePass(const FrameContext& frame, const RenderOptions& options, Image
     const RefinementMarks refinement(out, options.adaptive, srgb, textured ? untextured : srgb,
                                      pass.tags, inverseDepth);
     const auto markRows = [&](int y0, int y1) {
-        convertRows(out, y0, y1, srgbRef, inverseDepthRef);
+        convertRows(out, frame.toneMapping, y0, y1, srgbRef, inverseDepthRef);
     };
     const auto refineRows = [&](int y0, int y1) { refinement.mark(marksRef, y0, y1); };
     if (options.parallel) {

@@ -345,4 +345,34 @@ FLYPATH_SIMD_CLONES std::array<double, kPacket> ShadowRays::sunVisibility(
     return visibility;
 }
 
+std::array<bool, kPacket> ShadowRays::unblocked(const OcclusionRays& rays) const {
+    RayPacket packet;
+    alignas(32) int valid[kPacket];
+    // Unused lanes hold a finite, empty ray, as in sunVisibility.
+    for (int lane = 0; lane < kPacket; ++lane) {
+        const bool used = rays.valid[lane] != 0;
+        valid[lane] = used ? -1 : 0;
+        const glm::vec3 o = used ? rays.origin[std::size_t(lane)] : glm::vec3(0.0f);
+        const glm::vec3 d = used ? rays.direction[std::size_t(lane)] : glm::vec3(0.0f, 0.0f, 1.0f);
+        packet.r.org_x[lane] = o.x;
+        packet.r.org_y[lane] = o.y;
+        packet.r.org_z[lane] = o.z;
+        packet.r.dir_x[lane] = d.x;
+        packet.r.dir_y[lane] = d.y;
+        packet.r.dir_z[lane] = d.z;
+        packet.r.tnear[lane] = used ? bias_ : 1.0f;
+        packet.r.tfar[lane] = used ? rays.tfar[std::size_t(lane)] : 0.0f;
+        packet.r.time[lane] = 0.0f;
+        packet.r.mask[lane] = 0xFFFFFFFFu;
+        packet.r.id[lane] = unsigned(lane);
+        packet.r.flags[lane] = 0;
+    }
+    rtcOccluded8(valid, target_, &context_, &packet.r);
+    std::array<bool, kPacket> open{};
+    for (int lane = 0; lane < kPacket; ++lane) {
+        open[std::size_t(lane)] = valid[lane] && packet.r.tfar[lane] >= 0.0f;
+    }
+    return open;
+}
+
 }  // namespace flypath

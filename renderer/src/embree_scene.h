@@ -116,6 +116,15 @@ private:
     std::array<glm::dvec3, kClearanceRays> clearanceDirections_{};
 };
 
+// Eight rays for ShadowRays::unblocked: lanes with valid[lane] != 0 run from origin along the
+// unit direction, from the shadow bias to tfar.
+struct OcclusionRays {
+    alignas(32) int valid[kPacket] = {};
+    std::array<glm::vec3, kPacket> origin{};
+    std::array<glm::vec3, kPacket> direction{};
+    std::array<float, kPacket> tfar{};
+};
+
 // The shadow rays a look traces while it shades a packet.
 class ShadowRays {
 public:
@@ -127,6 +136,8 @@ public:
     // where something is in the way.
     std::array<double, kPacket> sunVisibility(const ShadingPacket& packet,
                                               const glm::dvec3& sun) const;
+    // Per lane of `rays`, whether its ray reaches its tfar unblocked (false on invalid lanes).
+    std::array<bool, kPacket> unblocked(const OcclusionRays& rays) const;
 
 private:
     RTCScene target_;

@@ -6,6 +6,7 @@
 
 #include "embree_scene.h"
 #include "fast_math.h"
+#include "flypath/core/tone_mapping.h"
 #include "procedural.h"
 
 namespace flypath {
@@ -80,6 +81,7 @@ UnderwaterEnvironment::UnderwaterEnvironment(const SceneSettings& settings, doub
     : Environment(scale, sunDirection(settings.underwater.sunElevationDeg,
                                       settings.underwater.sunAzimuthDeg)),
       water_(settings.underwater),
+      toneMapping_(settings.render.toneMapping),
       seed_(settings.seed),
       patterns_(settings.underwater, settings.seed, scale) {
     const double extent = water_.seafloorExtent * scale_;
@@ -403,12 +405,13 @@ namespace {
 struct UnderwaterLanes {
     enum { kDx, kDy, kDz, kNx, kNy, kNz, kAr, kAg, kAb, kY, kDistance, kVisibility, kCaustic };
     alignas(32) float in[13][kPacket] = {};
-    alignas(32) std::int32_t hitMask[kPacket] = {},
-                             bubbleMask[kPacket] = {}, backMask[kPacket] = {};
+    alignas(32) std::int32_t hitMask[kPacket] = {}, bubbleMask[kPacket] = {},
+                             backMask[kPacket] = {}, unlitMask[kPacket] = {};
 };
 
 __attribute__((always_inline)) inline void packLanes(const ShadingPacket& packet,
                                                      const std::array<double, kPacket>& visibility,
+                                                     ToneMapping toneMapping,
                                                      UnderwaterLanes& lanes) {
     auto& in = lanes.in;
     using L = UnderwaterLanes;
@@ -422,12 +425,16 @@ __attribute__((always_inline)) inline void packLanes(const ShadingPacket& packet
         lanes.hitMask[lane] = -1;
         lanes.bubbleMask[lane] = h.id == kIdBubbles ? -1 : 0;
         lanes.backMask[lane] = glm::dot(h.normal, d) > 0.0 ? -1 : 0;
+        lanes.unlitMask[lane] = h.unlit ? -1 : 0;
         in[L::kNx][lane] = float(h.shadingNormal.x);
         in[L::kNy][lane] = float(h.shadingNormal.y);
         in[L::kNz][lane] = float(h.shadingNormal.z);
-        in[L::kAr][lane] = float(h.albedo.r);
-        in[L::kAg][lane] = float(h.albedo.g);
-        in[L::kAb][lane] = float(h.albedo.b);
+        // An unlit surface sends the light the tone mapper shows as its colour (before the fog).
+        const glm::vec3 albedo =
+            h.unlit ? inverseToneMap(toneMapping, glm::vec3(h.albedo)) : glm::vec3(h.albedo);
+        in[L::kAr][lane] = albedo.r;
+        in[L::kAg][lane] = albedo.g;
+        in[L::kAb][lane] = albedo.b;
         in[L::kY][lane] = float(h.position.y);
         in[L::kDistance][lane] = h.distance;
         in[L::kVisibility][lane] = float(visibility[std::size_t(lane)]);
@@ -462,7 +469,7 @@ FLYPATH_SIMD_CLONES void UnderwaterEnvironment::shadePacket(
     using namespace fastmath;
     using L = UnderwaterLanes;
     UnderwaterLanes lanes;
-    packLanes(packet, visibility, lanes);
+    packLanes(packet, visibility, toneMapping_, lanes);
     causticLight(packet, lanes.in[L::kCaustic]);
     const auto& in = lanes.in;
     const UnderwaterSettings& water = water_;
@@ -493,12 +500,14 @@ FLYPATH_SIMD_CLONES void UnderwaterEnvironment::shadePacket(
     const f8 glow = upper * fastmath::sqrt(upper);
     const double sunTint[3] = {1.0, 0.97, 0.90}, rimTint[3] = {0.5, 0.6, 0.6},
                  glowTint[3] = {0.10, 0.22, 0.22};
-    const i8 hitMask = load8i(lanes.hitMask);
+    const i8 hitMask = load8i(lanes.hitMask), unlit = load8i(lanes.unlitMask);
     f8 out[3], gain[3];
     for (int c = 0; c < 3; ++c) {
         const f8 throughWater = fastmath::exp(-depth * splat(float(water.absorption[c])));
-        const f8 lit = ambient * splat(float(water.waterColor[c] * 1.6 + 0.12)) +
-                       direct * throughWater * splat(float(sunTint[c]));
+        // An unlit surface shows its albedo as it is, before the water's fog.
+        const f8 lit = select(unlit, splat(1.0f),
+                              ambient * splat(float(water.waterColor[c] * 1.6 + 0.12)) +
+                                  direct * throughWater * splat(float(sunTint[c])));
         f8 color = load8(in[L::kAr + c]) * lit;
         color += f8(i8(splat(float(rimTint[c])) * rim * rim) & load8i(lanes.bubbleMask));
         const f8 transmittance =

@@ -73,6 +73,7 @@ private:
     void causticLight(const ShadingPacket& packet, float* light) const;
 
     UnderwaterSettings water_;
+    ToneMapping toneMapping_;
     std::uint64_t seed_;
     SeafloorPatterns patterns_;
     TriangleMesh rocks_;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "adaptive_sampling.h"
 #include "embree_scene.h"
@@ -171,6 +172,51 @@ void prepareBuffers(const RenderOptions& options, ImageBuffers& out) {
     }
 }
 
+// Every mesh of a subject whose settings say lit or unlit gets a material that says so (a copy,
+// as subjects may share materials); a mesh without a material keeps the bare albedo.
+void applySubjectLighting(const std::vector<SubjectSettings>& subjects, Model& model) {
+    std::map<std::pair<int, bool>, int> copies;  // (material, unlit) -> the copy's index
+    for (TriangleMesh& mesh : model.meshes) {
+        if (mesh.subject < 0 || std::size_t(mesh.subject) >= subjects.size()) continue;
+        const SubjectLighting lighting = subjects[std::size_t(mesh.subject)].lighting;
+        if (lighting == SubjectLighting::Materials) continue;
+        const bool unlit = lighting == SubjectLighting::Unlit;
+        const bool known =
+            mesh.material >= 0 && std::size_t(mesh.material) < model.materials.size();
+        if (known ? model.materials[std::size_t(mesh.material)].unlit == unlit : !unlit) continue;
+        const auto key = std::make_pair(known ? mesh.material : -1, unlit);
+        auto it = copies.find(key);
+        if (it == copies.end()) {
+            Material copy;
+            if (known) {
+                copy = model.materials[std::size_t(mesh.material)];
+            } else if (mesh.colors.empty()) {
+                copy.baseColorFactor = glm::vec4(glm::vec3(float(kBareSubjectAlbedo)), 1.0f);
+            }
+            copy.unlit = unlit;
+            model.materials.push_back(copy);
+            it = copies.emplace(key, int(model.materials.size()) - 1).first;
+        }
+        mesh.material = it->second;
+    }
+}
+
+// The finished image's scene light as display light: after every sample is averaged, as the
+// tone mapper is not linear.
+void toneMapImage(ToneMapping mapping, bool parallel, ImageBuffers& out) {
+    if (mapping == ToneMapping::None) return;
+    const auto rows = [&](int y0, int y1) {
+        toneMapPixels(mapping, out.color.data(), std::size_t(y0) * out.width,
+                      std::size_t(y1) * out.width);
+    };
+    if (parallel) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, out.height),
+                          [&](const tbb::blocked_range<int>& r) { rows(r.begin(), r.end()); });
+    } else {
+        rows(0, out.height);
+    }
+}
+
 }  // namespace
 
 RenderScene::RenderScene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -195,6 +241,7 @@ Expected<RenderScene> RenderScene::fromModel(Model model, SceneSettings settings
         : settings.orbit.shape == OrbitShape::Footprint
             ? fitFootprintSurroundings(settings, model.meshes, bounds, kReferenceRadius)
             : std::max(1e-6, double(bounds.radius())) / kReferenceRadius;
+    applySubjectLighting(settings.subjects, model);
     auto impl = std::make_unique<Impl>(std::move(settings), std::move(model), scale);
     if (onGround) bounds = placeOnGround(*impl, bounds);
     impl->subjectBounds = bounds;
@@ -294,18 +341,21 @@ RenderStats RenderScene::render(const CameraPose& pose, const RenderOptions& opt
     }
     const SurfaceReader surfaces(impl_->embree, *impl_->environment, impl_->subject.materials,
                                  impl_->mips);
+    const View view = makeView(pose, options, impl_->environment->scale());
+    const ToneMapping toneMapping = impl_->settings.render.toneMapping;
     const FrameContext frame{impl_->embree, *impl_->environment, surfaces,
-                             makeView(pose, options, impl_->environment->scale()), impl_->time};
+                             view,          impl_->time,         toneMapping};
     RenderStats stats;
     const bool shade = options.shade && !options.castOnly;
     if (options.adaptive.enabled && shade && !masked && options.spp > 1) {
         renderAdaptive(frame, options, out, stats);
-        return stats;
+    } else {
+        const TilePass pass{options, out, masked ? &mask : nullptr};
+        stats.samples =
+            forEachTile(options.width, options.height, options.parallel,
+                        [&](const TileRect& tile) { return renderTile(frame, pass, tile); });
     }
-    const TilePass pass{options, out, masked ? &mask : nullptr};
-    stats.samples =
-        forEachTile(options.width, options.height, options.parallel,
-                    [&](const TileRect& tile) { return renderTile(frame, pass, tile); });
+    if (shade) toneMapImage(frame.toneMapping, options.parallel, out);
     return stats;
 }
 

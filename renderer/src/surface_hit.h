@@ -34,6 +34,7 @@ struct SurfaceHit {
     double footprint = 0.0;
     float slant = 1.0f;   // |n.d|, at least 1e-3: the footprint widens by 1 / sqrt(slant)
     bool ground = false;  // albedo and shading normal still to come from the look's ground
+    bool unlit = false;   // shown as its albedo, without light (Material::unlit)
     // A texture left unread (deferred), for the pixel to read once for all its samples on
     // this surface: `uv` where the sample hit, `uvX`/`uvY` the uv one pixel right / up moves.
     const MipTexture* texture = nullptr;

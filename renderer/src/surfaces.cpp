@@ -9,6 +9,7 @@ void SurfaceReader::surface(const View& v, const RTCRayHit8& rh, int lane,
     // Every field a reader may look at is written here: `s` is reused from lane to lane, and
     // not zeroed for every sample.
     s.ground = false;
+    s.unlit = false;
     s.texture = nullptr;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = scene_.geometryOf(rh.hit.instID[0][lane], geomId);
@@ -70,8 +71,14 @@ glm::dvec3 SurfaceReader::albedo(const View& v, const GeometryInfo& info, const 
         color =
             glm::dvec4(w * mesh.colors[tri.x] + u * mesh.colors[tri.y] + at.v * mesh.colors[tri.z]);
     }
-    if (info.material < 0 || info.material >= int(materials_.size())) return glm::dvec3(color);
+    if (info.material < 0 || info.material >= int(materials_.size())) {
+        // A subject with neither colours nor a material (a raw scan) is a light grey, so that
+        // its lit faces stay below white.
+        if (mesh.colors.empty() && info.id == kIdSubject) return glm::dvec3(kBareSubjectAlbedo);
+        return glm::dvec3(color);
+    }
     const Material& material = materials_[info.material];
+    s.unlit = material.unlit;
     color *= glm::dvec4(material.baseColorFactor);
     if (material.baseColorTexture < 0 || material.baseColorTexture >= int(mips_.size()) ||
         mesh.uvs.empty()) {
@@ -105,7 +112,9 @@ glm::dvec3 SurfaceReader::albedo(const View& v, const GeometryInfo& info, const 
     }
     const bool finite = std::isfinite(uvX.x) && std::isfinite(uvX.y) && std::isfinite(uvY.x) &&
                         std::isfinite(uvY.y);
-    if (query.deferTexture && det > 0.0 && finite) {
+    // An unlit surface's texture is read at once: its look maps the whole colour back through the
+    // tone mapper, which a texture applied afterwards would miss.
+    if (query.deferTexture && det > 0.0 && finite && !material.unlit) {
         s.texture = &texture;
         s.mesh = &mesh;
         s.uv = uv;

@@ -20,6 +20,9 @@
 
 namespace flypath {
 
+// The albedo of a subject mesh without colours or a material.
+constexpr double kBareSubjectAlbedo = 0.8;
+
 // On a textured model, the first pass tags each pixel with the surface its centre saw (0: none;
 // kSurfaceBits: the geometry, wrapped, so that two neighbours on different meshes or materials
 // almost always differ) and whether that surface's texture was read there (kTexturedBit).

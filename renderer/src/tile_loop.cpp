@@ -1,5 +1,6 @@
 #include "tile_loop.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -261,10 +262,8 @@ private:
             pass_.tags[pixel] = h.hit ? surfaceTag(rh.hit.geomID[lane], rh.hit.instID[0][lane],
                                                    h.texture != nullptr)
                                       : std::uint8_t(0);
-            std::uint8_t* f = &pass_.untextured[3 * pixel];
-            f[0] = linearToSrgb8Fast(float(flat.r));
-            f[1] = linearToSrgb8Fast(float(flat.g));
-            f[2] = linearToSrgb8Fast(float(flat.b));
+            const Srgb8 shown = displayToSrgb8(frame_.toneMapping, glm::vec3(flat));
+            std::copy(shown.c, shown.c + 3, &pass_.untextured[3 * pixel]);
         }
     }
 

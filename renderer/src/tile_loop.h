@@ -11,6 +11,7 @@
 #include "embree_scene.h"
 #include "environment.h"
 #include "flypath/core/image.h"
+#include "flypath/core/tone_mapping.h"
 #include "flypath/renderer/render_scene.h"
 #include "subject_hierarchy.h"
 #include "surface_hit.h"
@@ -31,7 +32,19 @@ struct FrameContext {
     const SurfaceReader& surfaces;
     View view;
     double time = 0.0;  // of the animated elements
+    // What the colours go through before they are written (render() applies it to the finished
+    // image); whatever judges a colour as 8-bit sRGB judges it after this (displayToSrgb8).
+    ToneMapping toneMapping = ToneMapping::PbrNeutral;
 };
+
+// A scene-light colour as the 8-bit sRGB it will be written as.
+struct Srgb8 {
+    std::uint8_t c[3];
+};
+inline Srgb8 displayToSrgb8(ToneMapping mapping, const glm::vec3& linear) {
+    const glm::vec3 shown = toneMap(mapping, linear);
+    return {{linearToSrgb8Fast(shown.r), linearToSrgb8Fast(shown.g), linearToSrgb8Fast(shown.b)}};
+}
 
 // The pixels [x0, x1) x [y0, y1).
 struct TileRect {

@@ -110,7 +110,11 @@ Expected<StudyRecord> mergeStudyShards(const std::vector<std::string>& names) {
 }
 
 Expected<SceneSettings> settingsForReference(const SceneReference& reference) {
-    if (reference.isModel()) return sceneForModel(reference.model, reference.environment);
+    if (reference.isModel()) {
+        SceneSettings settings = sceneForModel(reference.model, reference.environment);
+        settings.subjects.front().lighting = reference.lighting;
+        return settings;
+    }
     return loadSceneFile(reference.sceneFile);
 }
 

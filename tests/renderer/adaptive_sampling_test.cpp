@@ -140,10 +140,13 @@ Model texturedModel() {
     return model;
 }
 
-// A model in the studio (no seafloor, no water).
+// A model in the studio (no seafloor, no water), with a hard key light and no sky occlusion:
+// the textures' sampling alone is under test, not the noise of the studio's soft light.
 Expected<RenderScene> inStudio(Model model) {
     SceneSettings settings;
     settings.environment = EnvironmentType::Studio;
+    settings.studio.sunRadiusDeg = 0.0;
+    settings.studio.occlusionRays = 0;
     return RenderScene::fromModel(std::move(model), settings);
 }
 
@@ -182,16 +185,16 @@ TEST(TexturedModel, DefaultStillIsCloseTo64Samples) {
     scene.render(pose, fixedFrame(1), one);
     scene.render(pose, fixedFrame(4), four);
     scene.render(pose, fixedFrame(64), sixtyFour);
-    // Sharp checker edges everywhere and a horizon at a grazing angle: just under what it gives
-    // at this size (BENCHMARKS.md "Final frames").
+    // Sharp checker edges everywhere and a horizon at a grazing angle against the studio's grey
+    // backdrop: just under what it gives at this size (BENCHMARKS.md "Final frames").
     const double psnr = psnr8(adaptive, reference);
-    EXPECT_GE(psnr, 48.0) << psnr;
+    EXPECT_GE(psnr, 47.5) << psnr;
     // A fixed render reads the texture once per surface a pixel, as refined pixels do: more
     // samples are better, the default better still, and close to a fixed 64-sample render (what
     // differs is only where edges cross).
     EXPECT_GT(psnr8(four, reference), psnr8(one, reference) + 4.0);
     EXPECT_GT(psnr, psnr8(four, reference) + 1.0);
-    EXPECT_GE(psnr8(adaptive, sixtyFour), 55.0) << psnr8(adaptive, sixtyFour);
+    EXPECT_GE(psnr8(adaptive, sixtyFour), 54.5) << psnr8(adaptive, sixtyFour);
 }
 
 TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {

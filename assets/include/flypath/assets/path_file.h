@@ -23,6 +23,7 @@ struct SceneReference {
     std::filesystem::path sceneFile;
     std::filesystem::path model;
     EnvironmentType environment = EnvironmentType::Underwater;
+    SubjectLighting lighting = SubjectLighting::Materials;  // --lighting, with a model
     bool isModel() const { return !model.empty(); }
 };
 

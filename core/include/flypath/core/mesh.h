@@ -40,6 +40,9 @@ struct Texture {
 struct Material {
     glm::vec4 baseColorFactor{1.0f};  // linear
     int baseColorTexture = -1;        // index into Model::textures, -1 for none
+    // The base colour is shown as it is, without light or shadow (KHR_materials_unlit: a scan
+    // whose texture already holds the light it was captured under).
+    bool unlit = false;
 };
 
 struct TriangleMesh {

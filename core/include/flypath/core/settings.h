@@ -24,6 +24,12 @@ enum class Criterion { Thirds, Normals, Combo, Flat, Random };
 enum class EnvironmentType { Underwater, Studio };
 // How final frames are sampled (docs/rendering.md "Sampling").
 enum class Sampling { Adaptive, Fixed };
+// How scene light becomes display light (docs/rendering.md "Tone mapping"): Khronos PBR Neutral,
+// or none (clipped at 1).
+enum class ToneMapping { PbrNeutral, None };
+// How a subject is lit (docs/own_model.md "Materials"): as its materials say (KHR_materials_unlit),
+// or every material lit, or every material unlit (a scan whose textures hold baked light).
+enum class SubjectLighting { Materials, Lit, Unlit };
 
 // Each enum's names as scene files, path.json and the command line spell them, in the order
 // messages list them. One table an enum (settings.cpp), read both ways.
@@ -37,6 +43,8 @@ std::span<const EnumName<Criterion>> enumNames(Criterion);
 std::span<const EnumName<EnvironmentType>> enumNames(EnvironmentType);
 std::span<const EnumName<Sampling>> enumNames(Sampling);
 std::span<const EnumName<OrbitShape>> enumNames(OrbitShape);
+std::span<const EnumName<ToneMapping>> enumNames(ToneMapping);
+std::span<const EnumName<SubjectLighting>> enumNames(SubjectLighting);
 
 template <class Enum>
 std::optional<Enum> parseEnum(std::string_view name) {
@@ -82,6 +90,7 @@ struct SubjectSettings {
     bool placeOnGround = false;  // --model: drop the model onto the ground, centred at x=z=0
     // How much seeing this subject counts in the coverage term (docs/sites.md "Several subjects").
     double weight = 1.0;
+    SubjectLighting lighting = SubjectLighting::Materials;
 };
 
 // A thing the planner should frame (docs/sites.md "Points of interest"): a world position, or the
@@ -179,6 +188,7 @@ struct RenderSettings {
     // "fixed": spp samples in every pixel (docs/rendering.md "Sampling").
     Sampling sampling = Sampling::Adaptive;
     int spp = 16;
+    ToneMapping toneMapping = ToneMapping::PbrNeutral;
 };
 
 // The height of an image `width` pixels wide with the render's aspect (at least 1).
@@ -187,7 +197,7 @@ int heightForRenderAspect(int width, const RenderSettings& render);
 void resolveEvaluationSize(EvaluationSettings& evaluation, const RenderSettings& render);
 
 struct UnderwaterSettings {
-    glm::dvec3 waterColor{0.05, 0.28, 0.32};     // linear, what far things fade into
+    glm::dvec3 waterColor{0.11, 0.32, 0.37};     // linear, what far things fade into
     double fogDensity = 0.02;                    // per scene unit (exponential scattering)
     glm::dvec3 absorption{0.025, 0.010, 0.008};  // per unit and channel: red goes first
     double seafloorExtent = 120.0;               // half size of the seafloor square
@@ -212,18 +222,25 @@ struct UnderwaterSettings {
     double sunElevationDeg = 65.0;
     double sunAzimuthDeg = 30.0;
     double sunIntensity = 1.7;
-    double ambient = 0.35;
+    double ambient = 0.55;
     double shadowFadeDepth = 40.0;  // shadows fade over this distance below the surface
     double surfaceHeight = 30.0;    // world y of the water surface
 };
 
 struct StudioSettings {
-    glm::dvec3 groundColor{0.55, 0.55, 0.53};
-    glm::dvec3 skyColor{0.70, 0.78, 0.90};
-    double sunElevationDeg = 55.0;
+    glm::dvec3 groundColor{0.16, 0.16, 0.16};  // the floor's albedo
+    glm::dvec3 skyColor{0.24, 0.24, 0.25};     // the backdrop at the zenith
+    // The backdrop at the horizon: the lit floor's colour, so that the floor runs into it.
+    glm::dvec3 horizonColor{0.35, 0.35, 0.35};
+    double sunElevationDeg = 55.0;  // the key light
     double sunAzimuthDeg = 35.0;
-    double sunIntensity = 2.0;
-    double ambient = 0.45;
+    double sunIntensity = 1.8;
+    double sunRadiusDeg = 2.0;  // its angular radius: how soft its shadows are
+    double ambient = 0.7;       // the sky's light
+    // Sky occlusion: rays a sample and how far they look, in reference units (the built-in
+    // wreck's radius is 13); 0 rays light every point by the whole sky.
+    int occlusionRays = 6;
+    double occlusionDistance = 4.0;
 };
 
 struct SceneSettings {
