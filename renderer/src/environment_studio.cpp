@@ -18,8 +18,6 @@ namespace {
 
 // The floor is one flat quad this many reference radii from the origin to each side.
 constexpr double kStudioExtentInRadii = 60.0;
-// The sky's light on a surface facing straight down: the floor's colour, as light it throws back.
-constexpr double kFloorBounce = 1.0;
 // The most sky-occlusion rays a sample traces, and salts for the two random streams.
 constexpr int kMaxOcclusionRays = 16;
 constexpr std::uint64_t kKeySalt = 0x6B6579ull;
@@ -99,10 +97,12 @@ public:
                 // Its colour as it is on the screen: the light the tone mapper turns into it.
                 colours[l] = glm::dvec3(inverseToneMap(toneMapping_, glm::vec3(hit.albedo)));
             } else {
+                // The sky's light: white from above, from below the floor's colour (the light
+                // it throws back), by the share of the sky the point sees.
                 const glm::dvec3& n = normals[l];
                 const glm::dvec3 skyLight =
                     studio_.ambient * sky[l] *
-                    glm::mix(kFloorBounce * studio_.groundColor, glm::dvec3(1.0), 0.5 + 0.5 * n.y);
+                    glm::mix(studio_.groundColor, glm::dvec3(1.0), 0.5 + 0.5 * n.y);
                 const double direct =
                     studio_.sunIntensity * std::max(0.0, glm::dot(n, sun_)) * key[l];
                 gain = skyLight + glm::dvec3(direct);

@@ -109,6 +109,14 @@ TEST(PathFile, ModelScenesRoundTrip) {
     ASSERT_TRUE(read) << read.error().message;
     EXPECT_TRUE(read->scene.isModel());
     EXPECT_EQ(read->scene.environment, EnvironmentType::Studio);
+    // The lighting is written only when --lighting gave it, and read back.
+    EXPECT_FALSE(json["scene"].contains("lighting"));
+    EXPECT_EQ(read->scene.lighting, SubjectLighting::Materials);
+    file.scene.lighting = SubjectLighting::Unlit;
+    EXPECT_EQ(nlohmann::json::parse(pathFileToJson(file))["scene"]["lighting"], "unlit");
+    read = pathFileFromJson(pathFileToJson(file), "path.json");
+    ASSERT_TRUE(read) << read.error().message;
+    EXPECT_EQ(read->scene.lighting, SubjectLighting::Unlit);
 }
 
 // Applies `edit` to a valid file and returns the reader's error message.
@@ -215,7 +223,7 @@ TEST(PathFile, SettingsFollowTheSceneSchema) {
               "path.json: settings.planner.nodes: expected an integer in [2, 100000], got 1");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["render"]["colour"] = true; }),
               "path.json: settings.render.colour: unknown key (expected one of: size, width, "
-              "height, fps, seconds, sampling, spp)");
+              "height, fps, seconds, sampling, spp, tone_mapping)");
     EXPECT_EQ(errorAfter([](auto& j) { j["settings"]["camera"]["height_max"] = 25.0; }),
               "path.json: settings.camera.height_max: 25 is above orbit.max_height 20");
     // A scene's sections read as path.json settings give the same values.
