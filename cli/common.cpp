@@ -77,6 +77,11 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
                     "The up axis of --model's file: y (glTF's, the default) or z (most scanners "
                     "and GIS)")
         ->check(CLI::IsMember(enumNameList<UpAxis>()));
+    command
+        .add_option("--lighting", options.lighting,
+                    "How --model is lit: as its materials say (KHR_materials_unlit), lit, or "
+                    "unlit (its textures hold baked light: shown as they are)")
+        ->check(CLI::IsMember(enumNameList<SubjectLighting>()));
     addAllowExternalFiles(command, options.allowExternalFiles);
 }
 
@@ -98,11 +103,19 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         if (!std::filesystem::is_regular_file(model, ec)) {
             fail(Error::badInput(options.model + ": no such model file"));
         }
-        return sceneForModel(model, *parseEnum<EnvironmentType>(options.environment),
-                             parseEnum<UpAxis>(options.up).value_or(UpAxis::Y));
+        SceneSettings settings =
+            sceneForModel(model, *parseEnum<EnvironmentType>(options.environment),
+                          parseEnum<UpAxis>(options.up).value_or(UpAxis::Y));
+        settings.subjects.front().lighting = *parseEnum<SubjectLighting>(options.lighting);
+        return settings;
     }
     if (!options.up.empty()) {
         fail(Error::badInput("--up goes with --model (a scene file gives subject.up)"));
+    }
+    if (options.lighting != enumName(SubjectLighting::Materials)) {
+        fail(
+            Error::badInput("--lighting is for --model; a scene file gives each subject's "
+                            "\"lighting\""));
     }
     const std::filesystem::path file =
         options.scene.empty() ? orFail(builtInScenePath()) : std::filesystem::path(options.scene);

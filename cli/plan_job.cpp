@@ -99,6 +99,7 @@ SceneReference referenceFor(const SceneSettings& settings) {
         reference.model = settings.subjects.front().model;
         reference.environment = settings.environment;
         reference.up = settings.subjects.front().up;
+        reference.lighting = settings.subjects.front().lighting;
     } else {
         reference.sceneFile = settings.file;
     }

@@ -180,6 +180,8 @@ SceneReference readScene(const Json& value) {
             schema::Reader::readChoice<EnvironmentType>(*environment, "scene.environment");
     if (auto up = value.find("up"); up != value.end())
         scene.up = schema::Reader::readChoice<UpAxis>(*up, "scene.up");
+    if (auto lighting = value.find("lighting"); lighting != value.end())
+        scene.lighting = schema::Reader::readChoice<SubjectLighting>(*lighting, "scene.lighting");
     return scene;
 }
 
@@ -386,6 +388,8 @@ std::string pathFileToJson(const PathFile& file) {
         root["scene"] = {{"model", file.scene.model.string()},
                          {"environment", enumName(file.scene.environment)}};
         if (file.scene.up != UpAxis::Y) root["scene"]["up"] = enumName(file.scene.up);
+        if (file.scene.lighting != SubjectLighting::Materials)
+            root["scene"]["lighting"] = enumName(file.scene.lighting);
     } else {
         root["scene"] = file.scene.sceneFile.string();
     }

@@ -44,6 +44,7 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     section.boolean("place_on_ground", subject.placeOnGround);
     section.choice("up", subject.up);
     section.number("weight", subject.weight, kPositive);
+    section.choice("lighting", subject.lighting);
     section.finish();
 }
 

@@ -110,8 +110,12 @@ Expected<StudyRecord> mergeStudyShards(const std::vector<std::string>& names) {
 }
 
 Expected<SceneSettings> settingsForReference(const SceneReference& reference) {
-    if (reference.isModel())
-        return sceneForModel(reference.model, reference.environment, reference.up);
+    if (reference.isModel()) {
+        SceneSettings settings =
+            sceneForModel(reference.model, reference.environment, reference.up);
+        settings.subjects.front().lighting = reference.lighting;
+        return settings;
+    }
     return loadSceneFile(reference.sceneFile);
 }
 

@@ -23,7 +23,8 @@ struct SceneReference {
     std::filesystem::path sceneFile;
     std::filesystem::path model;
     EnvironmentType environment = EnvironmentType::Underwater;
-    UpAxis up = UpAxis::Y;  // --model's --up; written only when z
+    UpAxis up = UpAxis::Y;                                  // --model's --up; written only when z
+    SubjectLighting lighting = SubjectLighting::Materials;  // --lighting, with a model
     bool isModel() const { return !model.empty(); }
 };
 
