@@ -135,11 +135,13 @@ struct ModelLimit {
 constexpr ModelLimit kFileMegabytes{"FLYPATH_MAX_FILE_MB", "maxFileBytes", 1024, 1u << 20};
 constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000, 2'000'000'000};
 constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
+constexpr ModelLimit kTextureMegabytes{"FLYPATH_MAX_TEXTURE_MB", "maxTextureBytes", 4096, 1u << 20};
 constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};
 constexpr ModelLimit kNodeDepth{"FLYPATH_MAX_NODE_DEPTH", "maxNodeDepth", 256, 100'000};
 constexpr ModelLimit kImportSeconds{"FLYPATH_IMPORT_SECONDS", "importSeconds", 600, 86'400};
-constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles, &kTextureSide,
-                                              &kNodes,         &kNodeDepth, &kImportSeconds};
+constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes,    &kTriangles, &kTextureSide,
+                                              &kTextureMegabytes, &kNodes,     &kNodeDepth,
+                                              &kImportSeconds};
 
 std::uint64_t limitFromEnvironment(const ModelLimit& limit) {
     const char* text = std::getenv(limit.variable);
@@ -162,7 +164,7 @@ std::string withRaiseHint(std::string message) {
         if (message.find(std::string(limit->option) + " (") == std::string::npos) continue;
         message += std::string("; raise it with ") + limit->variable + "=N (default " +
                    std::to_string(limit->defaultValue) +
-                   (limit == &kFileMegabytes ? " megabytes)" : ")");
+                   (limit == &kFileMegabytes || limit == &kTextureMegabytes ? " megabytes)" : ")");
         break;
     }
     return message;
@@ -206,6 +208,7 @@ GltfLoadOptions modelLimits() {
     limits.maxFileBytes = limitFromEnvironment(kFileMegabytes) << 20;
     limits.maxTriangles = limitFromEnvironment(kTriangles);
     limits.maxTextureDimension = int(limitFromEnvironment(kTextureSide));
+    limits.maxTextureBytes = limitFromEnvironment(kTextureMegabytes) << 20;
     limits.maxNodes = limitFromEnvironment(kNodes);
     limits.maxNodeDepth = int(limitFromEnvironment(kNodeDepth));
     limits.importSeconds = double(limitFromEnvironment(kImportSeconds));

@@ -3,5 +3,5 @@
 # SHA-256.
 flypath_module(core
   SOURCES src/camera.cpp src/camera_track.cpp src/mesh.cpp src/image.cpp src/settings.cpp src/atomic_file.cpp
-          src/sha256.cpp src/large_array.cpp src/tone_mapping.cpp
+          src/sha256.cpp src/large_array.cpp src/texel.cpp src/tone_mapping.cpp
   PUBLIC glm::glm flypath::options)

@@ -23,6 +23,7 @@
 
 #include "assimp_import.h"
 #include "file_sandbox.h"
+#include "flypath/core/texel.h"
 #include "gltf_materials.h"
 #include "isolated_process.h"
 #include "mesh_placement.h"
@@ -514,9 +515,9 @@ private:
         geometry.colors.reserve(source.colors.size());
         for (const glm::vec4& c : source.colors) {
             // 8-bit vertex colours are sRGB-encoded, as images are; flypath's are linear.
-            geometry.colors.emplace_back(gltf::srgbToLinear(std::clamp(c.r, 0.0f, 1.0f)),
-                                         gltf::srgbToLinear(std::clamp(c.g, 0.0f, 1.0f)),
-                                         gltf::srgbToLinear(std::clamp(c.b, 0.0f, 1.0f)),
+            geometry.colors.emplace_back(srgbToLinear(std::clamp(c.r, 0.0f, 1.0f)),
+                                         srgbToLinear(std::clamp(c.g, 0.0f, 1.0f)),
+                                         srgbToLinear(std::clamp(c.b, 0.0f, 1.0f)),
                                          std::clamp(c.a, 0.0f, 1.0f));
         }
         return geometry;

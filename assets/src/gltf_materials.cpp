@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 
+#include "flypath/core/texel.h"
 #include "gltf_schema.h"
 #include "stb_image.h"
 #include "texture_codecs.h"
@@ -111,12 +112,22 @@ private:
         return {it->second.data(), it->second.size()};
     }
 
-    // Decodes an image once, however many materials use it. -1 when it cannot be decoded.
+    // Decodes an image once, however many textures use it, and one file once, however many
+    // images name it. -1 when it cannot be decoded.
     Expected<int> textureForImage(int imageIndex) {
         auto cached = textureOfImage_.find(imageIndex);
         if (cached != textureOfImage_.end()) return cached->second;
+        const std::string& uri = document_.images[imageIndex].uri;
+        const bool file = !uri.empty() && uri.rfind("data:", 0) != 0;
+        if (auto same = textureOfUri_.find(uri); file && same != textureOfUri_.end()) {
+            textureOfImage_.emplace(imageIndex, same->second);
+            return same->second;
+        }
         Expected<int> texture = decodeImage(imageIndex);
-        if (texture) textureOfImage_.emplace(imageIndex, *texture);
+        if (texture) {
+            textureOfImage_.emplace(imageIndex, *texture);
+            if (file) textureOfUri_.emplace(uri, *texture);
+        }
         return texture;
     }
 
@@ -141,18 +152,24 @@ private:
     const GltfLoadOptions& options_;
     Model& model_;
     std::map<int, int> textureOfImage_;
+    std::map<std::string, int> textureOfUri_;
 };
 
+// RGBA pixels as the texture keeps them: 8 bits a channel, as the file encoded them (16-bit
+// images rounded to 8).
 template <class Channel>
-void fillTexture(Texture& texture, int width, int height, const Channel* pixels, float maxValue) {
+void fillTexture(Texture& texture, int width, int height, const Channel* pixels) {
     texture.width = width;
     texture.height = height;
     const std::size_t values = static_cast<std::size_t>(width) * height * 4;
-    texture.rgba.resize(values);
-    for (std::size_t i = 0; i < values; ++i) {
-        const float encoded = static_cast<float>(pixels[i]) / maxValue;
-        // Base colour texels are sRGB-encoded; alpha is linear (glTF 2.0, 3.9.2).
-        texture.rgba[i] = (i % 4 == 3) ? encoded : srgbToLinear(encoded);
+    if constexpr (sizeof(Channel) == 1) {
+        texture.rgba.assign(pixels, pixels + values);
+    } else {
+        texture.rgba.resize(values);
+        for (std::size_t i = 0; i < values; ++i) {
+            texture.rgba[i] =
+                static_cast<std::uint8_t>((unsigned(pixels[i]) * 255u + 32767u) / 65535u);
+        }
     }
 }
 
@@ -212,24 +229,43 @@ std::optional<glm::ivec2> pngSize(const unsigned char* bytes, std::size_t byteCo
     return glm::ivec2(int(std::min(width, kLargest)), int(std::min(height, kLargest)));
 }
 
-// The one rule for a texture's size, whatever decodes it.
+// What a texture of `size` holds in memory, its mip levels (a third more) with it.
+std::uint64_t textureBytes(glm::ivec2 size) {
+    return std::uint64_t(size.x) * std::uint64_t(size.y) * 4 * 4 / 3;
+}
+
+std::string megabytes(std::uint64_t bytes) {
+    return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MB";
+}
+
+// The rules for a texture's size, whatever decodes it: each side within maxTextureDimension,
+// and the model's textures together within maxTextureBytes.
 std::optional<Error> sizeLimitError(glm::ivec2 size, const std::string& label,
-                                    const std::string& fileLabel, const GltfLoadOptions& options) {
-    if (size.x <= options.maxTextureDimension && size.y <= options.maxTextureDimension) {
-        return std::nullopt;
+                                    const std::string& fileLabel, const GltfLoadOptions& options,
+                                    const Model& model) {
+    if (size.x > options.maxTextureDimension || size.y > options.maxTextureDimension) {
+        return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(size.x) + "x" +
+                               std::to_string(size.y) +
+                               ", larger than the limit maxTextureDimension (" +
+                               std::to_string(options.maxTextureDimension) + ")");
     }
-    return Error::badInput(fileLabel + ": " + label + " is " + std::to_string(size.x) + "x" +
-                           std::to_string(size.y) +
-                           ", larger than the limit maxTextureDimension (" +
-                           std::to_string(options.maxTextureDimension) + ")");
+    std::uint64_t before = 0;
+    for (const Texture& texture : model.textures)
+        before += textureBytes({texture.width, texture.height});
+    const std::uint64_t total = before + textureBytes(size);
+    if (total <= options.maxTextureBytes) return std::nullopt;
+    const std::size_t count = model.textures.size();
+    return Error::badInput(
+        fileLabel + ": " + label + " (" + std::to_string(size.x) + "x" + std::to_string(size.y) +
+        ", " + megabytes(textureBytes(size)) + " with its mip levels)" +
+        (count == 0
+             ? std::string()
+             : " and the " + std::to_string(count) + (count == 1 ? " texture" : " textures") +
+                   " before it (" + megabytes(before) + ")") +
+        " need more than the limit maxTextureBytes (" + megabytes(options.maxTextureBytes) + ")");
 }
 
 }  // namespace
-
-float srgbToLinear(float encoded) {
-    if (encoded <= 0.04045f) return encoded / 12.92f;
-    return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
-}
 
 std::optional<BaseColorUvs> baseColorUvs(const tinygltf::Model& document, int material) {
     if (material < 0 || static_cast<std::size_t>(material) >= document.materials.size()) {
@@ -268,14 +304,14 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
             warn(label + " could not be decoded (" + failure + "); using no texture");
             return -1;
         }
-        if (auto limit = sizeLimitError(*header, label, fileLabel, options)) return *limit;
+        if (auto limit = sizeLimitError(*header, label, fileLabel, options, model)) return *limit;
         std::vector<unsigned char> rgba;
         if (!decodeCodedImage(coded, bytes, byteCount, *header, rgba, failure)) {
             warn(label + " could not be decoded (" + failure + "); using no texture");
             return -1;
         }
         Texture texture;
-        fillTexture(texture, header->x, header->y, rgba.data(), 255.0f);
+        fillTexture(texture, header->x, header->y, rgba.data());
         model.textures.push_back(std::move(texture));
         return static_cast<int>(model.textures.size() - 1);
     }
@@ -291,7 +327,9 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
         width = png->x;
         height = png->y;
     }
-    if (auto limit = sizeLimitError({width, height}, label, fileLabel, options)) return *limit;
+    if (auto limit = sizeLimitError({width, height}, label, fileLabel, options, model)) {
+        return *limit;
+    }
     if (!known) {
         warn(label + " could not be decoded (" + stbi_failure_reason() + "); using no texture");
         return -1;
@@ -302,12 +340,12 @@ Expected<int> addTexture(const unsigned char* bytes, std::size_t byteCount,
     if (sixteenBit) {
         std::unique_ptr<stbi_us, StbImageDeleter> pixels(
             stbi_load_16_from_memory(bytes, size, &width, &height, &channels, 4));
-        if (pixels) fillTexture(texture, width, height, pixels.get(), 65535.0f);
+        if (pixels) fillTexture(texture, width, height, pixels.get());
         decoded = pixels != nullptr;
     } else {
         std::unique_ptr<stbi_uc, StbImageDeleter> pixels(
             stbi_load_from_memory(bytes, size, &width, &height, &channels, 4));
-        if (pixels) fillTexture(texture, width, height, pixels.get(), 255.0f);
+        if (pixels) fillTexture(texture, width, height, pixels.get());
         decoded = pixels != nullptr;
     }
     if (!decoded) {

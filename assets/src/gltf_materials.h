@@ -19,7 +19,7 @@ namespace flypath::gltf {
 using EncodedImages = std::map<int, std::vector<unsigned char>>;
 
 // Fills model.materials (one per glTF material, same indices) and model.textures (decoded
-// baseColorTexture images, linear RGBA). Material mistakes become warnings and fall back to
+// baseColorTexture images, 8-bit RGBA). Material mistakes become warnings and fall back to
 // the default; only a texture over options.maxTextureDimension is an error.
 Status buildMaterials(const tinygltf::Model& document, const EncodedImages& encodedImages,
                       const std::string& fileLabel, const GltfLoadOptions& options, Model& model);
@@ -33,14 +33,11 @@ struct BaseColorUvs {
 };
 std::optional<BaseColorUvs> baseColorUvs(const tinygltf::Model& document, int material);
 
-// Decodes an encoded image (PNG, JPEG, ...) into model.textures as linear RGBA (sRGB colour,
-// linear alpha); its index, or -1 with a warning naming `label` when it cannot be decoded. An
-// image larger than options.maxTextureDimension is an error.
+// Decodes an encoded image (PNG, JPEG, WebP, AVIF) into model.textures as 8-bit RGBA (sRGB
+// colour, linear alpha); its index, or -1 with a warning naming `label` when it cannot be decoded.
+// An image larger than options.maxTextureDimension is an error.
 Expected<int> addTexture(const unsigned char* bytes, std::size_t size, const std::string& label,
                          const std::string& fileLabel, const GltfLoadOptions& options,
                          Model& model);
-
-// sRGB transfer function to linear, for colour texels.
-float srgbToLinear(float encoded);
 
 }  // namespace flypath::gltf

@@ -2,9 +2,12 @@
 
 #include <cmath>
 
+#include "flypath/core/texel.h"
 #include "flypath/core/texture_wrap.h"
 
 namespace flypath {
+
+glm::vec4 Texture::texel(std::size_t index) const { return decodeTexel(&rgba[4 * index]); }
 
 glm::vec4 Texture::sample(glm::vec2 uv) const {
     if (width <= 0 || height <= 0 ||
@@ -24,8 +27,7 @@ glm::vec4 Texture::sample(glm::vec2 uv) const {
     const int top = wrapIndex(static_cast<long long>(y0), height);
     const int bottom = wrapIndex(static_cast<long long>(y0) + 1, height);
     auto texel = [&](int column, int row) {
-        const std::size_t i = (static_cast<std::size_t>(row) * width + column) * 4;
-        return glm::vec4(rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]);
+        return decodeTexel(&rgba[(static_cast<std::size_t>(row) * width + column) * 4]);
     };
     const glm::vec4 upper = glm::mix(texel(left, top), texel(right, top), fx);
     const glm::vec4 lower = glm::mix(texel(left, bottom), texel(right, bottom), fx);

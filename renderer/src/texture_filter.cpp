@@ -1,8 +1,12 @@
 #include "texture_filter.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
+#include "flypath/core/texel.h"
 #include "flypath/core/texture_wrap.h"
 
 namespace flypath {
@@ -30,48 +34,47 @@ std::vector<std::vector<Tap>> boxTaps(int from, int to) {
 
 }  // namespace
 
+MipTexture::Level MipTexture::downsample(const Texels& source) {
+    const int width = source.width, height = source.height;
+    const int w = std::max(1, width / 2), h = std::max(1, height / 2);
+    const auto tapsX = boxTaps(width, w), tapsY = boxTaps(height, h);
+    Level level;
+    level.width = w;
+    level.height = h;
+    level.texels.resize(std::size_t(w) * std::size_t(h) * 4);
+    // Separable, each destination row on its own (in parallel): the source rows under it
+    // filtered across, then summed down, in the order of a whole rows-then-columns pass.
+    tbb::parallel_for(tbb::blocked_range<int>(0, h, 16), [&](const tbb::blocked_range<int>& rows) {
+        std::vector<glm::vec4> row(static_cast<std::size_t>(w));
+        for (int y = rows.begin(); y != rows.end(); ++y) {
+            std::fill(row.begin(), row.end(), glm::vec4(0.0f));
+            for (const Tap& down : tapsY[std::size_t(y)]) {
+                const std::uint8_t* line =
+                    source.rgba + std::size_t(down.index) * std::size_t(width) * 4;
+                for (int x = 0; x < w; ++x) {
+                    glm::vec4 across(0.0f);
+                    for (const Tap& t : tapsX[std::size_t(x)]) {
+                        across += t.weight * decodeTexel(line + std::size_t(t.index) * 4);
+                    }
+                    row[std::size_t(x)] += down.weight * across;
+                }
+            }
+            std::uint8_t* out = level.texels.data() + std::size_t(y) * std::size_t(w) * 4;
+            for (int x = 0; x < w; ++x) encodeTexel(row[std::size_t(x)], out + std::size_t(x) * 4);
+        }
+    });
+    return level;
+}
+
 MipTexture::MipTexture(const Texture& texture) {
     if (texture.width <= 0 || texture.height <= 0 ||
         texture.rgba.size() < std::size_t(texture.width) * std::size_t(texture.height) * 4) {
         return;
     }
     base_ = &texture;
-    int width = texture.width, height = texture.height;
-    auto source = [&](int x, int y) -> glm::vec4 {
-        if (levels_.empty()) {
-            const std::size_t i = (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 4;
-            return {texture.rgba[i], texture.rgba[i + 1], texture.rgba[i + 2], texture.rgba[i + 3]};
-        }
-        return levels_.back().texels[std::size_t(y) * std::size_t(width) + std::size_t(x)];
-    };
-    while (width > 1 || height > 1) {
-        const int w = std::max(1, width / 2), h = std::max(1, height / 2);
-        const auto tapsX = boxTaps(width, w), tapsY = boxTaps(height, h);
-        // Separable: rows first, then columns.
-        std::vector<glm::vec4> rows(std::size_t(w) * std::size_t(height));
-        for (int y = 0; y < height; ++y) {
-            for (int x = 0; x < w; ++x) {
-                glm::vec4 sum(0.0f);
-                for (const Tap& t : tapsX[std::size_t(x)]) sum += t.weight * source(t.index, y);
-                rows[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum;
-            }
-        }
-        Level level;
-        level.width = w;
-        level.height = h;
-        level.texels.resize(std::size_t(w) * std::size_t(h));
-        for (int y = 0; y < h; ++y) {
-            for (int x = 0; x < w; ++x) {
-                glm::vec4 sum(0.0f);
-                for (const Tap& t : tapsY[std::size_t(y)]) {
-                    sum += t.weight * rows[std::size_t(t.index) * std::size_t(w) + std::size_t(x)];
-                }
-                level.texels[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum;
-            }
-        }
-        levels_.push_back(std::move(level));
-        width = w;
-        height = h;
+    for (Texels level = texels(0); level.width > 1 || level.height > 1;
+         level = texels(levels() - 1)) {
+        levels_.push_back(downsample(level));
     }
 }
 
@@ -88,7 +91,8 @@ glm::vec4 MipTexture::bilinear(int level, glm::vec2 uv) const {
     const int top = wrapIndex((long long)y0, l.height);
     const int bottom = wrapIndex((long long)y0 + 1, l.height);
     auto texel = [&](int column, int row) {
-        return l.texels[std::size_t(row) * std::size_t(l.width) + std::size_t(column)];
+        return decodeTexel(
+            &l.texels[(std::size_t(row) * std::size_t(l.width) + std::size_t(column)) * 4]);
     };
     const glm::vec4 upper = glm::mix(texel(left, top), texel(right, top), fx);
     const glm::vec4 lower = glm::mix(texel(left, bottom), texel(right, bottom), fx);
@@ -98,16 +102,13 @@ glm::vec4 MipTexture::bilinear(int level, glm::vec2 uv) const {
 glm::vec4 MipTexture::mean() const {
     if (!base_) return glm::vec4(1.0f);
     if (levels_.empty()) return base_->sample({0.5f, 0.5f});  // a 1 x 1 texture
-    return levels_.back().texels.front();
+    return decodeTexel(levels_.back().texels.data());
 }
-
-// A level's texels are read as consecutive floats, four a texel.
-static_assert(sizeof(glm::vec4) == 4 * sizeof(float), "glm::vec4 is four packed floats");
 
 MipTexture::Texels MipTexture::texels(int level) const {
     if (level == 0) return {base_->rgba.data(), base_->width, base_->height};
     const Level& l = levels_[std::size_t(level - 1)];
-    return {&l.texels.front().x, l.width, l.height};
+    return {l.texels.data(), l.width, l.height};
 }
 
 // Always inlined into the parallelogram's loop: as a call it returns its vec4 through memory,
@@ -127,8 +128,8 @@ __attribute__((always_inline)) inline glm::vec4 MipTexture::bilinearWrapped(cons
     top = top < 0 ? h - 1 : std::min(top, h - 1);
     bottom = bottom >= h ? bottom - h : bottom;
     const auto texel = [&](int column, int row) {
-        const float* t = level.rgba + (std::size_t(row) * std::size_t(w) + std::size_t(column)) * 4;
-        return glm::vec4(t[0], t[1], t[2], t[3]);
+        return decodeTexel(level.rgba +
+                           (std::size_t(row) * std::size_t(w) + std::size_t(column)) * 4);
     };
     const glm::vec4 upper = glm::mix(texel(left, top), texel(right, top), fx);
     const glm::vec4 lower = glm::mix(texel(left, bottom), texel(right, bottom), fx);

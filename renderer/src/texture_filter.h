@@ -4,6 +4,7 @@
 // (many texels under a pixel) reads as its average instead of shimmering from frame to frame.
 // Everything here is plain arithmetic on fixed data: the same lookup gives the same bits on
 // any thread.
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>
 
@@ -41,18 +42,22 @@ public:
     static constexpr int kMaxTaps = 16;
 
 private:
+    // Levels are stored as textures are (8-bit, flypath/core/texel.h): a pyramid costs a third
+    // of its texture again, not four times that.
     struct Level {
         int width = 0;
         int height = 0;
-        std::vector<glm::vec4> texels;
+        std::vector<std::uint8_t> texels;  // width * height * 4
     };
     glm::vec4 bilinear(int level, glm::vec2 uv) const;
-    // A level's texels, 4 floats each (level 0: the texture's own).
+    // A level's texels, 4 bytes each (level 0: the texture's own).
     struct Texels {
-        const float* rgba = nullptr;
+        const std::uint8_t* rgba = nullptr;
         int width = 0;
         int height = 0;
     };
+    // The level below `source`, half its size, box-filtered in linear colour.
+    static Level downsample(const Texels& source);
     Texels texels(int level) const;
     // The bilinear lookup of the parallelogram's taps: uv already in [0, 1], in single
     // precision and without a division (Texture::sample wraps any coordinate exactly; a tap

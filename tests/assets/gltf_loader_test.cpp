@@ -721,5 +721,28 @@ TEST(GltfLoaderValidation, ABadDataUriIsNamedWithThePositionNotRepeated) {
                         {"buffer 1 uri", "cut short"});
 }
 
+TEST(GltfLoaderMaterials, OneFileIsOneTextureAndAllTexturesMeetOneBudget) {
+    TempDir dir;
+    writeBytes(dir / "texels.png", pngBytes(2, 2, kTexels));
+    GltfBuilder builder = texturedTriangle({{"uri", "texels.png"}});
+    // A second image naming the same file, under a second material.
+    builder.document["images"].push_back({{"uri", "texels.png"}});
+    builder.document["textures"].push_back({{"source", 1}});
+    builder.document["materials"].push_back(
+        {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 1}}}}}});
+    const auto file = builder.writeGltf(dir / "model.gltf");
+    Expected<Model> model = loadGltf(file);
+    ASSERT_TRUE(model) << model.error().message;
+    ASSERT_EQ(model->textures.size(), 1u);
+    EXPECT_EQ(model->materials.at(1).baseColorTexture, 0);
+
+    // 2x2 texels take 21 bytes with their mip levels: a budget of 20 refuses the first image.
+    GltfLoadOptions options;
+    options.maxTextureBytes = 20;
+    expectErrorMentions(testing::gltfLoadError(file, options), file,
+                        {"image 0 (\"texels.png\") (2x2, 1 MB with its mip levels)",
+                         "more than the limit maxTextureBytes"});
+}
+
 }  // namespace
 }  // namespace flypath

@@ -122,7 +122,7 @@ TEST(ObjLoader, LoadsGeometryUvsNormalsAndTheMtlMaterialWithItsTexture) {
     ASSERT_EQ(model->materials[0].baseColorTexture, 0);
     ASSERT_EQ(model->textures.size(), 1u);
     EXPECT_EQ(model->textures[0].width, 2);
-    EXPECT_NEAR(model->textures[0].rgba[0], 1.0f, 1e-6f);  // texel (0,0) red, row 0 at the top
+    EXPECT_EQ(model->textures[0].rgba[0], 255);  // texel (0,0) red, row 0 at the top
     EXPECT_EQ(model->meshes.at(0).material, 0);
 }
 

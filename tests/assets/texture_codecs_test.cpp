@@ -70,18 +70,9 @@ std::vector<unsigned char> avifBytes(const std::vector<unsigned char>& rgba) {
     return bytes;
 }
 
-// The texture's texels back in 8-bit sRGB.
+// The texture's texels, as bytes.
 std::vector<int> srgb8(const Texture& texture) {
-    std::vector<int> out;
-    for (std::size_t i = 0; i < texture.rgba.size(); ++i) {
-        const float value = texture.rgba[i];
-        const float encoded = i % 4 == 3 ? value
-                              : value <= 0.0031308f
-                                  ? value * 12.92f
-                                  : 1.055f * std::pow(value, 1.0f / 2.4f) - 0.055f;
-        out.push_back(int(std::lround(encoded * 255.0f)));
-    }
-    return out;
+    return std::vector<int>(texture.rgba.begin(), texture.rgba.end());
 }
 
 void expectHalves(const Model& model) {

@@ -7,13 +7,15 @@
 namespace flypath {
 namespace {
 
-// 2x2: row 0 (v = 0) is red, green; row 1 is blue, white at half alpha.
+// 2x2: row 0 (v = 0) is red, green; row 1 is blue, white at alpha 128 / 255.
+constexpr float kHalf = 128.0f / 255.0f;
+
 Texture twoByTwo() {
     Texture texture;
     texture.width = 2;
     texture.height = 2;
-    texture.rgba = {1, 0, 0, 1, 0, 1, 0, 1,  //
-                    0, 0, 1, 1, 1, 1, 1, 0.5f};
+    texture.rgba = {255, 0, 0,   255, 0,   255, 0,   255,  //
+                    0,   0, 255, 255, 255, 255, 255, 128};
     return texture;
 }
 
@@ -26,14 +28,14 @@ TEST(MeshTexture, TexelCentresReturnTheTexel) {
     expectColour(texture.sample({0.25f, 0.25f}), {1, 0, 0, 1});
     expectColour(texture.sample({0.75f, 0.25f}), {0, 1, 0, 1});
     expectColour(texture.sample({0.25f, 0.75f}), {0, 0, 1, 1});
-    expectColour(texture.sample({0.75f, 0.75f}), {1, 1, 1, 0.5f});
+    expectColour(texture.sample({0.75f, 0.75f}), {1, 1, 1, kHalf});
 }
 
 TEST(MeshTexture, BlendsBilinearlyBetweenTexels) {
     const Texture texture = twoByTwo();
     expectColour(texture.sample({0.5f, 0.25f}), {0.5f, 0.5f, 0, 1});
     expectColour(texture.sample({0.25f, 0.5f}), {0.5f, 0, 0.5f, 1});
-    expectColour(texture.sample({0.5f, 0.5f}), {0.5f, 0.5f, 0.5f, 0.875f});
+    expectColour(texture.sample({0.5f, 0.5f}), {0.5f, 0.5f, 0.5f, 0.75f + 0.25f * kHalf});
 }
 
 TEST(MeshTexture, WrapsWithRepeat) {
@@ -41,7 +43,7 @@ TEST(MeshTexture, WrapsWithRepeat) {
     // u = 0 lies half way between the last column (wrapped) and the first.
     expectColour(texture.sample({0.0f, 0.25f}), {0.5f, 0.5f, 0, 1});
     expectColour(texture.sample({1.25f, 0.25f}), {1, 0, 0, 1});
-    expectColour(texture.sample({-0.25f, -0.25f}), {1, 1, 1, 0.5f});
+    expectColour(texture.sample({-0.25f, -0.25f}), {1, 1, 1, kHalf});
     expectColour(texture.sample({1e9f + 0.25f, 3.25f}), texture.sample({0.0f, 0.25f}));
 }
 

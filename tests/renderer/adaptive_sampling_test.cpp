@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "flypath/assets/scene_file.h"
+#include "flypath/core/texel.h"
 #include "flypath/pipeline/scene_loader.h"
 #include "flypath/renderer/render_scene.h"
 #include "support/render_support.h"
@@ -111,11 +112,9 @@ Texture checker(int size, int squares) {
     for (int y = 0; y < size; ++y) {
         for (int x = 0; x < size; ++x) {
             const bool dark = ((x * squares / size) + (y * squares / size)) % 2 == 0;
-            float* t = &texture.rgba[(std::size_t(y) * size + x) * 4];
-            t[0] = dark ? 0.05f : 0.8f;
-            t[1] = dark ? 0.1f : 0.6f;
-            t[2] = dark ? 0.15f : 0.3f;
-            t[3] = 1.0f;
+            const glm::vec4 colour =
+                dark ? glm::vec4(0.05f, 0.1f, 0.15f, 1.0f) : glm::vec4(0.8f, 0.6f, 0.3f, 1.0f);
+            encodeTexel(colour, &texture.rgba[(std::size_t(y) * size + x) * 4]);
         }
     }
     return texture;
@@ -237,10 +236,9 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
     model.meshes.pop_back();  // the floor
     const Texture& texture = model.textures[0];
     glm::vec4 mean(0.0f);
-    for (std::size_t i = 0; i < texture.rgba.size(); i += 4) {
-        mean += glm::vec4(texture.rgba[i], texture.rgba[i + 1], texture.rgba[i + 2], 1.0f);
-    }
-    mean /= float(texture.rgba.size() / 4);
+    const std::size_t texels = texture.rgba.size() / 4;
+    for (std::size_t i = 0; i < texels; ++i) mean += glm::vec4(glm::vec3(texture.texel(i)), 1.0f);
+    mean /= float(texels);
     model.materials.push_back({mean, -1});
     const auto half = [](float x0, float x1, int material) {
         TriangleMesh floor;
@@ -307,14 +305,13 @@ TEST(MipTexture, LevelsAverageTheTextureAndSmallFootprintsAreBilinear) {
     const MipTexture mips(texture);
     ASSERT_EQ(mips.levels(), 6);  // 48, 24, 12, 6, 3, 1 texels a side
     glm::dvec4 mean(0.0);
-    for (std::size_t i = 0; i < texture.rgba.size(); i += 4) {
-        mean += glm::dvec4(texture.rgba[i], texture.rgba[i + 1], texture.rgba[i + 2],
-                           texture.rgba[i + 3]);
-    }
-    mean /= double(texture.rgba.size() / 4);
-    // A footprint of the whole texture reads its mean from the 1x1 level.
+    const std::size_t texels = texture.rgba.size() / 4;
+    for (std::size_t i = 0; i < texels; ++i) mean += glm::dvec4(texture.texel(i));
+    mean /= double(texels);
+    // A footprint of the whole texture reads its mean from the 1x1 level, within the 8-bit
+    // steps each of the five levels above it was stored in (about 0.005 in linear at 0.4).
     const glm::vec4 far = mips.sample({0.3f, 0.7f}, 1000.0f);
-    for (int c = 0; c < 4; ++c) EXPECT_NEAR(far[c], mean[c], 1e-5);
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(far[c], mean[c], 0.01);
     // Up to one texel it is the texture's own bilinear lookup, bit for bit.
     for (const glm::vec2 uv : {glm::vec2(0.01f, 0.5f), glm::vec2(0.77f, 0.123f)}) {
         EXPECT_EQ(mips.sample(uv, 0.5f), texture.sample(uv));
@@ -383,7 +380,11 @@ TEST(MipTexture, ParallelogramFootprintsReadTheBoxAverage) {
     const float inf = std::numeric_limits<float>::infinity();
     EXPECT_EQ(mips.sample(uv, glm::vec2(0.1f, 0.0f), glm::vec2(nan)), texture.sample(uv));
     const glm::vec4 whole = mips.sample(uv, glm::vec2(inf, 0.0f), glm::vec2(0.0f, 0.1f));
-    EXPECT_NEAR(whole.r, 0.5f * (0.8f + 0.05f), 1e-4);
+    // The squares' mean as the 8-bit texture holds them, within the steps of the eight levels
+    // stored above it.
+    const float dark = kTexelTables.colour[encodeColour(0.05f)];
+    const float light = kTexelTables.colour[encodeColour(0.8f)];
+    EXPECT_NEAR(whole.r, 0.5f * (light + dark), 0.01);
 }
 
 TEST(SamplePattern, EveryPrefixARenderStopsAtIsCentredAndMeasuresEdges) {

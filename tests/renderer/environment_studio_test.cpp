@@ -137,14 +137,9 @@ TEST(StudioLook, TheSameImageOnAnyNumberOfThreads) {
 // A cube whose texture is one solid colour, unlit (KHR_materials_unlit, or --lighting unlit).
 Model solidCube(bool unlit) {
     Model model;
-    const auto linear = [](int code) {
-        const double v = code / 255.0;
-        return float(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
-    };
     Texture texture;
     texture.width = texture.height = 2;
-    for (int i = 0; i < 4; ++i)
-        texture.rgba.insert(texture.rgba.end(), {linear(150), linear(90), linear(60), 1.0f});
+    for (int i = 0; i < 4; ++i) texture.rgba.insert(texture.rgba.end(), {150, 90, 60, 255});
     model.textures.push_back(texture);
     Material material;
     material.baseColorTexture = 0;

@@ -16,6 +16,8 @@ struct GltfLoadOptions {
     std::uint64_t maxFileBytes = 1ull << 30;  // 1 GiB
     std::uint64_t maxTriangles = 20'000'000;
     int maxTextureDimension = 16384;
+    // All of a model's textures with their mip levels (4 bytes a texel and a third more).
+    std::uint64_t maxTextureBytes = 4ull << 30;  // 4 GiB
     std::uint64_t maxNodes = 100'000;
     int maxNodeDepth = 256;
     // The importers flypath does not own (Assimp, for OBJ and PLY) run in a child process, so

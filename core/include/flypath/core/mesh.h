@@ -28,12 +28,15 @@ struct Bounds {
     float radius() const { return 0.5f * glm::length(max - min); }
 };
 
-// An RGBA image in linear colour, sampled bilinearly with repeat wrapping.
+// An RGBA image, 8 bits a channel as image files store them (colour sRGB-encoded, alpha linear:
+// flypath/core/texel.h), sampled in linear colour, bilinearly with repeat wrapping.
 struct Texture {
     int width = 0;
     int height = 0;
-    std::vector<float> rgba;  // width * height * 4, linear, row 0 at the top (v = 0)
+    std::vector<std::uint8_t> rgba;  // width * height * 4, row 0 at the top (v = 0)
 
+    // Texel `index` (row-major) in linear colour.
+    glm::vec4 texel(std::size_t index) const;
     glm::vec4 sample(glm::vec2 uv) const;
 };
 
