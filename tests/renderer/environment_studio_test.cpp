@@ -139,7 +139,9 @@ Model solidCube(bool unlit) {
     Model model;
     Texture texture;
     texture.width = texture.height = 2;
-    for (int i = 0; i < 4; ++i) texture.rgba.insert(texture.rgba.end(), {150, 90, 60, 255});
+    for (int i = 0; i < 4; ++i) {
+        for (int value : {150, 90, 60, 255}) texture.rgba.push_back(std::uint8_t(value));
+    }
     model.textures.push_back(texture);
     Material material;
     material.baseColorTexture = 0;
