@@ -13,26 +13,19 @@
 
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/image.h"
+#include "support/auto_pose.h"
 #include "support/survey_models.h"
 #include "support/test_support.h"
 
 namespace flypath {
 namespace {
 
+using testing::autoPose;
 using testing::filePositions;
 using testing::kUtmOffset;
 using testing::StatueMesh;
 using testing::statueMesh;
 using testing::TempDir;
-
-// The camera `--camera auto,auto,auto,auto` gives: the middle of every range.
-CameraPose autoPose(const SceneSettings& s) {
-    const DistanceRange distances = distanceRange(s.orbit);
-    const CameraConfig config{0.5 * s.orbit.arcDeg, 0.5 * (distances.min + distances.max),
-                              0.5 * (s.camera.heightMin + s.camera.heightMax),
-                              0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
-    return poseFromConfig(config, s.orbit, s.camera.fovDeg);
-}
 
 struct Still {
     std::vector<int> pixels;  // 8-bit sRGB, as a PNG holds them

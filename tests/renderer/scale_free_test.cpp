@@ -8,22 +8,15 @@
 
 #include "flypath/core/image.h"
 #include "flypath/renderer/render_scene.h"
+#include "support/auto_pose.h"
 #include "support/test_support.h"
 
 namespace flypath {
 namespace {
 
+using testing::autoPose;
 using testing::bunnyLikeModel;
 using testing::modelSceneSettings;
-
-// The camera `--camera auto,auto,auto,auto` gives: the middle of every range.
-CameraPose autoPose(const SceneSettings& s) {
-    const DistanceRange distances = distanceRange(s.orbit);
-    const CameraConfig config{0.5 * s.orbit.arcDeg, 0.5 * (distances.min + distances.max),
-                              0.5 * (s.camera.heightMin + s.camera.heightMax),
-                              0.5 * (s.camera.pitchMinDeg + s.camera.pitchMaxDeg)};
-    return poseFromConfig(config, s.orbit, s.camera.fovDeg);
-}
 
 // 8-bit sRGB, as the PNG a user would look at.
 std::vector<int> srgb8(const ImageBuffers& image) {
