@@ -22,6 +22,7 @@
 #include <string_view>
 
 #include "assimp_import.h"
+#include "collada_check.h"
 #include "file_sandbox.h"
 #include "flypath/core/texel.h"
 #include "gltf_materials.h"
@@ -268,6 +269,8 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
             return checkOff(bytes, fileLabel, options);
         case ModelFormat::Fbx:
             return checkFbxConnections(bytes, fileLabel);
+        case ModelFormat::Collada:
+            return collada::checkArrays(bytes, fileLabel);
         default:
             return {};
     }

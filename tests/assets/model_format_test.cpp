@@ -141,6 +141,31 @@ TEST(ModelFormat, StlAndOffCountsAreCheckedBeforeAssimpReadsThem) {
     cyclic.replace(cyclic.find("\"OO\",2000,0"), 13, "\"OO\",2000,1000");
     writeModelBytes(fbx, cyclic);
     expectMentions(testing::modelLoadError(fbx), fbx, {"connections form a cycle"});
+
+    // COLLADA data arrays shorter than their accessors read (Assimp read past them, or through a
+    // null pointer for an array of count 0): refused before import. Comments are not data.
+    const fs::path dae = dir / "model.dae";
+    auto collada = [](const std::string& from, const std::string& to) {
+        std::string text = colladaTriangle();
+        text.replace(text.find(from), from.size(), to);
+        return text;
+    };
+    writeModelBytes(dae, collada("count=\"9\"", "count=\"0z\""));
+    expectMentions(testing::modelLoadError(dae), dae,
+                   {"<float_array> has count \"0z\", which is not a whole number",
+                    "not a valid COLLADA file"});
+    writeModelBytes(dae, collada("count=\"9\"", "count=\"4\""));
+    expectMentions(
+        testing::modelLoadError(dae), dae,
+        {"an accessor reads 9 values of array \"pa\"", "3 items of stride 3", "which holds 4"});
+    writeModelBytes(dae,
+                    collada("<accessor source=\"#pa\" count=\"3\" stride=\"3\">",
+                            "<accessor source=\"#pa\" count=\"3\" stride=\"3\" offset=\"1\">"));
+    expectMentions(testing::modelLoadError(dae), dae, {"reads 10 values", "offset 1"});
+    writeModelBytes(dae,
+                    collada("<library_geometries>",
+                            "<!-- <float_array id=\"pa\" count=\"x\"/> -->\n<library_geometries>"));
+    expectTheTriangle(dae);
 }
 
 TEST(ModelFormat, BrokenFilesOfEachFormatAreErrorsNamingTheFormat) {
