@@ -182,22 +182,12 @@ std::vector<unsigned char> avif(const std::vector<unsigned char>& rgba) {
     return bytes;
 }
 
-// A quad textured through EXTENSION with image 1 (ENCODED, MIME); image 0 is a PNG fallback.
+// The triangle textured through EXTENSION with image 1 (ENCODED, MIME); image 0 is a PNG fallback.
 void writeCodedTexture(const fs::path& out, const char* extension,
                        const std::vector<unsigned char>& encoded, const char* mime,
                        const std::string& name) {
-    GltfBuilder builder = GltfBuilder::triangle();
-    json& primitive = builder.document["meshes"][0]["primitives"][0];
-    primitive["attributes"]["TEXCOORD_0"] = builder.addVec2({{0, 0}, {1, 0}, {0, 1}});
-    primitive["material"] = 0;
-    builder.document["images"] =
-        json::array({{{"uri", "data:image/png;base64," + base64(pngBytes(4, 4, gradientRgba()))}},
-                     {{"bufferView", builder.addView(encoded)}, {"mimeType", mime}}});
-    builder.document["textures"] =
-        json::array({{{"source", 0}, {"extensions", {{extension, {{"source", 1}}}}}}});
-    builder.document["materials"] =
-        json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
-    builder.useExtension(extension, false);
+    const GltfBuilder builder =
+        GltfBuilder::codedTexture(extension, encoded, mime, false, pngBytes(4, 4, gradientRgba()));
     write(out, name, builder);
 }
 

@@ -18,26 +18,14 @@ import subprocess
 import sys
 import tempfile
 
-
-def read_pgm(path):
-    data = open(path, "rb").read()
-    fields, offset = [], 0
-    while len(fields) < 4:  # magic, width, height, maxval; no comments in oiiotool's output
-        while data[offset : offset + 1].isspace():
-            offset += 1
-        end = offset
-        while not data[end : end + 1].isspace():
-            end += 1
-        fields.append(data[offset:end])
-        offset = end
-    if fields[0] != b"P5" or int(fields[3]) > 255:
-        sys.exit(f"{path}: not an 8-bit binary PGM")
-    width, height = int(fields[1]), int(fields[2])
-    return width, height, data[offset + 1 : offset + 1 + width * height]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from netpbm import read_netpbm  # noqa: E402
 
 
 def measure(pgm):
-    width, height, pixels = read_pgm(pgm)
+    kind, width, height, pixels = read_netpbm(pgm)
+    if kind != b"P5":
+        sys.exit(f"{pgm}: not a grey PGM")
     rows = [r for r in range(height) if max(pixels[r * width : (r + 1) * width]) >= 128]
     covered = sum(1 for p in pixels if p >= 128)
     return {

@@ -14,34 +14,23 @@ import subprocess
 import sys
 import tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from netpbm import read_netpbm  # noqa: E402
+
 RING = 3  # pixels either side of the silhouette
-
-
-def read_pnm(path):
-    data = open(path, 'rb').read()
-    fields, pos = [], 0
-    while len(fields) < 4:
-        while data[pos:pos + 1].isspace():
-            pos += 1
-        start = pos
-        while not data[pos:pos + 1].isspace():
-            pos += 1
-        fields.append(data[start:pos])
-    kind, width, height = fields[0], int(fields[1]), int(fields[2])
-    return kind, width, height, data[pos + 1:]
 
 
 def load(png, exr=None):
     tmp = tempfile.mkdtemp()
     rgb_path = os.path.join(tmp, 'rgb.ppm')
     subprocess.run(['oiiotool', png, '--ch', 'R,G,B', '-d', 'uint8', '-o', rgb_path], check=True)
-    _, width, height, rgb = read_pnm(rgb_path)
+    _, width, height, rgb = read_netpbm(rgb_path)
     mask = None
     if exr:
         mask_path = os.path.join(tmp, 'mask.pgm')
         subprocess.run(['oiiotool', exr, '--ch', 'subject', '-d', 'uint8', '-o', mask_path],
                        check=True)
-        _, _, _, m = read_pnm(mask_path)
+        _, _, _, m = read_netpbm(mask_path)
         mask = [v > 0 for v in m]
     return width, height, rgb, mask
 

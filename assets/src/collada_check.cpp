@@ -103,23 +103,22 @@ Status checkArrays(const std::vector<unsigned char>& bytes, const std::string& f
             if (it == tag->attributes.end()) return std::nullopt;
             return it->second;
         };
-        auto number = [&](std::string_view key,
-                          std::uint64_t absent) -> Expected<std::uint64_t> {
+        auto number = [&](std::string_view key, std::uint64_t absent) -> Expected<std::uint64_t> {
             const std::optional<std::string_view> value = attribute(key);
             if (!value) return absent;
             if (const std::optional<std::uint64_t> n = wholeNumber(*value)) return *n;
             return invalid(fileLabel, "<" + std::string(tag->name) + "> has " + std::string(key) +
                                           " " + quoted(*value) + ", which is not a whole number");
         };
-        if (tag->name == "float_array" || tag->name == "Name_array" ||
-            tag->name == "IDREF_array") {
+        if (tag->name == "float_array" || tag->name == "Name_array" || tag->name == "IDREF_array") {
             Expected<std::uint64_t> count = number("count", 0);
             if (!count) return count.error();
             arrays[attribute("id").value_or("")] = *count;
         } else if (tag->name == "accessor") {
             Accessor accessor;
             for (auto [key, field] : {std::pair{"count", &accessor.count},
-                                      {"offset", &accessor.offset}, {"stride", &accessor.stride}}) {
+                                      {"offset", &accessor.offset},
+                                      {"stride", &accessor.stride}}) {
                 Expected<std::uint64_t> value = number(key, *field);
                 if (!value) return value.error();
                 *field = *value;
@@ -143,13 +142,12 @@ Status checkArrays(const std::vector<unsigned char>& bytes, const std::string& f
                 : accessor.offset + steps * accessor.stride +
                       std::max<std::uint64_t>(accessor.params, 1);
         if (reads > array->second) {
-            return invalid(fileLabel,
-                           "an accessor reads " + std::to_string(reads) + " values of array " +
-                               quoted(accessor.source) + " (offset " +
-                               std::to_string(accessor.offset) + ", " +
-                               std::to_string(accessor.count) + " items of stride " +
-                               std::to_string(accessor.stride) + "), which holds " +
-                               std::to_string(array->second));
+            return invalid(fileLabel, "an accessor reads " + std::to_string(reads) +
+                                          " values of array " + quoted(accessor.source) +
+                                          " (offset " + std::to_string(accessor.offset) + ", " +
+                                          std::to_string(accessor.count) + " items of stride " +
+                                          std::to_string(accessor.stride) + "), which holds " +
+                                          std::to_string(array->second));
         }
     }
     return {};

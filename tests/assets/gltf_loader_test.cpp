@@ -329,11 +329,10 @@ TEST(GltfLoader, SkipsNonTrianglePrimitivesWithAWarning) {
     json lines = builder.document["meshes"][0]["primitives"][0];
     lines["mode"] = 1;
     builder.document["meshes"][0]["primitives"].push_back(lines);
-    Expected<Model> model = loadGltf(builder.writeGltf(dir / "lines.gltf"));
-    ASSERT_TRUE(model) << model.error().message;
+    const auto model =
+        testing::gltfWithOneWarning(builder.writeGltf(dir / "lines.gltf"), {"mesh 0 primitive 1"});
+    ASSERT_TRUE(model);
     EXPECT_EQ(model->triangleCount(), 1u);
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("mesh 0 primitive 1"), std::string::npos);
 }
 
 // ---- Validation: one test per error category. ----
@@ -619,12 +618,9 @@ TEST(GltfLoaderMaterials, BadTextureIndexWarnsAndLoads) {
     GltfBuilder builder =
         texturedTriangle({{"uri", "data:image/png;base64," + base64(pngBytes(2, 2, kTexels))}});
     builder.document["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 7;
-    const auto file = builder.writeGltf(dir / "model.gltf");
-    Expected<Model> model = loadGltf(file);
-    ASSERT_TRUE(model) << model.error().message;
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("material 0 baseColorTexture"), std::string::npos);
-    EXPECT_NE(model->warnings[0].find("texture 7"), std::string::npos);
+    const auto model = testing::gltfWithOneWarning(builder.writeGltf(dir / "model.gltf"),
+                                                   {"material 0 baseColorTexture", "texture 7"});
+    ASSERT_TRUE(model);
     EXPECT_EQ(model->materials.at(0).baseColorTexture, -1);
     EXPECT_TRUE(model->textures.empty());
 }
@@ -633,10 +629,9 @@ TEST(GltfLoaderMaterials, UndecodableImageAndBadMaterialIndexWarn) {
     TempDir dir;
     GltfBuilder builder =
         texturedTriangle({{"uri", "data:image/png;base64," + base64({1, 2, 3, 4, 5, 6, 7, 8})}});
-    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
-    ASSERT_TRUE(model) << model.error().message;
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("image 0"), std::string::npos);
+    const auto model =
+        testing::gltfWithOneWarning(builder.writeGltf(dir / "model.gltf"), {"image 0"});
+    ASSERT_TRUE(model);
     EXPECT_EQ(model->materials.at(0).baseColorTexture, -1);
 
     builder.document["meshes"][0]["primitives"][0]["material"] = 3;
@@ -652,12 +647,9 @@ TEST(GltfLoaderMaterials, ATextureWithoutTexcoord0Warns) {
     GltfBuilder builder =
         texturedTriangle({{"uri", "data:image/png;base64," + base64(pngBytes(2, 2, kTexels))}});
     builder.document["meshes"][0]["primitives"][0]["attributes"].erase("TEXCOORD_0");
-    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
-    ASSERT_TRUE(model) << model.error().message;
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("mesh 0 primitive 0 has no TEXCOORD_0"), std::string::npos)
-        << model->warnings[0];
-    EXPECT_NE(model->warnings[0].find("shown untextured"), std::string::npos);
+    EXPECT_TRUE(
+        testing::gltfWithOneWarning(builder.writeGltf(dir / "model.gltf"),
+                                    {"mesh 0 primitive 0 has no TEXCOORD_0", "shown untextured"}));
 }
 
 // ---- Vertex attributes the renderer would show wrongly are repaired, with a warning. ----
@@ -668,12 +660,10 @@ TEST(GltfLoaderAttributes, ColoursOutsideZeroToOneAreClampedWithAWarning) {
     const std::vector<float> colours = {-1, 0.5f, 2, 1, 0.25f, 0.5f, 0.75f, 1, 0, 1, 0, 1};
     builder.document["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] =
         builder.addAccessor(builder.addView(colours), kFloat, 3, "VEC4");
-    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
-    ASSERT_TRUE(model) << model.error().message;
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("1 of its 3 COLOR_0 values outside [0, 1]; clamped"),
-              std::string::npos)
-        << model->warnings[0];
+    const auto model =
+        testing::gltfWithOneWarning(builder.writeGltf(dir / "model.gltf"),
+                                    {"1 of its 3 COLOR_0 values outside [0, 1]; clamped"});
+    ASSERT_TRUE(model);
     const TriangleMesh& mesh = model->meshes.at(0);
     ASSERT_EQ(mesh.colors.size(), 3u);
     EXPECT_EQ(mesh.colors[0], glm::vec4(0, 0.5f, 1, 1));
@@ -686,12 +676,10 @@ TEST(GltfLoaderAttributes, ZeroLengthNormalsAreComputedWithAWarning) {
     // The triangle lies in z = 0 and faces +z; vertex 1's normal is (0, 0, 0).
     builder.document["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
         builder.addVec3({{0, 0, 1}, {0, 0, 0}, {0, 0, 1}});
-    Expected<Model> model = loadGltf(builder.writeGltf(dir / "model.gltf"));
-    ASSERT_TRUE(model) << model.error().message;
-    ASSERT_EQ(model->warnings.size(), 1u);
-    EXPECT_NE(model->warnings[0].find("1 of its 3 normals of zero length"), std::string::npos)
-        << model->warnings[0];
-    EXPECT_NE(model->warnings[0].find("computed from the faces"), std::string::npos);
+    const auto model = testing::gltfWithOneWarning(
+        builder.writeGltf(dir / "model.gltf"),
+        {"1 of its 3 normals of zero length", "computed from the faces"});
+    ASSERT_TRUE(model);
     for (const glm::vec3& normal : model->meshes.at(0).normals) {
         EXPECT_EQ(normal, glm::vec3(0, 0, 1));
     }

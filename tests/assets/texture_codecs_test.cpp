@@ -90,20 +90,9 @@ void expectHalves(const Model& model) {
 // of another colour.
 GltfBuilder codedTexture(const char* extension, const std::vector<unsigned char>& bytes,
                          const char* mimeType, bool required) {
-    GltfBuilder builder = GltfBuilder::triangle();
-    json& primitive = builder.document["meshes"][0]["primitives"][0];
-    primitive["attributes"]["TEXCOORD_0"] = builder.addVec2({{0, 0}, {1, 0}, {0, 1}});
-    primitive["material"] = 0;
     const std::vector<unsigned char> grey(4 * 4, 128);
-    builder.document["images"] = json::array(
-        {{{"uri", "data:image/png;base64," + testing::base64(testing::pngBytes(2, 2, grey))}},
-         {{"bufferView", builder.addView(bytes)}, {"mimeType", mimeType}}});
-    builder.document["textures"] =
-        json::array({{{"source", 0}, {"extensions", {{extension, {{"source", 1}}}}}}});
-    builder.document["materials"] =
-        json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
-    builder.useExtension(extension, required);
-    return builder;
+    return GltfBuilder::codedTexture(extension, bytes, mimeType, required,
+                                     testing::pngBytes(2, 2, grey));
 }
 
 TEST(TextureCodecs, SignaturesAndHeaders) {

@@ -20,7 +20,6 @@
 namespace flypath {
 namespace {
 
-using testing::autoPose;
 using testing::filePositions;
 using testing::kUtmOffset;
 using testing::StatueMesh;
@@ -43,12 +42,7 @@ Still renderStill(const std::filesystem::path& model, UpAxis up = UpAxis::Y) {
     Expected<RenderScene> scene = loadRenderScene(settings);
     EXPECT_TRUE(scene) << scene.error().message;
     if (!scene) return {};
-    RenderOptions options;
-    options.width = 160;
-    options.height = 120;
-    options.spp = 2;
-    ImageBuffers image;
-    scene->render(autoPose(scene->settings()), options, image);
+    const ImageBuffers image = testing::renderFromAutoPose(*scene, 160, 120);
     Still still{{}, modelOrigin(*scene), scene->warnings()};
     for (std::size_t i = 0; i < image.pixelCount(); ++i) {
         for (int c = 0; c < 3; ++c) still.pixels.push_back(linearToSrgb8(image.color[4 * i + c]));

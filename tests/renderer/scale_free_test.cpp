@@ -14,7 +14,6 @@
 namespace flypath {
 namespace {
 
-using testing::autoPose;
 using testing::bunnyLikeModel;
 using testing::modelSceneSettings;
 
@@ -45,12 +44,7 @@ Still renderAt(double scale, const std::string& environment, double time) {
     EXPECT_TRUE(scene) << scene.error().message;
     if (!scene) return {};
     EXPECT_TRUE(scene->setTime(time));
-    RenderOptions options;
-    options.width = 192;
-    options.height = 108;
-    options.spp = 2;
-    ImageBuffers image;
-    scene->render(autoPose(scene->settings()), options, image);
+    const ImageBuffers image = testing::renderFromAutoPose(*scene, 192, 108);
     return {scene->settings(), srgb8(image)};
 }
 

@@ -173,6 +173,26 @@ public:
         return builder;
     }
 
+    // The triangle textured through `extension` (EXT_texture_webp, EXT_texture_avif) with image 1
+    // (`encoded`, of `mimeType`); image 0 is the PNG `fallback`, the texture's plain source.
+    static GltfBuilder codedTexture(const char* extension,
+                                    const std::vector<unsigned char>& encoded, const char* mimeType,
+                                    bool required, const std::vector<unsigned char>& fallback) {
+        GltfBuilder builder = triangle();
+        json& primitive = builder.document["meshes"][0]["primitives"][0];
+        primitive["attributes"]["TEXCOORD_0"] = builder.addVec2({{0, 0}, {1, 0}, {0, 1}});
+        primitive["material"] = 0;
+        builder.document["images"] =
+            json::array({{{"uri", "data:image/png;base64," + base64(fallback)}},
+                         {{"bufferView", builder.addView(encoded)}, {"mimeType", mimeType}}});
+        builder.document["textures"] =
+            json::array({{{"source", 0}, {"extensions", {{extension, {{"source", 1}}}}}}});
+        builder.document["materials"] =
+            json::array({{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}});
+        builder.useExtension(extension, required);
+        return builder;
+    }
+
     // A .gltf with buffer 0 as a data URI (or, with binName, as a .bin beside it).
     std::filesystem::path writeGltf(const std::filesystem::path& file,
                                     const std::string& binName = "") const {
