@@ -114,21 +114,23 @@ TEST(TextureCodecs, SignaturesAndHeaders) {
 
 TEST(TextureCodecs, WebpAndAvifTexturesLoadFromGlb) {
     TempDir dir;
-    for (bool required : {true, false}) {
-        SCOPED_TRACE(required);
-        const GltfBuilder webp =
-            codedTexture("EXT_texture_webp", webpBytes(halves()), "image/webp", required);
-        Expected<Model> fromWebp = loadGltf(webp.writeGlb(dir / "webp.glb"));
-        ASSERT_TRUE(fromWebp) << fromWebp.error().message;
-        EXPECT_TRUE(fromWebp->warnings.empty()) << fromWebp->warnings.front();
-        expectHalves(*fromWebp);
-
-        const GltfBuilder avif =
-            codedTexture("EXT_texture_avif", avifBytes(halves()), "image/avif", required);
-        Expected<Model> fromAvif = loadGltf(avif.writeGlb(dir / "avif.glb"));
-        ASSERT_TRUE(fromAvif) << fromAvif.error().message;
-        EXPECT_TRUE(fromAvif->warnings.empty()) << fromAvif->warnings.front();
-        expectHalves(*fromAvif);
+    struct Codec {
+        const char* extension;
+        std::vector<unsigned char> bytes;
+        const char* mimeType;
+    };
+    const Codec codecs[] = {{"EXT_texture_webp", webpBytes(halves()), "image/webp"},
+                            {"EXT_texture_avif", avifBytes(halves()), "image/avif"}};
+    for (const Codec& codec : codecs) {
+        for (bool required : {true, false}) {
+            SCOPED_TRACE(std::string(codec.extension) + (required ? " required" : " used"));
+            const GltfBuilder builder =
+                codedTexture(codec.extension, codec.bytes, codec.mimeType, required);
+            Expected<Model> model = loadGltf(builder.writeGlb(dir / "model.glb"));
+            ASSERT_TRUE(model) << model.error().message;
+            EXPECT_TRUE(model->warnings.empty()) << model->warnings.front();
+            expectHalves(*model);
+        }
     }
 }
 

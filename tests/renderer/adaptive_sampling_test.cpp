@@ -23,15 +23,15 @@ namespace {
 constexpr int kWidth = 640;
 constexpr int kHeight = 360;
 
-RenderOptions defaultFrame() {
+RenderOptions defaultFrame(int width = kWidth, int height = kHeight) {
     RenderSettings settings;  // the defaults `render` and `still` use
-    settings.width = kWidth;
-    settings.height = kHeight;
+    settings.width = width;
+    settings.height = height;
     return frameRenderOptions(settings);
 }
 
-RenderOptions fixedFrame(int spp) {
-    RenderOptions options = defaultFrame();
+RenderOptions fixedFrame(int spp, int width = kWidth, int height = kHeight) {
+    RenderOptions options = defaultFrame(width, height);
     options.adaptive.enabled = false;
     options.spp = spp;
     return options;
@@ -78,9 +78,7 @@ TEST_F(BuiltInFrames, DefaultKeyframeIsCloseTo64SamplesForFewerRaysThanFour) {
 }
 
 TEST_F(BuiltInFrames, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
-    RenderOptions options = defaultFrame();
-    options.width = 161;  // not a multiple of the tile size
-    options.height = 97;
+    RenderOptions options = defaultFrame(161, 97);  // not a multiple of the tile size
     ImageBuffers one, two, serial;
     tbb::task_arena(1).execute([&] { scene_->render(keyframe(), options, one); });
     tbb::task_arena(2).execute([&] { scene_->render(keyframe(), options, two); });
@@ -203,9 +201,7 @@ TEST(TexturedModel, TheTexturesOwnDetailTakesNoMoreSamples) {
     auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
     const CameraPose pose = floorFromAbove();
-    RenderOptions options = defaultFrame();
-    options.width = 160;
-    options.height = 90;
+    RenderOptions options = defaultFrame(160, 90);
     ImageBuffers image;
     const RenderStats stats = built->render(pose, options, image);
     const double pixels = double(options.width) * options.height;
@@ -254,9 +250,7 @@ TEST(TexturedModel, AnotherSurfaceBesideATextureIsAnEdge) {
     auto built = inStudio(std::move(model));
     ASSERT_TRUE(built.ok()) << built.error().message;
     const CameraPose pose = floorFromAbove();
-    RenderOptions options = defaultFrame();
-    options.width = 160;
-    options.height = 90;
+    RenderOptions options = defaultFrame(160, 90);
     ImageBuffers image, reference;
     const RenderStats stats = built->render(pose, options, image);
     // The seam is a column of the image: one or two pixels wide, 90 tall.
@@ -279,9 +273,7 @@ TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
     auto built = inStudio(texturedModel());
     ASSERT_TRUE(built.ok()) << built.error().message;
     const CameraPose pose = sphereView();
-    RenderOptions options = defaultFrame();
-    options.width = 161;  // not a multiple of the tile size
-    options.height = 97;
+    RenderOptions options = defaultFrame(161, 97);  // not a multiple of the tile size
     ImageBuffers one, two, serial;
     tbb::task_arena(1).execute([&] { built->render(pose, options, one); });
     tbb::task_arena(2).execute([&] { built->render(pose, options, two); });
@@ -291,9 +283,7 @@ TEST(TexturedModel, AdaptiveFramesAreTheSameBytesOnAnyThreadCount) {
     EXPECT_EQ(one.color, two.color);
     EXPECT_EQ(one.color, serial.color);
     // A fixed render's textured parts too.
-    RenderOptions fixed = fixedFrame(6);
-    fixed.width = 161;
-    fixed.height = 97;
+    RenderOptions fixed = fixedFrame(6, 161, 97);
     ImageBuffers fixedOne, fixedTwo;
     tbb::task_arena(1).execute([&] { built->render(pose, fixed, fixedOne); });
     tbb::task_arena(2).execute([&] { built->render(pose, fixed, fixedTwo); });
