@@ -34,16 +34,6 @@ if ! command -v clang++-14 >/dev/null ||
 fi
 if [ $# -gt 0 ]; then
   targets=("$@")
-elif [ "$ci" = 1 ]; then
-  # fuzz_formats (Assimp's STL, FBX, COLLADA, 3DS and OFF readers) is new and has not yet had
-  # its long run clean; until it has, CI's short run leaves it out (docs/testing.md).
-  short=()
-  for target in "${targets[@]}"; do
-    if [ "$target" != fuzz_formats ]; then
-      short+=("$target")
-    fi
-  done
-  targets=("${short[@]}")
 fi
 if [ ! -f "$build/build.ninja" ]; then
   # -O1 with line tables, as ASan recommends (and as the sanitize preset builds): about half the
