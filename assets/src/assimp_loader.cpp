@@ -389,6 +389,8 @@ private:
                         std::clamp(std::isfinite(v) ? v : 1.0f, 0.0f, 1.0f);
                 }
             }
+            // MTL `d` (and `Tr`, which Assimp reads as 1 - d): a share of the light let through.
+            if (material.baseColorFactor.a < 1.0f) material.alphaMode = AlphaMode::Blend;
             if (source.diffuseTexture) {
                 Expected<int> texture = textureFor(*source.diffuseTexture, source.name);
                 if (!texture) return texture.error();

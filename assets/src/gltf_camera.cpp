@@ -4,10 +4,14 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <glm/gtc/quaternion.hpp>
+#include <map>
 
 #include "flypath/core/atomic_file.h"
+#include "stb_image_write.h"
 
 namespace flypath {
 
@@ -46,17 +50,152 @@ public:
         return int(model_.accessors.size() - 1);
     }
 
+    // Encoded bytes (an image) as a bufferView of their own; returns the bufferView.
+    int addBytes(const std::vector<unsigned char>& encoded) {
+        auto& bytes = model_.buffers[0].data;
+        while (bytes.size() % 4 != 0) bytes.push_back(0);
+        tinygltf::BufferView view;
+        view.buffer = 0;
+        view.byteOffset = bytes.size();
+        view.byteLength = encoded.size();
+        bytes.insert(bytes.end(), encoded.begin(), encoded.end());
+        model_.bufferViews.push_back(view);
+        return int(model_.bufferViews.size() - 1);
+    }
+
 private:
     tinygltf::Model& model_;
 };
+
+// A float factor as the shortest decimal that reads back as it (0.9f as 0.9), for the JSON.
+double decimal(float value) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+    *end = '\0';
+    return std::strtod(text, nullptr);
+}
 
 glm::quat cameraRotation(const CameraPose& pose) {
     const glm::dmat3 worldFromEye = glm::transpose(eyeFromWorld(pose));
     return glm::normalize(glm::quat(glm::quat_cast(glm::mat3(worldFromEye))));
 }
 
+// The model's textures as PNG images in the buffer, one glTF texture each, made as the
+// materials first name them; and each mesh's material with the factors the renderer reads.
+class MaterialWriter {
+public:
+    MaterialWriter(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subject)
+        : gltf_(gltf), buffers_(buffers), subject_(subject) {}
+
+    // The glTF material for mesh `m`: flypath's default (a diffuse white) where the mesh has
+    // none; textures only where the mesh has the TEXCOORD_0 they read.
+    int add(std::size_t m, const TriangleMesh& mesh) {
+        tinygltf::Material out;
+        out.name = "subject material " + std::to_string(m);
+        out.doubleSided = true;
+        tinygltf::PbrMetallicRoughness& pbr = out.pbrMetallicRoughness;
+        pbr.metallicFactor = 0.0;
+        pbr.roughnessFactor = 0.9;
+        if (mesh.material >= 0 && mesh.material < int(subject_.materials.size())) {
+            const Material& material = subject_.materials[std::size_t(mesh.material)];
+            const glm::vec4& factor = material.baseColorFactor;
+            pbr.baseColorFactor = {decimal(factor.r), decimal(factor.g), decimal(factor.b),
+                                   decimal(factor.a)};
+            pbr.metallicFactor = decimal(material.metallicFactor);
+            pbr.roughnessFactor = decimal(material.roughnessFactor);
+            if (!mesh.uvs.empty()) {
+                pbr.baseColorTexture.index = texture(material.baseColorTexture);
+                out.emissiveTexture.index = texture(material.emissiveTexture);
+            }
+            addEmission(material.emissiveFactor, out);
+            addAlpha(material, out);
+            if (material.unlit) addExtension(out, "KHR_materials_unlit", {});
+        }
+        gltf_.materials.push_back(out);
+        return int(gltf_.materials.size() - 1);
+    }
+
+private:
+    void addExtension(tinygltf::Material& out, const std::string& name,
+                      tinygltf::Value::Object value) {
+        out.extensions[name] = tinygltf::Value(std::move(value));
+        auto& used = gltf_.extensionsUsed;
+        if (std::find(used.begin(), used.end(), name) == used.end()) used.push_back(name);
+    }
+
+    // glTF's emissiveFactor stops at 1; a brighter emission keeps its colour there and its
+    // strength in KHR_materials_emissive_strength.
+    void addEmission(const glm::vec3& emissive, tinygltf::Material& out) {
+        const float strength = std::max({emissive.r, emissive.g, emissive.b});
+        if (!(strength > 0.0f)) return;
+        const glm::vec3 colour = strength > 1.0f ? emissive / strength : emissive;
+        out.emissiveFactor = {decimal(colour.r), decimal(colour.g), decimal(colour.b)};
+        if (strength > 1.0f) {
+            addExtension(out, "KHR_materials_emissive_strength",
+                         {{"emissiveStrength", tinygltf::Value(decimal(strength))}});
+        }
+    }
+
+    static void addAlpha(const Material& material, tinygltf::Material& out) {
+        if (material.alphaMode == AlphaMode::Mask) {
+            out.alphaMode = "MASK";
+            out.alphaCutoff = decimal(material.alphaCutoff);
+        } else if (material.alphaMode == AlphaMode::Blend) {
+            out.alphaMode = "BLEND";
+        }
+    }
+
+    // The glTF texture of model texture `index` (-1 for none), its image encoded once.
+    int texture(int index) {
+        if (index < 0 || index >= int(subject_.textures.size())) return -1;
+        if (auto found = textureOf_.find(index); found != textureOf_.end()) return found->second;
+        if (gltf_.samplers.empty()) {
+            tinygltf::Sampler sampler;  // the renderer's: repeat, filtered between mip levels
+            sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+            sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+            sampler.wrapS = sampler.wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+            gltf_.samplers.push_back(sampler);
+        }
+        const Texture& source = subject_.textures[std::size_t(index)];
+        tinygltf::Image image;
+        image.name = "texture " + std::to_string(index);
+        image.mimeType = "image/png";
+        image.bufferView = buffers_.addBytes(pngBytes(source));
+        image.width = source.width;
+        image.height = source.height;
+        gltf_.images.push_back(image);
+        tinygltf::Texture texture;
+        texture.sampler = 0;
+        texture.source = int(gltf_.images.size() - 1);
+        gltf_.textures.push_back(texture);
+        const int made = int(gltf_.textures.size() - 1);
+        textureOf_.emplace(index, made);
+        return made;
+    }
+
+    // The texels as the model holds them (sRGB colour, linear alpha), so a reader gets the
+    // same bytes back.
+    static std::vector<unsigned char> pngBytes(const Texture& texture) {
+        std::vector<unsigned char> png;
+        stbi_write_png_to_func(
+            [](void* context, void* data, int size) {
+                auto* out = static_cast<std::vector<unsigned char>*>(context);
+                const auto* bytes = static_cast<const unsigned char*>(data);
+                out->insert(out->end(), bytes, bytes + size);
+            },
+            &png, texture.width, texture.height, 4, texture.rgba.data(), texture.width * 4);
+        return png;
+    }
+
+    tinygltf::Model& gltf_;
+    BufferBuilder& buffers_;
+    const Model& subject_;
+    std::map<int, int> textureOf_;
+};
+
 void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subject,
                 tinygltf::Scene& scene) {
+    MaterialWriter materials(gltf, buffers, subject);
     for (std::size_t m = 0; m < subject.meshes.size(); ++m) {
         const TriangleMesh& mesh = subject.meshes[m];
         if (mesh.triangles.empty()) continue;
@@ -71,6 +210,11 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
         primitive.attributes["NORMAL"] =
             buffers.add(mesh.normals, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
                         TINYGLTF_TARGET_ARRAY_BUFFER);
+        if (!mesh.uvs.empty()) {
+            primitive.attributes["TEXCOORD_0"] =
+                buffers.add(mesh.uvs, TINYGLTF_TYPE_VEC2, TINYGLTF_COMPONENT_TYPE_FLOAT,
+                            TINYGLTF_TARGET_ARRAY_BUFFER);
+        }
         if (!mesh.colors.empty()) {
             primitive.attributes["COLOR_0"] =
                 buffers.add(mesh.colors, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT,
@@ -79,18 +223,7 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
         primitive.indices =
             buffers.add(mesh.triangles, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
                         TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-        tinygltf::Material material;
-        material.name = "subject material " + std::to_string(m);
-        glm::vec4 factor{1.0f};
-        if (mesh.material >= 0 && mesh.material < int(subject.materials.size())) {
-            factor = subject.materials[std::size_t(mesh.material)].baseColorFactor;
-        }
-        material.pbrMetallicRoughness.baseColorFactor = {factor.r, factor.g, factor.b, factor.a};
-        material.pbrMetallicRoughness.metallicFactor = 0.0;
-        material.pbrMetallicRoughness.roughnessFactor = 0.9;
-        material.doubleSided = true;
-        gltf.materials.push_back(material);
-        primitive.material = int(gltf.materials.size() - 1);
+        primitive.material = materials.add(m, mesh);
         tinygltf::Mesh gltfMesh;
         gltfMesh.name = "subject " + std::to_string(m);
         gltfMesh.primitives.push_back(primitive);

@@ -63,26 +63,69 @@ private:
             warn(label + " has a malformed baseColorFactor; using white");
         }
         material.unlit = source.extensions.count("KHR_materials_unlit") > 0;
+        readFactors(source, label, material);
 
-        const tinygltf::TextureInfo& info = source.pbrMetallicRoughness.baseColorTexture;
-        if (info.index == -1) return {};
-        const std::string textureLabel = label + " baseColorTexture";
+        Expected<int> base =
+            textureOf(source.pbrMetallicRoughness.baseColorTexture, label + " baseColorTexture");
+        if (!base) return base.error();
+        material.baseColorTexture = *base;
+        Expected<int> emissive = textureOf(source.emissiveTexture, label + " emissiveTexture");
+        if (!emissive) return emissive.error();
+        material.emissiveTexture = *emissive;
+        return {};
+    }
+
+    // Metallic-roughness, emission (times KHR_materials_emissive_strength) and alpha mode; a
+    // value out of its range is clamped into it, a malformed one keeps the default.
+    void readFactors(const tinygltf::Material& source, const std::string& label,
+                     Material& material) {
+        const auto unit = [](double value, float fallback) {
+            return std::isfinite(value) ? float(std::clamp(value, 0.0, 1.0)) : fallback;
+        };
+        material.metallicFactor = unit(source.pbrMetallicRoughness.metallicFactor, 1.0f);
+        material.roughnessFactor = unit(source.pbrMetallicRoughness.roughnessFactor, 1.0f);
+        material.alphaCutoff =
+            std::isfinite(source.alphaCutoff) ? float(std::max(source.alphaCutoff, 0.0)) : 0.5f;
+        if (source.alphaMode == "MASK") {
+            material.alphaMode = AlphaMode::Mask;
+        } else if (source.alphaMode == "BLEND") {
+            material.alphaMode = AlphaMode::Blend;
+        } else if (source.alphaMode != "OPAQUE") {
+            warn(label + " has an unknown alphaMode \"" + source.alphaMode + "\"; using OPAQUE");
+        }
+        const std::vector<double>& emissive = source.emissiveFactor;
+        double strength = 1.0;
+        if (auto it = source.extensions.find("KHR_materials_emissive_strength");
+            it != source.extensions.end() && it->second.IsObject() &&
+            it->second.Get("emissiveStrength").IsNumber()) {
+            strength = it->second.Get("emissiveStrength").GetNumberAsDouble();
+        }
+        bool valid = emissive.size() == 3 && std::isfinite(strength) && strength >= 0.0;
+        for (double e : emissive) valid = valid && std::isfinite(e) && e >= 0.0;
+        if (valid) {
+            material.emissiveFactor =
+                glm::vec3(glm::dvec3(emissive[0], emissive[1], emissive[2]) * strength);
+        } else if (!emissive.empty()) {
+            warn(label + " has a malformed emissiveFactor; using none");
+        }
+    }
+
+    // The model texture a textureInfo names, decoded; -1 (with a warning) when it has none.
+    Expected<int> textureOf(const tinygltf::TextureInfo& info, const std::string& textureLabel) {
+        if (info.index == -1) return -1;
         if (info.index < 0 || static_cast<std::size_t>(info.index) >= document_.textures.size()) {
             warn(textureLabel + " refers to texture " + std::to_string(info.index) +
                  ", but there are " + std::to_string(document_.textures.size()) +
                  " textures; using no texture");
-            return {};
+            return -1;
         }
         const int image = imageOfTexture(document_.textures[info.index]);
         if (image < 0 || static_cast<std::size_t>(image) >= document_.images.size()) {
             warn(textureLabel + ": texture " + std::to_string(info.index) +
                  " has no usable image (source " + std::to_string(image) + "); using no texture");
-            return {};
+            return -1;
         }
-        Expected<int> texture = textureForImage(image);
-        if (!texture) return texture.error();
-        material.baseColorTexture = *texture;
-        return {};
+        return textureForImage(image);
     }
 
     // The image a texture reads: its EXT_texture_webp or EXT_texture_avif source when it has
@@ -271,8 +314,11 @@ std::optional<BaseColorUvs> baseColorUvs(const tinygltf::Model& document, int ma
     if (material < 0 || static_cast<std::size_t>(material) >= document.materials.size()) {
         return std::nullopt;
     }
-    const tinygltf::TextureInfo& info =
-        document.materials[material].pbrMetallicRoughness.baseColorTexture;
+    // A material with an emissive texture alone reads that texture's uv set instead.
+    const tinygltf::Material& source = document.materials[material];
+    const tinygltf::TextureInfo& info = source.pbrMetallicRoughness.baseColorTexture.index >= 0
+                                            ? source.pbrMetallicRoughness.baseColorTexture
+                                            : source.emissiveTexture;
     if (info.index < 0) return std::nullopt;
     BaseColorUvs uvs;
     uvs.texCoord = std::max(info.texCoord, 0);

@@ -26,7 +26,8 @@ Status buildMaterials(const tinygltf::Model& document, const EncodedImages& enco
 
 // Which uv set a material's base colour texture reads (textureInfo.texCoord, or the
 // KHR_texture_transform texCoord that overrides it) and the transform of that extension
-// (uv' = matrix * (u, v, 1)); nothing when the material has no base colour texture.
+// (uv' = matrix * (u, v, 1)); nothing when the material has no base colour texture. A material
+// with an emissive texture and no base colour texture reads the emissive texture's.
 struct BaseColorUvs {
     int texCoord = 0;
     std::optional<glm::dmat3> transform;

@@ -706,7 +706,8 @@ bool isSupportedRequiredExtension(const std::string& name) {
     return name == "KHR_mesh_quantization" || name == "KHR_draco_mesh_compression" ||
            name == "EXT_meshopt_compression" || name == "KHR_texture_transform" ||
            name == "EXT_texture_webp" || name == "EXT_texture_avif" ||
-           name == "EXT_mesh_gpu_instancing" || name == "KHR_materials_unlit";
+           name == "EXT_mesh_gpu_instancing" || name == "KHR_materials_unlit" ||
+           name == "KHR_materials_emissive_strength";
 }
 
 Status validateModel(const tinygltf::Model& model, const std::string& fileLabel,

@@ -46,6 +46,7 @@ void appendSubject(Model& into, Model part, int index) {
     const int textureBase = int(into.textures.size());
     for (Material& material : part.materials) {
         if (material.baseColorTexture >= 0) material.baseColorTexture += textureBase;
+        if (material.emissiveTexture >= 0) material.emissiveTexture += textureBase;
         into.materials.push_back(material);
     }
     for (Texture& texture : part.textures) into.textures.push_back(std::move(texture));

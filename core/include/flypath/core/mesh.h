@@ -40,9 +40,20 @@ struct Texture {
     glm::vec4 sample(glm::vec2 uv) const;
 };
 
+// How a material's alpha (base colour factor times texture alpha) covers what lies behind it:
+// not at all, cut out below a threshold, or as a share of the rays that reach it.
+enum class AlphaMode : std::uint8_t { Opaque, Mask, Blend };
+
 struct Material {
     glm::vec4 baseColorFactor{1.0f};  // linear
     int baseColorTexture = -1;        // index into Model::textures, -1 for none
+    // glTF's metallic-roughness, its defaults too: roughness 1 is a surface without a highlight.
+    float metallicFactor = 1.0f;
+    float roughnessFactor = 1.0f;
+    glm::vec3 emissiveFactor{0.0f};  // linear, added to the lit colour
+    int emissiveTexture = -1;        // index into Model::textures; read with TEXCOORD_0
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;  // AlphaMode::Mask: alpha below this is cut out
     // The base colour is shown as it is, without light or shadow (KHR_materials_unlit: a scan
     // whose texture already holds the light it was captured under).
     bool unlit = false;
