@@ -1,7 +1,7 @@
 # The Embree scene, ray packets, shading and the procedural environment. Reads no files: the
 # subject arrives as a Model (pipeline/scene_loader.h loads it through assets).
 flypath_module(renderer
-  SOURCES src/adaptive_sampling.cpp src/embree_scene.cpp src/environment.cpp
+  SOURCES src/adaptive_sampling.cpp src/alpha_coverage.cpp src/embree_scene.cpp src/environment.cpp
           src/environment_studio.cpp src/environment_underwater.cpp src/render_scene.cpp
           src/sample_pattern.cpp src/seafloor_patterns.cpp src/subject_hierarchy.cpp
           src/surfaces.cpp src/texture_filter.cpp src/tile_loop.cpp

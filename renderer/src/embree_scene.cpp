@@ -86,20 +86,23 @@ EmbreeScene::EmbreeScene() {
     }
 }
 
-RTCGeometry EmbreeScene::newTriangles(const TriangleMesh& mesh, bool shared) {
+RTCGeometry EmbreeScene::newTriangles(const TriangleMesh& mesh, bool shared,
+                                      const AlphaCoverage* alpha) {
     RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
     // Embree loads a vertex with one 16-byte load, so a shared vertex array needs room for one
     // more float after the last vertex (buildStatic sees to it for the subject).
     setGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, RTC_FORMAT_FLOAT3, mesh.positions,
                       shared && mesh.positions.capacity() > mesh.positions.size());
     setGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, RTC_FORMAT_UINT3, mesh.triangles, shared);
+    if (alpha) setAlphaFilter(g, *alpha);
     rtcCommitGeometry(g);
     return g;
 }
 
 unsigned EmbreeScene::attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
-                                      ObjectId id, int material, bool shared) {
-    RTCGeometry g = newTriangles(mesh, shared);
+                                      ObjectId id, int material, bool shared,
+                                      const AlphaCoverage* alpha) {
+    RTCGeometry g = newTriangles(mesh, shared, alpha);
     const unsigned geomId = rtcAttachGeometry(target, g);
     rtcReleaseGeometry(g);  // the scene holds the reference now
     auto& table = geometries_[instance];
@@ -146,13 +149,15 @@ void EmbreeScene::buildStatic(Model& subject, const Environment& environment, bo
     // Both builds give the same BVH on any thread count.
     rtcSetSceneBuildQuality(staticScene_.get(),
                             large ? kLargeModelBuildQuality : RTC_BUILD_QUALITY_HIGH);
-    for (TriangleMesh& mesh : subject.meshes) {
+    for (std::size_t m = 0; m < subject.meshes.size(); ++m) {
+        TriangleMesh& mesh = subject.meshes[m];
         if (mesh.triangles.empty()) continue;
         // Room for Embree's 16-byte load of the last vertex (newTriangles).
         if (mesh.positions.capacity() == mesh.positions.size()) {
             mesh.positions.reserve(mesh.positions.size() + 1);
         }
-        attachTriangles(staticScene_.get(), kStaticInstance, mesh, kIdSubject, mesh.material, true);
+        attachTriangles(staticScene_.get(), kStaticInstance, mesh, kIdSubject, mesh.material, true,
+                        coverageOf(m));
     }
     groundMesh_ = environment.ground().mesh();
     attachTriangles(staticScene_.get(), kStaticInstance, groundMesh_, kIdSeafloor, -1);
@@ -169,9 +174,10 @@ void EmbreeScene::buildShadows(const Model& subject, const Environment& environm
     shadowStatic_ = embree::Scene(rtcNewScene(device_.get()));
     rtcSetSceneBuildQuality(shadowStatic_.get(), RTC_BUILD_QUALITY_HIGH);
     shadowScene_ = embree::Scene(rtcNewScene(device_.get()));
-    for (const TriangleMesh& mesh : subject.meshes) {
+    for (std::size_t m = 0; m < subject.meshes.size(); ++m) {
+        const TriangleMesh& mesh = subject.meshes[m];
         if (mesh.triangles.empty()) continue;
-        RTCGeometry g = newTriangles(mesh, true);
+        RTCGeometry g = newTriangles(mesh, true, coverageOf(m));
         rtcAttachGeometry(shadowStatic_.get(), g);
         rtcReleaseGeometry(g);
     }
@@ -208,6 +214,14 @@ Status EmbreeScene::build(RayIsa isa, Model& subject, const Environment& environ
     // Large subjects get a quicker build without spatial splits (BENCHMARKS.md "Loading large
     // models").
     const bool large = subject.triangleCount() >= kLargeModelTriangles;
+    coverage_.clear();
+    coverageOfMesh_.assign(subject.meshes.size(), -1);
+    for (std::size_t m = 0; m < subject.meshes.size(); ++m) {
+        if (auto coverage = AlphaCoverage::of(subject, subject.meshes[m])) {
+            coverageOfMesh_[m] = int(coverage_.size());
+            coverage_.push_back(*coverage);
+        }
+    }
     buildStatic(subject, environment, large);
     if (!large) buildShadows(subject, environment);
     attachAnimated(environment, t);

@@ -7,6 +7,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "alpha_coverage.h"
 #include "embree_handles.h"
 #include "environment.h"
 #include "fast_math.h"
@@ -89,9 +90,18 @@ private:
     void buildShadows(const Model& subject, const Environment& environment);
     void attachAnimated(const Environment& environment, double t);
     // `shared`: Embree reads the mesh's arrays, which must outlive the scene unchanged.
-    RTCGeometry newTriangles(const TriangleMesh& mesh, bool shared);
+    // `alpha`: the mesh's cut-outs or partial coverage, which rays pass where it lets them.
+    RTCGeometry newTriangles(const TriangleMesh& mesh, bool shared,
+                             const AlphaCoverage* alpha = nullptr);
     unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
-                             ObjectId id, int material, bool shared = false);
+                             ObjectId id, int material, bool shared = false,
+                             const AlphaCoverage* alpha = nullptr);
+    // The coverage of subject mesh `index`, or null for an opaque one.
+    const AlphaCoverage* coverageOf(std::size_t index) const {
+        return index < coverageOfMesh_.size() && coverageOfMesh_[index] >= 0
+                   ? &coverage_[std::size_t(coverageOfMesh_[index])]
+                   : nullptr;
+    }
     void attachInstance(RTCScene instanced, RTCScene target);
 
     embree::ErrorSink errors_;
@@ -114,6 +124,9 @@ private:
     std::vector<TriangleMesh> animated_;
     std::vector<unsigned> animatedGeometry_;
     std::array<glm::dvec3, kClearanceRays> clearanceDirections_{};
+    // The subject's meshes that are not opaque, and each mesh's index into it (-1: opaque).
+    std::vector<AlphaCoverage> coverage_;
+    std::vector<int> coverageOfMesh_;
 };
 
 // Eight rays for ShadowRays::unblocked: lanes with valid[lane] != 0 run from origin along the

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "support/gltf_builder.h"
@@ -119,11 +120,29 @@ TEST(ObjLoader, LoadsGeometryUvsNormalsAndTheMtlMaterialWithItsTexture) {
     ASSERT_EQ(model->materials.size(), 1u);
     EXPECT_NEAR(model->materials[0].baseColorFactor.r, 0.8f, 1e-6f);
     EXPECT_NEAR(model->materials[0].baseColorFactor.a, 0.5f, 1e-6f);
+    EXPECT_EQ(model->materials[0].alphaMode, AlphaMode::Blend) << "d below 1 covers in part";
     ASSERT_EQ(model->materials[0].baseColorTexture, 0);
     ASSERT_EQ(model->textures.size(), 1u);
     EXPECT_EQ(model->textures[0].width, 2);
     EXPECT_EQ(model->textures[0].rgba[0], 255);  // texel (0,0) red, row 0 at the top
     EXPECT_EQ(model->meshes.at(0).material, 0);
+}
+
+TEST(ObjLoader, MtlTrIsOneMinusDAndAnOpaqueMaterialStaysOpaque) {
+    for (const auto& [line, alpha, mode] : {std::tuple{"Tr 0.25", 0.75f, AlphaMode::Blend},
+                                            std::tuple{"d 1", 1.0f, AlphaMode::Opaque}}) {
+        SCOPED_TRACE(line);
+        TempDir dir;
+        const TestMesh mesh = gridMesh(2);
+        writeText(dir / "grid.mtl", std::string("newmtl glass\nKd 0.5 0.5 0.5\n") + line + "\n");
+        const auto file = dir / "grid.obj";
+        writeText(file, objText(mesh, "mtllib grid.mtl\no grid\n", "glass"));
+        const Expected<Model> model = loadModel(file);
+        ASSERT_TRUE(model) << model.error().message;
+        ASSERT_EQ(model->materials.size(), 1u);
+        EXPECT_NEAR(model->materials[0].baseColorFactor.a, alpha, 1e-6f);
+        EXPECT_EQ(model->materials[0].alphaMode, mode);
+    }
 }
 
 TEST(ObjLoader, PolygonsAreTriangulatedAndPlacementIsApplied) {
