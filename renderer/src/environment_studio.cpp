@@ -39,6 +39,38 @@ void basis(const glm::dvec3& n, glm::dvec3& a, glm::dvec3& b) {
     b = glm::cross(n, a);
 }
 
+// The key light's highlight on a surface of unit irradiance from `light`, seen from `view`
+// (both unit, away from the surface): a GGX lobe of the hit's roughness with Schlick's
+// Fresnel, its reflectance at normal incidence 0.04 for a dielectric and the base colour for a
+// metal, weighed by its gloss so that a surface of roughness 1 (glTF's default) has none. In
+// two parts: the light reflected as it is, and what the base colour (texture and all)
+// multiplies, which joins the diffuse gain so that a deferred texture tints it too
+// (docs/rendering.md "Materials").
+struct Highlight {
+    double white = 0.0;
+    double tinted = 0.0;
+};
+Highlight highlight(const SurfaceHit& hit, const glm::dvec3& n, const glm::dvec3& view,
+                    const glm::dvec3& light) {
+    const double ndl = glm::dot(n, light), ndv = glm::dot(n, view);
+    if (ndl <= 0.0 || ndv <= 0.0) return {};
+    const glm::dvec3 half = glm::normalize(light + view);
+    const double ndh = std::max(0.0, glm::dot(n, half));
+    const double vdh = std::max(0.0, glm::dot(view, half));
+    // Below this roughness the lobe would be narrower than the key light's disc.
+    const double roughness = std::max(double(hit.roughness), 0.08);
+    const double a2 = roughness * roughness * roughness * roughness;
+    const double lobe = ndh * ndh * (a2 - 1.0) + 1.0;
+    const double distribution = a2 / (glm::pi<double>() * lobe * lobe);
+    const double visibility = 0.5 / (ndl * std::sqrt(ndv * ndv * (1.0 - a2) + a2) +
+                                     ndv * std::sqrt(ndl * ndl * (1.0 - a2) + a2));
+    const double strength = double(hit.gloss) * distribution * visibility * ndl;
+    // F = F0 + (1 - F0) s with F0 = 0.04 (1 - metallic) + base * metallic.
+    const double schlick = std::pow(1.0 - vdh, 5.0), metallic = double(hit.metallic);
+    return {strength * (0.04 * (1.0 - metallic) * (1.0 - schlick) + schlick),
+            strength * metallic * (1.0 - schlick)};
+}
+
 class StudioEnvironment final : public Environment {
 public:
     StudioEnvironment(const SceneSettings& settings, double scale)
@@ -95,7 +127,8 @@ public:
                 colours[l] = background(packet.directions[lane]);
             } else if (hit.unlit) {
                 // Its colour as it is on the screen: the light the tone mapper turns into it.
-                colours[l] = glm::dvec3(inverseToneMap(toneMapping_, glm::vec3(hit.albedo)));
+                colours[l] =
+                    glm::dvec3(inverseToneMap(toneMapping_, glm::vec3(hit.albedo))) + hit.emission;
             } else {
                 // The sky's light: white from above, from below the floor's colour (the light
                 // it throws back), by the share of the sky the point sees.
@@ -106,7 +139,14 @@ public:
                 const double direct =
                     studio_.sunIntensity * std::max(0.0, glm::dot(n, sun_)) * key[l];
                 gain = skyLight + glm::dvec3(direct);
-                colours[l] = hit.albedo * gain;
+                colours[l] = hit.emission;
+                if (hit.gloss > 0.0f && key[l] > 0.0) {
+                    const Highlight h = highlight(hit, n, -packet.directions[lane], sun_);
+                    const double light = studio_.sunIntensity * key[l];
+                    gain += light * h.tinted;
+                    colours[l] += light * h.white;
+                }
+                colours[l] += hit.albedo * gain;
             }
             if (gains) (*gains)[l] = gain;
         }

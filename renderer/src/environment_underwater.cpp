@@ -397,6 +397,16 @@ void UnderwaterEnvironment::groundMaterials(const GroundPoint* points, int count
 void UnderwaterEnvironment::shade(const ShadingPacket& packet, const ShadowRays& shadows,
                                   PacketColours& colours, PacketColours* gains) const {
     shadePacket(packet, shadows.sunVisibility(packet, sun_), colours, gains);
+    // Emission is added after the light, through the same fog as the lit colour.
+    for (int lane = 0; lane < kPacket; ++lane) {
+        const SurfaceHit& h = packet.hits[std::size_t(lane)];
+        if (!packet.valid[lane] || !h.hit || h.emission == glm::dvec3(0.0)) continue;
+        const double distance = double(h.distance) / scale_;
+        for (int c = 0; c < 3; ++c) {
+            colours[std::size_t(lane)][c] +=
+                h.emission[c] * std::exp(-distance * (water_.fogDensity + water_.absorption[c]));
+        }
+    }
 }
 
 namespace {

@@ -35,6 +35,12 @@ struct SurfaceHit {
     float slant = 1.0f;   // |n.d|, at least 1e-3: the footprint widens by 1 / sqrt(slant)
     bool ground = false;  // albedo and shading normal still to come from the look's ground
     bool unlit = false;   // shown as its albedo, without light (Material::unlit)
+    // Light the surface sends of its own (Material::emissive*), added after lighting.
+    glm::dvec3 emission{0.0};
+    // The key light's highlight: its strength (1 - roughness, 0 for none), roughness and metallic.
+    float gloss = 0.0f;
+    float roughness = 1.0f;
+    float metallic = 0.0f;
     // A texture left unread (deferred), for the pixel to read once for all its samples on
     // this surface: `uv` where the sample hit, `uvX`/`uvY` the uv one pixel right / up moves.
     const MipTexture* texture = nullptr;

@@ -10,6 +10,8 @@ void SurfaceReader::surface(const View& v, const RTCRayHit8& rh, int lane,
     // not zeroed for every sample.
     s.ground = false;
     s.unlit = false;
+    s.emission = glm::dvec3(0.0);
+    s.gloss = 0.0f;
     s.texture = nullptr;
     const unsigned geomId = rh.hit.geomID[lane];
     const GeometryInfo* found = scene_.geometryOf(rh.hit.instID[0][lane], geomId);
@@ -79,12 +81,20 @@ glm::dvec3 SurfaceReader::albedo(const View& v, const GeometryInfo& info, const 
     }
     const Material& material = materials_[info.material];
     s.unlit = material.unlit;
+    s.emission = glm::dvec3(material.emissiveFactor);
+    s.gloss = 1.0f - material.roughnessFactor;
+    s.roughness = material.roughnessFactor;
+    s.metallic = material.metallicFactor;
     color *= glm::dvec4(material.baseColorFactor);
-    if (material.baseColorTexture < 0 || material.baseColorTexture >= int(mips_.size()) ||
-        mesh.uvs.empty()) {
-        return glm::dvec3(color);
-    }
-    const MipTexture& texture = mips_[std::size_t(material.baseColorTexture)];
+    const auto textureAt = [&](int index) {
+        return index >= 0 && index < int(mips_.size()) && !mesh.uvs.empty()
+                   ? &mips_[std::size_t(index)]
+                   : nullptr;
+    };
+    const MipTexture* base = textureAt(material.baseColorTexture);
+    const MipTexture* emissive =
+        s.emission == glm::dvec3(0.0) ? nullptr : textureAt(material.emissiveTexture);
+    if (!base && !emissive) return glm::dvec3(color);
     const glm::vec3 p0 = mesh.positions[tri.x], p1 = mesh.positions[tri.y],
                     p2 = mesh.positions[tri.z];
     const glm::vec2 t0 = mesh.uvs[tri.x], t1 = mesh.uvs[tri.y], t2 = mesh.uvs[tri.z];
@@ -112,6 +122,9 @@ glm::dvec3 SurfaceReader::albedo(const View& v, const GeometryInfo& info, const 
     }
     const bool finite = std::isfinite(uvX.x) && std::isfinite(uvX.y) && std::isfinite(uvY.x) &&
                         std::isfinite(uvY.y);
+    if (emissive) s.emission *= glm::dvec3(emissive->sample(uv, uvX, uvY));
+    if (!base) return glm::dvec3(color);
+    const MipTexture& texture = *base;
     // An unlit surface's texture is read at once: its look maps the whole colour back through the
     // tone mapper, which a texture applied afterwards would miss.
     if (query.deferTexture && det > 0.0 && finite && !material.unlit) {

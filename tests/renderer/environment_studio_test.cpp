@@ -1,6 +1,7 @@
 // The studio look (docs/rendering.md "The studio"): an untextured model reads as a shape (nothing
-// clipped, its silhouette a step in brightness), the same on any number of threads, and an
-// unlit material shows its colour as it is.
+// clipped, its silhouette a step in brightness), the same on any number of threads, an unlit
+// material shows its colour as it is, emission shows without light, a smoother surface has a
+// brighter highlight, and a MASK material's cut-outs show what lies behind them.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -9,6 +10,8 @@
 #include <vector>
 
 #include "flypath/core/image.h"
+#include "flypath/core/texel.h"
+#include "flypath/core/tone_mapping.h"
 #include "flypath/renderer/render_scene.h"
 #include "support/legibility.h"
 #include "support/render_support.h"
@@ -188,6 +191,123 @@ TEST(StudioLook, AnUnlitCubeShowsItsColourOnEveryFace) {
     // Lit, its faces differ: the key light and the sky's occlusion shape it.
     const SubjectColour lit = subjectColour(renderInStudio(solidCube(true), SubjectLighting::Lit));
     EXPECT_GT(lit.spread, 20.0);
+}
+
+TEST(StudioLook, AnEmissiveBlackCubeShowsItsEmissionOnEveryFace) {
+    Model model;
+    Material material;
+    material.baseColorFactor = {0.0f, 0.0f, 0.0f, 1.0f};
+    material.emissiveFactor = {0.5f, 0.25f, 0.1f};
+    model.materials.push_back(material);
+    model.meshes.push_back(box({-5, 0, -5}, {5, 10, 5}));
+    model.meshes.back().material = 0;
+    const SubjectColour colour = subjectColour(renderInStudio(model));
+    const glm::vec3 display = pbrNeutral(material.emissiveFactor);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(colour.median[c], encodeColour(display[c]), 3) << c;
+    EXPECT_LE(colour.spread, 6.0) << "not lit, not shadowed";
+}
+
+// The brightest luminance on a dark grey sphere of `roughness` (dark, so that its lit side
+// stays well below white).
+double peakLuminance(float roughness) {
+    Model model;
+    Material material;
+    material.baseColorFactor = {0.1f, 0.1f, 0.1f, 1.0f};
+    material.metallicFactor = 0.0f;
+    material.roughnessFactor = roughness;
+    model.materials.push_back(material);
+    model.meshes.push_back(testing::uvSphere({0.0, 5.0, 0.0}, 5.0, 48, 96));
+    model.meshes.back().material = 0;
+    const StudioView view = renderInStudio(model);
+    double peak = 0.0;
+    for (std::size_t p = 0; p < view.image.pixelCount(); ++p) {
+        if (view.image.id[p] == kIdSubject)
+            peak = std::max(peak, testing::luminance8(&view.rgb[3 * p]));
+    }
+    return peak;
+}
+
+TEST(StudioLook, ASmootherSphereHasABrighterHighlight) {
+    const double smooth = peakLuminance(0.2f), satin = peakLuminance(0.35f),
+                 rough = peakLuminance(1.0f);
+    EXPECT_GT(smooth, satin + 20.0);
+    EXPECT_GT(satin, rough + 20.0);
+}
+
+// The colour of the brightest pixel on a sphere whose base colour is a solid red texture (read
+// once a pixel, after its samples are shaded), metal or not.
+glm::ivec3 highlightColour(float metallic, float roughness) {
+    Model model;
+    Texture red;
+    red.width = red.height = 1;
+    red.rgba = {200, 40, 40, 255};
+    model.textures.push_back(red);
+    Material material;
+    material.baseColorTexture = 0;
+    material.metallicFactor = metallic;
+    material.roughnessFactor = roughness;
+    model.materials.push_back(material);
+    TriangleMesh sphere = testing::uvSphere({0.0, 5.0, 0.0}, 5.0, 48, 96);
+    sphere.uvs.assign(sphere.positions.size(), glm::vec2(0.5f));
+    sphere.material = 0;
+    model.meshes.push_back(sphere);
+    const StudioView view = renderInStudio(model);
+    double peak = -1.0;
+    glm::ivec3 colour(0);
+    for (std::size_t p = 0; p < view.image.pixelCount(); ++p) {
+        const double y = testing::luminance8(&view.rgb[3 * p]);
+        if (view.image.id[p] != kIdSubject || y <= peak) continue;
+        peak = y;
+        colour = {view.rgb[3 * p], view.rgb[3 * p + 1], view.rgb[3 * p + 2]};
+    }
+    return colour;
+}
+
+TEST(StudioLook, AMetalsHighlightTakesItsBaseColour) {
+    const glm::ivec3 diffuse = highlightColour(0.0f, 1.0f);  // roughness 1: no highlight
+    // A dielectric's highlight is the light's white over the red: green rises with it.
+    const glm::ivec3 paint = highlightColour(0.0f, 0.35f);
+    EXPECT_GT(paint.g, diffuse.g + 15) << paint.r << " " << paint.g << " " << diffuse.g;
+    // A metal's is its base colour's (the texture's red): red rises, green does not.
+    const glm::ivec3 metal = highlightColour(1.0f, 0.5f);
+    EXPECT_GT(metal.r, diffuse.r + 20) << metal.r << " " << diffuse.r;
+    EXPECT_LT(metal.g, diffuse.g + 5) << metal.g << " " << diffuse.g;
+}
+
+// The subject pixels of a 10 x 10 upright plate facing +z, under a checker of 4 x 4 texels
+// whose alpha is 255 and 0 in turn, as MASK or opaque.
+std::size_t plateCoverage(AlphaMode mode) {
+    Model model;
+    TriangleMesh plate;
+    plate.positions = {{-5, 0, 0}, {5, 0, 0}, {5, 10, 0}, {-5, 10, 0}};
+    plate.normals.assign(4, {0, 0, 1});
+    plate.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+    plate.material = 0;
+    model.meshes.push_back(plate);
+    Texture checker;
+    checker.width = checker.height = 4;
+    for (int i = 0; i < 16; ++i) {
+        for (int value : {60, 160, 60, (i % 4 + i / 4) % 2 == 0 ? 255 : 0})
+            checker.rgba.push_back(std::uint8_t(value));
+    }
+    model.textures.push_back(checker);
+    Material material;
+    material.baseColorTexture = 0;
+    material.alphaMode = mode;
+    model.materials.push_back(material);
+    const StudioView view = renderInStudio(model);
+    std::size_t count = 0;
+    for (std::size_t p = 0; p < view.image.pixelCount(); ++p)
+        count += view.image.id[p] == kIdSubject ? 1 : 0;
+    return count;
+}
+
+TEST(StudioLook, AMaskPlateShowsTheBackdropThroughItsCutOuts) {
+    const std::size_t opaque = plateCoverage(AlphaMode::Opaque);
+    const std::size_t masked = plateCoverage(AlphaMode::Mask);
+    ASSERT_GT(opaque, 1000u);
+    EXPECT_NEAR(double(masked) / double(opaque), 0.5, 0.05);
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // The underwater look of the built-in scene: seeded placement, framing of the wreck, and
-// animation that changes only what moves.
+// animation that changes only what moves; emission fogged as the lit colour is.
 #include "environment_underwater.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "flypath/renderer/render_scene.h"
 #include "support/render_support.h"
@@ -125,6 +127,52 @@ TEST(UnderwaterEnvironment, SeaweedTubesAndBubbleSpheresFollowTheirCurvesAtEvery
     TriangleMesh posedInPlace = a;
     environment.seaweedMesh(3.0, posedInPlace);
     EXPECT_EQ(posedInPlace.positions, b.positions);
+}
+
+// A black cube's emission E reaches the camera as E times the water's transmittance over the
+// view (the lit colour's): each channel implies the same distance through its fog and absorption.
+TEST(UnderwaterEmission, IsFoggedAsTheLitColourIs) {
+    const glm::vec3 emission(0.3f, 0.3f, 0.3f);
+    ImageBuffers views[2];
+    UnderwaterSettings water;
+    SceneSettings settings = testing::modelSceneSettings("underwater");
+    settings.render.toneMapping = ToneMapping::None;
+    for (int k = 0; k < 2; ++k) {
+        Model model;
+        Material material;
+        material.baseColorFactor = {0.0f, 0.0f, 0.0f, 1.0f};
+        material.emissiveFactor = k == 1 ? emission : glm::vec3(0.0f);
+        model.materials.push_back(material);
+        model.meshes.push_back(testing::uvSphere({0.0, 5.0, 0.0}, 5.0, 24, 48));
+        model.meshes.back().material = 0;
+        Expected<RenderScene> scene = RenderScene::fromModel(std::move(model), settings);
+        ASSERT_TRUE(scene) << scene.error().message;
+        const SceneSettings& s = scene->settings();
+        water = s.underwater;
+        const DistanceRange distances = distanceRange(s.orbit);
+        const CameraConfig config{30.0, 0.5 * (distances.min + distances.max),
+                                  0.5 * (s.camera.heightMin + s.camera.heightMax), 10.0};
+        RenderOptions options;
+        options.width = 160;
+        options.height = 90;
+        scene->render(poseFromConfig(config, s.orbit, s.camera.fovDeg), options, views[k]);
+    }
+    std::vector<double> mismatch;
+    for (std::size_t p = 0; p < views[0].pixelCount(); ++p) {
+        if (views[0].id[p] != kIdSubject || views[1].id[p] != kIdSubject) continue;
+        double implied[3];
+        for (int c = 0; c < 3; ++c) {
+            const double added =
+                views[1].color[4 * p + std::size_t(c)] - views[0].color[4 * p + std::size_t(c)];
+            ASSERT_GT(added, 0.0);
+            ASSERT_LT(added, emission[c]);
+            implied[c] = -std::log(added / emission[c]) / (water.fogDensity + water.absorption[c]);
+        }
+        mismatch.push_back(std::abs(implied[0] - implied[2]) / implied[2]);
+    }
+    ASSERT_GT(mismatch.size(), 100u);
+    std::sort(mismatch.begin(), mismatch.end());
+    EXPECT_LT(mismatch[mismatch.size() / 2], 1e-3) << "red and blue fogged over one distance";
 }
 
 class BuiltInUnderwaterScene : public testing::BuiltInSceneTest {
