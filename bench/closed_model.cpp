@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <glm/gtc/constants.hpp>
 #include <vector>
@@ -182,6 +183,84 @@ bool writeGlb(const Model& model, const std::filesystem::path& file, std::string
         return false;
     }
     return true;
+}
+
+namespace {
+
+bool finish(std::ofstream& out, const std::filesystem::path& file, std::string& error) {
+    out.close();
+    if (out) return true;
+    error = file.string() + ": could not be written";
+    return false;
+}
+
+}  // namespace
+
+bool writePly(const Model& model, const std::filesystem::path& file, std::string& error) {
+    std::size_t vertices = 0, faces = 0;
+    for (const TriangleMesh& mesh : model.meshes) {
+        vertices += mesh.positions.size();
+        faces += mesh.triangles.size();
+    }
+    std::ofstream out(file, std::ios::binary);
+    if (!out) {
+        error = file.string() + ": cannot be created";
+        return false;
+    }
+    out << "ply\nformat binary_little_endian 1.0\ncomment flypath closedModel\nelement vertex "
+        << vertices
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\n"
+           "property float ny\nproperty float nz\nelement face "
+        << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
+    std::vector<float> row;
+    for (const TriangleMesh& mesh : model.meshes) {
+        row.clear();
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            for (int k = 0; k < 3; ++k) row.push_back(mesh.positions[i][k]);
+            for (int k = 0; k < 3; ++k) row.push_back(mesh.normals[i][k]);
+        }
+        out.write(reinterpret_cast<const char*>(row.data()), std::streamsize(row.size() * 4));
+    }
+    std::vector<char> face(13);
+    face[0] = 3;
+    std::uint32_t base = 0;
+    for (const TriangleMesh& mesh : model.meshes) {
+        for (const glm::uvec3& t : mesh.triangles) {
+            const std::uint32_t corners[3] = {base + t.x, base + t.y, base + t.z};
+            std::memcpy(face.data() + 1, corners, 12);
+            out.write(face.data(), 13);
+        }
+        base += std::uint32_t(mesh.positions.size());
+    }
+    return finish(out, file, error);
+}
+
+bool writeObj(const Model& model, const std::filesystem::path& file, std::string& error) {
+    std::ofstream out(file, std::ios::binary);
+    if (!out) {
+        error = file.string() + ": cannot be created";
+        return false;
+    }
+    out << "# flypath closedModel\n";
+    char line[160];
+    std::size_t base = 1;
+    for (const TriangleMesh& mesh : model.meshes) {
+        for (const glm::vec3& p : mesh.positions) {
+            out.write(line, std::snprintf(line, sizeof line, "v %.7g %.7g %.7g\n", double(p.x),
+                                          double(p.y), double(p.z)));
+        }
+        for (const glm::vec3& n : mesh.normals) {
+            out.write(line, std::snprintf(line, sizeof line, "vn %.5g %.5g %.5g\n", double(n.x),
+                                          double(n.y), double(n.z)));
+        }
+        for (const glm::uvec3& t : mesh.triangles) {
+            const std::size_t a = base + t.x, b = base + t.y, c = base + t.z;
+            out.write(line, std::snprintf(line, sizeof line, "f %zu//%zu %zu//%zu %zu//%zu\n", a, a,
+                                          b, b, c, c));
+        }
+        base += mesh.positions.size();
+    }
+    return finish(out, file, error);
 }
 
 }  // namespace flypath

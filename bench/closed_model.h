@@ -15,5 +15,9 @@ Model closedModel(int subdivisions, int quadsU = 300, int quadsV = 200);
 // Writes the model's meshes as one binary glTF (POSITION, NORMAL, 32-bit indices); false with
 // the reason in `error` when the file cannot be written.
 bool writeGlb(const Model& model, const std::filesystem::path& file, std::string& error);
+// The same as binary little-endian PLY (float x y z nx ny nz; faces as uchar-counted int lists)
+// and as OBJ text (v, vn, f a//a b//b c//c), for the format comparison of BM_LoadModel.
+bool writePly(const Model& model, const std::filesystem::path& file, std::string& error);
+bool writeObj(const Model& model, const std::filesystem::path& file, std::string& error);
 
 }  // namespace flypath

@@ -42,28 +42,36 @@ struct ModelFolder {
     }
 };
 
-// The generated model with `subdivisions` as a .glb file, written on first use.
-std::optional<fs::path> generatedModel(int subdivisions, std::string& error) {
+// The file formats of the generated model (BM_LoadModel's second argument).
+enum class ModelFile { Glb, Ply, Obj };
+
+// The generated model with `subdivisions` as a file of `format`, written on first use.
+std::optional<fs::path> generatedModel(int subdivisions, ModelFile format, std::string& error) {
     static ModelFolder folder;
-    const fs::path file = folder.path / ("closed_torus_" + std::to_string(subdivisions) + ".glb");
+    static const char* const kExtensions[] = {".glb", ".ply", ".obj"};
+    const fs::path file =
+        folder.path / ("closed_torus_" + std::to_string(subdivisions) + kExtensions[int(format)]);
     if (fs::exists(file)) return file;
     const Model model = closedModel(subdivisions);
     const fs::path partial = fs::path(file.string() + ".partial");
-    if (!writeGlb(model, partial, error)) return std::nullopt;
+    const bool written = format == ModelFile::Glb   ? writeGlb(model, partial, error)
+                         : format == ModelFile::Ply ? writePly(model, partial, error)
+                                                    : writeObj(model, partial, error);
+    if (!written) return std::nullopt;
     fs::rename(partial, file);
     return file;
 }
 
 // The scene of benchmark argument `arg`: -1 the built-in scene, else the generated model with
 // that many subdivisions as `flypath --model` places it (underwater).
-Expected<SceneSettings> sceneOf(int arg) {
+Expected<SceneSettings> sceneOf(int arg, ModelFile format = ModelFile::Glb) {
     if (arg < 0) {
         Expected<fs::path> path = builtInScenePath();
         if (!path) return path.error();
         return loadSceneFile(*path);
     }
     std::string error;
-    const std::optional<fs::path> model = generatedModel(arg, error);
+    const std::optional<fs::path> model = generatedModel(arg, format, error);
     if (!model) return Error::runtime(error);
     return sceneForModel(*model, EnvironmentType::Underwater);
 }
@@ -95,9 +103,9 @@ void closedModelRuns(benchmark::internal::Benchmark* runs) {
         ->Iterations(2);
 }
 
-void BM_LoadModel(benchmark::State& state) {
+void measureLoad(benchmark::State& state, ModelFile format) {
     const int arg = int(state.range(0));
-    Expected<SceneSettings> settings = sceneOf(arg);
+    Expected<SceneSettings> settings = sceneOf(arg, format);
     if (!settings) {
         state.SkipWithError(settings.error().message.c_str());
         return;
@@ -136,7 +144,34 @@ void BM_LoadModel(benchmark::State& state) {
     state.counters["bytes_per_triangle"] = peakBytes / n / double(triangles);
     state.counters["held_bytes_per_triangle"] = heldBytes / n / double(triangles);
 }
+void BM_LoadModel(benchmark::State& state) { measureLoad(state, ModelFile::Glb); }
+void BM_LoadModelPly(benchmark::State& state) { measureLoad(state, ModelFile::Ply); }
+void BM_LoadModelObj(benchmark::State& state) { measureLoad(state, ModelFile::Obj); }
 BENCHMARK(BM_LoadModel)->Arg(-1)->Apply(closedModelRuns);
+// The 30.7M-triangle model (4 subdivisions, a 737 MB .glb), and 1.92M and 7.68M as binary PLY
+// and OBJ beside their .glb rows above.
+BENCHMARK(BM_LoadModel)
+    ->ArgNames({"subdivisions"})
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_LoadModelPly)
+    ->Name("BM_LoadModel/ply")
+    ->ArgNames({"subdivisions"})
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+BENCHMARK(BM_LoadModelObj)
+    ->Name("BM_LoadModel/obj")
+    ->ArgNames({"subdivisions"})
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 // One scene at a time: the 7.7M-triangle one alone holds about a gigabyte.
 const RenderScene* loadedScene(int arg, std::string& error) {

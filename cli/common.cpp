@@ -133,7 +133,8 @@ struct ModelLimit {
     std::uint64_t largest;  // beyond this a model could not be held in memory anyway
 };
 constexpr ModelLimit kFileMegabytes{"FLYPATH_MAX_FILE_MB", "maxFileBytes", 1024, 1u << 20};
-constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000, 2'000'000'000};
+constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 100'000'000,
+                                2'000'000'000};
 constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
 constexpr ModelLimit kTextureMegabytes{"FLYPATH_MAX_TEXTURE_MB", "maxTextureBytes", 4096, 1u << 20};
 constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};

@@ -276,6 +276,20 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
     }
 }
 
+// The shift of a PLY's coordinates held finer than float (text, doubles): the centre of their
+// bounds on a coarse grid (mesh::gridCentre). A float axis (its bounds empty) keeps its
+// coordinates: its shift is 0.
+glm::dvec3 plyShift(const ply::Summary& ply) {
+    glm::dvec3 min(0.0), max(0.0);
+    for (int k = 0; k < 3; ++k) {
+        if (ply.preciseMin[k] <= ply.preciseMax[k]) {
+            min[k] = ply.preciseMin[k];
+            max[k] = ply.preciseMax[k];
+        }
+    }
+    return mesh::gridCentre(min, max);
+}
+
 // Assimp reads positions as float. The coordinates an OBJ or PLY holds finer than that (text,
 // PLY doubles) are shifted in `bytes` by their centre on a coarse grid (mesh::gridCentre), in
 // double, so that Assimp reads them near the origin; the shift, returned, goes back into the
@@ -290,17 +304,61 @@ glm::dvec3 shiftPrecisePositions(std::vector<unsigned char>& bytes, ModelFormat 
         return shift;
     }
     if (format != ModelFormat::Ply) return glm::dvec3(0.0);
-    // A float axis (its bounds empty) keeps its coordinates: its shift is 0.
-    glm::dvec3 min(0.0), max(0.0);
-    for (int k = 0; k < 3; ++k) {
-        if (ply.preciseMin[k] <= ply.preciseMax[k]) {
-            min[k] = ply.preciseMin[k];
-            max[k] = ply.preciseMax[k];
-        }
-    }
-    const glm::dvec3 shift = mesh::gridCentre(min, max);
+    const glm::dvec3 shift = plyShift(ply);
     if (shift != glm::dvec3(0.0)) bytes = ply::shiftPositions(bytes.data(), bytes.size(), shift);
     return shift;
+}
+
+// Vertices no face uses are dropped (as Assimp drops them), so that they count in no bounds.
+void dropUnusedVertices(ply::Mesh& mesh) {
+    constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+    std::vector<std::uint32_t> newIndex(mesh.positions.size(), kUnused);
+    for (const glm::uvec3& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) newIndex[t[k]] = 0;
+    }
+    if (std::find(newIndex.begin(), newIndex.end(), kUnused) == newIndex.end()) return;
+    std::uint32_t kept = 0;
+    auto compact = [&](auto& values) {
+        if (values.empty()) return;
+        for (std::size_t v = 0; v < newIndex.size(); ++v) {
+            if (newIndex[v] != kUnused) values[newIndex[v]] = values[v];
+        }
+        values.resize(kept);
+    };
+    for (std::uint32_t& index : newIndex) {
+        if (index != kUnused) index = kept++;
+    }
+    compact(mesh.positions);
+    compact(mesh.normals);
+    compact(mesh.colors);
+    compact(mesh.uvs);
+    for (glm::uvec3& t : mesh.triangles) t = {newIndex[t.x], newIndex[t.y], newIndex[t.z]};
+}
+
+// A PLY read by flypath itself (ply_scan.h), as the scene Assimp would have returned: one mesh
+// in one node, no material (flypath's default).
+Expected<assimp::ImportedScene> readPly(const std::vector<unsigned char>& bytes,
+                                        const std::string& fileLabel,
+                                        const GltfLoadOptions& options, const ply::Summary& ply,
+                                        const glm::dvec3& shift) {
+    Expected<ply::Mesh> read =
+        ply::read(bytes.data(), bytes.size(), fileLabel, options, ply, shift);
+    if (!read) return read.error();
+    dropUnusedVertices(*read);
+    assimp::ImportedScene scene;
+    scene.loaded = true;
+    assimp::ImportedMesh& mesh = scene.meshes.emplace_back();
+    mesh.hasTriangles = true;
+    mesh.material = 0;
+    mesh.positions = std::move(read->positions);
+    mesh.normals = std::move(read->normals);
+    mesh.uvs = std::move(read->uvs);
+    mesh.colors = std::move(read->colors);
+    mesh.triangles = std::move(read->triangles);
+    assimp::ImportedNode& root = scene.nodes.emplace_back();
+    root.transform = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    root.meshes = {0};
+    return scene;
 }
 
 glm::dmat4 toGlm(const std::array<float, 16>& m) {
@@ -646,11 +704,17 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         ply::Summary ply;
         if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
             return s.error();
-        const glm::dvec3 shift = shiftPrecisePositions(bytes, format, ply);
+        // PLY is read by flypath itself, in this process and without copies of the file;
+        // the other formats by Assimp, in a child process.
+        const bool ownReader = format == ModelFormat::Ply;
+        const glm::dvec3 shift =
+            ownReader ? plyShift(ply) : shiftPrecisePositions(bytes, format, ply);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
-        Expected<assimp::ImportedScene> scene = runAssimp(bytes, format, file, sandbox, options);
+        Expected<assimp::ImportedScene> scene =
+            ownReader ? readPly(bytes, fileLabel, options, ply, shift)
+                      : runAssimp(bytes, format, file, sandbox, options);
         if (!scene) return scene.error();
         for (const assimp::OpenedFile& library : scene->opened) {
             if (library.refusal.find("not allowed") != std::string::npos) {

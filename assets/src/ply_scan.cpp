@@ -34,12 +34,52 @@ ScalarType scalarType(const std::string& name) {
     return {};
 }
 
+// What a vertex property is to the reader (read): a position, normal, colour or texture
+// coordinate component.
+enum class Role { None, X, Y, Z, NormalX, NormalY, NormalZ, Red, Green, Blue, Alpha, U, V };
+
+Role roleOf(const std::string& name) {
+    static const std::pair<const char*, Role> kNames[] = {
+        {"x", Role::X},
+        {"y", Role::Y},
+        {"z", Role::Z},
+        {"nx", Role::NormalX},
+        {"ny", Role::NormalY},
+        {"nz", Role::NormalZ},
+        {"red", Role::Red},
+        {"green", Role::Green},
+        {"blue", Role::Blue},
+        {"alpha", Role::Alpha},
+        {"r", Role::Red},
+        {"g", Role::Green},
+        {"b", Role::Blue},
+        {"a", Role::Alpha},
+        {"diffuse_red", Role::Red},
+        {"diffuse_green", Role::Green},
+        {"diffuse_blue", Role::Blue},
+        {"diffuse_alpha", Role::Alpha},
+        {"u", Role::U},
+        {"v", Role::V},
+        {"s", Role::U},
+        {"t", Role::V},
+        {"texture_u", Role::U},
+        {"texture_v", Role::V},
+        {"texture_s", Role::U},
+        {"texture_t", Role::V},
+    };
+    for (const auto& [text, role] : kNames) {
+        if (name == text) return role;
+    }
+    return Role::None;
+}
+
 struct Property {
     std::string name;
     ScalarType value;
     bool isList = false;
     ScalarType count;  // lists only
     int axis = -1;     // the vertex element's x, y and z: 0, 1, 2
+    Role role = Role::None;
 };
 
 struct Element {
@@ -66,6 +106,34 @@ public:
         const Status walked = format_ == Format::Ascii ? walkAscii() : walkBinary();
         (void)walked;  // the file was scanned whole before
         if (format_ == Format::Ascii) out.insert(out.end(), data_ + copied_, data_ + size_);
+    }
+
+    // Walks the file (which run accepted), reading its vertices and faces into `mesh`.
+    // The header is parsed again (cheap); the body is walked once, checked as run checks it.
+    Status read(const glm::dvec3& shift, std::uint64_t triangles, Mesh& mesh) {
+        if (auto s = readHeader(); !s) return s;
+        if (auto s = checkElements(); !s) return s;
+        shift_ = shift;
+        mesh_ = &mesh;
+        bool has[int(Role::V) + 1] = {};
+        for (Element& element : elements_) {
+            if (element.name != "vertex") continue;
+            for (Property& p : element.properties) {
+                if (!p.isList) p.role = roleOf(p.name);
+                has[int(p.role)] = true;
+            }
+        }
+        const std::size_t n = std::size_t(summary_.vertices);
+        mesh.positions.assign(n, glm::vec3(0.0f));
+        if (has[int(Role::NormalX)] && has[int(Role::NormalY)] && has[int(Role::NormalZ)]) {
+            mesh.normals.assign(n, glm::vec3(0.0f));
+        }
+        if (has[int(Role::Red)] && has[int(Role::Green)] && has[int(Role::Blue)]) {
+            mesh.colors.assign(n, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        }
+        if (has[int(Role::U)] && has[int(Role::V)]) mesh.uvs.assign(n, glm::vec2(0.0f, 1.0f));
+        mesh.triangles.reserve(std::size_t(triangles));
+        return format_ == Format::Ascii ? walkAscii() : walkBinary();
     }
 
     Expected<Summary> run() {
@@ -303,7 +371,15 @@ private:
                                                 std::to_string(rowBytes) + " bytes, but only " +
                                                 std::to_string(size_ - at) + " bytes follow");
                 }
-                if (hasPreciseAxis(element)) {
+                if (mesh_ != nullptr && element.name == "vertex") {
+                    for (std::uint64_t row = 0; row < element.count; ++row) {
+                        std::size_t column = at + std::size_t(row * rowBytes);
+                        for (const Property& p : element.properties) {
+                            take(p, row, binaryValue(p.value, column));
+                            column += p.value.bytes;
+                        }
+                    }
+                } else if (hasPreciseAxis(element) && mesh_ == nullptr) {
                     for (std::uint64_t row = 0; row < element.count; ++row) {
                         std::size_t column = at + std::size_t(row * rowBytes);
                         for (const Property& p : element.properties) {
@@ -321,7 +397,11 @@ private:
                         if (static_cast<std::size_t>(p.value.bytes) > size_ - at) {
                             return truncated(element, row);
                         }
-                        visitBinaryValue(p, at);
+                        if (mesh_ != nullptr) {
+                            if (element.name == "vertex") take(p, row, binaryValue(p.value, at));
+                        } else {
+                            visitBinaryValue(p, at);
+                        }
                         at += p.value.bytes;
                         continue;
                     }
@@ -340,6 +420,7 @@ private:
                                 " values, more than the file holds");
                     }
                     if (isFaceIndexList(element, p) && !p.value.isFloat) {
+                        corners_.clear();
                         for (std::uint64_t k = 0; k < n; ++k) {
                             bool negativeIndex = false;
                             const std::uint64_t index =
@@ -349,7 +430,9 @@ private:
                                                                 ? signedText(index, p.value.bytes)
                                                                 : std::to_string(index));
                             }
+                            if (mesh_ != nullptr) corners_.push_back(std::uint32_t(index));
                         }
+                        addFan();
                     }
                     at += static_cast<std::size_t>(n * p.value.bytes);
                     if (isFaceIndexList(element, p)) {
@@ -387,6 +470,80 @@ private:
         for (int b = 0; b < 8; ++b) {
             const int shift = format_ == Format::BinaryLittleEndian ? 8 * b : 8 * (7 - b);
             (*out_)[at + std::size_t(b)] = static_cast<unsigned char>(bits >> shift);
+        }
+    }
+
+    // A binary value of `type` at `at`, as a double (integers exactly, within 2^53).
+    double binaryValue(const ScalarType& type, std::size_t at) const {
+        bool negative = false;
+        const std::uint64_t bits = readUnsigned(at, type, negative);
+        if (type.isFloat) {
+            if (type.bytes == 4) {
+                float value = 0.0f;
+                const auto word = static_cast<std::uint32_t>(bits);
+                std::memcpy(&value, &word, sizeof value);
+                return double(value);
+            }
+            double value = 0.0;
+            std::memcpy(&value, &bits, sizeof value);
+            return value;
+        }
+        if (!negative) return double(bits);
+        const std::uint64_t magnitude = (~bits + 1) & (~std::uint64_t{0} >> (64 - 8 * type.bytes));
+        return -double(magnitude);
+    }
+
+    // One vertex value into the mesh by its property's role. Colour channels of integer types
+    // are scaled by the type's largest value (255 for uchar); non-finite values read as 0.
+    void take(const Property& p, std::uint64_t row, double value) {
+        if (p.role == Role::None) return;
+        if (!std::isfinite(value)) value = 0.0;
+        const std::size_t i = std::size_t(row);
+        switch (p.role) {
+            case Role::X:
+            case Role::Y:
+            case Role::Z: {
+                const int axis = int(p.role) - int(Role::X);
+                mesh_->positions[i][axis] = float(value - shift_[axis]);
+                return;
+            }
+            case Role::NormalX:
+            case Role::NormalY:
+            case Role::NormalZ:
+                if (!mesh_->normals.empty()) {
+                    mesh_->normals[i][int(p.role) - int(Role::NormalX)] = float(value);
+                }
+                return;
+            case Role::Red:
+            case Role::Green:
+            case Role::Blue:
+            case Role::Alpha:
+                if (!mesh_->colors.empty()) {
+                    const double scale =
+                        p.value.isFloat
+                            ? 1.0
+                            : double((std::uint64_t{1}
+                                      << (8 * p.value.bytes - (p.value.isSigned ? 1 : 0))) -
+                                     1);
+                    mesh_->colors[i][int(p.role) - int(Role::Red)] = float(value / scale);
+                }
+                return;
+            case Role::U:
+                if (!mesh_->uvs.empty()) mesh_->uvs[i].x = float(value);
+                return;
+            case Role::V:
+                if (!mesh_->uvs.empty()) mesh_->uvs[i].y = float(1.0 - value);
+                return;
+            default:
+                return;
+        }
+    }
+
+    // The face just read (corners_) as a fan of triangles.
+    void addFan() {
+        if (mesh_ == nullptr) return;
+        for (std::size_t k = 2; k < corners_.size(); ++k) {
+            mesh_->triangles.emplace_back(corners_[0], corners_[k - 1], corners_[k]);
         }
     }
 
@@ -471,7 +628,11 @@ private:
                     if (!p.isList) {
                         const std::optional<double> value = numberOf(tokenAt(), p.value);
                         if (!value) return notANumber(element, row, p, tokenAt());
-                        visitTextValue(p, *value, begin, end);
+                        if (mesh_ != nullptr) {
+                            if (element.name == "vertex") take(p, row, *value);
+                        } else {
+                            visitTextValue(p, *value, begin, end);
+                        }
                         continue;
                     }
                     const std::string token = tokenAt();
@@ -485,6 +646,7 @@ private:
                     }
                     const auto n = static_cast<std::uint64_t>(*count);
                     const bool faceIndices = isFaceIndexList(element, p);
+                    corners_.clear();
                     for (std::uint64_t k = 0; k < n; ++k) {
                         if (!nextToken(at, begin, end)) return truncated(element, row);
                         const std::optional<double> value = numberOf(tokenAt(), p.value);
@@ -492,7 +654,10 @@ private:
                         if (faceIndices && (*value < 0 || *value >= double(summary_.vertices))) {
                             return indexOutOfRange(row, tokenAt());
                         }
+                        if (faceIndices && mesh_ != nullptr)
+                            corners_.push_back(std::uint32_t(*value));
                     }
+                    if (faceIndices) addFan();
                     if (faceIndices) {
                         if (auto s = addPolygon(row, n); !s) return s;
                     }
@@ -515,6 +680,9 @@ private:
     glm::dvec3 shift_{0.0};
     std::vector<unsigned char>* out_ = nullptr;
     std::size_t copied_ = 0;
+    // Reading (read): the mesh and the corners of the face being read.
+    Mesh* mesh_ = nullptr;
+    std::vector<std::uint32_t> corners_;
 };
 
 }  // namespace
@@ -534,6 +702,17 @@ std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t
     if (!scanner.run()) return std::vector<unsigned char>(data, data + size);
     scanner.rewrite(shift, out);
     return out;
+}
+
+Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::string& fileLabel,
+                    const GltfLoadOptions& options, const Summary& summary,
+                    const glm::dvec3& shift) {
+    Scanner scanner(data, size, fileLabel, options);
+    Mesh mesh;
+    if (Status status = scanner.read(shift, summary.triangles, mesh); !status) {
+        return status.error();
+    }
+    return mesh;
 }
 
 }  // namespace flypath::ply

@@ -39,4 +39,20 @@ Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::s
 std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,
                                           const glm::dvec3& shift);
 
+// A PLY's vertices and faces as flypath reads them itself, without Assimp: positions less
+// `shift` (taken off in double), normals, colours (integer channels scaled to [0, 1]), texture
+// coordinates (v flipped, as Assimp gives them) and every face as a fan of triangles.
+struct Mesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  // empty unless the vertices have nx, ny and nz
+    std::vector<glm::vec4> colors;   // empty unless they have red, green and blue
+    std::vector<glm::vec2> uvs;      // empty unless they have u and v (or s and t)
+    std::vector<glm::uvec3> triangles;
+};
+
+// The file scan accepted (`summary` is what it returned), read whole.
+Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::string& fileLabel,
+                    const GltfLoadOptions& options, const Summary& summary,
+                    const glm::dvec3& shift);
+
 }  // namespace flypath::ply
