@@ -14,6 +14,10 @@ namespace {
 // than for the last percent of ray speed (BENCHMARKS.md "Loading large models").
 constexpr std::size_t kLargeModelTriangles = 1'000'000;
 constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
+// From this many on, a survey-sized scan, whose load is most of a run: a Morton build (scene and
+// geometry of low quality) of triangles stored as indices (compact), which halves the build's
+// time and memory for rays about a third slower.
+constexpr std::size_t kHugeModelTriangles = 16'000'000;
 
 // One of a geometry's buffers: Embree reads `items` in place when shared, else a copy of them.
 template <class Item>
@@ -28,6 +32,11 @@ void setGeometryBuffer(RTCGeometry g, RTCBufferType type, RTCFormat format,
 }
 
 }  // namespace
+
+std::size_t& hugeModelTriangles() {
+    static std::size_t triangles = kHugeModelTriangles;
+    return triangles;
+}
 
 const char* rayIsaName(RayIsa isa) {
     switch (isa) {
@@ -144,15 +153,24 @@ Status EmbreeScene::createDevice(RayIsa isa) {
 void EmbreeScene::buildStatic(Model& subject, const Environment& environment, bool large) {
     staticScene_ = embree::Scene(rtcNewScene(device_.get()));
     // Both builds give the same BVH on any thread count.
-    rtcSetSceneBuildQuality(staticScene_.get(),
-                            large ? kLargeModelBuildQuality : RTC_BUILD_QUALITY_HIGH);
+    const bool huge = subject.triangleCount() >= hugeModelTriangles();
+    rtcSetSceneBuildQuality(staticScene_.get(), huge    ? RTC_BUILD_QUALITY_LOW
+                                                : large ? kLargeModelBuildQuality
+                                                        : RTC_BUILD_QUALITY_HIGH);
+    if (huge) rtcSetSceneFlags(staticScene_.get(), RTC_SCENE_FLAG_COMPACT);
     for (TriangleMesh& mesh : subject.meshes) {
         if (mesh.triangles.empty()) continue;
         // Room for Embree's 16-byte load of the last vertex (newTriangles).
         if (mesh.positions.capacity() == mesh.positions.size()) {
             mesh.positions.reserve(mesh.positions.size() + 1);
         }
-        attachTriangles(staticScene_.get(), kStaticInstance, mesh, kIdSubject, mesh.material, true);
+        const unsigned geometry = attachTriangles(staticScene_.get(), kStaticInstance, mesh,
+                                                  kIdSubject, mesh.material, true);
+        if (huge) {
+            RTCGeometry g = rtcGetGeometry(staticScene_.get(), geometry);
+            rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
+            rtcCommitGeometry(g);
+        }
     }
     groundMesh_ = environment.ground().mesh();
     attachTriangles(staticScene_.get(), kStaticInstance, groundMesh_, kIdSeafloor, -1);

@@ -17,6 +17,10 @@
 
 namespace flypath {
 
+// The subject size from which its BVH is built for a survey-sized scan (compact, Morton):
+// 16M triangles; tests lower it to reach that build with a small model.
+std::size_t& hugeModelTriangles();
+
 // What a hit is: its object id, the mesh whose attributes shading reads, its material.
 struct GeometryInfo {
     ObjectId id = kIdNothing;

@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "closed_model.h"
+#include "embree_scene.h"
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/camera.h"
 #include "flypath/renderer/render_scene.h"
@@ -111,6 +112,42 @@ TEST(LargeModelBuild, FramesAreTheSameBytesOnOneAndTwoThreads) {
     EXPECT_EQ(frames[0].normal, frames[1].normal);
     EXPECT_EQ(frames[0].depth, frames[1].depth);
     EXPECT_EQ(frames[0].id, frames[1].id);
+}
+
+// The build for survey-sized scans (compact triangles, a Morton BVH), reached with this model by
+// lowering its threshold: the same bytes on 1 and 2 threads, and the same subject pixels as the
+// usual build but for a few ties.
+TEST(LargeModelBuild, TheSurveySizedBuildIsDeterministicAndSeesTheSameSurface) {
+    auto render = [](std::size_t hugeFrom, int threads) {
+        const std::size_t before = hugeModelTriangles();
+        hugeModelTriangles() = hugeFrom;
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        const RenderScene scene = buildScene();
+        hugeModelTriangles() = before;
+        const SceneSettings& settings = scene.settings();
+        CameraConfig config{30.0, settings.orbit.radiusMin, settings.camera.heightMin, 20.0};
+        RenderOptions options;
+        options.width = 320;
+        options.height = 180;
+        options.spp = 2;
+        ImageBuffers frame;
+        scene.render(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), options,
+                     frame);
+        return frame;
+    };
+    const ImageBuffers one = render(500'000, 1), two = render(500'000, 2);
+    EXPECT_EQ(one.color, two.color);
+    EXPECT_EQ(one.depth, two.depth);
+    EXPECT_EQ(one.id, two.id);
+    const ImageBuffers usual = render(~std::size_t{0}, 2);
+    ASSERT_EQ(usual.id.size(), one.id.size());
+    std::size_t subject = 0, differing = 0;
+    for (std::size_t i = 0; i < one.id.size(); ++i) {
+        subject += usual.id[i] == kIdSubject;
+        differing += (usual.id[i] == kIdSubject) != (one.id[i] == kIdSubject);
+    }
+    EXPECT_GT(subject, 1000u);
+    EXPECT_LE(differing, subject / 1000);
 }
 
 }  // namespace
