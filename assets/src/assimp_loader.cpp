@@ -30,6 +30,7 @@
 #include "mesh_placement.h"
 #include "model_format.h"
 #include "obj_positions.h"
+#include "obj_reader.h"
 #include "ply_scan.h"
 
 namespace flypath {
@@ -290,23 +291,12 @@ glm::dvec3 plyShift(const ply::Summary& ply) {
     return mesh::gridCentre(min, max);
 }
 
-// Assimp reads positions as float. The coordinates an OBJ or PLY holds finer than that (text,
-// PLY doubles) are shifted in `bytes` by their centre on a coarse grid (mesh::gridCentre), in
-// double, so that Assimp reads them near the origin; the shift, returned, goes back into the
-// placement in double. Zero (and `bytes` untouched) for a model near the origin.
-glm::dvec3 shiftPrecisePositions(std::vector<unsigned char>& bytes, ModelFormat format,
-                                 const ply::Summary& ply) {
-    if (format == ModelFormat::Obj) {
-        const obj::PositionBounds bounds = obj::positionBounds(bytes);
-        if (!(bounds.min.x <= bounds.max.x)) return glm::dvec3(0.0);
-        const glm::dvec3 shift = mesh::gridCentre(bounds.min, bounds.max);
-        if (shift != glm::dvec3(0.0)) bytes = obj::shiftPositions(bytes, shift);
-        return shift;
-    }
-    if (format != ModelFormat::Ply) return glm::dvec3(0.0);
-    const glm::dvec3 shift = plyShift(ply);
-    if (shift != glm::dvec3(0.0)) bytes = ply::shiftPositions(bytes.data(), bytes.size(), shift);
-    return shift;
+// The shift of an OBJ's coordinates: the centre of the "v" lines' bounds on a coarse grid
+// (mesh::gridCentre), taken off in double as they are read. Zero near the origin.
+glm::dvec3 objShift(const std::vector<unsigned char>& bytes) {
+    const obj::PositionBounds bounds = obj::positionBounds(bytes);
+    if (!(bounds.min.x <= bounds.max.x)) return glm::dvec3(0.0);
+    return mesh::gridCentre(bounds.min, bounds.max);
 }
 
 // Vertices no face uses are dropped (as Assimp drops them), so that they count in no bounds.
@@ -651,45 +641,6 @@ void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs:
     }
 }
 
-// Why Assimp refused an OBJ, in the file's terms: the first face corner that names no vertex
-// (by its line), or a file without faces. Nothing when the file has neither problem.
-std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) {
-    std::int64_t vertices = 0;
-    std::size_t faces = 0;
-    std::size_t line = 1;
-    for (std::size_t begin = 0; begin < bytes.size(); ++line) {
-        std::size_t end = begin;
-        while (end < bytes.size() && bytes[end] != '\n') ++end;
-        std::istringstream text(std::string(bytes.begin() + std::ptrdiff_t(begin),
-                                            bytes.begin() + std::ptrdiff_t(end)));
-        begin = end + 1;
-        std::string keyword;
-        text >> keyword;
-        if (keyword == "v") ++vertices;
-        if (keyword != "f") continue;
-        ++faces;
-        for (std::string corner; text >> corner;) {
-            const std::string number = corner.substr(0, corner.find('/'));
-            char* parsedTo = nullptr;
-            const long long index = std::strtoll(number.c_str(), &parsedTo, 10);
-            const std::string at = "line " + std::to_string(line) + ": face corner \"" + corner;
-            if (number.empty() || *parsedTo != '\0') return at + "\" is not a vertex number";
-            const std::int64_t vertex = index < 0 ? vertices + 1 + index : index;
-            if (index == 0 || vertex < 1 || vertex > vertices) {
-                return at + "\" names vertex " + std::to_string(index) + ", but " +
-                       std::to_string(vertices) +
-                       (vertices == 1 ? " vertex comes" : " vertices come") + " before it";
-            }
-        }
-    }
-    if (faces > 0) return std::nullopt;
-    if (vertices > 0) {
-        return "has " + std::to_string(vertices) +
-               " vertices but no faces (f lines): a point cloud? flypath renders triangles only";
-    }
-    return std::string("has no vertices and no faces (v and f lines): there is nothing to render");
-}
-
 }  // namespace
 
 Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
@@ -704,17 +655,19 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         ply::Summary ply;
         if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
             return s.error();
-        // PLY is read by flypath itself, in this process and without copies of the file;
-        // the other formats by Assimp, in a child process.
-        const bool ownReader = format == ModelFormat::Ply;
-        const glm::dvec3 shift =
-            ownReader ? plyShift(ply) : shiftPrecisePositions(bytes, format, ply);
+        // PLY and OBJ are read by flypath itself, in this process and without copies of the
+        // file; the other formats by Assimp, in a child process.
+        const glm::dvec3 shift = format == ModelFormat::Ply   ? plyShift(ply)
+                                 : format == ModelFormat::Obj ? objShift(bytes)
+                                                              : glm::dvec3(0.0);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
         Expected<assimp::ImportedScene> scene =
-            ownReader ? readPly(bytes, fileLabel, options, ply, shift)
-                      : runAssimp(bytes, format, file, sandbox, options);
+            format == ModelFormat::Ply ? readPly(bytes, fileLabel, options, ply, shift)
+            : format == ModelFormat::Obj
+                ? obj::read(bytes, fileLabel, file.stem().string(), sandbox, options, shift)
+                : runAssimp(bytes, format, file, sandbox, options);
         if (!scene) return scene.error();
         for (const assimp::OpenedFile& library : scene->opened) {
             if (library.refusal.find("not allowed") != std::string::npos) {
@@ -723,13 +676,6 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             }
         }
         if (!scene->loaded) {
-            if (format == ModelFormat::Obj) {
-                if (std::optional<std::string> why = diagnoseObj(bytes)) {
-                    return fail(fileLabel, why->rfind("line ", 0) == 0
-                                               ? "is not a valid OBJ file: " + *why
-                                               : *why);
-                }
-            }
             return fail(fileLabel, std::string("is not a valid ") + formatName(format) +
                                        " file (Assimp's " + formatName(format) +
                                        " importer: " + scene->importerError + ")");

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "polygon_triangulation.h"
+
 namespace flypath::ply {
 namespace {
 
@@ -539,11 +541,19 @@ private:
         }
     }
 
-    // The face just read (corners_) as a fan of triangles.
+    // The face just read (corners_) as triangles (polygon_triangulation.h).
     void addFan() {
-        if (mesh_ == nullptr) return;
-        for (std::size_t k = 2; k < corners_.size(); ++k) {
-            mesh_->triangles.emplace_back(corners_[0], corners_[k - 1], corners_[k]);
+        if (mesh_ == nullptr || corners_.size() < 3) return;
+        if (corners_.size() == 3) {
+            mesh_->triangles.emplace_back(corners_[0], corners_[1], corners_[2]);
+            return;
+        }
+        points_.clear();
+        for (std::uint32_t corner : corners_) points_.push_back(mesh_->positions[corner]);
+        local_.clear();
+        polygon::triangulate(points_.data(), points_.size(), local_);
+        for (const glm::uvec3& t : local_) {
+            mesh_->triangles.emplace_back(corners_[t.x], corners_[t.y], corners_[t.z]);
         }
     }
 
@@ -683,6 +693,8 @@ private:
     // Reading (read): the mesh and the corners of the face being read.
     Mesh* mesh_ = nullptr;
     std::vector<std::uint32_t> corners_;
+    std::vector<glm::vec3> points_;
+    std::vector<glm::uvec3> local_;
 };
 
 }  // namespace

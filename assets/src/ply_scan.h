@@ -41,7 +41,8 @@ std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t
 
 // A PLY's vertices and faces as flypath reads them itself, without Assimp: positions less
 // `shift` (taken off in double), normals, colours (integer channels scaled to [0, 1]), texture
-// coordinates (v flipped, as Assimp gives them) and every face as a fan of triangles.
+// coordinates (v flipped, as Assimp gives them) and every face as triangles
+// (polygon_triangulation.h).
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  // empty unless the vertices have nx, ny and nz
