@@ -22,38 +22,14 @@ std::string oneLine(std::string text) {
     return text;
 }
 
-// The material every OBJ material library starts with (prepended by us; see guardLibrary).
-constexpr const char* kPreludeMaterial = "flypath-before-the-first-newmtl";
-
-// Assimp's MTL reader (5.2) dereferences its current material for a texture statement
-// (map_Kd, bump, refl, ...) and has none before the library's first newmtl: such a file
-// crashed it (fuzz_obj). A material of our own first gives it one; the loader leaves that
-// material out. Byte order marks of UTF-16 and UTF-32 files would then sit after our line, so
-// those files are refused (the UTF-8 one is dropped, as Assimp drops it).
-std::optional<std::string> guardLibrary(std::vector<unsigned char>& bytes) {
-    auto startsWith = [&](std::initializer_list<unsigned char> mark) {
-        return bytes.size() >= mark.size() && std::equal(mark.begin(), mark.end(), bytes.begin());
-    };
-    if (startsWith({0xFE, 0xFF}) || startsWith({0xFF, 0xFE}) || startsWith({0, 0, 0xFE, 0xFF})) {
-        return "is UTF-16 or UTF-32 text, which flypath does not read (save it as UTF-8)";
-    }
-    const std::size_t skip = startsWith({0xEF, 0xBB, 0xBF}) ? 3 : 0;
-    const std::string prelude = std::string("newmtl ") + kPreludeMaterial + "\n";
-    bytes.erase(bytes.begin(), bytes.begin() + std::ptrdiff_t(skip));
-    bytes.insert(bytes.begin(), prelude.begin(), prelude.end());
-    return std::nullopt;
-}
-
-// Every file Assimp opens: the model from the bytes the caller read (for OBJ, later opens of the
-// same name as a material library would be read, guarded), anything else read whole (at most
-// maxFileBytes) through the sandbox, or refused with the reason kept for the caller.
+// Every file Assimp opens: the model from the bytes the caller read, anything else read whole (at
+// most maxFileBytes) through the sandbox, or refused with the reason kept for the caller.
 class SandboxIOSystem : public Assimp::IOSystem {
 public:
     SandboxIOSystem(const std::vector<unsigned char>& model, std::string modelName,
-                    ModelFormat format, const files::Sandbox& sandbox, std::uint64_t maxFileBytes)
+                    const files::Sandbox& sandbox, std::uint64_t maxFileBytes)
         : model_(model),
           modelName_(std::move(modelName)),
-          format_(format),
           sandbox_(sandbox),
           maxFileBytes_(maxFileBytes) {}
 
@@ -61,29 +37,14 @@ public:
 
     bool Exists(const char* file) const override {
         if (file == nullptr) return false;
-        return (!modelServed_ && file == modelName_) || !sandbox_.refusal(file).has_value();
+        return file == modelName_ || !sandbox_.refusal(file).has_value();
     }
     char getOsSeparator() const override { return '/'; }
 
     Assimp::IOStream* Open(const char* file, const char* mode) override {
         if (file == nullptr) return nullptr;
-        if (!modelServed_ && file == modelName_) {
-            modelServed_ = format_ == ModelFormat::Obj;
-            return stream(model_);
-        }
+        if (file == modelName_) return stream(model_);
         std::vector<unsigned char> bytes;
-        if (file == modelName_) {
-            // Assimp's OBJ importer opens the model twice (its CanRead searches the header
-            // first): the later opens get the caller's bytes too (which may have been changed,
-            // assimp_loader.cpp), guarded as a library is, since one may be a library.
-            bytes = model_;
-            if (auto reason = guardLibrary(bytes)) {
-                opened.push_back({file, *reason});
-                return nullptr;
-            }
-            opened.push_back({file, ""});
-            return stream(bytes);
-        }
         if (auto reason = refusal(file, mode, bytes)) {
             opened.push_back({file, *reason});
             return nullptr;
@@ -101,12 +62,7 @@ private:
             return "would be written (flypath never writes files while loading)";
         }
         if (auto reason = sandbox_.refusal(file)) return reason;
-        if (auto reason = files::readWholeFile(sandbox_.resolve(file), maxFileBytes_, bytes)) {
-            return reason;
-        }
-        if (format_ == ModelFormat::Obj)
-            return guardLibrary(bytes);  // the OBJ's material libraries
-        return std::nullopt;
+        return files::readWholeFile(sandbox_.resolve(file), maxFileBytes_, bytes);
     }
 
     static Assimp::IOStream* stream(const std::vector<unsigned char>& bytes) {
@@ -117,10 +73,8 @@ private:
 
     const std::vector<unsigned char>& model_;
     const std::string modelName_;
-    const ModelFormat format_;
     const files::Sandbox& sandbox_;
     const std::uint64_t maxFileBytes_;
-    bool modelServed_ = false;
 };
 
 template <class T>
@@ -205,12 +159,11 @@ std::vector<ImportedNode> nodesOf(const aiScene& scene) {
 
 }  // namespace
 
-ImportedScene importScene(const std::vector<unsigned char>& bytes, ModelFormat format,
-                          const std::string& name, const files::Sandbox& sandbox,
-                          std::uint64_t maxFileBytes) {
+ImportedScene importScene(const std::vector<unsigned char>& bytes, const std::string& name,
+                          const files::Sandbox& sandbox, std::uint64_t maxFileBytes) {
     ImportedScene result;
     Assimp::Importer importer;
-    auto* io = new SandboxIOSystem(bytes, name, format, sandbox, maxFileBytes);
+    auto* io = new SandboxIOSystem(bytes, name, sandbox, maxFileBytes);
     importer.SetIOHandler(io);  // the importer owns and deletes it
     const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType |
                            aiProcess_JoinIdenticalVertices | aiProcess_FlipUVs |
@@ -245,9 +198,7 @@ ImportedScene importScene(const std::vector<unsigned char>& bytes, ModelFormat f
     return result;
 }
 
-bool isStandInMaterial(const std::string& name) {
-    return name == AI_DEFAULT_MATERIAL_NAME || name == kPreludeMaterial;
-}
+bool isStandInMaterial(const std::string& name) { return name == AI_DEFAULT_MATERIAL_NAME; }
 
 // ---- encode and decode: sizes as 64-bit counts, arrays as their bytes.
 namespace {

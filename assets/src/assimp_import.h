@@ -58,18 +58,15 @@ struct ImportedScene {
     std::vector<std::vector<unsigned char>> embedded;
 };
 
-// Runs Assimp on `bytes` (the model file, read by the caller) as `format`, named `name` (the
-// file's stem with the format's extension, which picks Assimp's importer; Assimp looks for
-// "<stem>.mtl" beside it when an OBJ's own library is missing).
+// Runs Assimp on `bytes` (the model file, read by the caller), named `name` (the file's stem
+// with the format's extension, which picks Assimp's importer).
 // The files it asks for go through `sandbox`, each at most `maxFileBytes`. Throws
 // std::bad_alloc when memory runs out.
-ImportedScene importScene(const std::vector<unsigned char>& bytes, ModelFormat format,
-                          const std::string& name, const files::Sandbox& sandbox,
-                          std::uint64_t maxFileBytes);
+ImportedScene importScene(const std::vector<unsigned char>& bytes, const std::string& name,
+                          const files::Sandbox& sandbox, std::uint64_t maxFileBytes);
 
 // Materials that stand for none, which the loader leaves out: Assimp's for faces without a
-// material, and the one importScene puts first in every OBJ material library (what a library
-// says before its first newmtl belongs to no material).
+// material (which obj_reader.h gives them too).
 bool isStandInMaterial(const std::string& name);
 
 // The scene as bytes and back; decode returns nothing for bytes encode did not write whole.

@@ -595,15 +595,14 @@ Expected<assimp::ImportedScene> runAssimp(const std::vector<unsigned char>& byte
                                           const GltfLoadOptions& options) {
     const std::string name = file.stem().string() + formatExtension(format);
     if (!options.isolateImporters) {
-        return assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes);
+        return assimp::importScene(bytes, name, sandbox, options.maxFileBytes);
     }
     isolation::Limits limits;
     limits.cpuSeconds = options.importSeconds;
     limits.memoryBytes = options.importMemoryBytes;
     Expected<std::vector<unsigned char>> result = isolation::runInChildProcess(
         [&] {
-            return assimp::encode(
-                assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes));
+            return assimp::encode(assimp::importScene(bytes, name, sandbox, options.maxFileBytes));
         },
         limits);
     const std::string importer =

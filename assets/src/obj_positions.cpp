@@ -63,23 +63,4 @@ PositionBounds positionBounds(const std::vector<unsigned char>& bytes) {
     return bounds;
 }
 
-std::vector<unsigned char> shiftPositions(const std::vector<unsigned char>& bytes,
-                                          const glm::dvec3& shift) {
-    std::vector<unsigned char> out;
-    out.reserve(bytes.size() + bytes.size() / 4);
-    std::size_t copied = 0;
-    eachVertexLine(bytes, [&](const VertexLine& line) {
-        for (int k = 0; k < 3; ++k) {
-            out.insert(out.end(), bytes.begin() + std::ptrdiff_t(copied),
-                       bytes.begin() + std::ptrdiff_t(line.begin[k]));
-            char text[32];
-            const auto written = std::to_chars(text, text + sizeof text, line.value[k] - shift[k]);
-            out.insert(out.end(), text, written.ptr);
-            copied = line.end[k];
-        }
-    });
-    out.insert(out.end(), bytes.begin() + std::ptrdiff_t(copied), bytes.end());
-    return out;
-}
-
 }  // namespace flypath::obj

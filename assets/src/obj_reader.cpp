@@ -1,7 +1,5 @@
 #include "obj_reader.h"
 
-#include "polygon_triangulation.h"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <map>
 #include <optional>
 #include <string_view>
+
+#include "polygon_triangulation.h"
 
 namespace flypath::obj {
 namespace {
@@ -118,9 +118,11 @@ private:
             if (keyword == "newmtl") {
                 const std::string name(words.rest());
                 byName_[name] = std::uint32_t(scene_.materials.size());
-                scene_.materials.push_back({name, glm::vec4(kDefaultDiffuse, kDefaultDiffuse,
-                                                             kDefaultDiffuse, 1.0f),
-                                            {}, {}});
+                scene_.materials.push_back(
+                    {name,
+                     glm::vec4(kDefaultDiffuse, kDefaultDiffuse, kDefaultDiffuse, 1.0f),
+                     {},
+                     {}});
                 material = &scene_.materials.back();
                 continue;
             }
@@ -143,9 +145,9 @@ private:
     // The file of a texture statement, past its options (-o 1 1 1, -clamp on, ...).
     static std::optional<std::string> textureName(Words& words) {
         static const std::map<std::string_view, int> kArguments = {
-            {"-blendu", 1}, {"-blendv", 1}, {"-bm", 1},   {"-boost", 1}, {"-cc", 1},
-            {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},  {"-o", 3},     {"-s", 3},
-            {"-t", 3},      {"-texres", 1}, {"-type", 1},
+            {"-blendu", 1}, {"-blendv", 1},  {"-bm", 1},   {"-boost", 1}, {"-cc", 1},
+            {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},   {"-o", 3},     {"-s", 3},
+            {"-t", 3},      {"-texres", 1},  {"-type", 1},
         };
         for (;;) {
             Words probe = words;
@@ -316,9 +318,8 @@ private:
                 uv = tail.substr(0, second);
                 if (second != std::string_view::npos) normal = tail.substr(second + 1);
             }
-            const std::string at =
-                "is not a valid OBJ file: line " + std::to_string(lineNumber) + ": face corner \"" +
-                std::string(word.substr(0, 40));
+            const std::string at = "is not a valid OBJ file: line " + std::to_string(lineNumber) +
+                                   ": face corner \"" + std::string(word.substr(0, 40));
             long long written = 0;
             const bool isNumber =
                 !position.empty() &&
@@ -351,7 +352,8 @@ private:
             mesh.triangles.emplace_back(vertices_[0], vertices_[1], vertices_[2]);
         } else {
             points_.clear();
-            for (const Corner& corner : corners_) points_.push_back(positions_[corner.position - 1]);
+            for (const Corner& corner : corners_)
+                points_.push_back(positions_[corner.position - 1]);
             local_.clear();
             polygon::triangulate(points_.data(), points_.size(), local_);
             for (const glm::uvec3& t : local_) {
@@ -418,8 +420,8 @@ private:
 
 Expected<assimp::ImportedScene> read(const std::vector<unsigned char>& bytes,
                                      const std::string& fileLabel, const std::string& stem,
-                                     const files::Sandbox& sandbox,
-                                     const GltfLoadOptions& options, const glm::dvec3& shift) {
+                                     const files::Sandbox& sandbox, const GltfLoadOptions& options,
+                                     const glm::dvec3& shift) {
     assimp::ImportedScene scene;
     scene.loaded = true;
     Libraries libraries(sandbox, options.maxFileBytes, scene);

@@ -19,7 +19,7 @@ namespace flypath::obj {
 // be read, "<stem>.mtl" is tried instead, as Assimp does.
 Expected<assimp::ImportedScene> read(const std::vector<unsigned char>& bytes,
                                      const std::string& fileLabel, const std::string& stem,
-                                     const files::Sandbox& sandbox,
-                                     const GltfLoadOptions& options, const glm::dvec3& shift);
+                                     const files::Sandbox& sandbox, const GltfLoadOptions& options,
+                                     const glm::dvec3& shift);
 
 }  // namespace flypath::obj

@@ -100,16 +100,6 @@ public:
             const GltfLoadOptions& options)
         : data_(data), size_(size), fileLabel_(fileLabel), options_(options) {}
 
-    // Walks the file again, writing it to `out` with `shift` off its precise coordinates.
-    void rewrite(const glm::dvec3& shift, std::vector<unsigned char>& out) {
-        shift_ = shift;
-        out_ = &out;
-        if (format_ != Format::Ascii) out.assign(data_, data_ + size_);
-        const Status walked = format_ == Format::Ascii ? walkAscii() : walkBinary();
-        (void)walked;  // the file was scanned whole before
-        if (format_ == Format::Ascii) out.insert(out.end(), data_ + copied_, data_ + size_);
-    }
-
     // Walks the file (which run accepted), reading its vertices and faces into `mesh`.
     // The header is parsed again (cheap); the body is walked once, checked as run checks it.
     Status read(const glm::dvec3& shift, std::uint64_t triangles, Mesh& mesh) {
@@ -456,23 +446,14 @@ private:
                            [this](const Property& p) { return isPrecise(p); });
     }
 
-    // A coordinate a binary file holds as a double: into the bounds, or shifted in place.
+    // A coordinate a binary file holds as a double: into the bounds.
     void visitBinaryValue(const Property& p, std::size_t at) {
         if (!isPrecise(p)) return;
         bool negative = false;
-        std::uint64_t bits = readUnsigned(at, p.value, negative);
+        const std::uint64_t bits = readUnsigned(at, p.value, negative);
         double value = 0.0;
         std::memcpy(&value, &bits, sizeof value);
-        if (out_ == nullptr) {
-            extendPrecise(p.axis, value);
-            return;
-        }
-        value -= shift_[p.axis];
-        std::memcpy(&bits, &value, sizeof bits);
-        for (int b = 0; b < 8; ++b) {
-            const int shift = format_ == Format::BinaryLittleEndian ? 8 * b : 8 * (7 - b);
-            (*out_)[at + std::size_t(b)] = static_cast<unsigned char>(bits >> shift);
-        }
+        extendPrecise(p.axis, value);
     }
 
     // A binary value of `type` at `at`, as a double (integers exactly, within 2^53).
@@ -562,19 +543,9 @@ private:
         summary_.preciseMax[axis] = std::max(summary_.preciseMax[axis], value);
     }
 
-    // A coordinate of a text file: into the bounds, or written shifted with round-trip digits
-    // (the text between values is copied as it is).
-    void visitTextValue(const Property& p, double value, std::size_t begin, std::size_t end) {
-        if (!isPrecise(p)) return;
-        if (out_ == nullptr) {
-            extendPrecise(p.axis, value);
-            return;
-        }
-        out_->insert(out_->end(), data_ + copied_, data_ + begin);
-        char text[32];
-        const auto written = std::to_chars(text, text + sizeof text, value - shift_[p.axis]);
-        out_->insert(out_->end(), text, written.ptr);
-        copied_ = end;
+    // A coordinate of a text file: into the bounds.
+    void visitTextValue(const Property& p, double value) {
+        if (isPrecise(p)) extendPrecise(p.axis, value);
     }
 
     // The next whitespace-separated token, or false at the end of the file.
@@ -641,7 +612,7 @@ private:
                         if (mesh_ != nullptr) {
                             if (element.name == "vertex") take(p, row, *value);
                         } else {
-                            visitTextValue(p, *value, begin, end);
+                            visitTextValue(p, *value);
                         }
                         continue;
                     }
@@ -686,11 +657,8 @@ private:
     std::size_t body_ = 0;
     std::vector<Element> elements_;
     Summary summary_;
-    // Rewriting (rewrite): the shift, the output, and how much of a text file is copied.
+    // Reading (read): the shift taken off positions, the mesh and the face being read.
     glm::dvec3 shift_{0.0};
-    std::vector<unsigned char>* out_ = nullptr;
-    std::size_t copied_ = 0;
-    // Reading (read): the mesh and the corners of the face being read.
     Mesh* mesh_ = nullptr;
     std::vector<std::uint32_t> corners_;
     std::vector<glm::vec3> points_;
@@ -702,18 +670,6 @@ private:
 Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::string& fileLabel,
                        const GltfLoadOptions& options) {
     return Scanner(data, size, fileLabel, options).run();
-}
-
-std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,
-                                          const glm::dvec3& shift) {
-    GltfLoadOptions unlimited;
-    unlimited.maxTriangles = ~std::uint64_t{0} / 4;
-    const std::string label;
-    Scanner scanner(data, size, label, unlimited);
-    std::vector<unsigned char> out;
-    if (!scanner.run()) return std::vector<unsigned char>(data, data + size);
-    scanner.rewrite(shift, out);
-    return out;
 }
 
 Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::string& fileLabel,

@@ -1,8 +1,6 @@
 #pragma once
-// A PLY file's header and body, walked before Assimp reads it: Assimp allocates what the header
-// declares (an element's count) and what each row declares (a list's length) before it reads
-// the values, so every count is checked here against the bytes that really follow and against
-// the loader's limits. Private to the assets module.
+// A PLY file's header and body: scanned first, every count checked against the bytes that
+// really follow and against the loader's limits, then read. Private to the assets module.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +20,8 @@ struct Summary {
     bool hasColors = false;
     bool binary = false;
     // The bounds of the vertex coordinates the file holds finer than float (text, or binary
-    // double), which Assimp would round to float; per axis, empty (min > max) for float ones.
+    // double), which are shifted before they become float; per axis, empty (min > max) for
+    // float ones.
     glm::dvec3 preciseMin{INFINITY};
     glm::dvec3 preciseMax{-INFINITY};
     // Header lines outside the PLY grammar (Blender 2.47 writes "Created by ..."), which Assimp
@@ -32,12 +31,6 @@ struct Summary {
 
 Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::string& fileLabel,
                        const GltfLoadOptions& options);
-
-// The file (which scan accepted) with `shift` taken off, in double, the vertex coordinates it
-// holds finer than float: positions near the origin that Assimp's float keeps. Text is written
-// back with round-trip digits, doubles in place.
-std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,
-                                          const glm::dvec3& shift);
 
 // A PLY's vertices and faces as flypath reads them itself, without Assimp: positions less
 // `shift` (taken off in double), normals, colours (integer channels scaled to [0, 1]), texture

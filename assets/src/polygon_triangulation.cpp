@@ -17,7 +17,8 @@ void fan(std::size_t n, std::size_t start, std::vector<glm::uvec3>& out) {
 std::size_t concaveCorner(const glm::vec3* c) {
     for (std::size_t i = 0; i < 4; ++i) {
         const glm::dvec3 v(c[i]);
-        const glm::dvec3 left = glm::dvec3(c[(i + 3) % 4]) - v, diagonal = glm::dvec3(c[(i + 2) % 4]) - v,
+        const glm::dvec3 left = glm::dvec3(c[(i + 3) % 4]) - v,
+                         diagonal = glm::dvec3(c[(i + 2) % 4]) - v,
                          right = glm::dvec3(c[(i + 1) % 4]) - v;
         const double l = glm::length(left), d = glm::length(diagonal), r = glm::length(right);
         if (!(l > 0.0 && d > 0.0 && r > 0.0)) continue;
@@ -88,7 +89,8 @@ void triangulate(const glm::vec3* corners, std::size_t n, std::vector<glm::uvec3
         }
         if (!clipped) break;  // self-intersecting: the rest as a fan
     }
-    for (std::size_t k = 1; k + 1 < left.size(); ++k) out.emplace_back(left[0], left[k], left[k + 1]);
+    for (std::size_t k = 1; k + 1 < left.size(); ++k)
+        out.emplace_back(left[0], left[k], left[k + 1]);
 }
 
 }  // namespace flypath::polygon
