@@ -8,7 +8,7 @@ flypath_module(assets
           src/gltf_compression.cpp src/gltf_instancing.cpp src/mesh_placement.cpp src/file_sandbox.cpp
           src/model_loader.cpp src/model_format.cpp src/assimp_loader.cpp src/assimp_import.cpp
           src/collada_check.cpp src/obj_reader.cpp src/polygon_triangulation.cpp
-          src/isolated_process.cpp src/ply_scan.cpp src/obj_positions.cpp src/scene_file.cpp
+          src/isolated_process.cpp src/ply_scan.cpp src/scene_file.cpp
           src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
           src/gltf_camera.cpp src/frame_manifest.cpp src/texture_codecs.cpp
   PUBLIC flypath::core

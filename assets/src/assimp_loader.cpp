@@ -29,7 +29,6 @@
 #include "isolated_process.h"
 #include "mesh_placement.h"
 #include "model_format.h"
-#include "obj_positions.h"
 #include "obj_reader.h"
 #include "ply_scan.h"
 
@@ -289,14 +288,6 @@ glm::dvec3 plyShift(const ply::Summary& ply) {
         }
     }
     return mesh::gridCentre(min, max);
-}
-
-// The shift of an OBJ's coordinates: the centre of the "v" lines' bounds on a coarse grid
-// (mesh::gridCentre), taken off in double as they are read. Zero near the origin.
-glm::dvec3 objShift(const std::vector<unsigned char>& bytes) {
-    const obj::PositionBounds bounds = obj::positionBounds(bytes);
-    if (!(bounds.min.x <= bounds.max.x)) return glm::dvec3(0.0);
-    return mesh::gridCentre(bounds.min, bounds.max);
 }
 
 // Vertices no face uses are dropped (as Assimp drops them), so that they count in no bounds.
@@ -656,9 +647,7 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             return s.error();
         // PLY and OBJ are read by flypath itself, in this process and without copies of the
         // file; the other formats by Assimp, in a child process.
-        const glm::dvec3 shift = format == ModelFormat::Ply   ? plyShift(ply)
-                                 : format == ModelFormat::Obj ? objShift(bytes)
-                                                              : glm::dvec3(0.0);
+        glm::dvec3 shift = format == ModelFormat::Ply ? plyShift(ply) : glm::dvec3(0.0);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "mesh_placement.h"
 #include "polygon_triangulation.h"
 
 namespace flypath::obj {
@@ -185,13 +186,33 @@ struct Corner {
 // (position, texture coordinate, normal) a mesh's corners name.
 class Reader {
 public:
-    Reader(const std::string& fileLabel, const GltfLoadOptions& options, const glm::dvec3& shift,
+    Reader(const std::string& fileLabel, const GltfLoadOptions& options,
            assimp::ImportedScene& scene, Libraries& libraries)
-        : fileLabel_(fileLabel),
-          options_(options),
-          shift_(shift),
-          scene_(scene),
-          libraries_(libraries) {}
+        : fileLabel_(fileLabel), options_(options), scene_(scene), libraries_(libraries) {}
+
+    // Room for what the file's lines declare, so that the arrays never grow by copying.
+    void reserve(std::string_view text) {
+        std::size_t v = 0, vt = 0, vn = 0, f = 0;
+        for (std::size_t at = 0; at + 1 < text.size();) {
+            if (text[at] == 'v') {
+                const char next = text[at + 1];
+                v += next == ' ' || next == '\t';
+                vt += next == 't';
+                vn += next == 'n';
+            } else if (text[at] == 'f') {
+                ++f;
+            }
+            const std::size_t end = text.find('\n', at);
+            if (end == std::string_view::npos) break;
+            at = end + 1;
+        }
+        positions_.reserve(v);
+        uvs_.reserve(vt);
+        normals_.reserve(vn);
+        made_.reserve(v);
+        chain_.reserve(v + v / 8);
+        faces_reserve_ = 2 * f;
+    }
 
     Status line(std::string_view text, std::size_t lineNumber, const std::string& stem) {
         Words words(text);
@@ -200,8 +221,7 @@ public:
         double v[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         if (keyword == "v") {
             const int n = numbers(words, v, 6);
-            positions_.push_back(
-                {float(v[0] - shift_.x), float(v[1] - shift_.y), float(v[2] - shift_.z)});
+            positions_.push_back({v[0], v[1], v[2]});
             if (n >= 6) {
                 colors_.resize(positions_.size() - 1, glm::vec4(1.0f));
                 colors_.push_back({float(v[3]), float(v[4]), float(v[5]), 1.0f});
@@ -224,7 +244,19 @@ public:
         return {};
     }
 
-    Status finish() {
+    // The centre of the positions' bounds on a coarse grid (mesh::gridCentre), taken off them in
+    // double before they become float; zero near the origin.
+    glm::dvec3 shift() const {
+        glm::dvec3 min(INFINITY), max(-INFINITY);
+        for (const glm::dvec3& p : positions_) {
+            if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+            min = glm::min(min, p);
+            max = glm::max(max, p);
+        }
+        return min.x <= max.x ? mesh::gridCentre(min, max) : glm::dvec3(0.0);
+    }
+
+    Status finish(const glm::dvec3& shift) {
         if (faces_ == 0 && linesAndPoints_ > 0) {
             // Points and lines only: a mesh of no triangles, which the loader reports.
             scene_.meshes.emplace_back().hasTriangles = false;
@@ -248,7 +280,7 @@ public:
             const std::size_t n = mesh.corners.size();
             out.positions.resize(n);
             for (std::size_t i = 0; i < n; ++i) {
-                out.positions[i] = positions_[mesh.corners[i].position - 1];
+                out.positions[i] = glm::vec3(positions_[mesh.corners[i].position - 1] - shift);
             }
             if (mesh.allNormals) {
                 out.normals.resize(n);
@@ -318,25 +350,28 @@ private:
                 uv = tail.substr(0, second);
                 if (second != std::string_view::npos) normal = tail.substr(second + 1);
             }
-            const std::string at = "is not a valid OBJ file: line " + std::to_string(lineNumber) +
-                                   ": face corner \"" + std::string(word.substr(0, 40));
+            // The message's start, made only for an error.
+            auto at = [&] {
+                return "is not a valid OBJ file: line " + std::to_string(lineNumber) +
+                       ": face corner \"" + std::string(word.substr(0, 40));
+            };
             long long written = 0;
             const bool isNumber =
                 !position.empty() &&
                 std::from_chars(position.data(), position.data() + position.size(), written).ptr ==
                     position.data() + position.size();
-            if (!isNumber) return fail(at + "\" is not a vertex number");
+            if (!isNumber) return fail(at() + "\" is not a vertex number");
             const std::optional<std::uint32_t> p = resolve(position, positions_.size());
             if (!p || *p == 0) {
                 const std::size_t n = positions_.size();
-                return fail(at + "\" names vertex " + std::to_string(written) + ", but " +
+                return fail(at() + "\" names vertex " + std::to_string(written) + ", but " +
                             std::to_string(n) + (n == 1 ? " vertex comes" : " vertices come") +
                             " before it");
             }
             const std::optional<std::uint32_t> t = resolve(uv, uvs_.size());
             const std::optional<std::uint32_t> n = resolve(normal, normals_.size());
             if (!t || !n) {
-                return fail(at + "\" names a texture coordinate or normal that comes after it");
+                return fail(at() + "\" names a texture coordinate or normal that comes after it");
             }
             corners_.push_back({*p, *t, *n});
         }
@@ -375,6 +410,10 @@ private:
         }
         meshes_.push_back({});
         meshes_.back().material = index;
+        if (meshes_.size() == 1) {  // most files have one material: room for all of it
+            meshes_.back().triangles.reserve(faces_reserve_);
+            meshes_.back().corners.reserve(positions_.capacity());
+        }
         return meshes_.back();
     }
 
@@ -398,10 +437,10 @@ private:
 
     const std::string& fileLabel_;
     const GltfLoadOptions& options_;
-    glm::dvec3 shift_;
     assimp::ImportedScene& scene_;
     Libraries& libraries_;
-    std::vector<glm::vec3> positions_, normals_;
+    std::vector<glm::dvec3> positions_;  // as the file holds them (to be shifted)
+    std::vector<glm::vec3> normals_;
     std::vector<glm::vec2> uvs_;
     std::vector<glm::vec4> colors_;
     std::optional<std::uint32_t> material_;
@@ -414,6 +453,7 @@ private:
     std::vector<glm::vec3> points_;
     std::vector<glm::uvec3> local_;
     std::uint64_t faces_ = 0, triangles_ = 0, linesAndPoints_ = 0;
+    std::size_t faces_reserve_ = 0;  // triangles to reserve for the first mesh
 };
 
 }  // namespace
@@ -421,12 +461,13 @@ private:
 Expected<assimp::ImportedScene> read(const std::vector<unsigned char>& bytes,
                                      const std::string& fileLabel, const std::string& stem,
                                      const files::Sandbox& sandbox, const GltfLoadOptions& options,
-                                     const glm::dvec3& shift) {
+                                     glm::dvec3& shift) {
     assimp::ImportedScene scene;
     scene.loaded = true;
     Libraries libraries(sandbox, options.maxFileBytes, scene);
-    Reader reader(fileLabel, options, shift, scene, libraries);
+    Reader reader(fileLabel, options, scene, libraries);
     const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    reader.reserve(text);
     std::size_t lineNumber = 1;
     // A UTF-8 byte order mark is no part of the first keyword.
     std::size_t begin = text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;
@@ -440,7 +481,8 @@ Expected<assimp::ImportedScene> read(const std::vector<unsigned char>& bytes,
         begin = end + 1;
         ++lineNumber;
     }
-    if (Status status = reader.finish(); !status) return status.error();
+    shift = reader.shift();
+    if (Status status = reader.finish(shift); !status) return status.error();
     return scene;
 }
 

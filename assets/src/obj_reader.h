@@ -1,7 +1,8 @@
 #pragma once
 // OBJ and its MTL material libraries read by flypath itself, into the scene Assimp's importer
 // would have returned (assimp_import.h), so that the loader places meshes and reads textures as
-// for every other format: positions less `shift` (taken off in double), texture coordinates (v
+// for every other format: positions less `shift` (their centre, taken off in double and
+// returned), texture coordinates (v
 // flipped, as Assimp gives them), normals, vertex colours (`v x y z r g b`), polygons as fans, a
 // mesh per material, and materials' Kd, d (or Tr) and map_Kd. Private to the assets module.
 #include <glm/glm.hpp>
@@ -20,6 +21,6 @@ namespace flypath::obj {
 Expected<assimp::ImportedScene> read(const std::vector<unsigned char>& bytes,
                                      const std::string& fileLabel, const std::string& stem,
                                      const files::Sandbox& sandbox, const GltfLoadOptions& options,
-                                     const glm::dvec3& shift);
+                                     glm::dvec3& shift);
 
 }  // namespace flypath::obj
