@@ -29,7 +29,7 @@
 #include "isolated_process.h"
 #include "mesh_placement.h"
 #include "model_format.h"
-#include "obj_positions.h"
+#include "obj_reader.h"
 #include "ply_scan.h"
 
 namespace flypath {
@@ -276,21 +276,10 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
     }
 }
 
-// Assimp reads positions as float. The coordinates an OBJ or PLY holds finer than that (text,
-// PLY doubles) are shifted in `bytes` by their centre on a coarse grid (mesh::gridCentre), in
-// double, so that Assimp reads them near the origin; the shift, returned, goes back into the
-// placement in double. Zero (and `bytes` untouched) for a model near the origin.
-glm::dvec3 shiftPrecisePositions(std::vector<unsigned char>& bytes, ModelFormat format,
-                                 const ply::Summary& ply) {
-    if (format == ModelFormat::Obj) {
-        const obj::PositionBounds bounds = obj::positionBounds(bytes);
-        if (!(bounds.min.x <= bounds.max.x)) return glm::dvec3(0.0);
-        const glm::dvec3 shift = mesh::gridCentre(bounds.min, bounds.max);
-        if (shift != glm::dvec3(0.0)) bytes = obj::shiftPositions(bytes, shift);
-        return shift;
-    }
-    if (format != ModelFormat::Ply) return glm::dvec3(0.0);
-    // A float axis (its bounds empty) keeps its coordinates: its shift is 0.
+// The shift of a PLY's coordinates held finer than float (text, doubles): the centre of their
+// bounds on a coarse grid (mesh::gridCentre). A float axis (its bounds empty) keeps its
+// coordinates: its shift is 0.
+glm::dvec3 plyShift(const ply::Summary& ply) {
     glm::dvec3 min(0.0), max(0.0);
     for (int k = 0; k < 3; ++k) {
         if (ply.preciseMin[k] <= ply.preciseMax[k]) {
@@ -298,9 +287,59 @@ glm::dvec3 shiftPrecisePositions(std::vector<unsigned char>& bytes, ModelFormat 
             max[k] = ply.preciseMax[k];
         }
     }
-    const glm::dvec3 shift = mesh::gridCentre(min, max);
-    if (shift != glm::dvec3(0.0)) bytes = ply::shiftPositions(bytes.data(), bytes.size(), shift);
-    return shift;
+    return mesh::gridCentre(min, max);
+}
+
+// Vertices no face uses are dropped (as Assimp drops them), so that they count in no bounds.
+void dropUnusedVertices(ply::Mesh& mesh) {
+    constexpr std::uint32_t kUnused = ~std::uint32_t{0};
+    std::vector<std::uint32_t> newIndex(mesh.positions.size(), kUnused);
+    for (const glm::uvec3& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) newIndex[t[k]] = 0;
+    }
+    if (std::find(newIndex.begin(), newIndex.end(), kUnused) == newIndex.end()) return;
+    std::uint32_t kept = 0;
+    auto compact = [&](auto& values) {
+        if (values.empty()) return;
+        for (std::size_t v = 0; v < newIndex.size(); ++v) {
+            if (newIndex[v] != kUnused) values[newIndex[v]] = values[v];
+        }
+        values.resize(kept);
+    };
+    for (std::uint32_t& index : newIndex) {
+        if (index != kUnused) index = kept++;
+    }
+    compact(mesh.positions);
+    compact(mesh.normals);
+    compact(mesh.colors);
+    compact(mesh.uvs);
+    for (glm::uvec3& t : mesh.triangles) t = {newIndex[t.x], newIndex[t.y], newIndex[t.z]};
+}
+
+// A PLY read by flypath itself (ply_scan.h), as the scene Assimp would have returned: one mesh
+// in one node, no material (flypath's default).
+Expected<assimp::ImportedScene> readPly(const std::vector<unsigned char>& bytes,
+                                        const std::string& fileLabel,
+                                        const GltfLoadOptions& options, const ply::Summary& ply,
+                                        const glm::dvec3& shift) {
+    Expected<ply::Mesh> read =
+        ply::read(bytes.data(), bytes.size(), fileLabel, options, ply, shift);
+    if (!read) return read.error();
+    dropUnusedVertices(*read);
+    assimp::ImportedScene scene;
+    scene.loaded = true;
+    assimp::ImportedMesh& mesh = scene.meshes.emplace_back();
+    mesh.hasTriangles = true;
+    mesh.material = 0;
+    mesh.positions = std::move(read->positions);
+    mesh.normals = std::move(read->normals);
+    mesh.uvs = std::move(read->uvs);
+    mesh.colors = std::move(read->colors);
+    mesh.triangles = std::move(read->triangles);
+    assimp::ImportedNode& root = scene.nodes.emplace_back();
+    root.transform = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    root.meshes = {0};
+    return scene;
 }
 
 glm::dmat4 toGlm(const std::array<float, 16>& m) {
@@ -549,15 +588,14 @@ Expected<assimp::ImportedScene> runAssimp(const std::vector<unsigned char>& byte
                                           const GltfLoadOptions& options) {
     const std::string name = file.stem().string() + formatExtension(format);
     if (!options.isolateImporters) {
-        return assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes);
+        return assimp::importScene(bytes, name, sandbox, options.maxFileBytes);
     }
     isolation::Limits limits;
     limits.cpuSeconds = options.importSeconds;
     limits.memoryBytes = options.importMemoryBytes;
     Expected<std::vector<unsigned char>> result = isolation::runInChildProcess(
         [&] {
-            return assimp::encode(
-                assimp::importScene(bytes, format, name, sandbox, options.maxFileBytes));
+            return assimp::encode(assimp::importScene(bytes, name, sandbox, options.maxFileBytes));
         },
         limits);
     const std::string importer =
@@ -595,45 +633,6 @@ void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs:
     }
 }
 
-// Why Assimp refused an OBJ, in the file's terms: the first face corner that names no vertex
-// (by its line), or a file without faces. Nothing when the file has neither problem.
-std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) {
-    std::int64_t vertices = 0;
-    std::size_t faces = 0;
-    std::size_t line = 1;
-    for (std::size_t begin = 0; begin < bytes.size(); ++line) {
-        std::size_t end = begin;
-        while (end < bytes.size() && bytes[end] != '\n') ++end;
-        std::istringstream text(std::string(bytes.begin() + std::ptrdiff_t(begin),
-                                            bytes.begin() + std::ptrdiff_t(end)));
-        begin = end + 1;
-        std::string keyword;
-        text >> keyword;
-        if (keyword == "v") ++vertices;
-        if (keyword != "f") continue;
-        ++faces;
-        for (std::string corner; text >> corner;) {
-            const std::string number = corner.substr(0, corner.find('/'));
-            char* parsedTo = nullptr;
-            const long long index = std::strtoll(number.c_str(), &parsedTo, 10);
-            const std::string at = "line " + std::to_string(line) + ": face corner \"" + corner;
-            if (number.empty() || *parsedTo != '\0') return at + "\" is not a vertex number";
-            const std::int64_t vertex = index < 0 ? vertices + 1 + index : index;
-            if (index == 0 || vertex < 1 || vertex > vertices) {
-                return at + "\" names vertex " + std::to_string(index) + ", but " +
-                       std::to_string(vertices) +
-                       (vertices == 1 ? " vertex comes" : " vertices come") + " before it";
-            }
-        }
-    }
-    if (faces > 0) return std::nullopt;
-    if (vertices > 0) {
-        return "has " + std::to_string(vertices) +
-               " vertices but no faces (f lines): a point cloud? flypath renders triangles only";
-    }
-    return std::string("has no vertices and no faces (v and f lines): there is nothing to render");
-}
-
 }  // namespace
 
 Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
@@ -648,11 +647,17 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         ply::Summary ply;
         if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
             return s.error();
-        const glm::dvec3 shift = shiftPrecisePositions(bytes, format, ply);
+        // PLY and OBJ are read by flypath itself, in this process and without copies of the
+        // file; the other formats by Assimp, in a child process.
+        glm::dvec3 shift = format == ModelFormat::Ply ? plyShift(ply) : glm::dvec3(0.0);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);
-        Expected<assimp::ImportedScene> scene = runAssimp(bytes, format, file, sandbox, options);
+        Expected<assimp::ImportedScene> scene =
+            format == ModelFormat::Ply ? readPly(bytes, fileLabel, options, ply, shift)
+            : format == ModelFormat::Obj
+                ? obj::read(bytes, fileLabel, file.stem().string(), sandbox, options, shift)
+                : runAssimp(bytes, format, file, sandbox, options);
         if (!scene) return scene.error();
         for (const assimp::OpenedFile& library : scene->opened) {
             if (library.refusal.find("not allowed") != std::string::npos) {
@@ -661,13 +666,6 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             }
         }
         if (!scene->loaded) {
-            if (format == ModelFormat::Obj) {
-                if (std::optional<std::string> why = diagnoseObj(bytes)) {
-                    return fail(fileLabel, why->rfind("line ", 0) == 0
-                                               ? "is not a valid OBJ file: " + *why
-                                               : *why);
-                }
-            }
             return fail(fileLabel, std::string("is not a valid ") + formatName(format) +
                                        " file (Assimp's " + formatName(format) +
                                        " importer: " + scene->importerError + ")");
