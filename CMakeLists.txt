@@ -35,6 +35,10 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(webp REQUIRED IMPORTED_TARGET libwebp)
 pkg_check_modules(avif REQUIRED IMPORTED_TARGET libavif)
+# nanoflann (Debian's libnanoflann-dev) is one header, without a CMake package there.
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+add_library(nanoflann INTERFACE IMPORTED)
+target_include_directories(nanoflann SYSTEM INTERFACE ${NANOFLANN_INCLUDE_DIR})
 
 # Warnings live in one INTERFACE target that every project target links privately.
 add_library(flypath_warnings INTERFACE)

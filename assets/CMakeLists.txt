@@ -1,5 +1,5 @@
 # Every file format flypath reads or writes: glTF (validated; Draco and meshopt decoded), OBJ,
-# PLY, STL, FBX, COLLADA, 3DS and OFF in (through Assimp), WebP and AVIF textures, scene JSON,
+# PLY, STL, FBX, COLLADA, 3DS and OFF in (through Assimp), point clouds (PLY, OBJ, XYZ/PTS, LAS), WebP and AVIF textures, scene JSON,
 # path.json, PNG/EXR.
 # Third-party parsers stay private to this module.
 # Written too: the camera animation as glTF, and a frame folder's manifest.
@@ -10,9 +10,11 @@ flypath_module(assets
           src/isolated_process.cpp src/ply_scan.cpp src/obj_positions.cpp src/scene_file.cpp
           src/path_file.cpp src/settings_schema.cpp src/image_io.cpp
           src/gltf_camera.cpp src/frame_manifest.cpp src/texture_codecs.cpp
+          src/point_cloud.cpp src/point_text.cpp src/las_reader.cpp
   PUBLIC flypath::core
   PRIVATE OpenImageIO::OpenImageIO TBB::tbb TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json fmt::fmt stb
-          draco::draco meshoptimizer::meshoptimizer assimp::assimp PkgConfig::webp PkgConfig::avif)
+          draco::draco meshoptimizer::meshoptimizer assimp::assimp PkgConfig::webp PkgConfig::avif
+          nanoflann)
 target_compile_definitions(flypath_assets PRIVATE
   FLYPATH_SOURCE_SCENES_DIR="${FLYPATH_SOURCE_SCENES_DIR}"
   FLYPATH_INSTALL_SCENES_DIR="${FLYPATH_INSTALL_SCENES_DIR}")

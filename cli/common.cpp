@@ -18,6 +18,7 @@
 #include <optional>
 #include <sstream>
 
+#include "flypath/assets/model_loader.h"
 #include "flypath/assets/scene_file.h"
 #include "flypath/core/atomic_file.h"
 #include "flypath/core/settings.h"
@@ -67,7 +68,8 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
                        "Scene JSON file (default: the built-in shipwreck scene)");
     command.add_option("--model", options.model,
                        "Use this model as the subject: glTF 2.0 (.gltf, .glb), OBJ (.obj, with "
-                       "its MTL and textures) or PLY (.ply)");
+                       "its MTL and textures), PLY (.ply), STL, FBX, COLLADA, 3DS, OFF, or a point "
+                       "cloud (PLY, OBJ, .xyz, .pts, .las)");
     command
         .add_option("--environment", options.environment,
                     "Surroundings for --model: underwater or studio")
@@ -75,7 +77,7 @@ void addSceneOptions(CLI::App& command, SceneOptions& options) {
     command
         .add_option("--up", options.up,
                     "The up axis of --model's file: y (glTF's, the default) or z (most scanners "
-                    "and GIS)")
+                    "and GIS; LAS's default)")
         ->check(CLI::IsMember(enumNameList<UpAxis>()));
     command
         .add_option("--lighting", options.lighting,
@@ -105,7 +107,7 @@ SceneSettings resolveSceneSettings(const SceneOptions& options) {
         }
         SceneSettings settings =
             sceneForModel(model, *parseEnum<EnvironmentType>(options.environment),
-                          parseEnum<UpAxis>(options.up).value_or(UpAxis::Y));
+                          parseEnum<UpAxis>(options.up).value_or(naturalUpAxis(model)));
         settings.subjects.front().lighting = *parseEnum<SubjectLighting>(options.lighting);
         return settings;
     }
@@ -134,14 +136,15 @@ struct ModelLimit {
 };
 constexpr ModelLimit kFileMegabytes{"FLYPATH_MAX_FILE_MB", "maxFileBytes", 1024, 1u << 20};
 constexpr ModelLimit kTriangles{"FLYPATH_MAX_TRIANGLES", "maxTriangles", 20'000'000, 2'000'000'000};
+constexpr ModelLimit kPoints{"FLYPATH_MAX_POINTS", "maxPoints", 20'000'000, 2'000'000'000};
 constexpr ModelLimit kTextureSide{"FLYPATH_MAX_TEXTURE", "maxTextureDimension", 16384, 65536};
 constexpr ModelLimit kTextureMegabytes{"FLYPATH_MAX_TEXTURE_MB", "maxTextureBytes", 4096, 1u << 20};
 constexpr ModelLimit kNodes{"FLYPATH_MAX_NODES", "maxNodes", 100'000, 100'000'000};
 constexpr ModelLimit kNodeDepth{"FLYPATH_MAX_NODE_DEPTH", "maxNodeDepth", 256, 100'000};
 constexpr ModelLimit kImportSeconds{"FLYPATH_IMPORT_SECONDS", "importSeconds", 600, 86'400};
-constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes,    &kTriangles, &kTextureSide,
-                                              &kTextureMegabytes, &kNodes,     &kNodeDepth,
-                                              &kImportSeconds};
+constexpr const ModelLimit* kModelLimits[] = {&kFileMegabytes, &kTriangles,        &kPoints,
+                                              &kTextureSide,   &kTextureMegabytes, &kNodes,
+                                              &kNodeDepth,     &kImportSeconds};
 
 std::uint64_t limitFromEnvironment(const ModelLimit& limit) {
     const char* text = std::getenv(limit.variable);
@@ -190,9 +193,11 @@ std::optional<std::uint64_t> processMemoryBytes(const char* key) {
 // "7680000 subject triangles, peak memory 1.07 GB (130 bytes a triangle)": the bytes a
 // triangle are what the peak rose by during the load (BM_LoadModel's bytes_per_triangle).
 constexpr std::size_t kTrianglesForBytesATriangle = 1'000'000;
-std::string loadSummary(std::size_t triangles, std::optional<std::uint64_t> residentBefore,
+std::string loadSummary(std::size_t triangles, std::size_t points,
+                        std::optional<std::uint64_t> residentBefore,
                         std::optional<std::uint64_t> peak) {
     std::string summary = std::to_string(triangles) + " subject triangles";
+    if (points > 0) summary += ", " + std::to_string(points) + " points";
     if (!residentBefore || !peak) return summary;
     const double rise = *peak > *residentBefore ? double(*peak - *residentBefore) : 0.0;
     summary += fmt::format(", peak memory {:.2f} GB", double(*peak) / 1e9);
@@ -207,6 +212,7 @@ GltfLoadOptions modelLimits() {
     GltfLoadOptions limits;
     limits.maxFileBytes = limitFromEnvironment(kFileMegabytes) << 20;
     limits.maxTriangles = limitFromEnvironment(kTriangles);
+    limits.maxPoints = limitFromEnvironment(kPoints);
     limits.maxTextureDimension = int(limitFromEnvironment(kTextureSide));
     limits.maxTextureBytes = limitFromEnvironment(kTextureMegabytes) << 20;
     limits.maxNodes = limitFromEnvironment(kNodes);
@@ -230,8 +236,8 @@ RenderScene buildScene(const SceneSettings& settings, bool allowExternalFiles, b
         fail(std::move(error));
     }
     RenderScene scene = std::move(built).value();
-    progress.finish(
-        loadSummary(scene.stats().subjectTriangles, residentBefore, processMemoryBytes("VmHWM")));
+    progress.finish(loadSummary(scene.stats().subjectTriangles, scene.stats().subjectPoints,
+                                residentBefore, processMemoryBytes("VmHWM")));
     if (printModelWarnings) printWarnings(scene.warnings());
     return scene;
 }

@@ -23,6 +23,11 @@ flypath_fuzzer(fuzz_obj gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_obj PRIVATE FLYPATH_FUZZ_EXTENSION=".obj")
 flypath_fuzzer(fuzz_ply gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_ply PRIVATE FLYPATH_FUZZ_EXTENSION=".ply")
+# The point-cloud readers: XYZ/PTS text, and LAS (by its signature).
+flypath_fuzzer(fuzz_xyz gltf_fuzzer.cpp gltf_target.cpp)
+target_compile_definitions(fuzz_xyz PRIVATE FLYPATH_FUZZ_EXTENSION=".xyz")
+flypath_fuzzer(fuzz_las gltf_fuzzer.cpp gltf_target.cpp)
+target_compile_definitions(fuzz_las PRIVATE FLYPATH_FUZZ_EXTENSION=".las")
 # STL, FBX, COLLADA, 3DS and OFF: a name no format claims, so the content decides.
 flypath_fuzzer(fuzz_formats gltf_fuzzer.cpp gltf_target.cpp)
 target_compile_definitions(fuzz_formats PRIVATE FLYPATH_FUZZ_EXTENSION=".model")

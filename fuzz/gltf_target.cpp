@@ -1,5 +1,6 @@
 // Fuzz target body: the model loader on one .gltf (fuzz_gltf_text), .glb (fuzz_gltf_binary),
-// .obj (fuzz_obj), .ply (fuzz_ply) or .model file (fuzz_formats: STL, FBX, COLLADA, 3DS, OFF) (the
+// .obj (fuzz_obj), .ply (fuzz_ply), .xyz (fuzz_xyz: point lines), .las (fuzz_las) or .model file
+// (fuzz_formats: STL, FBX, COLLADA, 3DS, OFF) (the
 // glTF targets reach the Draco and meshopt decoders, whose seeds scripts/fuzz.sh writes), then
 // every read a render makes of what it returned, then what `still --model` does with it: the scene
 // around the model (placed on the ground, orbit scaled to it), a clearance query and a tiny render.
@@ -38,6 +39,10 @@ void useModel(const flypath::Model& model) {
               "a colour per vertex");
         check(mesh.material >= -1 && mesh.material < int(model.materials.size()),
               "a material in range");
+        check(!mesh.isPointCloud() ||
+                  (mesh.pointRadii.size() == mesh.positions.size() && mesh.triangles.empty()),
+              "a radius per point, and no triangles");
+        for (const float radius : mesh.pointRadii) check(radius > 0.0f, "a radius above 0");
         for (const glm::uvec3& t : mesh.triangles) {
             for (int k = 0; k < 3; ++k) check(t[k] < mesh.positions.size(), "indices in range");
         }

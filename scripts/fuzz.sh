@@ -23,8 +23,8 @@ seconds=${1:-$([ "$ci" = 1 ] && echo 25 || echo 60)}
 [ $# -gt 0 ] && shift
 build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
-targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_formats fuzz_scene_file fuzz_path_file
-  fuzz_cli_args)
+targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_xyz fuzz_las fuzz_formats
+  fuzz_scene_file fuzz_path_file fuzz_cli_args)
 
 if ! command -v clang++-14 >/dev/null ||
     ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then

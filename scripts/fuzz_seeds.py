@@ -321,6 +321,55 @@ FORMAT_WORDS = ["solid ", "facet normal ", "outer loop\n", "vertex ", "endloop\n
                 "<up_axis>Z_UP</up_axis>", "<image", "<init_from>", "MM", "=="]
 
 
+XYZ_WORDS = [" ", "\t", ",", ";", "\n", "\r\n", "# ", "//", "-", "+", ".", "e", "E-", "1e308",
+             "255", "0.5", "nan", "inf"]
+LAS_WORDS = ["LASF", "\x01\x02", "\x01\x04", "\xe3\x00", "\x77\x01", "\x83", "\x87"]
+
+
+def las_file(minor, point_format, points, record_length=None):
+    """A LAS 1.minor file of `points` (x, y, z, r, g, b) in `point_format`, scale 0.001."""
+    sizes = {0: 20, 1: 28, 2: 26, 3: 34, 6: 30, 7: 36, 8: 38}
+    rgb_at = {2: 20, 3: 28, 7: 30, 8: 30}
+    length = record_length or sizes[point_format]
+    header_size = {2: 227, 3: 235, 4: 375}[minor]
+    header = bytearray(header_size)
+    header[0:4] = b"LASF"
+    header[24], header[25] = 1, minor
+    struct.pack_into("<HIIBHI", header, 94, header_size, header_size, 0, point_format, length,
+                     len(points))
+    struct.pack_into("<ddd", header, 131, 0.001, 0.001, 0.001)
+    struct.pack_into("<ddd", header, 155, 512000.0, 4123000.0, 10.0)
+    if minor == 4:
+        struct.pack_into("<Q", header, 247, len(points))
+    body = bytearray()
+    for x, y, z, r, g, b in points:
+        record = bytearray(length)
+        struct.pack_into("<iii", record, 0, x, y, z)
+        if point_format in rgb_at:
+            struct.pack_into("<HHH", record, rgb_at[point_format], r, g, b)
+        body += record
+    return bytes(header) + bytes(body)
+
+
+def point_seeds(out):
+    """XYZ lines of each column count flypath reads, a PTS with its count line, and LAS files
+    of 1.2-1.4 in point formats with and without colours."""
+    corners = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1)]
+    xyz = os.path.join(out, "xyz")
+    write(xyz, "plain.xyz", "".join("%g %g %g\n" % c for c in corners))
+    write(xyz, "colours.xyz", "".join("%g,%g,%g,%d,%d,%d\n" % (c + (200, 100, 50)) for c in corners))
+    write(xyz, "normals.xyz", "# x y z nx ny nz\n" +
+          "".join("%g %g %g 0.0 1.0 0.0\n" % c for c in corners))
+    write(xyz, "both.xyz", "".join("%g %g %g 10 20 30 0 0 1\n" % c for c in corners))
+    write(xyz, "scan.pts", "5\n" + "".join("%g %g %g -120 200 100 50\n" % c for c in corners))
+    points = [(1000 * x, 1000 * y, 1000 * z, 65535 * x, 300, 0) for x, y, z in corners]
+    las = os.path.join(out, "las")
+    write(las, "format0_12.las", las_file(2, 0, points))
+    write(las, "format3_13.las", las_file(3, 3, points))
+    write(las, "format7_14.las", las_file(4, 7, points))
+    write(las, "format2_extra_bytes.las", las_file(2, 2, points, record_length=30))
+
+
 def chunk3ds(ident, body):
     return struct.pack("<HI", ident, 6 + len(body)) + body
 
@@ -511,9 +560,11 @@ def main():
         write(os.path.join(out, "cli_args"), "line%02d.txt" % i, "\n".join(line))
 
     obj_ply_seeds(out)
+    point_seeds(out)
     format_seeds(out)
     for target, words, quoted in (("gltf_text", GLTF_KEYS, True), ("gltf_binary", GLTF_KEYS, True),
                                   ("obj", OBJ_WORDS, False), ("ply", PLY_WORDS, False),
+                                  ("xyz", XYZ_WORDS, False), ("las", LAS_WORDS, False),
                                   ("formats", FORMAT_WORDS, False),
                                   ("scene_file", SCENE_KEYS, True),
                                   ("path_file", PATH_KEYS, True), ("cli_args", CLI_WORDS, False)):

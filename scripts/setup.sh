@@ -10,6 +10,7 @@ packages=(
   libembree-dev libopenimageio-dev openimageio-tools libglm-dev libopencv-dev
   libtinygltf-dev libstb-dev nlohmann-json3-dev libtbb-dev libcli11-dev
   libdraco-dev libmeshoptimizer-dev libassimp-dev libfmt-dev libwebp-dev libavif-dev
+  libnanoflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev ffmpeg chromium clang-format
   slurm-wlm munge
 )

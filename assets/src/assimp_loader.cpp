@@ -30,6 +30,7 @@
 #include "model_format.h"
 #include "obj_positions.h"
 #include "ply_scan.h"
+#include "point_cloud.h"
 
 namespace flypath {
 namespace {
@@ -247,10 +248,6 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
             Expected<ply::Summary> summary =
                 ply::scan(bytes.data(), bytes.size(), fileLabel, options);
             if (!summary) return summary.error();
-            if (summary->faces == 0) {
-                return fail(fileLabel,
-                            "has no faces (a point cloud: flypath renders triangles only)");
-            }
             ply = std::move(summary).value();
             return {};
         }
@@ -591,10 +588,10 @@ void warnAboutLibraries(const std::vector<assimp::OpenedFile>& opened, const fs:
 }
 
 // Why Assimp refused an OBJ, in the file's terms: the first face corner that names no vertex
-// (by its line), or a file without faces. Nothing when the file has neither problem.
+// (by its line). Nothing when the file has no such corner. (A file without faces is a point
+// cloud, never given to Assimp.)
 std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) {
     std::int64_t vertices = 0;
-    std::size_t faces = 0;
     std::size_t line = 1;
     for (std::size_t begin = 0; begin < bytes.size(); ++line) {
         std::size_t end = begin;
@@ -606,7 +603,6 @@ std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) 
         text >> keyword;
         if (keyword == "v") ++vertices;
         if (keyword != "f") continue;
-        ++faces;
         for (std::string corner; text >> corner;) {
             const std::string number = corner.substr(0, corner.find('/'));
             char* parsedTo = nullptr;
@@ -621,12 +617,7 @@ std::optional<std::string> diagnoseObj(const std::vector<unsigned char>& bytes) 
             }
         }
     }
-    if (faces > 0) return std::nullopt;
-    if (vertices > 0) {
-        return "has " + std::to_string(vertices) +
-               " vertices but no faces (f lines): a point cloud? flypath renders triangles only";
-    }
-    return std::string("has no vertices and no faces (v and f lines): there is nothing to render");
+    return std::nullopt;
 }
 
 }  // namespace
@@ -643,6 +634,19 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         ply::Summary ply;
         if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
             return s.error();
+        // Without faces, a PLY's vertices and an OBJ's v lines are a point cloud.
+        if ((format == ModelFormat::Ply && ply.faces == 0) ||
+            (format == ModelFormat::Obj && objTriangles(bytes) == 0)) {
+            Expected<points::Cloud> cloud =
+                format == ModelFormat::Ply
+                    ? ply::readVertices(bytes.data(), bytes.size(), fileLabel, options)
+                    : points::readObjVertices(bytes, fileLabel, options);
+            if (!cloud) return cloud.error();
+            for (std::string& warning : ply.warnings) cloud->warnings.push_back(warning);
+            bytes = {};
+            return points::toModel(std::move(cloud).value(), glm::dmat4(placement), fileLabel,
+                                   options);
+        }
         const glm::dvec3 shift = shiftPrecisePositions(bytes, format, ply);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),

@@ -59,11 +59,12 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
                 tinygltf::Scene& scene) {
     for (std::size_t m = 0; m < subject.meshes.size(); ++m) {
         const TriangleMesh& mesh = subject.meshes[m];
-        if (mesh.triangles.empty()) continue;
+        if (mesh.triangles.empty() && !mesh.isPointCloud()) continue;
         Bounds bounds;
         for (const auto& p : mesh.positions) bounds.extend(p);
         tinygltf::Primitive primitive;
-        primitive.mode = TINYGLTF_MODE_TRIANGLES;
+        // A point cloud is a POINTS primitive: its vertices without indices.
+        primitive.mode = mesh.isPointCloud() ? TINYGLTF_MODE_POINTS : TINYGLTF_MODE_TRIANGLES;
         primitive.attributes["POSITION"] =
             buffers.add(mesh.positions, TINYGLTF_TYPE_VEC3, TINYGLTF_COMPONENT_TYPE_FLOAT,
                         TINYGLTF_TARGET_ARRAY_BUFFER, {bounds.min.x, bounds.min.y, bounds.min.z},
@@ -76,9 +77,11 @@ void addSubject(tinygltf::Model& gltf, BufferBuilder& buffers, const Model& subj
                 buffers.add(mesh.colors, TINYGLTF_TYPE_VEC4, TINYGLTF_COMPONENT_TYPE_FLOAT,
                             TINYGLTF_TARGET_ARRAY_BUFFER);
         }
-        primitive.indices =
-            buffers.add(mesh.triangles, TINYGLTF_TYPE_SCALAR, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                        TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        if (!mesh.isPointCloud()) {
+            primitive.indices = buffers.add(mesh.triangles, TINYGLTF_TYPE_SCALAR,
+                                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                                            TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        }
         tinygltf::Material material;
         material.name = "subject material " + std::to_string(m);
         glm::vec4 factor{1.0f};

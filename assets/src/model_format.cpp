@@ -65,6 +65,7 @@ bool startsWith(const std::string& bytes, std::string_view prefix) {
 std::optional<ModelFormat> byContent(const Head& head) {
     const std::string& b = head.bytes;
     if (startsWith(b, "glTF")) return ModelFormat::Gltf;
+    if (startsWith(b, "LASF")) return ModelFormat::Las;
     const std::string word = firstWord(b);
     if (!word.empty() && word[0] == '{') return ModelFormat::Gltf;
     if (startsWith(b, "ply\n") || startsWith(b, "ply\r\n")) return ModelFormat::Ply;
@@ -106,6 +107,9 @@ constexpr FormatEntry kFormats[] = {
     {ModelFormat::Collada, "COLLADA", ".dae", nullptr},
     {ModelFormat::ThreeDs, "3DS", ".3ds", nullptr},
     {ModelFormat::Off, "OFF", ".off", nullptr},
+    {ModelFormat::Xyz, "XYZ", ".xyz", nullptr},
+    {ModelFormat::Pts, "PTS", ".pts", nullptr},
+    {ModelFormat::Las, "LAS", ".las", ".laz"},
 };
 
 const FormatEntry* entryOf(ModelFormat format) {
@@ -124,13 +128,18 @@ std::optional<ModelFormat> byExtension(const std::string& extension) {
 }
 
 constexpr const char* kReadable =
-    "glTF 2.0 (.gltf, .glb), OBJ, PLY, STL, FBX, COLLADA (.dae), 3DS and OFF";
+    "glTF 2.0 (.gltf, .glb), OBJ, PLY, STL, FBX, COLLADA (.dae), 3DS and OFF, and point clouds "
+    "as PLY, OBJ, XYZ, PTS and LAS";
 
 }  // namespace
 
 std::optional<ModelFormat> modelFormatOf(const fs::path& file) {
     if (auto format = byContent(headOf(file))) return format;
     return byExtension(lowerExtension(file));
+}
+
+UpAxis naturalUpAxis(const fs::path& file) {
+    return modelFormatOf(file) == ModelFormat::Las ? UpAxis::Z : UpAxis::Y;
 }
 
 const char* formatName(ModelFormat format) {
@@ -166,10 +175,11 @@ std::string unreadableFormatReason(const fs::path& file) {
         return "is a USD file, which flypath does not read: import it in Blender (File > Import "
                "> Universal Scene Description) and export glTF 2.0 (.glb)";
     }
-    if (is({".e57", ".las", ".laz", ".pts", ".ptx", ".xyz", ".pcd"})) {
-        return "is a point cloud, which flypath does not render (it renders triangle meshes): "
-               "mesh it first (e.g. surface reconstruction in CloudCompare or MeshLab) and save "
-               "the mesh as PLY or glTF";
+    if (is({".e57", ".ptx", ".pcd"})) {
+        return "is a point cloud in a format flypath does not read (it reads point clouds as "
+               "PLY, OBJ, XYZ, PTS and LAS): convert it, e.g. with `pdal translate " +
+               file.string() + " " + (file.parent_path() / file.stem()).string() +
+               ".las` or CloudCompare's Save As PLY";
     }
     if (is({".step", ".stp", ".iges", ".igs", ".sldprt", ".f3d", ".skp", ".max", ".c4d", ".ma",
             ".mb"})) {

@@ -6,6 +6,7 @@
 
 #include "assimp_loader.h"
 #include "model_format.h"
+#include "point_cloud.h"
 
 namespace flypath {
 
@@ -70,9 +71,11 @@ Expected<Model> loadModel(const fs::path& file, const ModelLoadOptions& options,
     if (!fs::exists(file, error)) return Error::badInput(file.string() + ": file not found");
     const std::optional<ModelFormat> format = modelFormatOf(file);
     if (!format) return Error::badInput(file.string() + ": " + unreadableFormatReason(file));
-    Expected<Model> model = *format == ModelFormat::Gltf
-                                ? loadGltf(file, options, placement)
-                                : loadAssimpModel(file, *format, options, placement);
+    const bool points =
+        *format == ModelFormat::Xyz || *format == ModelFormat::Pts || *format == ModelFormat::Las;
+    Expected<Model> model = *format == ModelFormat::Gltf ? loadGltf(file, options, placement)
+                            : points ? points::loadPointFile(file, *format, options, placement)
+                                     : loadAssimpModel(file, *format, options, placement);
     if (!model) return model;
     if (auto status = checkGeometry(*model, file.string()); !status) return status.error();
     return model;

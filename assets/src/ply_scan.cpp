@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "flypath/core/texel.h"
+
 namespace flypath::ply {
 namespace {
 
@@ -40,6 +42,7 @@ struct Property {
     bool isList = false;
     ScalarType count;  // lists only
     int axis = -1;     // the vertex element's x, y and z: 0, 1, 2
+    int slot = -1;     // readVertices: x y z nx ny nz red green blue alpha, 0..9
 };
 
 struct Element {
@@ -216,12 +219,6 @@ private:
                         summary_.hasColors = true;
                     }
                 }
-                const std::uint64_t maxVertices = 3 * options_.maxTriangles + 3;
-                if (element.count > maxVertices) {
-                    return fail(fileLabel_,
-                                "declares " + std::to_string(element.count) +
-                                    " vertices, more than 3 x the limit maxTriangles allows");
-                }
             } else if (element.name == "face") {
                 summary_.faces = element.count;
                 const bool indexed =
@@ -237,6 +234,18 @@ private:
                                                 std::to_string(options_.maxTriangles) + ")");
                 }
             }
+        }
+        // Without faces the vertices are a point cloud, under its own limit.
+        if (summary_.faces == 0 && summary_.vertices > options_.maxPoints) {
+            return fail(fileLabel_, "declares " + std::to_string(summary_.vertices) +
+                                        " vertices and no faces, more points than the limit "
+                                        "maxPoints (" +
+                                        std::to_string(options_.maxPoints) + ")");
+        }
+        const std::uint64_t maxVertices = 3 * options_.maxTriangles + 3;
+        if (summary_.faces > 0 && summary_.vertices > maxVertices) {
+            return fail(fileLabel_, "declares " + std::to_string(summary_.vertices) +
+                                        " vertices, more than 3 x the limit maxTriangles allows");
         }
         return {};
     }
@@ -303,11 +312,12 @@ private:
                                                 std::to_string(rowBytes) + " bytes, but only " +
                                                 std::to_string(size_ - at) + " bytes follow");
                 }
-                if (hasPreciseAxis(element)) {
+                if (hasPreciseAxis(element) || collects(element)) {
                     for (std::uint64_t row = 0; row < element.count; ++row) {
                         std::size_t column = at + std::size_t(row * rowBytes);
                         for (const Property& p : element.properties) {
                             visitBinaryValue(p, column);
+                            collectBinary(p, column, row);
                             column += p.value.bytes;
                         }
                     }
@@ -322,6 +332,7 @@ private:
                             return truncated(element, row);
                         }
                         visitBinaryValue(p, at);
+                        collectBinary(p, at, row);
                         at += p.value.bytes;
                         continue;
                     }
@@ -388,6 +399,49 @@ private:
             const int shift = format_ == Format::BinaryLittleEndian ? 8 * b : 8 * (7 - b);
             (*out_)[at + std::size_t(b)] = static_cast<unsigned char>(bits >> shift);
         }
+    }
+
+    // readVertices: the cloud the vertex rows go to.
+    bool collects(const Element& element) const {
+        return cloud_ != nullptr && element.name == "vertex";
+    }
+
+    // A vertex property readVertices keeps, into its place in the cloud.
+    void collect(const Property& p, double value, std::uint64_t row) {
+        if (cloud_ == nullptr || p.slot < 0) return;
+        const auto i = std::size_t(row);
+        if (p.slot < 3) {
+            cloud_->positions[i][p.slot] = value;
+        } else if (p.slot < 6) {
+            cloud_->normals[i][p.slot - 3] = float(value);
+        } else {
+            // Integer colours span their type; float ones are 0..1.
+            const double largest =
+                p.value.isFloat
+                    ? 1.0
+                    : std::ldexp(1.0, 8 * p.value.bytes - (p.value.isSigned ? 1 : 0)) - 1.0;
+            cloud_->colors[i][p.slot - 6] = float(std::clamp(value / largest, 0.0, 1.0));
+        }
+    }
+
+    void collectBinary(const Property& p, std::size_t at, std::uint64_t row) {
+        if (cloud_ == nullptr || p.slot < 0) return;
+        bool negative = false;
+        const std::uint64_t bits = readUnsigned(at, p.value, negative);
+        double value = 0.0;
+        if (p.value.isFloat && p.value.bytes == 8) {
+            std::memcpy(&value, &bits, sizeof value);
+        } else if (p.value.isFloat) {
+            float single = 0.0f;
+            const auto bits32 = std::uint32_t(bits);
+            std::memcpy(&single, &bits32, sizeof single);
+            value = double(single);
+        } else if (negative) {
+            value = -double((~bits + 1) & (~std::uint64_t{0} >> (64 - 8 * p.value.bytes)));
+        } else {
+            value = double(bits);
+        }
+        collect(p, value, row);
     }
 
     void extendPrecise(int axis, double value) {
@@ -472,6 +526,7 @@ private:
                         const std::optional<double> value = numberOf(tokenAt(), p.value);
                         if (!value) return notANumber(element, row, p, tokenAt());
                         visitTextValue(p, *value, begin, end);
+                        collect(p, *value, row);
                         continue;
                     }
                     const std::string token = tokenAt();
@@ -515,6 +570,40 @@ private:
     glm::dvec3 shift_{0.0};
     std::vector<unsigned char>* out_ = nullptr;
     std::size_t copied_ = 0;
+    points::Cloud* cloud_ = nullptr;
+
+public:
+    // After run: the vertex rows into `cloud` (readVertices).
+    void readVertexRows(points::Cloud& cloud) {
+        static constexpr const char* kSlots[][3] = {
+            {"x", nullptr, nullptr},       {"y", nullptr, nullptr},
+            {"z", nullptr, nullptr},       {"nx", nullptr, nullptr},
+            {"ny", nullptr, nullptr},      {"nz", nullptr, nullptr},
+            {"red", "r", "diffuse_red"},   {"green", "g", "diffuse_green"},
+            {"blue", "b", "diffuse_blue"}, {"alpha", "a", nullptr}};
+        bool normals = false, colors = false;
+        for (Element& element : elements_) {
+            if (element.name != "vertex") continue;
+            for (Property& p : element.properties) {
+                if (p.isList) continue;
+                for (int slot = 0; slot < 10; ++slot) {
+                    for (const char* name : kSlots[slot]) {
+                        if (name != nullptr && p.name == name) p.slot = slot;
+                    }
+                }
+                normals = normals || (p.slot >= 3 && p.slot < 6);
+                colors = colors || p.slot >= 6;
+            }
+        }
+        const auto n = std::size_t(summary_.vertices);
+        cloud.positions.assign(n, glm::dvec3(0.0));
+        if (normals) cloud.normals.assign(n, glm::vec3(0.0f));
+        if (colors) cloud.colors.assign(n, glm::vec4(1.0f));
+        cloud_ = &cloud;
+        const Status walked = format_ == Format::Ascii ? walkAscii() : walkBinary();
+        (void)walked;  // the file was scanned whole before
+        cloud_ = nullptr;
+    }
 };
 
 }  // namespace
@@ -522,6 +611,21 @@ private:
 Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::string& fileLabel,
                        const GltfLoadOptions& options) {
     return Scanner(data, size, fileLabel, options).run();
+}
+
+Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
+                                     const std::string& fileLabel, const GltfLoadOptions& options) {
+    Scanner scanner(data, size, fileLabel, options);
+    Expected<Summary> summary = scanner.run();
+    if (!summary) return summary.error();
+    points::Cloud cloud;
+    scanner.readVertexRows(cloud);
+    // Colours are sRGB-encoded, as 8-bit vertex colours of meshes are read.
+    for (glm::vec4& c : cloud.colors) {
+        c = glm::vec4(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b), c.a);
+    }
+    cloud.warnings = std::move(summary->warnings);
+    return cloud;
 }
 
 std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,

@@ -12,6 +12,7 @@
 
 #include "flypath/assets/gltf_loader.h"
 #include "flypath/core/expected.h"
+#include "point_cloud.h"
 
 namespace flypath::ply {
 
@@ -38,5 +39,11 @@ Expected<Summary> scan(const unsigned char* data, std::size_t size, const std::s
 // back with round-trip digits, doubles in place.
 std::vector<unsigned char> shiftPositions(const unsigned char* data, std::size_t size,
                                           const glm::dvec3& shift);
+
+// The vertices of a PLY without faces, a point cloud: x, y, z in double, nx, ny, nz when the file
+// has them, and red, green, blue (and alpha) as 0..1 for floats or over their integer type's
+// largest value. The file is scanned (and refused) as by scan, the limit being maxPoints.
+Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
+                                     const std::string& fileLabel, const GltfLoadOptions& options);
 
 }  // namespace flypath::ply

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "flypath/assets/model_loader.h"
 #include "flypath/core/settings.h"
 #include "settings_schema.h"
 
@@ -42,6 +43,7 @@ void readSubject(Reader section, SubjectSettings& subject, const fs::path& scene
     section.vec3("rotation_deg", subject.rotationDeg);
     section.number("scale", subject.scale, kPositive);
     section.boolean("place_on_ground", subject.placeOnGround);
+    subject.up = naturalUpAxis(subject.model);
     section.choice("up", subject.up);
     section.number("weight", subject.weight, kPositive);
     section.choice("lighting", subject.lighting);

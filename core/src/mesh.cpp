@@ -48,4 +48,10 @@ std::size_t Model::triangleCount() const {
     return count;
 }
 
+std::size_t Model::pointCount() const {
+    std::size_t count = 0;
+    for (const TriangleMesh& mesh : meshes) count += mesh.pointRadii.size();
+    return count;
+}
+
 }  // namespace flypath

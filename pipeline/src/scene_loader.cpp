@@ -88,13 +88,20 @@ Expected<RenderScene> loadRenderScene(SceneSettings settings, const BuildOptions
     loadOptions.recentre = settings.subjects.size() == 1 && settings.subjects[0].placeOnGround;
     Model merged;
     std::vector<std::vector<NamedNode>> nodes;
-    std::uint64_t triangles = 0;
+    std::uint64_t triangles = 0, points = 0;
     for (std::size_t s = 0; s < settings.subjects.size(); ++s) {
         const SubjectSettings& subject = settings.subjects[s];
         Expected<Model> model =
             loadModel(subject.model, loadOptions, glm::mat4(placementMatrix(subject)));
         if (!model) return model.error();
         triangles += model->triangleCount();
+        points += model->pointCount();
+        if (points > loadOptions.maxPoints) {
+            return Error::badInput(subject.model.string() +
+                                   ": the subjects together have more points than the limit "
+                                   "maxPoints (" +
+                                   std::to_string(loadOptions.maxPoints) + ")");
+        }
         if (triangles > loadOptions.maxTriangles) {
             return Error::badInput(subject.model.string() +
                                    ": the subjects together have more triangles than the limit "

@@ -10,8 +10,8 @@ namespace flypath {
 
 namespace {
 
-// From this many subject triangles on, the static BVH is built for load time and memory rather
-// than for the last percent of ray speed (BENCHMARKS.md "Loading large models").
+// From this many subject triangles (or points) on, the static BVH is built for load time and memory
+// rather than for the last percent of ray speed (BENCHMARKS.md "Loading large models").
 constexpr std::size_t kLargeModelTriangles = 1'000'000;
 constexpr RTCBuildQuality kLargeModelBuildQuality = RTC_BUILD_QUALITY_MEDIUM;
 
@@ -97,6 +97,35 @@ RTCGeometry EmbreeScene::newTriangles(const TriangleMesh& mesh, bool shared) {
     return g;
 }
 
+RTCGeometry EmbreeScene::newDiscs(const TriangleMesh& mesh) {
+    // Embree's discs take (x, y, z, radius) and a normal a point; both are copied, as the mesh
+    // holds positions and radii apart.
+    RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_ORIENTED_DISC_POINT);
+    const std::size_t n = mesh.positions.size();
+    auto* points = static_cast<glm::vec4*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, sizeof(glm::vec4), n));
+    auto* normals = static_cast<glm::vec3*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3, sizeof(glm::vec3), n));
+    if (points && normals) {
+        for (std::size_t i = 0; i < n; ++i) {
+            points[i] = glm::vec4(mesh.positions[i], mesh.pointRadii[i]);
+            normals[i] = mesh.normals[i];
+        }
+    }
+    rtcCommitGeometry(g);
+    return g;
+}
+
+unsigned EmbreeScene::attachDiscs(RTCScene target, const TriangleMesh& mesh) {
+    RTCGeometry g = newDiscs(mesh);
+    const unsigned geomId = rtcAttachGeometry(target, g);
+    rtcReleaseGeometry(g);  // the scene holds the reference now
+    auto& table = geometries_[kStaticInstance];
+    if (table.size() <= geomId) table.resize(geomId + 1);
+    table[geomId] = {kIdSubject, &mesh, mesh.material};
+    return geomId;
+}
+
 unsigned EmbreeScene::attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
                                       ObjectId id, int material, bool shared) {
     RTCGeometry g = newTriangles(mesh, shared);
@@ -147,6 +176,10 @@ void EmbreeScene::buildStatic(Model& subject, const Environment& environment, bo
     rtcSetSceneBuildQuality(staticScene_.get(),
                             large ? kLargeModelBuildQuality : RTC_BUILD_QUALITY_HIGH);
     for (TriangleMesh& mesh : subject.meshes) {
+        if (mesh.isPointCloud()) {
+            attachDiscs(staticScene_.get(), mesh);
+            continue;
+        }
         if (mesh.triangles.empty()) continue;
         // Room for Embree's 16-byte load of the last vertex (newTriangles).
         if (mesh.positions.capacity() == mesh.positions.size()) {
@@ -170,8 +203,8 @@ void EmbreeScene::buildShadows(const Model& subject, const Environment& environm
     rtcSetSceneBuildQuality(shadowStatic_.get(), RTC_BUILD_QUALITY_HIGH);
     shadowScene_ = embree::Scene(rtcNewScene(device_.get()));
     for (const TriangleMesh& mesh : subject.meshes) {
-        if (mesh.triangles.empty()) continue;
-        RTCGeometry g = newTriangles(mesh, true);
+        if (mesh.triangles.empty() && !mesh.isPointCloud()) continue;
+        RTCGeometry g = mesh.isPointCloud() ? newDiscs(mesh) : newTriangles(mesh, true);
         rtcAttachGeometry(shadowStatic_.get(), g);
         rtcReleaseGeometry(g);
     }
@@ -207,7 +240,7 @@ Status EmbreeScene::build(RayIsa isa, Model& subject, const Environment& environ
     scene_ = embree::Scene(rtcNewScene(device_.get()));
     // Large subjects get a quicker build without spatial splits (BENCHMARKS.md "Loading large
     // models").
-    const bool large = subject.triangleCount() >= kLargeModelTriangles;
+    const bool large = subject.triangleCount() + subject.pointCount() >= kLargeModelTriangles;
     buildStatic(subject, environment, large);
     if (!large) buildShadows(subject, environment);
     attachAnimated(environment, t);
@@ -284,10 +317,15 @@ double EmbreeScene::clearance(const glm::dvec3& p, double range, double aboveGro
             const GeometryInfo& info = table[geomId];
             if (info.id == kIdSeafloor) continue;
             const TriangleMesh& mesh = *info.mesh;
-            const glm::uvec3 tri = mesh.triangles[packet.rh.hit.primID[lane]];
-            const glm::dvec3 n =
-                glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),
-                           glm::dvec3(mesh.positions[tri.z] - mesh.positions[tri.x]));
+            const unsigned prim = packet.rh.hit.primID[lane];
+            glm::dvec3 n;
+            if (mesh.isPointCloud()) {
+                n = glm::dvec3(mesh.normals[prim]);
+            } else {
+                const glm::uvec3 tri = mesh.triangles[prim];
+                n = glm::cross(glm::dvec3(mesh.positions[tri.y] - mesh.positions[tri.x]),
+                               glm::dvec3(mesh.positions[tri.z] - mesh.positions[tri.x]));
+            }
             if (glm::dot(n, clearanceDirections_[first + lane]) > 0.0) ++backFaces;
         }
     }

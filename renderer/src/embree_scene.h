@@ -93,12 +93,15 @@ private:
     unsigned attachTriangles(RTCScene target, unsigned instance, const TriangleMesh& mesh,
                              ObjectId id, int material, bool shared = false);
     void attachInstance(RTCScene instanced, RTCScene target);
+    // A point cloud's discs (TriangleMesh::pointRadii), a subject's.
+    RTCGeometry newDiscs(const TriangleMesh& mesh);
+    unsigned attachDiscs(RTCScene target, const TriangleMesh& mesh);
 
     embree::ErrorSink errors_;
     embree::Device device_;
     // Two levels, so that re-posing the animated elements rebuilds only their small BVH: the
     // static geometry (subject, ground, solids) is a scene of its own, instanced into the top
-    // scene beside the animated meshes. All of it is triangles: one intersector for every ray.
+    // scene beside the animated meshes. All of it is triangles (and a point cloud's discs).
     embree::Scene staticScene_;
     embree::Scene scene_;
     // The same without the ground, which shadows nothing a camera sees, so that shadow rays from

@@ -281,6 +281,7 @@ const std::vector<std::string>& RenderScene::warnings() const { return impl_->wa
 SceneStats RenderScene::stats() const {
     SceneStats stats;
     stats.subjectTriangles = impl_->subject.triangleCount();
+    stats.subjectPoints = impl_->subject.pointCount();
     stats.subjectBoxes = impl_->subjectTree.leafCount();
     stats.environmentTriangles = impl_->embree.groundTriangles();
     for (const GeneratedMesh& solid : impl_->environment->solids()) {

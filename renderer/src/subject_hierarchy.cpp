@@ -46,6 +46,14 @@ namespace {
 Box triangleBounds(const std::vector<TriangleMesh>& meshes) {
     tbb::enumerable_thread_specific<Box> partial;
     for (const TriangleMesh& mesh : meshes) {
+        if (mesh.isPointCloud()) {
+            Box& box = partial.local();
+            for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+                box.min = glm::min(box.min, mesh.positions[i] - mesh.pointRadii[i]);
+                box.max = glm::max(box.max, mesh.positions[i] + mesh.pointRadii[i]);
+            }
+            continue;
+        }
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               Box& box = partial.local();
@@ -90,6 +98,24 @@ struct Grid {
     }
 };
 
+// A point cloud's discs, each as the cube around its sphere (a filter sees its centre three
+// times), binned by centre.
+void binDiscs(const TriangleMesh& mesh, const SubjectHierarchy::TriangleFilter& keep,
+              const Grid& grid, tbb::enumerable_thread_specific<std::vector<Box>>& grids) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 1 << 14),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          std::vector<Box>& cells = grids.local();
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              const glm::vec3 p = mesh.positions[i];
+                              if (keep && !keep(p, p, p)) continue;
+                              const float radius = mesh.pointRadii[i];
+                              Box& box = cells[grid.cellOf(p)];
+                              box.min = glm::min(box.min, p - radius);
+                              box.max = glm::max(box.max, p + radius);
+                          }
+                      });
+}
+
 // The union of the bounds of the kept triangles whose centroid falls in each cell. Each thread
 // bins into a grid of its own; merging by min and max gives the same boxes whatever the thread
 // count and schedule.
@@ -98,6 +124,10 @@ std::vector<Box> binTriangles(const std::vector<TriangleMesh>& meshes,
     tbb::enumerable_thread_specific<std::vector<Box>> grids(
         [&] { return std::vector<Box>(grid.cellCount); });
     for (const TriangleMesh& mesh : meshes) {
+        if (mesh.isPointCloud()) {
+            binDiscs(mesh, keep, grid, grids);
+            continue;
+        }
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 1 << 14),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               std::vector<Box>& cells = grids.local();

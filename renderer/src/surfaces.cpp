@@ -33,6 +33,10 @@ void SurfaceReader::surface(const View& v, const RTCRayHit8& rh, int lane,
     s.position = origin + double(s.distance) * at.direction;
 
     const TriangleMesh& mesh = *info.mesh;
+    if (mesh.isPointCloud()) {
+        pointSurface(info, at, query, s);
+        return;
+    }
     const glm::uvec3 tri = mesh.triangles[at.prim];
     // The corners are read only where there are no normals: on a model larger than the caches
     // each array read is a miss of its own.
@@ -59,6 +63,27 @@ void SurfaceReader::surface(const View& v, const RTCRayHit8& rh, int lane,
         return;
     }
     s.albedo = albedo(v, info, at, query, s);
+}
+
+void SurfaceReader::pointSurface(const GeometryInfo& info, const TrianglePoint& at,
+                                 const SurfaceQuery& query, SurfaceHit& s) const {
+    // A disc is flat: its point's normal and colour hold over all of it.
+    const TriangleMesh& mesh = *info.mesh;
+    s.normal = glm::dvec3(mesh.normals[at.prim]);
+    s.shadingNormal = s.normal;
+    if (!query.material) return;
+    s.footprint = double(s.distance) * query.spread;
+    s.slant = float(std::max(std::abs(glm::dot(s.normal, at.direction)), 1e-3));
+    const glm::dvec4 color =
+        mesh.colors.empty() ? glm::dvec4(1.0) : glm::dvec4(mesh.colors[at.prim]);
+    if (info.material < 0 || info.material >= int(materials_.size())) {
+        s.albedo = mesh.colors.empty() && info.id == kIdSubject ? glm::dvec3(kBareSubjectAlbedo)
+                                                                : glm::dvec3(color);
+        return;
+    }
+    const Material& material = materials_[info.material];
+    s.unlit = material.unlit;
+    s.albedo = glm::dvec3(color * glm::dvec4(material.baseColorFactor));
 }
 
 glm::dvec3 SurfaceReader::albedo(const View& v, const GeometryInfo& info, const TrianglePoint& at,

@@ -85,6 +85,10 @@ private:
     // query.deferTexture, the texture left in `s`).
     glm::dvec3 albedo(const View& v, const GeometryInfo& info, const TrianglePoint& at,
                       const SurfaceQuery& query, SurfaceHit& s) const;
+    // The same on a point cloud's disc (TriangleMesh::pointRadii): its point's normal, colour
+    // and material.
+    void pointSurface(const GeometryInfo& info, const TrianglePoint& at, const SurfaceQuery& query,
+                      SurfaceHit& s) const;
     void widenFootprints(const int* valid, PacketHits& hits) const;
     void groundMaterials(const View& v, const RTCRayHit8& rh, const int* valid, double spread,
                          PacketHits& hits) const;

@@ -104,7 +104,8 @@ private:
             if (!t.valid[lane] || rh.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
             const GeometryInfo* info =
                 frame_.scene.geometryOf(rh.hit.instID[0][lane], rh.hit.geomID[lane]);
-            if (info) __builtin_prefetch(&info->mesh->triangles[rh.hit.primID[lane]]);
+            if (info && !info->mesh->isPointCloud())
+                __builtin_prefetch(&info->mesh->triangles[rh.hit.primID[lane]]);
         }
         return samples;
     }
@@ -121,6 +122,10 @@ private:
                     frame_.scene.geometryOf(rh.hit.instID[0][lane], rh.hit.geomID[lane]);
                 if (!info) continue;
                 const TriangleMesh& mesh = *info->mesh;
+                if (mesh.isPointCloud()) {
+                    __builtin_prefetch(&mesh.normals[rh.hit.primID[lane]]);
+                    continue;
+                }
                 const glm::uvec3 tri = mesh.triangles[rh.hit.primID[lane]];
                 const std::vector<glm::vec3>& attribute =
                     mesh.normals.empty() ? mesh.positions : mesh.normals;

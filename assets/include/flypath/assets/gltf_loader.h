@@ -15,6 +15,8 @@ struct GltfLoadOptions {
     bool allowExternalFiles = false;
     std::uint64_t maxFileBytes = 1ull << 30;  // 1 GiB
     std::uint64_t maxTriangles = 20'000'000;
+    // Of a point cloud (docs/own_model.md "Point clouds").
+    std::uint64_t maxPoints = 20'000'000;
     int maxTextureDimension = 16384;
     // All of a model's textures with their mip levels (4 bytes a texel and a third more).
     std::uint64_t maxTextureBytes = 4ull << 30;  // 4 GiB

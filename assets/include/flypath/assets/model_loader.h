@@ -11,18 +11,26 @@
 #include "flypath/assets/gltf_loader.h"
 #include "flypath/core/expected.h"
 #include "flypath/core/mesh.h"
+#include "flypath/core/settings.h"
 
 namespace flypath {
 
 using ModelLoadOptions = GltfLoadOptions;
 
-enum class ModelFormat { Gltf, Obj, Ply, Stl, Fbx, Collada, ThreeDs, Off };
+// Xyz, Pts and Las hold points only; PLY and OBJ files without faces are point clouds too
+// (docs/own_model.md "Point clouds").
+enum class ModelFormat { Gltf, Obj, Ply, Stl, Fbx, Collada, ThreeDs, Off, Xyz, Pts, Las };
 
 // The format of a file: by its first bytes when they tell ("glTF" or "{" for glTF, "ply" for
-// PLY, the FBX, COLLADA, OFF, STL and 3DS signatures), else by its extension (case-insensitive;
-// .gltf, .glb, .obj, .ply, .stl, .fbx, .dae, .3ds, .off). Nothing when it is none of them; a
-// file that cannot be read is left to the loader to report.
+// PLY, "LASF" for LAS, the FBX, COLLADA, OFF, STL and 3DS signatures), else by its extension
+// (case-insensitive; .gltf, .glb, .obj, .ply, .stl, .fbx, .dae, .3ds, .off, .xyz, .pts, .las,
+// .laz). Nothing when it is none of them; a file that cannot be read is left to the loader to
+// report.
 std::optional<ModelFormat> modelFormatOf(const std::filesystem::path& file);
+
+// The up axis a file has when nothing says otherwise: z for LAS (by its specification), y for
+// the others (glTF's).
+UpAxis naturalUpAxis(const std::filesystem::path& file);
 
 // Loads the model with the loader of its format (loadGltf for glTF), applies `placement`.
 Expected<Model> loadModel(const std::filesystem::path& file, const ModelLoadOptions& options = {},

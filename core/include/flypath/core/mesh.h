@@ -54,8 +54,14 @@ struct TriangleMesh {
     std::vector<glm::vec2> uvs;        // TEXCOORD_0, empty when absent
     std::vector<glm::vec4> colors;     // COLOR_0 (linear RGBA), empty when absent
     std::vector<glm::uvec3> triangles;
+    // A point cloud instead of triangles (docs/own_model.md "Point clouds"): each vertex is a
+    // disc of this radius, facing its normal. Empty for a triangle mesh; a cloud has no
+    // triangles and as many radii as positions.
+    std::vector<float> pointRadii;
     int material = -1;  // index into Model::materials, -1 for the default material
     int subject = 0;    // which of the scene's subjects (0-based) the mesh belongs to
+
+    bool isPointCloud() const { return !pointRadii.empty(); }
 };
 
 // A named glTF node's origin in world space (placement applied): where a point of interest
@@ -77,6 +83,7 @@ struct Model {
 
     Bounds bounds() const;
     std::size_t triangleCount() const;
+    std::size_t pointCount() const;
 };
 
 }  // namespace flypath

@@ -87,7 +87,8 @@ struct RenderStats {
 
 struct SceneStats {
     std::size_t subjectTriangles = 0;
-    std::size_t subjectBoxes = 0;  // leaves of the subject's box hierarchy (subjectOnly)
+    std::size_t subjectPoints = 0;  // of point clouds
+    std::size_t subjectBoxes = 0;   // leaves of the subject's box hierarchy (subjectOnly)
     std::size_t environmentTriangles = 0;
     std::size_t seaweedStrands = 0;
     std::size_t bubbles = 0;
