@@ -35,11 +35,12 @@ fi
 if [ $# -gt 0 ]; then
   targets=("$@")
 elif [ "$ci" = 1 ]; then
-  # fuzz_formats (Assimp's STL, FBX, COLLADA, 3DS and OFF readers) is new and has not yet had
-  # its long run clean; until it has, CI's short run leaves it out (docs/testing.md).
+  # fuzz_formats (Assimp's STL, FBX, COLLADA, 3DS and OFF readers) and the point-cloud readers
+  # (fuzz_xyz, fuzz_las) are new and have not yet had their long run clean; until they have,
+  # CI's short run leaves them out (docs/testing.md).
   short=()
   for target in "${targets[@]}"; do
-    if [ "$target" != fuzz_formats ]; then
+    if [ "$target" != fuzz_formats ] && [ "$target" != fuzz_xyz ] && [ "$target" != fuzz_las ]; then
       short+=("$target")
     fi
   done
