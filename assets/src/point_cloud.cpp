@@ -8,6 +8,8 @@
 #include <atomic>
 #include <cmath>
 #include <nanoflann.hpp>
+#include <type_traits>
+#include <utility>
 
 #include "file_sandbox.h"
 #include "flypath/core/large_array.h"
@@ -121,6 +123,52 @@ glm::dvec3 fittedNormal(const std::vector<glm::vec3>& positions, const std::uint
     return smallestEigenvector(covariance).first;
 }
 
+// Spreads the low 21 bits of v to every third bit (a Morton code's one axis).
+std::uint64_t spreadBits(std::uint64_t v) {
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffull;
+    v = (v | v << 16) & 0x1f0000ff0000ffull;
+    v = (v | v << 8) & 0x100f00f00f00f00full;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+    v = (v | v << 2) & 0x1249249249249249ull;
+    return v;
+}
+
+// The cloud's points in Morton order: files list points in scan or random order, and the
+// neighbour queries and Embree's build walk memory far faster when neighbours are neighbours
+// in memory too. Ties keep the file's order, so the order is the same on every run.
+void sortSpatially(TriangleMesh& mesh) {
+    const std::size_t n = mesh.positions.size();
+    Bounds bounds;
+    for (const glm::vec3& p : mesh.positions) bounds.extend(p);
+    const glm::vec3 extent = glm::max(bounds.size(), glm::vec3(1e-30f));
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                              const glm::vec3 cell =
+                                  glm::clamp((mesh.positions[i] - bounds.min) / extent, 0.0f,
+                                             1.0f) *
+                                  float(0x1fffff);
+                              keys[i] = {spreadBits(std::uint64_t(cell.x)) |
+                                             spreadBits(std::uint64_t(cell.y)) << 1 |
+                                             spreadBits(std::uint64_t(cell.z)) << 2,
+                                         std::uint32_t(i)};
+                          }
+                      });
+    std::sort(keys.begin(), keys.end());
+    const auto permute = [&](auto& values) {
+        if (values.size() != n) return;
+        std::remove_reference_t<decltype(values)> sorted;
+        reserveLarge(sorted, n + 1);  // the renderer's spare vertex, for positions
+        for (const auto& [key, index] : keys) sorted.push_back(values[index]);
+        values.swap(sorted);
+    };
+    permute(mesh.positions);
+    permute(mesh.normals);
+    permute(mesh.colors);
+}
+
 }  // namespace
 
 void estimateDiscs(TriangleMesh& mesh) {
@@ -206,6 +254,7 @@ Expected<Model> toModel(Cloud&& cloud, const glm::dmat4& worldFromFile,
         }
     }
     if (cloud.colors.size() == n) mesh.colors = std::move(cloud.colors);
+    sortSpatially(mesh);
     estimateDiscs(mesh);
     model.meshes.push_back(std::move(mesh));
     return model;

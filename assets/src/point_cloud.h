@@ -40,7 +40,8 @@ Expected<Cloud> readLas(const std::vector<unsigned char>& bytes, const std::stri
 bool isLas(const unsigned char* data, std::size_t size);
 
 // The model of one cloud: its points placed by `worldFromFile` in double, re-centred when the
-// options say so (Model::origin), then given radii and (where missing) normals.
+// options say so (Model::origin), put in a spatial (Morton) order, then given radii and (where
+// missing) normals.
 Expected<Model> toModel(Cloud&& cloud, const glm::dmat4& worldFromFile,
                         const std::string& fileLabel, const GltfLoadOptions& options);
 

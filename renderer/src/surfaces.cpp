@@ -67,9 +67,12 @@ void SurfaceReader::surface(const View& v, const RTCRayHit8& rh, int lane,
 
 void SurfaceReader::pointSurface(const GeometryInfo& info, const TrianglePoint& at,
                                  const SurfaceQuery& query, SurfaceHit& s) const {
-    // A disc is flat: its point's normal and colour hold over all of it.
+    // A disc is flat: its point's normal and colour hold over all of it. It is two-sided, its
+    // normal the side the ray meets: an estimated normal's sign is a guess (point_cloud.h), and
+    // a closed surface seen from outside faces the camera where it is seen.
     const TriangleMesh& mesh = *info.mesh;
     s.normal = glm::dvec3(mesh.normals[at.prim]);
+    if (glm::dot(s.normal, at.direction) > 0.0) s.normal = -s.normal;
     s.shadingNormal = s.normal;
     if (!query.material) return;
     s.footprint = double(s.distance) * query.spread;
