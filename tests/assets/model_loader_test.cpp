@@ -178,8 +178,9 @@ TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
 TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
     TempDir dir;
     const auto file = dir / "model.obj";
-    writeText(file, "v 0 0 0\nv 1 0 0\nl 1 2\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"no triangles", "not supported"});
+    // Lines alone (no faces) are points: point_cloud_test.cpp.
+    writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\nf 1 2\n");
+    EXPECT_EQ(loadModel(file).value().pointCount(), 3u);
 
     // In flypath's words, by line, not Assimp's.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
@@ -192,7 +193,7 @@ TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n");
     expectErrorMentions(testing::modelLoadError(file), file, {"names vertex -4"});
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"3 vertices but no faces"});
+    EXPECT_EQ(loadModel(file).value().pointCount(), 3u);  // a point cloud
     writeText(file, "# nothing but a comment\n");
     expectErrorMentions(testing::modelLoadError(file), file, {"no vertices and no faces"});
 
@@ -292,7 +293,8 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     writeText(file,
               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
               "property float z\nend_header\n0 0 0\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"no faces", "point cloud"});
+    // One point: a point cloud without extent.
+    expectErrorMentions(testing::modelLoadError(file), file, {"zero extent"});
     writeText(file, "a cube\nfacet normal 0 0 1\n");
     expectErrorMentions(testing::modelLoadError(file), file, {"not a PLY file"});
 }
