@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "cli/cli_fixtures.h"
 #include "flypath/assets/image_io.h"
@@ -44,8 +45,9 @@ TEST(PointCloudCommands, StillOfXyzAndLasInBothEnvironments) {
     const PointSample sample = bunnySample();
     testing::writeText(dir / "bunny.xyz", testing::xyzText(sample, false, true));
     const auto las = writeLas(dir.path(), sample);
-    for (const auto& model : {dir / "bunny.xyz", las}) {
-        for (const std::string environment : {"studio", "underwater"}) {
+    for (const std::string environment : {"studio", "underwater"}) {
+        std::vector<long> pixels;
+        for (const auto& model : {dir / "bunny.xyz", las}) {
             const auto file = dir / (model.stem().string() + "_" + environment + ".exr");
             const CommandResult result = runFlypath(
                 {"still", "--model", model, "--environment", environment, "--camera",
@@ -53,9 +55,11 @@ TEST(PointCloudCommands, StillOfXyzAndLasInBothEnvironments) {
             ASSERT_EQ(result.exitCode, 0) << model << " " << environment << describe(result);
             const auto image = readExr(file);
             ASSERT_TRUE(image) << image.error().message;
-            // Upright (LAS by its z-up), the bunny fills a good part of the view.
-            EXPECT_GT(subjectPixels(*image), 300) << file;
+            EXPECT_GT(subjectPixels(*image), 150) << file;
+            pixels.push_back(subjectPixels(*image));
         }
+        // The LAS (z up, turned by its default --up z) shows the bunny as the XYZ (y up) does.
+        EXPECT_NEAR(double(pixels[1]) / double(pixels[0]), 1.0, 0.05) << environment;
     }
 }
 
