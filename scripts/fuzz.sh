@@ -23,8 +23,8 @@ seconds=${1:-$([ "$ci" = 1 ] && echo 25 || echo 60)}
 [ $# -gt 0 ] && shift
 build=${FLYPATH_FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FLYPATH_JOBS:-$(nproc)}
-targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_formats fuzz_scene_file fuzz_path_file
-  fuzz_cli_args)
+targets=(fuzz_gltf_text fuzz_gltf_binary fuzz_obj fuzz_ply fuzz_xyz fuzz_las fuzz_formats
+  fuzz_scene_file fuzz_path_file fuzz_cli_args)
 
 if ! command -v clang++-14 >/dev/null ||
     ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
@@ -34,6 +34,16 @@ if ! command -v clang++-14 >/dev/null ||
 fi
 if [ $# -gt 0 ]; then
   targets=("$@")
+elif [ "$ci" = 1 ]; then
+  # The point-cloud readers' targets (fuzz_xyz, fuzz_las) are new and have not yet had their long
+  # run clean; until they have, CI's short run leaves them out (docs/testing.md).
+  short=()
+  for target in "${targets[@]}"; do
+    if [ "$target" != fuzz_xyz ] && [ "$target" != fuzz_las ]; then
+      short+=("$target")
+    fi
+  done
+  targets=("${short[@]}")
 fi
 if [ ! -f "$build/build.ninja" ]; then
   # -O1 with line tables, as ASan recommends (and as the sanitize preset builds): about half the

@@ -31,6 +31,7 @@
 #include "model_format.h"
 #include "obj_reader.h"
 #include "ply_scan.h"
+#include "point_cloud.h"
 
 namespace flypath {
 namespace {
@@ -248,10 +249,6 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
             Expected<ply::Summary> summary =
                 ply::scan(bytes.data(), bytes.size(), fileLabel, options);
             if (!summary) return summary.error();
-            if (summary->faces == 0) {
-                return fail(fileLabel,
-                            "has no faces (a point cloud: flypath renders triangles only)");
-            }
             ply = std::move(summary).value();
             return {};
         }
@@ -647,6 +644,19 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         ply::Summary ply;
         if (auto s = checkBeforeImport(bytes, format, fileLabel, options, ply); !s)
             return s.error();
+        // Without faces, a PLY's vertices and an OBJ's v lines are a point cloud.
+        if ((format == ModelFormat::Ply && ply.faces == 0) ||
+            (format == ModelFormat::Obj && objTriangles(bytes) == 0)) {
+            Expected<points::Cloud> cloud =
+                format == ModelFormat::Ply
+                    ? ply::readVertices(bytes.data(), bytes.size(), fileLabel, options)
+                    : points::readObjVertices(bytes, fileLabel, options);
+            if (!cloud) return cloud.error();
+            for (std::string& warning : ply.warnings) cloud->warnings.push_back(warning);
+            bytes = {};
+            return points::toModel(std::move(cloud).value(), glm::dmat4(placement), fileLabel,
+                                   options);
+        }
         // PLY and OBJ are read by flypath itself, in this process and without copies of the
         // file; the other formats by Assimp, in a child process.
         glm::dvec3 shift = format == ModelFormat::Ply ? plyShift(ply) : glm::dvec3(0.0);

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "flypath/core/texel.h"
+#include "mesh_placement.h"
 #include "polygon_triangulation.h"
 
 namespace flypath::ply {
@@ -276,12 +278,6 @@ private:
                         summary_.hasColors = true;
                     }
                 }
-                const std::uint64_t maxVertices = 3 * options_.maxTriangles + 3;
-                if (element.count > maxVertices) {
-                    return fail(fileLabel_,
-                                "declares " + std::to_string(element.count) +
-                                    " vertices, more than 3 x the limit maxTriangles allows");
-                }
             } else if (element.name == "face") {
                 summary_.faces = element.count;
                 const bool indexed =
@@ -297,6 +293,18 @@ private:
                                                 std::to_string(options_.maxTriangles) + ")");
                 }
             }
+        }
+        // Without faces the vertices are a point cloud, under its own limit.
+        if (summary_.faces == 0 && summary_.vertices > options_.maxPoints) {
+            return fail(fileLabel_, "declares " + std::to_string(summary_.vertices) +
+                                        " vertices and no faces, more points than the limit "
+                                        "maxPoints (" +
+                                        std::to_string(options_.maxPoints) + ")");
+        }
+        const std::uint64_t maxVertices = 3 * options_.maxTriangles + 3;
+        if (summary_.faces > 0 && summary_.vertices > maxVertices) {
+            return fail(fileLabel_, "declares " + std::to_string(summary_.vertices) +
+                                        " vertices, more than 3 x the limit maxTriangles allows");
         }
         return {};
     }
@@ -681,6 +689,35 @@ Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::stri
         return status.error();
     }
     return mesh;
+}
+
+Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
+                                     const std::string& fileLabel, const GltfLoadOptions& options) {
+    Expected<Summary> summary = scan(data, size, fileLabel, options);
+    if (!summary) return summary.error();
+    // Read as a mesh less the centre of the coordinates held finer than float, then put back
+    // in double: the cloud is placed and re-centred in double (point_cloud.h).
+    glm::dvec3 min(0.0), max(0.0);
+    for (int k = 0; k < 3; ++k) {
+        if (summary->preciseMin[k] <= summary->preciseMax[k]) {
+            min[k] = summary->preciseMin[k];
+            max[k] = summary->preciseMax[k];
+        }
+    }
+    const glm::dvec3 shift = mesh::gridCentre(min, max);
+    Expected<Mesh> mesh = read(data, size, fileLabel, options, *summary, shift);
+    if (!mesh) return mesh.error();
+    points::Cloud cloud;
+    cloud.positions.reserve(mesh->positions.size());
+    for (const glm::vec3& p : mesh->positions) cloud.positions.push_back(glm::dvec3(p) + shift);
+    cloud.normals = std::move(mesh->normals);
+    // Colours are sRGB-encoded, as 8-bit vertex colours of meshes are read.
+    cloud.colors.reserve(mesh->colors.size());
+    for (const glm::vec4& c : mesh->colors) {
+        cloud.colors.emplace_back(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b), c.a);
+    }
+    cloud.warnings = std::move(summary->warnings);
+    return cloud;
 }
 
 }  // namespace flypath::ply

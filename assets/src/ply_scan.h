@@ -10,6 +10,7 @@
 
 #include "flypath/assets/gltf_loader.h"
 #include "flypath/core/expected.h"
+#include "point_cloud.h"
 
 namespace flypath::ply {
 
@@ -48,5 +49,11 @@ struct Mesh {
 Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::string& fileLabel,
                     const GltfLoadOptions& options, const Summary& summary,
                     const glm::dvec3& shift);
+
+// The vertices of a PLY without faces, a point cloud: x, y, z in double, nx, ny, nz when the file
+// has them, and red, green, blue (and alpha) as 0..1 for floats or over their integer type's
+// largest value. The file is scanned (and refused) as by scan, the limit being maxPoints.
+Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
+                                     const std::string& fileLabel, const GltfLoadOptions& options);
 
 }  // namespace flypath::ply
