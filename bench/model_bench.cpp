@@ -148,30 +148,24 @@ void BM_LoadModel(benchmark::State& state) { measureLoad(state, ModelFile::Glb);
 void BM_LoadModelPly(benchmark::State& state) { measureLoad(state, ModelFile::Ply); }
 void BM_LoadModelObj(benchmark::State& state) { measureLoad(state, ModelFile::Obj); }
 BENCHMARK(BM_LoadModel)->Arg(-1)->Apply(closedModelRuns);
+// The models of `subdivisions`, loaded once each.
+void onceEach(benchmark::internal::Benchmark* runs, std::initializer_list<int> subdivisions) {
+    runs->ArgNames({"subdivisions"})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    for (int s : subdivisions) runs->Arg(s);
+}
 // The 30.7M-triangle model (4 subdivisions, a 737 MB .glb), and 1.92M and 7.68M as binary PLY
 // and OBJ beside their .glb rows above.
-BENCHMARK(BM_LoadModel)
-    ->ArgNames({"subdivisions"})
-    ->Arg(4)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(1);
+BENCHMARK(BM_LoadModel)->Apply([](benchmark::internal::Benchmark* runs) { onceEach(runs, {4}); });
 BENCHMARK(BM_LoadModelPly)
     ->Name("BM_LoadModel/ply")
-    ->ArgNames({"subdivisions"})
-    ->Arg(2)
-    ->Arg(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(2);
+    ->Apply([](benchmark::internal::Benchmark* runs) {
+        onceEach(runs, {2, 3});
+    });
 BENCHMARK(BM_LoadModelObj)
     ->Name("BM_LoadModel/obj")
-    ->ArgNames({"subdivisions"})
-    ->Arg(2)
-    ->Arg(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(1);
+    ->Apply([](benchmark::internal::Benchmark* runs) {
+        onceEach(runs, {2, 3});
+    });
 
 // One scene at a time: the 7.7M-triangle one alone holds about a gigabyte.
 const RenderScene* loadedScene(int arg, std::string& error) {

@@ -15,22 +15,20 @@ endfunction()
 
 # Each target's body is in *_target.cpp (declared in fuzz_targets.h), which the regression
 # tests (tests/*/fuzz_regression_test.cpp) compile too; *_fuzzer.cpp is libFuzzer's entry point.
-flypath_fuzzer(fuzz_gltf_text gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_gltf_text PRIVATE FLYPATH_FUZZ_EXTENSION=".gltf")
-flypath_fuzzer(fuzz_gltf_binary gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_gltf_binary PRIVATE FLYPATH_FUZZ_EXTENSION=".glb")
-flypath_fuzzer(fuzz_obj gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_obj PRIVATE FLYPATH_FUZZ_EXTENSION=".obj")
-flypath_fuzzer(fuzz_ply gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_ply PRIVATE FLYPATH_FUZZ_EXTENSION=".ply")
+# The model loader's targets: the same body on a file named with EXTENSION.
+function(flypath_model_fuzzer name extension)
+  flypath_fuzzer(${name} gltf_fuzzer.cpp gltf_target.cpp)
+  target_compile_definitions(${name} PRIVATE FLYPATH_FUZZ_EXTENSION="${extension}")
+endfunction()
+flypath_model_fuzzer(fuzz_gltf_text .gltf)
+flypath_model_fuzzer(fuzz_gltf_binary .glb)
+flypath_model_fuzzer(fuzz_obj .obj)
+flypath_model_fuzzer(fuzz_ply .ply)
 # The point-cloud readers: XYZ/PTS text, and LAS (by its signature).
-flypath_fuzzer(fuzz_xyz gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_xyz PRIVATE FLYPATH_FUZZ_EXTENSION=".xyz")
-flypath_fuzzer(fuzz_las gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_las PRIVATE FLYPATH_FUZZ_EXTENSION=".las")
+flypath_model_fuzzer(fuzz_xyz .xyz)
+flypath_model_fuzzer(fuzz_las .las)
 # STL, FBX, COLLADA, 3DS and OFF: a name no format claims, so the content decides.
-flypath_fuzzer(fuzz_formats gltf_fuzzer.cpp gltf_target.cpp)
-target_compile_definitions(fuzz_formats PRIVATE FLYPATH_FUZZ_EXTENSION=".model")
+flypath_model_fuzzer(fuzz_formats .model)
 # Writes the compressed glTF seeds (Draco and meshopt data need their encoders).
 add_executable(fuzz_compressed_seeds compressed_seeds.cpp)
 target_link_libraries(fuzz_compressed_seeds PRIVATE flypath::warnings draco::draco

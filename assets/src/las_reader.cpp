@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <utility>
 
 #include "flypath/core/texel.h"
 #include "point_cloud.h"
@@ -38,24 +39,14 @@ struct PointLayout {
 };
 
 std::optional<PointLayout> layoutOf(int format) {
-    switch (format) {
-        case 0:
-            return PointLayout{-1, 20};
-        case 1:
-            return PointLayout{-1, 28};
-        case 2:
-            return PointLayout{20, 26};
-        case 3:
-            return PointLayout{28, 34};
-        case 6:
-            return PointLayout{-1, 30};
-        case 7:
-            return PointLayout{30, 36};
-        case 8:
-            return PointLayout{30, 38};
-        default:
-            return std::nullopt;
+    static constexpr std::pair<int, PointLayout> kLayouts[] = {
+        {0, {-1, 20}}, {1, {-1, 28}}, {2, {20, 26}}, {3, {28, 34}},
+        {6, {-1, 30}}, {7, {30, 36}}, {8, {30, 38}},
+    };
+    for (const auto& [number, layout] : kLayouts) {
+        if (number == format) return layout;
     }
+    return std::nullopt;
 }
 
 struct Header {

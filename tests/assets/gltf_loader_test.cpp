@@ -37,14 +37,6 @@ std::vector<glm::vec3> firstTriangle(const Model& model) {
 }
 
 // Every error starts with the file and names the element at fault.
-void expectErrorMentions(const std::string& message, const std::filesystem::path& file,
-                         std::initializer_list<const char*> parts) {
-    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
-    for (const char* part : parts) {
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-}
-
 TEST(GltfLoader, TrsHierarchyPlacesTheTriangleExactly) {
     TempDir dir;
     GltfBuilder builder = GltfBuilder::triangle();
@@ -301,7 +293,7 @@ TEST(GltfLoader, LargeGlbBuffersLoadLikeSmallOnes) {
         const int positionView = builder.document["accessors"][positions]["bufferView"];
         builder.document["bufferViews"][positionView]["byteLength"] = builder.bin.size();
         const auto broken = builder.writeGlb(dir / "broken.glb");
-        expectErrorMentions(
+        testing::expectErrorMentions(
             testing::gltfLoadError(broken), broken,
             {"past the end of buffer 0", ("length " + std::to_string(builder.bin.size())).c_str()});
     }
@@ -342,7 +334,7 @@ TEST(GltfLoaderValidation, AccessorPastItsBufferView) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["accessors"][0]["count"] = 4;
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(
+    testing::expectErrorMentions(
         testing::gltfLoadError(file), file,
         {"accessor 0 (POSITION of mesh 0 primitive 0)", "0..48", "bufferView 0 (length 36)"});
 }
@@ -353,7 +345,8 @@ TEST(GltfLoaderValidation, AccessorOffsetsThatOverflowAreCaught) {
     builder.document["accessors"][0]["byteOffset"] = 18446744073709551612ull;
     builder.document["accessors"][0]["count"] = 4611686018427387904ull;
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"accessor 0", "bufferView 0"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"accessor 0", "bufferView 0"});
 }
 
 TEST(GltfLoaderValidation, BufferViewPastItsBuffer) {
@@ -361,8 +354,8 @@ TEST(GltfLoaderValidation, BufferViewPastItsBuffer) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["bufferViews"][1]["byteLength"] = 400;
     const auto file = builder.writeGlb(dir / "model.glb");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"bufferView 1", "past the end of buffer 0"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"bufferView 1", "past the end of buffer 0"});
 }
 
 TEST(GltfLoaderValidation, ImageBufferViewPastItsBufferIsAnErrorNotACrash) {
@@ -372,8 +365,8 @@ TEST(GltfLoaderValidation, ImageBufferViewPastItsBufferIsAnErrorNotACrash) {
     builder.document["bufferViews"][view]["byteOffset"] = 1u << 30;
     builder.document["images"][0] = {{"bufferView", view}, {"mimeType", "image/png"}};
     const auto file = builder.writeGlb(dir / "model.glb");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"bufferView 3", "past the end of buffer 0"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"bufferView 3", "past the end of buffer 0"});
 }
 
 TEST(GltfLoaderValidation, WrongComponentTypeForAnAttribute) {
@@ -382,12 +375,13 @@ TEST(GltfLoaderValidation, WrongComponentTypeForAnAttribute) {
     builder.document["accessors"][0]["componentType"] = kUnsignedShort;
     builder.document["accessors"][0]["count"] = 3;
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"accessor 0 (POSITION of mesh 0 primitive 0)", "componentType 5123"});
+    testing::expectErrorMentions(
+        testing::gltfLoadError(file), file,
+        {"accessor 0 (POSITION of mesh 0 primitive 0)", "componentType 5123"});
 
     builder.document["accessors"][0]["componentType"] = 5124;  // INT: not in glTF 2.0
-    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
-                        {"accessor 0", "5124"});
+    testing::expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
+                                 {"accessor 0", "5124"});
 }
 
 TEST(GltfLoaderValidation, IndexPastTheVertexCount) {
@@ -396,8 +390,9 @@ TEST(GltfLoaderValidation, IndexPastTheVertexCount) {
     const std::size_t indices = builder.document["bufferViews"][1]["byteOffset"];
     builder.bin[indices + 2 * sizeof(std::uint16_t)] = 3;  // the third index, 2, becomes 3
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"accessor 1 (indices of mesh 0 primitive 0)", "index 3", "3 vertices"});
+    testing::expectErrorMentions(
+        testing::gltfLoadError(file), file,
+        {"accessor 1 (indices of mesh 0 primitive 0)", "index 3", "3 vertices"});
 }
 
 TEST(GltfLoaderValidation, NanPosition) {
@@ -407,8 +402,8 @@ TEST(GltfLoaderValidation, NanPosition) {
     const int positions = builder.addVec3({{0, 0, 0}, {1, nan, 0}, {0, 1, 0}});
     builder.setOnlyMesh({{"attributes", {{"POSITION", positions}}}});
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"accessor 0 (POSITION", "element 1", "NaN"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"accessor 0 (POSITION", "element 1", "NaN"});
 }
 
 TEST(GltfLoaderValidation, NodeCycle) {
@@ -417,11 +412,12 @@ TEST(GltfLoaderValidation, NodeCycle) {
     builder.addNode({{"children", {2}}});
     builder.addNode({{"children", {1}}, {"mesh", 0}});
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"cycle", "node"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file, {"cycle", "node"});
 
     builder.document["nodes"][1]["children"] = {1};
     builder.document["nodes"][2].erase("children");
-    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file, {"cycle", "1 -> 1"});
+    testing::expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
+                                 {"cycle", "1 -> 1"});
 }
 
 TEST(GltfLoaderValidation, NodeDepthAndCountLimits) {
@@ -434,11 +430,12 @@ TEST(GltfLoaderValidation, NodeDepthAndCountLimits) {
     const auto file = builder.writeGltf(dir / "model.gltf");
     GltfLoadOptions options;
     options.maxNodeDepth = 4;
-    expectErrorMentions(testing::gltfLoadError(file, options), file,
-                        {"node 4", "maxNodeDepth (4)"});
+    testing::expectErrorMentions(testing::gltfLoadError(file, options), file,
+                                 {"node 4", "maxNodeDepth (4)"});
     options = {};
     options.maxNodes = 5;
-    expectErrorMentions(testing::gltfLoadError(file, options), file, {"6 nodes", "maxNodes (5)"});
+    testing::expectErrorMentions(testing::gltfLoadError(file, options), file,
+                                 {"6 nodes", "maxNodes (5)"});
     EXPECT_TRUE(loadGltf(file));
 }
 
@@ -447,11 +444,12 @@ TEST(GltfLoaderValidation, SceneWithoutTriangles) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["meshes"][0]["primitives"][0]["mode"] = 0;  // POINTS
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"scene 0", "no triangles"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file, {"scene 0", "no triangles"});
 
     GltfBuilder empty;
     empty.setScene({empty.addNode(json::object())});
-    expectErrorMentions(testing::gltfLoadError(empty.writeGltf(file)), file, {"no triangles"});
+    testing::expectErrorMentions(testing::gltfLoadError(empty.writeGltf(file)), file,
+                                 {"no triangles"});
 }
 
 TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
@@ -460,8 +458,8 @@ TEST(GltfLoaderValidation, UnsupportedRequiredExtensionIsNamed) {
     builder.document["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_variants"};
     builder.document["extensionsRequired"] = {"KHR_materials_variants"};
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"KHR_materials_variants", "extensionsRequired"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"KHR_materials_variants", "extensionsRequired"});
 
     // Used, not required: material-only extensions are ignored.
     builder.document.erase("extensionsRequired");
@@ -479,7 +477,7 @@ TEST(GltfLoaderValidation, SparseAccessorsAreRejectedClearly) {
         {"indices", {{"bufferView", sparseIndices}, {"componentType", kUnsignedShort}}},
         {"values", {{"bufferView", sparseValues}}}};
     const auto file = builder.writeGltf(dir / "model.gltf");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"accessor 0", "sparse"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file, {"accessor 0", "sparse"});
 }
 
 TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
@@ -487,8 +485,8 @@ TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
     std::filesystem::create_directories(dir / "model");
     GltfBuilder builder = GltfBuilder::triangle();
     const auto file = builder.writeGltf(dir / "model" / "model.gltf", "../outside.bin");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"buffer 0", "../outside.bin", "leaves"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"buffer 0", "../outside.bin", "leaves"});
 
     GltfLoadOptions allow;
     allow.allowExternalFiles = true;
@@ -497,17 +495,19 @@ TEST(GltfLoaderValidation, UrisMayNotLeaveTheModelFolder) {
     // A symlink inside the folder that points out of it is resolved and refused too.
     std::filesystem::create_symlink(dir / "outside.bin", dir / "model" / "link.bin");
     const auto linked = builder.writeGltf(dir / "model" / "linked.gltf", "link.bin");
-    expectErrorMentions(testing::gltfLoadError(linked), linked, {"buffer 0", "link.bin", "leaves"});
+    testing::expectErrorMentions(testing::gltfLoadError(linked), linked,
+                                 {"buffer 0", "link.bin", "leaves"});
 
     const auto absolute =
         builder.writeGltf(dir / "model" / "absolute.gltf", (dir / "outside.bin").string());
-    expectErrorMentions(testing::gltfLoadError(absolute), absolute, {"buffer 0", "absolute"});
+    testing::expectErrorMentions(testing::gltfLoadError(absolute), absolute,
+                                 {"buffer 0", "absolute"});
 
     writeBytes(dir / "outside.png", pngBytes(2, 2, kTexels));
     GltfBuilder textured = texturedTriangle({{"uri", "../outside.png"}});
     const auto image = textured.writeGltf(dir / "model" / "image.gltf");
-    expectErrorMentions(testing::gltfLoadError(image), image,
-                        {"image 0", "../outside.png", "leaves", "--allow-external-files"});
+    testing::expectErrorMentions(testing::gltfLoadError(image), image,
+                                 {"image 0", "../outside.png", "leaves", "--allow-external-files"});
 }
 
 TEST(GltfLoaderValidation, RemoteUrisAreNotFetched) {
@@ -519,8 +519,9 @@ TEST(GltfLoaderValidation, RemoteUrisAreNotFetched) {
     ASSERT_NE(at, std::string::npos);
     text.replace(at, 10, "\"http://example.com/data.bin\"");
     writeText(file, text);
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"buffer 0", "http://example.com/data.bin", "remote URIs are not fetched"});
+    testing::expectErrorMentions(
+        testing::gltfLoadError(file), file,
+        {"buffer 0", "http://example.com/data.bin", "remote URIs are not fetched"});
 }
 
 TEST(GltfLoaderValidation, GltfOneIsNamedBeforeAnythingElse) {
@@ -528,21 +529,22 @@ TEST(GltfLoaderValidation, GltfOneIsNamedBeforeAnythingElse) {
     const auto file = dir / "duck.gltf";
     // As glTF 1.0 writes it: objects keyed by id where 2.0 has arrays.
     writeText(file, R"({"asset": {"version": "1.0"}, "accessors": {"a": {}}, "meshes": {}})");
-    expectErrorMentions(testing::gltfLoadError(file), file,
-                        {"is glTF 1.0; only glTF 2.0 is supported"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"is glTF 1.0; only glTF 2.0 is supported"});
     writeText(file, R"({"accessors": {"a": {}}, "scene": "s"})");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"is glTF 1.0"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file, {"is glTF 1.0"});
 }
 
 TEST(GltfLoaderValidation, MissingFiles) {
     TempDir dir;
     const auto missing = dir / "missing.glb";
-    expectErrorMentions(testing::gltfLoadError(missing), missing, {"not found"});
+    testing::expectErrorMentions(testing::gltfLoadError(missing), missing, {"not found"});
 
     GltfBuilder builder = GltfBuilder::triangle();
     const auto file = builder.writeGltf(dir / "model.gltf", "data.bin");
     std::filesystem::remove(dir / "data.bin");
-    expectErrorMentions(testing::gltfLoadError(file), file, {"buffer 0", "data.bin", "not found"});
+    testing::expectErrorMentions(testing::gltfLoadError(file), file,
+                                 {"buffer 0", "data.bin", "not found"});
 }
 
 TEST(GltfLoaderValidation, TruncatedGlb) {
@@ -552,7 +554,7 @@ TEST(GltfLoaderValidation, TruncatedGlb) {
         SCOPED_TRACE(keep);
         const auto file = dir / "model.glb";
         writeBytes(file, std::vector<unsigned char>(whole.begin(), whole.begin() + keep));
-        expectErrorMentions(testing::gltfLoadError(file), file, {"truncated .glb"});
+        testing::expectErrorMentions(testing::gltfLoadError(file), file, {"truncated .glb"});
     }
 }
 
@@ -563,15 +565,15 @@ TEST(GltfLoaderValidation, GarbageBytes) {
     for (const char* name : {"garbage.glb", "garbage.gltf"}) {
         const auto file = dir / name;
         writeBytes(file, garbage);
-        expectErrorMentions(testing::gltfLoadError(file), file, {"glTF"});
+        testing::expectErrorMentions(testing::gltfLoadError(file), file, {"glTF"});
     }
     const auto broken = dir / "broken.gltf";
     writeText(broken, "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [");
-    expectErrorMentions(testing::gltfLoadError(broken), broken, {"invalid glTF"});
+    testing::expectErrorMentions(testing::gltfLoadError(broken), broken, {"invalid glTF"});
     const auto deep = dir / "deep.gltf";
     writeText(deep, "{\"asset\":{\"version\":\"2.0\"},\"extras\":" + std::string(100000, '[') +
                         std::string(100000, ']') + "}");
-    expectErrorMentions(testing::gltfLoadError(deep), deep, {"nests deeper"});
+    testing::expectErrorMentions(testing::gltfLoadError(deep), deep, {"nests deeper"});
 }
 
 TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
@@ -580,14 +582,15 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
     const auto file = builder.writeGlb(dir / "model.glb");
     GltfLoadOptions options;
     options.maxFileBytes = 100;
-    expectErrorMentions(testing::gltfLoadError(file, options), file, {"maxFileBytes (100)"});
+    testing::expectErrorMentions(testing::gltfLoadError(file, options), file,
+                                 {"maxFileBytes (100)"});
 
     // Two nodes instance the same one-triangle mesh: two triangles in the scene.
     builder.setScene({0, builder.addNode({{"mesh", 0}})});
     builder.writeGlb(file);
     options = {};
     options.maxTriangles = 1;
-    expectErrorMentions(testing::gltfLoadError(file, options), file, {"maxTriangles"});
+    testing::expectErrorMentions(testing::gltfLoadError(file, options), file, {"maxTriangles"});
     options.maxTriangles = 2;
     EXPECT_TRUE(loadGltf(file, options));
 
@@ -596,8 +599,8 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
     const auto image = textured.writeGltf(dir / "textured.gltf");
     options = {};
     options.maxTextureDimension = 1;
-    expectErrorMentions(testing::gltfLoadError(image, options), image,
-                        {"image 0", "maxTextureDimension (1)"});
+    testing::expectErrorMentions(testing::gltfLoadError(image, options), image,
+                                 {"image 0", "maxTextureDimension (1)"});
 
     // A PNG too large for the decoder even to give its size (60000x60000 RGBA is 14 GB) meets
     // the same limit, not a "could not be decoded" warning.
@@ -607,8 +610,8 @@ TEST(GltfLoaderValidation, FileSizeTriangleAndTextureLimits) {
         huge.push_back(byte);  // 60000 x 60000, 8-bit RGBA, then a CRC nothing checks
     }
     textured.document["images"][0]["uri"] = "data:image/png;base64," + base64(huge);
-    expectErrorMentions(testing::gltfLoadError(textured.writeGltf(image)), image,
-                        {"image 0 is 60000x60000", "maxTextureDimension (16384)"});
+    testing::expectErrorMentions(testing::gltfLoadError(textured.writeGltf(image)), image,
+                                 {"image 0 is 60000x60000", "maxTextureDimension (16384)"});
 }
 
 // ---- Material mistakes load, with a warning. ----
@@ -697,7 +700,7 @@ TEST(GltfLoaderValidation, ABadDataUriIsNamedWithThePositionNotRepeated) {
     const auto file = builder.writeGltf(dir / "model.gltf");
     const std::string message = testing::gltfLoadError(file);
     const std::string where = "'!' at character " + std::to_string(bad);
-    expectErrorMentions(message, file, {"buffer 1 uri", where.c_str(), "not base64"});
+    testing::expectErrorMentions(message, file, {"buffer 1 uri", where.c_str(), "not base64"});
     EXPECT_LT(message.size(), 300u) << message.substr(0, 300);
 
     uri[bad] = 'A';
@@ -705,8 +708,8 @@ TEST(GltfLoaderValidation, ABadDataUriIsNamedWithThePositionNotRepeated) {
     uri.pop_back();
     uri.pop_back();  // cut short: a length no bytes encode to
     builder.extraBuffers.back()["uri"] = uri;
-    expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
-                        {"buffer 1 uri", "cut short"});
+    testing::expectErrorMentions(testing::gltfLoadError(builder.writeGltf(file)), file,
+                                 {"buffer 1 uri", "cut short"});
 }
 
 TEST(GltfLoaderMaterials, OneFileIsOneTextureAndAllTexturesMeetOneBudget) {
@@ -727,9 +730,9 @@ TEST(GltfLoaderMaterials, OneFileIsOneTextureAndAllTexturesMeetOneBudget) {
     // 2x2 texels take 21 bytes with their mip levels: a budget of 20 refuses the first image.
     GltfLoadOptions options;
     options.maxTextureBytes = 20;
-    expectErrorMentions(testing::gltfLoadError(file, options), file,
-                        {"image 0 (\"texels.png\") (2x2, 1 MB with its mip levels)",
-                         "more than the limit maxTextureBytes"});
+    testing::expectErrorMentions(testing::gltfLoadError(file, options), file,
+                                 {"image 0 (\"texels.png\") (2x2, 1 MB with its mip levels)",
+                                  "more than the limit maxTextureBytes"});
 }
 
 }  // namespace

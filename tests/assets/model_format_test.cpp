@@ -17,14 +17,6 @@ namespace {
 using namespace flypath::testing;
 namespace fs = std::filesystem;
 
-void expectMentions(const std::string& message, const fs::path& file,
-                    std::initializer_list<std::string> parts) {
-    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
-    for (const std::string& part : parts) {
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-}
-
 struct Sample {
     const char* name;  // the file's name as its program writes it
     ModelFormat format;
@@ -103,44 +95,49 @@ TEST(ModelFormat, StlAndOffCountsAreCheckedBeforeAssimpReadsThem) {
     truncated[80] = char(0xE8);  // 1000 triangles
     truncated[81] = char(0x03);
     writeModelBytes(stl, truncated);
-    expectMentions(testing::modelLoadError(stl), stl,
-                   {"not a valid STL file", "says 1000 triangles", "50084 bytes", "has 134"});
+    testing::expectErrorMentions(
+        testing::modelLoadError(stl), stl,
+        {"not a valid STL file", "says 1000 triangles", "50084 bytes", "has 134"});
     GltfLoadOptions options;
     options.maxTriangles = 999;
-    expectMentions(testing::modelLoadError(stl, options), stl, {"maxTriangles (999)"});
+    testing::expectErrorMentions(testing::modelLoadError(stl, options), stl,
+                                 {"maxTriangles (999)"});
 
     writeModelBytes(stl, asciiStlTriangle() + asciiStlTriangle());
     options.maxTriangles = 1;
-    expectMentions(testing::modelLoadError(stl, options), stl, {"maxTriangles (1)"});
+    testing::expectErrorMentions(testing::modelLoadError(stl, options), stl, {"maxTriangles (1)"});
     writeModelBytes(stl, "solid");
-    expectMentions(testing::modelLoadError(stl), stl, {"not a valid STL file"});
+    testing::expectErrorMentions(testing::modelLoadError(stl), stl, {"not a valid STL file"});
 
     const fs::path off = dir / "mesh.off";
     writeModelBytes(off, "OFF\n3000000 1 0\n0 0 0\n");
-    expectMentions(testing::modelLoadError(off), off,
-                   {"not a valid OFF file", "3000000 vertices and 1 faces", "can hold"});
+    testing::expectErrorMentions(
+        testing::modelLoadError(off), off,
+        {"not a valid OFF file", "3000000 vertices and 1 faces", "can hold"});
     writeModelBytes(off, offTriangle());
     options.maxTriangles = 0;
-    expectMentions(testing::modelLoadError(off, options), off, {"maxTriangles (0)"});
+    testing::expectErrorMentions(testing::modelLoadError(off, options), off, {"maxTriangles (0)"});
 
     const fs::path fbx = dir / "model.fbx";
     writeModelBytes(fbx, fbxTriangle());
     options = {};
     options.maxFileBytes = 100;
-    expectMentions(testing::modelLoadError(fbx, options), fbx, {"maxFileBytes (100)"});
+    testing::expectErrorMentions(testing::modelLoadError(fbx, options), fbx,
+                                 {"maxFileBytes (100)"});
     writeModelBytes(fbx, "");
-    expectMentions(testing::modelLoadError(fbx), fbx, {"is empty"});
+    testing::expectErrorMentions(testing::modelLoadError(fbx), fbx, {"is empty"});
     // Connections in a cycle (Assimp followed them until its stack ran out): a model its own
     // parent, and two models each the other's.
     std::string cyclic = fbxTriangle();
     cyclic.replace(cyclic.find("\"OO\",2000,0"), 13, "\"OO\",2000,2000");
     writeModelBytes(fbx, cyclic);
-    expectMentions(testing::modelLoadError(fbx), fbx,
-                   {"connections form a cycle", "object 2000 is connected under 2000"});
+    testing::expectErrorMentions(
+        testing::modelLoadError(fbx), fbx,
+        {"connections form a cycle", "object 2000 is connected under 2000"});
     cyclic = fbxTriangle();
     cyclic.replace(cyclic.find("\"OO\",2000,0"), 13, "\"OO\",2000,1000");
     writeModelBytes(fbx, cyclic);
-    expectMentions(testing::modelLoadError(fbx), fbx, {"connections form a cycle"});
+    testing::expectErrorMentions(testing::modelLoadError(fbx), fbx, {"connections form a cycle"});
 
     // COLLADA data arrays shorter than their accessors read (Assimp read past them, or through a
     // null pointer for an array of count 0): refused before import. Comments are not data.
@@ -151,17 +148,18 @@ TEST(ModelFormat, StlAndOffCountsAreCheckedBeforeAssimpReadsThem) {
         return text;
     };
     writeModelBytes(dae, collada("count=\"9\"", "count=\"0z\""));
-    expectMentions(testing::modelLoadError(dae), dae,
-                   {"<float_array> has count \"0z\", which is not a whole number",
-                    "not a valid COLLADA file"});
+    testing::expectErrorMentions(testing::modelLoadError(dae), dae,
+                                 {"<float_array> has count \"0z\", which is not a whole number",
+                                  "not a valid COLLADA file"});
     writeModelBytes(dae, collada("count=\"9\"", "count=\"4\""));
-    expectMentions(
+    testing::expectErrorMentions(
         testing::modelLoadError(dae), dae,
         {"an accessor reads 9 values of array \"pa\"", "3 items of stride 3", "which holds 4"});
     writeModelBytes(dae,
                     collada("<accessor source=\"#pa\" count=\"3\" stride=\"3\">",
                             "<accessor source=\"#pa\" count=\"3\" stride=\"3\" offset=\"1\">"));
-    expectMentions(testing::modelLoadError(dae), dae, {"reads 10 values", "offset 1"});
+    testing::expectErrorMentions(testing::modelLoadError(dae), dae,
+                                 {"reads 10 values", "offset 1"});
     writeModelBytes(dae,
                     collada("<library_geometries>",
                             "<!-- <float_array id=\"pa\" count=\"x\"/> -->\n<library_geometries>"));
@@ -207,7 +205,7 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
         writeModelBytes(file, c.bytes);
         EXPECT_FALSE(modelFormatOf(file)) << c.name;
         const std::string message = testing::modelLoadError(file);
-        expectMentions(message, file, {});
+        testing::expectErrorMentions(message, file, {});
         for (const std::string& part : c.parts) {
             EXPECT_NE(message.find(part), std::string::npos)
                 << "'" << part << "' not in: " << message;
@@ -218,8 +216,8 @@ TEST(ModelFormat, OtherFormatsAreRefusedWithHowToConvertThem) {
 TEST(ModelFormat, ADirectoryIsNotAModel) {
     TempDir dir;
     fs::create_directory(dir / "model.glb");
-    expectMentions(testing::modelLoadError(dir / "model.glb"), dir / "model.glb",
-                   {"is a directory"});
+    testing::expectErrorMentions(testing::modelLoadError(dir / "model.glb"), dir / "model.glb",
+                                 {"is a directory"});
 }
 
 }  // namespace

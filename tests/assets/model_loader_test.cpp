@@ -23,14 +23,6 @@ namespace {
 using namespace flypath::testing;
 namespace fs = std::filesystem;
 
-void expectErrorMentions(const std::string& message, const fs::path& file,
-                         std::initializer_list<const char*> parts) {
-    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
-    for (const char* part : parts) {
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-}
-
 // The grid as OBJ text: v, vt (v up, as OBJ has it), vn, and faces v/vt/vn.
 std::string objText(const TestMesh& mesh, const std::string& header = "",
                     const std::string& material = "") {
@@ -168,8 +160,8 @@ TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
     writeText(dir / "outside.mtl", "newmtl m\nKd 1 0 0\n");
     const auto escape = dir / "model" / "escape.obj";
     writeText(escape, "mtllib ../outside.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    expectErrorMentions(testing::modelLoadError(escape), escape,
-                        {"../outside.mtl", "leaves the model's folder"});
+    testing::expectErrorMentions(testing::modelLoadError(escape), escape,
+                                 {"../outside.mtl", "leaves the model's folder"});
     GltfLoadOptions allow;
     allow.allowExternalFiles = true;
     Expected<Model> allowed = loadModel(escape, allow);
@@ -181,8 +173,8 @@ TEST(ObjLoader, TheSandboxAppliesToTheMtlAndTextures) {
     const auto texture = dir / "model" / "texture.obj";
     writeText(texture,
               "mtllib tex.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n");
-    expectErrorMentions(testing::modelLoadError(texture), texture,
-                        {"texture", "../outside.png", "leaves"});
+    testing::expectErrorMentions(testing::modelLoadError(texture), texture,
+                                 {"texture", "../outside.png", "leaves"});
     EXPECT_TRUE(loadModel(texture, allow));
 
     // Missing MTL and texture files: warnings, and the model loads.
@@ -203,29 +195,31 @@ TEST(ObjLoader, BrokenFilesAndLimitsAreErrorsNamingTheFile) {
 
     // In flypath's words, by line, not Assimp's.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    expectErrorMentions(
+    testing::expectErrorMentions(
         testing::modelLoadError(file), file,
         {"line 4: face corner \"9\" names vertex 9, but 3 vertices come before it"});
     writeText(file, "v 0 0 0\nv 1 0 0\n# a comment\nf 1 2 x/1\n");
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"line 4: face corner \"x/1\" is not a vertex number"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"line 4: face corner \"x/1\" is not a vertex number"});
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"names vertex -4"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"names vertex -4"});
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
     EXPECT_EQ(loadModel(file).value().pointCount(), 3u);  // a point cloud
     writeText(file, "# nothing but a comment\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"no vertices and no faces"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"no vertices and no faces"});
 
     writeText(file, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n");
     GltfLoadOptions options;
     options.maxTriangles = 1;
-    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxTriangles (1)"});
+    testing::expectErrorMentions(testing::modelLoadError(file, options), file,
+                                 {"maxTriangles (1)"});
     options = {};
     options.maxFileBytes = 10;
-    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxFileBytes (10)"});
+    testing::expectErrorMentions(testing::modelLoadError(file, options), file,
+                                 {"maxFileBytes (10)"});
 
-    expectErrorMentions(testing::modelLoadError(dir / "absent.obj"), dir / "absent.obj",
-                        {"not found"});
+    testing::expectErrorMentions(testing::modelLoadError(dir / "absent.obj"), dir / "absent.obj",
+                                 {"not found"});
 }
 
 TEST(PlyLoader, AsciiAndBinaryLoadWithVertexColours) {
@@ -268,14 +262,15 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     const std::int32_t huge = 1 << 30;
     std::memcpy(&bytes[firstFace], &huge, 4);
     writeBytes(file, bytes);
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"face row 0", "vertex_indices", "1073741824"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"face row 0", "vertex_indices", "1073741824"});
 
     // More vertices declared than follow.
     std::string ascii = plyAscii(mesh);
     ascii.replace(ascii.find("element vertex 9"), 16, "element vertex 90000");
     writeText(file, ascii);
-    expectErrorMentions(testing::modelLoadError(file), file, {"element vertex", "ends early"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"element vertex", "ends early"});
 
     // Values Assimp would give up on half-way, and face indices past the vertices.
     ascii = plyAscii(mesh);
@@ -283,39 +278,40 @@ TEST(PlyLoader, CountsAreCheckedAgainstTheFileBeforeAssimpReadsIt) {
     ASSERT_NE(asciiHeader, std::string::npos);
     ascii[asciiHeader + 11] = '\x17';
     writeText(file, ascii);
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"element vertex row 0 property x", "not a number"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"element vertex row 0 property x", "not a number"});
     ascii = plyAscii(mesh);
     ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n3 0 1 99");
     writeText(file, ascii);
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"face row 0", "vertex 99", "9 vertices"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"face row 0", "vertex 99", "9 vertices"});
     ascii = plyAscii(mesh);
     ascii.replace(ascii.find("\n3 0 1 4"), 8, "\n0");
     writeText(file, ascii);
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"face row 0", "0 vertex indices", "at least 3"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"face row 0", "0 vertex indices", "at least 3"});
     bytes = plyBinary(mesh);
     const std::uint32_t past = 9;
     std::memcpy(&bytes[bytes.size() - 4], &past, 4);
     writeBytes(file, bytes);
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"face row 7", "vertex 9", "9 vertices"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"face row 7", "vertex 9", "9 vertices"});
 
     // The limits.
     writeText(file, plyAscii(mesh));
     GltfLoadOptions options;
     options.maxTriangles = 7;
-    expectErrorMentions(testing::modelLoadError(file, options), file, {"maxTriangles (7)"});
+    testing::expectErrorMentions(testing::modelLoadError(file, options), file,
+                                 {"maxTriangles (7)"});
 
     // Points only, and not a PLY at all.
     writeText(file,
               "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
               "property float z\nend_header\n0 0 0\n");
     // One point: a point cloud without extent.
-    expectErrorMentions(testing::modelLoadError(file), file, {"zero extent"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"zero extent"});
     writeText(file, "a cube\nfacet normal 0 0 1\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"not a PLY file"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"not a PLY file"});
 }
 
 TEST(PlyLoader, HeaderLinesOutsideTheGrammarAreWarningsAsAssimpReadsThem) {
@@ -337,7 +333,7 @@ TEST(PlyLoader, HeaderLinesOutsideTheGrammarAreWarningsAsAssimpReadsThem) {
     EXPECT_NE(model->warnings[0].find("ignored"), std::string::npos) << model->warnings[0];
     // Truncated data after such a header stays an error.
     writeText(file, text.substr(0, text.size() - 20));
-    expectErrorMentions(testing::modelLoadError(file), file, {"PLY element face row"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"PLY element face row"});
 }
 
 // For the file's vertices as the test wrote them: how far the farthest loaded vertex, put back
@@ -429,13 +425,14 @@ TEST(ModelLoader, AModelOfZeroExtentIsAnError) {
     TempDir dir;
     const auto point = dir / "point.obj";
     writeText(point, "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n");
-    expectErrorMentions(testing::modelLoadError(point), point, {"the model has zero extent"});
+    testing::expectErrorMentions(testing::modelLoadError(point), point,
+                                 {"the model has zero extent"});
     // A node scale of 0 collapses any mesh to its node's origin.
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["nodes"][0]["scale"] = {0.0, 0.0, 0.0};
     const auto scaled = builder.writeGlb(dir / "scaled.glb");
-    expectErrorMentions(testing::modelLoadError(scaled), scaled,
-                        {"the model has zero extent", "scale of 0"});
+    testing::expectErrorMentions(testing::modelLoadError(scaled), scaled,
+                                 {"the model has zero extent", "scale of 0"});
 }
 
 TEST(ModelLoader, AModelTooSmallToRenderIsAnError) {
@@ -444,8 +441,8 @@ TEST(ModelLoader, AModelTooSmallToRenderIsAnError) {
     GltfBuilder builder = GltfBuilder::triangle();
     builder.document["nodes"][0]["scale"] = {1e-40, 1e-40, 1e-40};
     const auto tiny = builder.writeGlb(dir / "tiny.glb");
-    expectErrorMentions(testing::modelLoadError(tiny), tiny,
-                        {"units across, too small to render", "subject.scale"});
+    testing::expectErrorMentions(testing::modelLoadError(tiny), tiny,
+                                 {"units across, too small to render", "subject.scale"});
     // A micrometre in metres is far above the limit.
     builder.document["nodes"][0]["scale"] = {1e-6, 1e-6, 1e-6};
     EXPECT_TRUE(loadModel(builder.writeGlb(dir / "micro.glb")).ok());
@@ -456,8 +453,8 @@ TEST(ModelLoader, AModelOfZeroAreaTrianglesOnlyIsAnError) {
     const auto file = dir / "model.obj";
     // One with a repeated corner and one with collinear corners.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n");
-    expectErrorMentions(testing::modelLoadError(file), file,
-                        {"all its 2 triangles have zero area", "nothing to render"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file,
+                                 {"all its 2 triangles have zero area", "nothing to render"});
     // One triangle of some area is enough; the others cover no pixel and stay.
     writeText(file, "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\nf 1 2 4\n");
     Expected<Model> model = loadModel(file);
@@ -469,7 +466,7 @@ TEST(ModelLoader, ANanVertexIsNamed) {
     TempDir dir;
     const auto file = dir / "model.obj";
     writeText(file, "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-    expectErrorMentions(testing::modelLoadError(file), file, {"vertex 1 is NaN"});
+    testing::expectErrorMentions(testing::modelLoadError(file), file, {"vertex 1 is NaN"});
 }
 
 TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
@@ -482,7 +479,7 @@ TEST(ModelLoader, GltfIsRecognisedByContentAndOtherFilesByExtension) {
 
     const auto unknown = dir / "model.xyzw";
     writeText(unknown, "a cube\n");
-    expectErrorMentions(testing::modelLoadError(unknown), unknown, {"glTF", "OBJ", "PLY"});
+    testing::expectErrorMentions(testing::modelLoadError(unknown), unknown, {"glTF", "OBJ", "PLY"});
 }
 
 }  // namespace

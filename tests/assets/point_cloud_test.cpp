@@ -21,14 +21,6 @@ namespace {
 using namespace flypath::testing;
 namespace fs = std::filesystem;
 
-void expectMentions(const std::string& message, const fs::path& file,
-                    std::initializer_list<const char*> parts) {
-    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
-    for (const char* part : parts) {
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-}
-
 // A 20 x 20 grid of points 0.1 apart on the plane y = 0, colours by column.
 PointSample planeSample() {
     PointSample sample;
@@ -85,18 +77,29 @@ Model loaded(const fs::path& file, const GltfLoadOptions& options = {}) {
     return model ? std::move(model).value() : Model{};
 }
 
-TEST(PointCloud, XyzWithAndWithoutNormalsAndColours) {
-    TempDir dir;
-    const PointSample sample = planeSample();
+// The plane written by `write` as each variant (with and without normals, with and without
+// colours) to STEM + variant + EXTENSION, and loaded back.
+template <class Write>
+void expectEachVariantLoads(const fs::path& stem, const std::string& extension,
+                            const Write& write) {
     for (const bool normals : {false, true}) {
         for (const bool colors : {false, true}) {
             const fs::path file =
-                dir / ("plane" + std::to_string(normals) + std::to_string(colors) + ".xyz");
-            writeText(file, xyzText(sample, normals, colors));
+                stem.string() + std::to_string(normals) + std::to_string(colors) + extension;
+            write(file, normals, colors);
             SCOPED_TRACE(file.string());
             expectPlane(loaded(file), colors);
         }
     }
+}
+
+TEST(PointCloud, XyzWithAndWithoutNormalsAndColours) {
+    TempDir dir;
+    const PointSample sample = planeSample();
+    expectEachVariantLoads(dir / "plane", ".xyz",
+                           [&](const fs::path& file, bool normals, bool colors) {
+                               writeText(file, xyzText(sample, normals, colors));
+                           });
 }
 
 TEST(PointCloud, XyzSeparatorsCommentsAndColumnRules) {
@@ -138,29 +141,25 @@ TEST(PointCloud, BadTextLinesNameTheLine) {
     TempDir dir;
     const fs::path file = dir / "bad.xyz";
     writeText(file, "0 0 0\n1 0 0\n1 x 0\n");
-    expectMentions(modelLoadError(file), file, {"line 3", "\"x\" is not a number"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"line 3", "\"x\" is not a number"});
     writeText(file, "0 0 0\n1 0 0\n1 0\n");
-    expectMentions(modelLoadError(file), file, {"line 3", "2 values", "first point has 3"});
+    testing::expectErrorMentions(modelLoadError(file), file,
+                                 {"line 3", "2 values", "first point has 3"});
     writeText(file, "0 0 0 1 1\n");
-    expectMentions(modelLoadError(file), file, {"line 1", "5 values"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"line 1", "5 values"});
     writeText(file, "# only a comment\n");
-    expectMentions(modelLoadError(file), file, {"no point lines"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"no point lines"});
     writeText(file, "0 0 0\n0 0 0\n");
-    expectMentions(modelLoadError(file), file, {"zero extent"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"zero extent"});
 }
 
 TEST(PointCloud, PlyWithoutFacesWithAndWithoutNormalsAndColours) {
     TempDir dir;
     const PointSample sample = planeSample();
-    for (const bool normals : {false, true}) {
-        for (const bool colors : {false, true}) {
-            const fs::path file =
-                dir / ("plane" + std::to_string(normals) + std::to_string(colors) + ".ply");
-            writeBytes(file, plyPoints(sample, normals, colors));
-            SCOPED_TRACE(file.string());
-            expectPlane(loaded(file), colors);
-        }
-    }
+    expectEachVariantLoads(dir / "plane", ".ply",
+                           [&](const fs::path& file, bool normals, bool colors) {
+                               writeBytes(file, plyPoints(sample, normals, colors));
+                           });
     // ASCII, with float colours.
     const fs::path file = dir / "ascii.ply";
     writeText(file,
@@ -194,7 +193,8 @@ TEST(PointCloud, ObjWithOnlyVertexLines) {
     writeText(file, "v 0 0 0\nv 1 0 0\nl 1 2\n");
     EXPECT_EQ(onlyCloud(loaded(file)).positions.size(), 2u);
     writeText(file, "v 0 0 0\nv 1 zero 0\n");
-    expectMentions(modelLoadError(file), file, {"line 2", "\"zero\" is not a number"});
+    testing::expectErrorMentions(modelLoadError(file), file,
+                                 {"line 2", "\"zero\" is not a number"});
 }
 
 TEST(PointCloud, LasVersionsAndPointFormatsWithAndWithoutColours) {
@@ -255,9 +255,9 @@ TEST(PointCloud, LazIsRefusedWithHowToDecompressIt) {
     bytes[104] = char(3 | 0x80);  // LASzip's compressed-records bit
     const fs::path file = dir / "survey.laz";
     writeBytes(file, bytes);
-    expectMentions(modelLoadError(file), file,
-                   {"compressed LAS file (LAZ)", "laszip -i in.laz -o out.las",
-                    "pdal translate in.laz out.las"});
+    testing::expectErrorMentions(modelLoadError(file), file,
+                                 {"compressed LAS file (LAZ)", "laszip -i in.laz -o out.las",
+                                  "pdal translate in.laz out.las"});
 }
 
 TEST(PointCloud, BrokenLasNamesTheRecordOrTheField) {
@@ -268,25 +268,26 @@ TEST(PointCloud, BrokenLasNamesTheRecordOrTheField) {
     const fs::path file = dir / "broken.las";
     // Cut in the middle of record 250.
     writeBytes(file, bytes.substr(0, 227 + 28 * 250 + 10));
-    expectMentions(modelLoadError(file), file, {"LAS point record 250 of 400 is missing"});
+    testing::expectErrorMentions(modelLoadError(file), file,
+                                 {"LAS point record 250 of 400 is missing"});
     writeBytes(file, bytes.substr(0, 100));
-    expectMentions(modelLoadError(file), file, {"not a valid LAS file", "100 bytes"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"not a valid LAS file", "100 bytes"});
     std::string wrong = bytes;
     wrong[104] = 4;  // waveform records
     writeBytes(file, wrong);
-    expectMentions(modelLoadError(file), file, {"LAS point format 4", "0-3 and 6-8"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"LAS point format 4", "0-3 and 6-8"});
     wrong = bytes;
     wrong[105] = 20;  // records shorter than format 1's
     writeBytes(file, wrong);
-    expectMentions(modelLoadError(file), file, {"records of 20 bytes", "needs 28"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"records of 20 bytes", "needs 28"});
     wrong = bytes;
     wrong[25] = 9;
     writeBytes(file, wrong);
-    expectMentions(modelLoadError(file), file, {"LAS version 1.9"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"LAS version 1.9"});
     wrong = bytes;
     std::memset(&wrong[131], 0, 8);  // x scale 0
     writeBytes(file, wrong);
-    expectMentions(modelLoadError(file), file, {"x scale or offset"});
+    testing::expectErrorMentions(modelLoadError(file), file, {"x scale or offset"});
 }
 
 TEST(PointCloud, TheMaxPointsLimitHoldsForEveryFormat) {
@@ -302,8 +303,8 @@ TEST(PointCloud, TheMaxPointsLimitHoldsForEveryFormat) {
         obj += "v " + std::to_string(p.x) + " 0 " + std::to_string(p.z) + "\n";
     writeText(dir / "plane.obj", obj);
     for (const char* name : {"plane.xyz", "plane.ply", "plane.las", "plane.obj"}) {
-        expectMentions(modelLoadError(dir / name, options), dir / name,
-                       {"than the limit maxPoints (399)"});
+        testing::expectErrorMentions(modelLoadError(dir / name, options), dir / name,
+                                     {"than the limit maxPoints (399)"});
     }
     options.maxPoints = 400;
     for (const char* name : {"plane.xyz", "plane.ply", "plane.las", "plane.obj"}) {

@@ -94,6 +94,16 @@ inline std::string describe(const CommandResult& result) {
            "\nstderr: " + result.err;
 }
 
+// A scene around `model` (placed on the ground, in the studio) that plans and renders in a
+// moment: 4 nodes, 80x60 evaluations, a second of 64x36 frames at 5 fps.
+inline nlohmann::json tinySceneFor(const std::filesystem::path& model) {
+    return {{"subject", {{"model", model.string()}, {"place_on_ground", true}}},
+            {"environment", "studio"},
+            {"planner", {{"nodes", 4}, {"root_candidates", 20}, {"seed", 7}}},
+            {"evaluation", {{"size", {80, 60}}}},
+            {"render", {{"size", {64, 36}}, {"fps", 5.0}, {"seconds", 1.0}, {"spp", 1}}}};
+}
+
 // Plans `scene` into `folder`/path.json with `options`: the path.json, or (with a test
 // failure) an empty path when the plan failed.
 inline std::filesystem::path planInto(const std::filesystem::path& scene,

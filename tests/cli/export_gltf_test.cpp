@@ -126,12 +126,7 @@ TEST_F(ExportGltfCommand, ModelFramePutsTheCameraAtTheOriginPlusItsPosition) {
     const testing::StatueMesh statue = testing::statueMesh();
     const auto model = out / "statue.ply";
     testing::writeStatuePly(model, statue, testing::filePositions(statue, testing::kUtmOffset));
-    const nlohmann::json scene = {
-        {"subject", {{"model", model.string()}, {"place_on_ground", true}}},
-        {"environment", "studio"},
-        {"planner", {{"nodes", 4}, {"root_candidates", 20}, {"seed", 7}}},
-        {"evaluation", {{"size", {80, 60}}}},
-        {"render", {{"size", {64, 36}}, {"fps", 5.0}, {"seconds", 1.0}, {"spp", 1}}}};
+    const nlohmann::json scene = tinySceneFor(model);
     writeText(out / "statue.json", scene.dump());
     const auto planned = planInto(out / "statue.json", out.path());
     ASSERT_FALSE(planned.empty());

@@ -66,12 +66,7 @@ TEST(PointCloudCommands, StillOfXyzAndLasInBothEnvironments) {
 TEST(PointCloudCommands, PlanRenderShardsAndExportWithTheModelAsPoints) {
     TempDir dir;
     const auto las = writeLas(dir.path(), bunnySample());
-    const nlohmann::json scene = {
-        {"subject", {{"model", las.string()}, {"place_on_ground", true}}},
-        {"environment", "studio"},
-        {"planner", {{"nodes", 4}, {"root_candidates", 20}, {"seed", 7}}},
-        {"evaluation", {{"size", {80, 60}}}},
-        {"render", {{"size", {64, 36}}, {"fps", 5.0}, {"seconds", 1.0}, {"spp", 1}}}};
+    const nlohmann::json scene = tinySceneFor(las);
     testing::writeText(dir / "survey.json", scene.dump());
     const auto planned = planInto(dir / "survey.json", dir.path());
     ASSERT_FALSE(planned.empty());

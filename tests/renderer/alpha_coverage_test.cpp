@@ -7,6 +7,8 @@
 
 #include "embree_handles.h"
 #include "embree_scene.h"
+#include "support/embree_mesh.h"
+#include "support/test_meshes.h"
 
 namespace flypath {
 namespace {
@@ -14,20 +16,9 @@ namespace {
 // A 4 x 4 quad at z = 0 over x, y in [0, 4], uv = (x, y) / 4, under a material of `mode`.
 Model quadModel(AlphaMode mode, float factorAlpha) {
     Model model;
-    TriangleMesh mesh;
-    mesh.positions = {{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}};
-    mesh.normals.assign(4, {0, 0, 1});
-    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
-    mesh.material = 0;
-    model.meshes.push_back(mesh);
-    Texture checker;  // red texels, alpha 255 where (column + row) is even, 0 where odd
-    checker.width = checker.height = 2;
-    for (int i = 0; i < 4; ++i) {
-        for (int value : {200, 0, 0, (i % 2 + i / 2) % 2 == 0 ? 255 : 0})
-            checker.rgba.push_back(std::uint8_t(value));
-    }
-    model.textures.push_back(checker);
+    model.meshes.push_back(testing::texturedQuad({{{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}}},
+                                                 {0, 0, 1}, {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}}, 0));
+    model.textures.push_back(testing::alphaChecker(2, 200, 0, 0));
     Material material;
     material.alphaMode = mode;
     material.baseColorFactor.a = factorAlpha;
@@ -45,19 +36,7 @@ public:
           device_(rtcNewDevice("verbose=0")),
           scene_(rtcNewScene(device_.get())) {
         const TriangleMesh& mesh = model_.meshes[0];
-        RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(
-            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                    3 * sizeof(float), mesh.positions.size()));
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.positions[i][k];
-        }
-        auto* indices = static_cast<unsigned*>(
-            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                    3 * sizeof(unsigned), mesh.triangles.size()));
-        for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-            for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
-        }
+        RTCGeometry g = testing::newTriangleGeometry(device_.get(), mesh);
         if (coverage_) setAlphaFilter(g, *coverage_);
         rtcCommitGeometry(g);
         rtcAttachGeometry(scene_.get(), g);

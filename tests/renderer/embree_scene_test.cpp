@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "embree_handles.h"
+#include "support/embree_mesh.h"
 
 namespace flypath {
 namespace {
@@ -15,19 +16,7 @@ public:
     explicit TestScene(const TriangleMesh& mesh)
         : device_(rtcNewDevice("verbose=0")), scene_(rtcNewScene(device_.get())) {
         if (!mesh.triangles.empty()) {
-            RTCGeometry g = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
-            auto* vertices = static_cast<float*>(
-                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                        3 * sizeof(float), mesh.positions.size()));
-            for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-                for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.positions[i][k];
-            }
-            auto* indices = static_cast<unsigned*>(
-                rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                        3 * sizeof(unsigned), mesh.triangles.size()));
-            for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-                for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
-            }
+            RTCGeometry g = testing::newTriangleGeometry(device_.get(), mesh);
             rtcCommitGeometry(g);
             rtcAttachGeometry(scene_.get(), g);
             rtcReleaseGeometry(g);

@@ -15,6 +15,7 @@
 #include "flypath/renderer/render_scene.h"
 #include "support/legibility.h"
 #include "support/render_support.h"
+#include "support/test_meshes.h"
 
 namespace flypath {
 namespace {
@@ -278,20 +279,9 @@ TEST(StudioLook, AMetalsHighlightTakesItsBaseColour) {
 // whose alpha is 255 and 0 in turn, as MASK or opaque.
 std::size_t plateCoverage(AlphaMode mode) {
     Model model;
-    TriangleMesh plate;
-    plate.positions = {{-5, 0, 0}, {5, 0, 0}, {5, 10, 0}, {-5, 10, 0}};
-    plate.normals.assign(4, {0, 0, 1});
-    plate.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
-    plate.triangles = {{0, 1, 2}, {0, 2, 3}};
-    plate.material = 0;
-    model.meshes.push_back(plate);
-    Texture checker;
-    checker.width = checker.height = 4;
-    for (int i = 0; i < 16; ++i) {
-        for (int value : {60, 160, 60, (i % 4 + i / 4) % 2 == 0 ? 255 : 0})
-            checker.rgba.push_back(std::uint8_t(value));
-    }
-    model.textures.push_back(checker);
+    model.meshes.push_back(testing::texturedQuad({{{-5, 0, 0}, {5, 0, 0}, {5, 10, 0}, {-5, 10, 0}}},
+                                                 {0, 0, 1}, {{{0, 1}, {1, 1}, {1, 0}, {0, 0}}}, 0));
+    model.textures.push_back(testing::alphaChecker(4, 60, 160, 60));
     Material material;
     material.baseColorTexture = 0;
     material.alphaMode = mode;

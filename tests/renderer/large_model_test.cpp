@@ -94,19 +94,24 @@ TEST_F(LargeModel, CamerasCloseByAndInsideStayExact) {
     }
 }
 
+// A 320x180 frame of 2 samples from the orbit's nearest, lowest corner.
+ImageBuffers orbitFrame(const RenderScene& scene) {
+    const SceneSettings& settings = scene.settings();
+    CameraConfig config{30.0, settings.orbit.radiusMin, settings.camera.heightMin, 20.0};
+    RenderOptions options;
+    options.width = 320;
+    options.height = 180;
+    options.spp = 2;
+    ImageBuffers frame;
+    scene.render(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), options, frame);
+    return frame;
+}
+
 TEST(LargeModelBuild, FramesAreTheSameBytesOnOneAndTwoThreads) {
     ImageBuffers frames[2];
     for (int threads : {1, 2}) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-        const RenderScene scene = buildScene();
-        const SceneSettings& settings = scene.settings();
-        CameraConfig config{30.0, settings.orbit.radiusMin, settings.camera.heightMin, 20.0};
-        RenderOptions options;
-        options.width = 320;
-        options.height = 180;
-        options.spp = 2;
-        scene.render(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), options,
-                     frames[threads - 1]);
+        frames[threads - 1] = orbitFrame(buildScene());
     }
     EXPECT_EQ(frames[0].color, frames[1].color);
     EXPECT_EQ(frames[0].normal, frames[1].normal);
@@ -124,16 +129,7 @@ TEST(LargeModelBuild, TheSurveySizedBuildIsDeterministicAndSeesTheSameSurface) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         const RenderScene scene = buildScene();
         hugeModelTriangles() = before;
-        const SceneSettings& settings = scene.settings();
-        CameraConfig config{30.0, settings.orbit.radiusMin, settings.camera.heightMin, 20.0};
-        RenderOptions options;
-        options.width = 320;
-        options.height = 180;
-        options.spp = 2;
-        ImageBuffers frame;
-        scene.render(poseFromConfig(config, settings.orbit, settings.camera.fovDeg), options,
-                     frame);
-        return frame;
+        return orbitFrame(scene);
     };
     const ImageBuffers one = render(500'000, 1), two = render(500'000, 2);
     EXPECT_EQ(one.color, two.color);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,15 @@ inline std::string errorOf(const Expected<Model>& model) {
     if (model) return "(loaded without error)";
     EXPECT_EQ(model.error().kind, Error::Kind::BadInput);
     return model.error().message;
+}
+
+// That `message` is about `file` (it starts with its name) and mentions each of `parts`.
+inline void expectErrorMentions(const std::string& message, const std::filesystem::path& file,
+                                std::initializer_list<std::string> parts) {
+    EXPECT_EQ(message.rfind(file.string() + ": ", 0), 0u) << message;
+    for (const std::string& part : parts) {
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
 }
 
 // loadModel's message for `file`, whatever its format.

@@ -134,4 +134,31 @@ inline bool expectLoadedAs(const Expected<Model>& model, const TestMesh& mesh, f
     return true;
 }
 
+// A side x side texture of colour `rgb` whose alpha is 255 where column + row is even and 0
+// where odd (a cut-out checker for alphaMode tests).
+inline Texture alphaChecker(int side, int red, int green, int blue) {
+    Texture checker;
+    checker.width = checker.height = side;
+    for (int i = 0; i < side * side; ++i) {
+        const bool opaque = (i % side + i / side) % 2 == 0;
+        for (int value : {red, green, blue, opaque ? 255 : 0}) {
+            checker.rgba.push_back(std::uint8_t(value));
+        }
+    }
+    return checker;
+}
+
+// A flat quad of `corners` (counter-clockwise seen from `normal`'s side) and their uvs, as two
+// triangles of `material`.
+inline TriangleMesh texturedQuad(const std::array<glm::vec3, 4>& corners, const glm::vec3& normal,
+                                 const std::array<glm::vec2, 4>& uvs, int material) {
+    TriangleMesh quad;
+    quad.positions.assign(corners.begin(), corners.end());
+    quad.normals.assign(4, normal);
+    quad.uvs.assign(uvs.begin(), uvs.end());
+    quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+    quad.material = material;
+    return quad;
+}
+
 }  // namespace flypath::testing
