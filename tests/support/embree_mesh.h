@@ -15,8 +15,8 @@ inline RTCGeometry newTriangleGeometry(RTCDevice device, const TriangleMesh& mes
         for (int k = 0; k < 3; ++k) vertices[3 * i + k] = mesh.positions[i][k];
     }
     auto* indices = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(unsigned), mesh.triangles.size()));
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+                                mesh.triangles.size()));
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
         for (int k = 0; k < 3; ++k) indices[3 * i + k] = mesh.triangles[i][k];
     }
