@@ -49,6 +49,13 @@ void triangulate(const glm::vec3* corners, std::size_t n, std::vector<glm::uvec3
         fan(4, concaveCorner(corners), out);
         return;
     }
+    // Ear clipping costs up to n^3: a polygon larger than this (a CAD cap, or a file made to
+    // stall the loader) is fanned.
+    constexpr std::size_t kMostClipped = 256;
+    if (n > kMostClipped) {
+        fan(n, 0, out);
+        return;
+    }
     // Newell's normal; the polygon is projected along its largest axis, counter-clockwise.
     glm::dvec3 normal(0.0);
     for (std::size_t i = 0; i < n; ++i) {

@@ -1,7 +1,8 @@
 #pragma once
 // A polygon face (OBJ, PLY) as triangles: a triangle as it is, a quad split at its concave
 // corner if it has one (as Assimp splits it), and larger polygons by ear clipping in their best-
-// fitting plane, so that concave outlines keep their shape. Private to the assets module.
+// fitting plane, so that concave outlines keep their shape (up to 256 corners; larger ones are
+// fanned). Private to the assets module.
 #include <cstdint>
 #include <glm/glm.hpp>
 #include <vector>

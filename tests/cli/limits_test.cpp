@@ -135,25 +135,38 @@ TEST(Limits, NodeDepthNamesTheLimitAndItsVariable) {
 // its CPU-time limit (or at four times that in wall-clock time, on a busy machine), an error
 // naming the file and the limit.
 TEST(Limits, TheImporterTimeNamesTheLimitAndItsVariable) {
+    // Two polygons of 30,000 corners in a COLLADA file: Assimp's triangulation takes seconds.
     TempDir dir;
-    std::string obj;
     const int corners = 30'000;
+    std::string positions, vcount, indices;
     for (int i = 0; i < corners; ++i) {
         const double angle = 6.283185307179586 * i / corners;
-        obj +=
-            "v " + std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) + " 0\n";
+        positions +=
+            std::to_string(std::cos(angle)) + " " + std::to_string(std::sin(angle)) + " 0 ";
+        indices += std::to_string(i) + " ";
     }
-    for (int face = 0; face < 2; ++face) {
-        obj += "f";
-        for (int i = 1; i <= corners; ++i) obj += " " + std::to_string(i);
-        obj += "\n";
-    }
-    std::ofstream(dir / "polygon.obj") << obj;
+    const std::string count = std::to_string(corners);
+    std::ofstream(dir / "polygon.dae")
+        << "<?xml version=\"1.0\"?>\n<COLLADA "
+           "xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" "
+           "version=\"1.4.1\"><library_geometries><geometry id=\"g\"><mesh><source id=\"p\">"
+           "<float_array id=\"pa\" count=\""
+        << 3 * corners << "\">" << positions
+        << "</float_array><technique_common><accessor source=\"#pa\" count=\"" << count
+        << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+           "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>"
+           "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>"
+           "<polylist count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><vcount>"
+        << count << " " << count << "</vcount><p>" << indices << indices
+        << "</p></polylist></mesh></geometry></library_geometries><library_visual_scenes>"
+           "<visual_scene id=\"s\"><node id=\"n\"><instance_geometry url=\"#g\"/></node>"
+           "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#s\"/>"
+           "</scene></COLLADA>\n";
     ScopedEnvironment limit("FLYPATH_IMPORT_SECONDS", "1");
-    const CommandResult result = scoreModel(dir / "polygon.obj");
+    const CommandResult result = scoreModel(dir / "polygon.dae");
     expectLimitError(result, "the limit importSeconds (1)", "FLYPATH_IMPORT_SECONDS");
-    EXPECT_NE(result.err.find((dir / "polygon.obj").string() +
-                              ": the OBJ importer (Assimp) failed on this file: "),
+    EXPECT_NE(result.err.find((dir / "polygon.dae").string() +
+                              ": the COLLADA importer (Assimp) failed on this file: "),
               std::string::npos)
         << result.err;
 }
