@@ -218,8 +218,9 @@ TEST(CameraGltf, BlenderImportsTheTextures) {
     if (std::system("command -v blender > /dev/null 2>&1") != 0) {
         GTEST_SKIP() << "blender is not installed";
     }
-    // Debian's Blender runs the system's Python, whose numpy its glTF importer needs.
-    if (std::system("python3 -c 'import numpy' > /dev/null 2>&1") != 0) {
+    // Debian's Blender runs the system's Python (/usr/bin/python3), whose numpy its glTF importer
+    // needs.
+    if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) {
         GTEST_SKIP() << "blender's glTF importer needs numpy (Debian's python3-numpy)";
     }
     const std::filesystem::path box =

@@ -44,8 +44,16 @@ TEST(PolygonTriangulation, AConcaveOutlineKeepsItsShape) {
 TEST(PolygonTriangulation, AKeyholeKeepsItsHole) {
     // A 4 x 4 square with a 2 x 2 hole, joined by a bridge from (0, 0) to (1, 1) walked both
     // ways: area 12.
-    expectTiles({{0, 0, 0}, {4, 0, 0}, {4, 4, 0}, {0, 4, 0}, {0, 0, 0}, {1, 1, 0}, {1, 3, 0},
-                 {3, 3, 0}, {3, 1, 0}, {1, 1, 0}},
+    expectTiles({{0, 0, 0},
+                 {4, 0, 0},
+                 {4, 4, 0},
+                 {0, 4, 0},
+                 {0, 0, 0},
+                 {1, 1, 0},
+                 {1, 3, 0},
+                 {3, 3, 0},
+                 {3, 1, 0},
+                 {1, 1, 0}},
                 12.0);
 }
 
