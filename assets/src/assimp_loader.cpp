@@ -1,10 +1,11 @@
-// OBJ (with its MTL materials and textures), PLY (with vertex colours), STL, FBX, COLLADA, 3DS
-// and OFF through Assimp, onto the same Model the glTF loader builds, under the same limits: the
-// file is read by us (size limit), its counts are checked before Assimp allocates for them where
-// the format states them (ply_scan.h for PLY, the face lines for OBJ, the headers of STL and
-// OFF), Assimp runs in a child process (assimp_import.h, isolated_process.h) under its CPU-time
-// and memory limits, every further file it opens (an MTL) goes through a sandbox, and textures
-// are read and decoded by us like glTF images.
+// OBJ (with its MTL materials and textures: obj_reader.h) and PLY (ply_scan.h), read by flypath,
+// and STL, FBX, COLLADA, 3DS and OFF through Assimp, onto the same Model the glTF loader builds,
+// under the same limits: the file is read by us (size limit), its counts are checked before
+// anything allocates for them where the format states them (the face lines for OBJ, the headers
+// of PLY, STL and OFF), Assimp runs in a child process (assimp_import.h, isolated_process.h)
+// under its CPU-time and memory limits, every further file opened (an MTL) goes through a
+// sandbox, and textures are read and decoded by us like glTF images. Files without faces go to
+// the point-cloud reader (point_cloud.h).
 #include "assimp_loader.h"
 
 #include <algorithm>

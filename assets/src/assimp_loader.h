@@ -1,6 +1,7 @@
 #pragma once
-// OBJ and PLY through Assimp, onto the Model the glTF loader builds. Private to the assets
-// module; model_loader.h is the public entry.
+// OBJ and PLY (read by flypath itself) and STL, FBX, COLLADA, 3DS and OFF (through Assimp),
+// onto the Model the glTF loader builds. Private to the assets module; model_loader.h is the
+// public entry.
 #include <filesystem>
 #include <glm/glm.hpp>
 
