@@ -34,16 +34,6 @@ if ! command -v clang++-14 >/dev/null ||
 fi
 if [ $# -gt 0 ]; then
   targets=("$@")
-elif [ "$ci" = 1 ]; then
-  # The point-cloud readers' targets (fuzz_xyz, fuzz_las) are new and have not yet had their long
-  # run clean; until they have, CI's short run leaves them out (docs/testing.md).
-  short=()
-  for target in "${targets[@]}"; do
-    if [ "$target" != fuzz_xyz ] && [ "$target" != fuzz_las ]; then
-      short+=("$target")
-    fi
-  done
-  targets=("${short[@]}")
 fi
 if [ ! -f "$build/build.ninja" ]; then
   # -O1 with line tables, as ASan recommends (and as the sanitize preset builds): about half the
