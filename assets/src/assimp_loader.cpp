@@ -274,20 +274,6 @@ Status checkBeforeImport(const std::vector<unsigned char>& bytes, ModelFormat fo
     }
 }
 
-// The shift of a PLY's coordinates held finer than float (text, doubles): the centre of their
-// bounds on a coarse grid (mesh::gridCentre). A float axis (its bounds empty) keeps its
-// coordinates: its shift is 0.
-glm::dvec3 plyShift(const ply::Summary& ply) {
-    glm::dvec3 min(0.0), max(0.0);
-    for (int k = 0; k < 3; ++k) {
-        if (ply.preciseMin[k] <= ply.preciseMax[k]) {
-            min[k] = ply.preciseMin[k];
-            max[k] = ply.preciseMax[k];
-        }
-    }
-    return mesh::gridCentre(min, max);
-}
-
 // Vertices no face uses are dropped (as Assimp drops them), so that they count in no bounds.
 void dropUnusedVertices(ply::Mesh& mesh) {
     constexpr std::uint32_t kUnused = ~std::uint32_t{0};
@@ -650,7 +636,7 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
             (format == ModelFormat::Obj && objTriangles(bytes) == 0)) {
             Expected<points::Cloud> cloud =
                 format == ModelFormat::Ply
-                    ? ply::readVertices(bytes.data(), bytes.size(), fileLabel, options)
+                    ? ply::readVertices(bytes.data(), bytes.size(), fileLabel, options, ply)
                     : points::readObjVertices(bytes, fileLabel, options);
             if (!cloud) return cloud.error();
             for (std::string& warning : ply.warnings) cloud->warnings.push_back(warning);
@@ -660,7 +646,7 @@ Expected<Model> loadAssimpModel(const fs::path& file, ModelFormat format,
         }
         // PLY and OBJ are read by flypath itself, in this process and without copies of the
         // file; the other formats by Assimp, in a child process.
-        glm::dvec3 shift = format == ModelFormat::Ply ? plyShift(ply) : glm::dvec3(0.0);
+        glm::dvec3 shift = format == ModelFormat::Ply ? ply::shiftOf(ply) : glm::dvec3(0.0);
 
         files::Sandbox sandbox(fs::weakly_canonical(fs::absolute(file)).parent_path(),
                                options.allowExternalFiles);

@@ -691,21 +691,24 @@ Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::stri
     return mesh;
 }
 
-Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
-                                     const std::string& fileLabel, const GltfLoadOptions& options) {
-    Expected<Summary> summary = scan(data, size, fileLabel, options);
-    if (!summary) return summary.error();
-    // Read as a mesh less the centre of the coordinates held finer than float, then put back
-    // in double: the cloud is placed and re-centred in double (point_cloud.h).
+glm::dvec3 shiftOf(const Summary& summary) {
     glm::dvec3 min(0.0), max(0.0);
     for (int k = 0; k < 3; ++k) {
-        if (summary->preciseMin[k] <= summary->preciseMax[k]) {
-            min[k] = summary->preciseMin[k];
-            max[k] = summary->preciseMax[k];
+        if (summary.preciseMin[k] <= summary.preciseMax[k]) {
+            min[k] = summary.preciseMin[k];
+            max[k] = summary.preciseMax[k];
         }
     }
-    const glm::dvec3 shift = mesh::gridCentre(min, max);
-    Expected<Mesh> mesh = read(data, size, fileLabel, options, *summary, shift);
+    return mesh::gridCentre(min, max);
+}
+
+Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
+                                     const std::string& fileLabel, const GltfLoadOptions& options,
+                                     const Summary& summary) {
+    // Read as a mesh less the shift, then put back in double: the cloud is placed and
+    // re-centred in double (point_cloud.h).
+    const glm::dvec3 shift = shiftOf(summary);
+    Expected<Mesh> mesh = read(data, size, fileLabel, options, summary, shift);
     if (!mesh) return mesh.error();
     points::Cloud cloud;
     cloud.positions.reserve(mesh->positions.size());
@@ -716,7 +719,6 @@ Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size
     for (const glm::vec4& c : mesh->colors) {
         cloud.colors.emplace_back(srgbToLinear(c.r), srgbToLinear(c.g), srgbToLinear(c.b), c.a);
     }
-    cloud.warnings = std::move(summary->warnings);
     return cloud;
 }
 

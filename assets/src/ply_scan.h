@@ -50,10 +50,16 @@ Expected<Mesh> read(const unsigned char* data, std::size_t size, const std::stri
                     const GltfLoadOptions& options, const Summary& summary,
                     const glm::dvec3& shift);
 
-// The vertices of a PLY without faces, a point cloud: x, y, z in double, nx, ny, nz when the file
-// has them, and red, green, blue (and alpha) as 0..1 for floats or over their integer type's
-// largest value. The file is scanned (and refused) as by scan, the limit being maxPoints.
+// The shift of the coordinates a file holds finer than float (text, doubles): the centre of their
+// bounds on a coarse grid (mesh::gridCentre); a float axis keeps its coordinates (shift 0).
+glm::dvec3 shiftOf(const Summary& summary);
+
+// The vertices of a PLY without faces (which scan accepted, `summary` what it returned), a point
+// cloud: x, y, z in double, nx, ny, nz when the file has them, and red, green, blue (and alpha) as
+// 0..1 for floats or over their integer type's largest value. The summary's warnings are the
+// caller's to pass on.
 Expected<points::Cloud> readVertices(const unsigned char* data, std::size_t size,
-                                     const std::string& fileLabel, const GltfLoadOptions& options);
+                                     const std::string& fileLabel, const GltfLoadOptions& options,
+                                     const Summary& summary);
 
 }  // namespace flypath::ply

@@ -170,6 +170,14 @@ TEST(PointCloud, PlyWithoutFacesWithAndWithoutNormalsAndColours) {
     ASSERT_EQ(onlyCloud(model).colors.size(), 3u);
     EXPECT_FLOAT_EQ(onlyCloud(model).colors[0].r, 1.0f);
     EXPECT_FLOAT_EQ(onlyCloud(model).colors[2].b, 1.0f);
+    // A header line outside the grammar (as Blender 2.47 wrote) is warned about once.
+    writeText(file,
+              "ply\nformat ascii 1.0\nCreated by Blender\nelement vertex 3\nproperty float x\n"
+              "property float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n");
+    const Model lenient = loaded(file);
+    ASSERT_EQ(lenient.warnings.size(), 1u);
+    EXPECT_NE(lenient.warnings[0].find("outside the PLY header grammar"), std::string::npos)
+        << lenient.warnings[0];
 }
 
 TEST(PointCloud, ObjWithOnlyVertexLines) {
